@@ -1,0 +1,331 @@
+"""Hardware profiles as frozen dataclasses, every value in SI.
+
+The symbols follow Table I of Casarez & Fearing (see ``../shared/paper``):
+
+=====================  ==========  =====================================
+field                  paper       meaning
+=====================  ==========  =====================================
+``Body.mass``          m_b         body mass with shell (kg)
+``Body.inertia``       J_b         body roll inertia about its C.o.M. (kg m^2)
+``Body.width/height``  (w, h)      overall size without shell (m)
+``Shell.major_radius`` r_w         half-ellipse radius along the width (m)
+``Shell.minor_radius`` r_h         half-ellipse radius along the height (m)
+``Shell.offset``       h_c         ellipse centre height above the C.o.M. (m)
+``Tail.mass``          m_t         tail mass (kg)
+``Tail.inertia``       J_t         tail inertia about the tail C.o.M. (kg m^2)
+``Tail.length``        l_t         pivot-to-tip length in the roll plane (m)
+``Tail.com_distance``  l_G,t       pivot-to-tail-C.o.M. distance (m)
+``Motor.stall_torque`` tau_s       output stall torque at ``voltage`` (N m)
+``Motor.no_load_speed``omega_nl    output no-load speed at ``voltage`` (rad/s)
+``Surface.mu_body``    mu_b        shell-ground Coulomb friction
+``Surface.mu_tail``    mu_t        tail-tip-ground Coulomb friction
+=====================  ==========  =====================================
+
+Physics code only ever sees these classes; :mod:`tailright.profiles.load` builds
+them from YAML and is the only place that knows about files and units.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from tailright.errors import ProfileError
+
+GRAVITY = 9.81
+"""Gravitational acceleration used by the paper (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class Body:
+    """Robot body with its shell: mass, roll inertia and overall size."""
+
+    mass: float
+    inertia: float
+    width: float
+    height: float
+
+
+@dataclass(frozen=True)
+class Shell:
+    """Half-ellipse shell in the roll plane (paper Fig. 2a)."""
+
+    major_radius: float
+    minor_radius: float
+    offset: float = 0.0
+    name: str = ""
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Tail:
+    """Rigid tail pivoting at the body C.o.M."""
+
+    mass: float
+    inertia: float
+    length: float
+    com_distance: float
+    name: str = ""
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Motor:
+    """DC gearmotor with a linear torque-speed law, eq. (19), at supply ``voltage``.
+
+    ``stall_torque`` and ``no_load_speed`` are output-shaft values at ``voltage``.
+    ``rated_voltage`` is the voltage the maker's figures refer to. ``stall_current``
+    (A, at ``voltage``), ``mass`` (kg), ``gear_ratio`` and ``gearbox_efficiency``
+    are optional (``None`` when unknown). ``published`` lists the fields that come
+    straight from the maker's or the paper's figures; the rest are derived.
+    """
+
+    name: str
+    stall_torque: float
+    no_load_speed: float
+    voltage: float
+    rated_voltage: float | None = None
+    gear_ratio: float | None = None
+    gearbox_efficiency: float | None = None
+    stall_current: float | None = None
+    mass: float | None = None
+    line: str = ""
+    source: str = ""
+    published: tuple[str, ...] = ()
+
+    @property
+    def peak_power(self) -> float:
+        """Peak mechanical output power tau_s * omega_nl / 4 (W); Table III's 0.57 W."""
+        return self.stall_torque * self.no_load_speed / 4.0
+
+    def at_voltage(self, voltage: float) -> Motor:
+        """The same motor driven at another supply ``voltage`` (V).
+
+        Ideal DC motor: stall torque, stall current and no-load speed all scale
+        linearly with the supply voltage (winding resistance and back-EMF constant
+        unchanged). Brush drop and friction are neglected.
+        """
+        if not voltage > 0:
+            raise ProfileError(f"expected a positive voltage, got {voltage!r} V", key="motor.voltage")
+        scale = voltage / self.voltage
+        return dataclasses.replace(
+            self,
+            stall_torque=self.stall_torque * scale,
+            no_load_speed=self.no_load_speed * scale,
+            stall_current=None if self.stall_current is None else self.stall_current * scale,
+            voltage=voltage,
+            published=(),
+        )
+
+    def with_gear_ratio(self, gear_ratio: float, gearbox_efficiency: float | None = None) -> Motor:
+        """The same motor behind another gearbox.
+
+        Output stall torque scales with ``ratio * efficiency`` and no-load speed with
+        ``1 / ratio`` relative to this motor's gearbox; stall current and the motor
+        voltage are unchanged. When neither gearbox efficiency is known both are
+        taken as equal.
+        """
+        if self.gear_ratio is None:
+            raise ProfileError(f"motor {self.name!r} has no gear_ratio, so it cannot be re-geared", key="motor.gear_ratio")
+        if not gear_ratio > 0:
+            raise ProfileError(f"expected a positive gear ratio, got {gear_ratio!r}", key="motor.gear_ratio")
+        old_eff = self.gearbox_efficiency if self.gearbox_efficiency is not None else 1.0
+        new_eff = gearbox_efficiency if gearbox_efficiency is not None else old_eff
+        ratio = gear_ratio / self.gear_ratio
+        return dataclasses.replace(
+            self,
+            name=f"{self.line or self.name}@{gear_ratio:g}:1",
+            stall_torque=self.stall_torque * ratio * new_eff / old_eff,
+            no_load_speed=self.no_load_speed / ratio,
+            gear_ratio=gear_ratio,
+            gearbox_efficiency=gearbox_efficiency if gearbox_efficiency is not None else self.gearbox_efficiency,
+            published=(),
+        )
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A complete robot: body, shell, tail and tail motor."""
+
+    name: str
+    body: Body
+    shell: Shell
+    tail: Tail
+    motor: Motor
+    source: str = ""
+
+    @property
+    def total_mass(self) -> float:
+        """m = m_b + m_t (kg)."""
+        return self.body.mass + self.tail.mass
+
+    @property
+    def weight(self) -> float:
+        """m g (N): the unit in which contact forces are reported."""
+        return self.total_mass * GRAVITY
+
+
+@dataclass(frozen=True)
+class Surface:
+    """Ground with Coulomb friction at the shell (``mu_body``) and the tail tip (``mu_tail``)."""
+
+    name: str
+    mu_body: float
+    mu_tail: float
+    description: str = ""
+    source: str = ""
+
+
+# --------------------------------------------------------------------------------------
+# Parameter paths (used by --set and by sweep specs; keep these names stable).
+# path -> (dimension understood by tailright.units, display unit for tables/CLI)
+# dimension None means a plain dimensionless number.
+PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
+    "body.mass": ("mass", "g"),
+    "body.inertia": ("inertia", "g*cm^2"),
+    "body.width": ("length", "cm"),
+    "body.height": ("length", "cm"),
+    "shell.major_radius": ("length", "cm"),
+    "shell.minor_radius": ("length", "cm"),
+    "shell.offset": ("length", "cm"),
+    "tail.mass": ("mass", "g"),
+    "tail.inertia": ("inertia", "g*cm^2"),
+    "tail.length": ("length", "cm"),
+    "tail.com_distance": ("length", "cm"),
+    "motor.stall_torque": ("torque", "mN*m"),
+    "motor.no_load_speed": ("angular_velocity", "rad/s"),
+    "motor.voltage": ("voltage", "V"),
+    "surface.mu_body": (None, None),
+    "surface.mu_tail": (None, None),
+}
+
+# Column-name suffix for each display unit (``tail_length_cm``, ``stall_torque_mNm``).
+UNIT_SUFFIX: dict[str, str] = {
+    "g": "g",
+    "g*cm^2": "gcm2",
+    "cm": "cm",
+    "mN*m": "mNm",
+    "rad/s": "rad_s",
+    "V": "V",
+}
+
+
+def column_name(path: str) -> str:
+    """Table column for a parameter path: ``tail.length`` -> ``tail_length_cm``."""
+    _, unit = PARAMETER_PATHS[path]
+    group, leaf = path.split(".", 1)
+    base = leaf if group in ("surface", "motor") else f"{group}_{leaf}"
+    return base if unit is None else f"{base}_{UNIT_SUFFIX[unit]}"
+
+
+def get_parameter(robot: Robot, surface: Surface, path: str) -> float:
+    """Read the SI value at a parameter path."""
+    group, leaf = _split(path)
+    obj: Any = surface if group == "surface" else getattr(robot, group)
+    return float(getattr(obj, leaf))
+
+
+def with_parameters(robot: Robot, surface: Surface, values: dict[str, float]) -> tuple[Robot, Surface]:
+    """Return copies of ``robot`` and ``surface`` with SI ``values`` at parameter paths.
+
+    Applied in the given order. ``motor.voltage`` re-evaluates the motor at that
+    supply voltage (:meth:`Motor.at_voltage`), so it scales stall torque and
+    no-load speed; setting ``motor.stall_torque`` after it overrides the scaled value.
+    The result is validated (:func:`validate`).
+    """
+    for path, value in values.items():
+        group, leaf = _split(path)
+        if group == "surface":
+            surface = dataclasses.replace(surface, **{leaf: float(value)})
+        elif path == "motor.voltage":
+            robot = dataclasses.replace(robot, motor=robot.motor.at_voltage(float(value)))
+        else:
+            part = dataclasses.replace(getattr(robot, group), **{leaf: float(value)})
+            if group == "motor":
+                part = dataclasses.replace(part, published=tuple(p for p in part.published if p != leaf))
+            robot = dataclasses.replace(robot, **{group: part})
+    validate(robot, surface)
+    return robot, surface
+
+
+def _split(path: str) -> tuple[str, str]:
+    if path not in PARAMETER_PATHS:
+        import difflib
+
+        close = difflib.get_close_matches(path, PARAMETER_PATHS, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else f"; known: {', '.join(PARAMETER_PATHS)}"
+        raise ProfileError(f"unknown parameter path{hint}", key=path)
+    group, leaf = path.split(".", 1)
+    return group, leaf
+
+
+def validate(robot: Robot, surface: Surface | None = None, *, source: str | None = None) -> None:
+    """Physical sanity checks shared by the loader and by overrides.
+
+    Raises :class:`ProfileError` naming the parameter path.
+    """
+    positive = {
+        "body.mass": robot.body.mass,
+        "body.inertia": robot.body.inertia,
+        "body.width": robot.body.width,
+        "body.height": robot.body.height,
+        "shell.major_radius": robot.shell.major_radius,
+        "shell.minor_radius": robot.shell.minor_radius,
+        "tail.mass": robot.tail.mass,
+        "tail.inertia": robot.tail.inertia,
+        "tail.length": robot.tail.length,
+        "motor.stall_torque": robot.motor.stall_torque,
+        "motor.no_load_speed": robot.motor.no_load_speed,
+        "motor.voltage": robot.motor.voltage,
+    }
+    for key, value in positive.items():
+        if not (math.isfinite(value) and value > 0):
+            raise ProfileError(f"expected a positive value, got {value!r} (SI)", source=source, key=key)
+    if not (math.isfinite(robot.shell.offset)):
+        raise ProfileError("expected a finite length", source=source, key="shell.offset")
+    if not (math.isfinite(robot.tail.com_distance) and robot.tail.com_distance >= 0):
+        raise ProfileError(
+            f"expected a non-negative length, got {robot.tail.com_distance!r} m", source=source, key="tail.com_distance"
+        )
+    if robot.shell.minor_radius > robot.shell.major_radius:
+        raise ProfileError(
+            f"minor_radius ({robot.shell.minor_radius:g} m) must not exceed major_radius ({robot.shell.major_radius:g} m)",
+            source=source,
+            key="shell.minor_radius",
+        )
+    if robot.tail.com_distance > robot.tail.length:
+        raise ProfileError(
+            f"the tail C.o.M. ({robot.tail.com_distance * 100:g} cm) lies beyond its tip (length {robot.tail.length * 100:g} cm)",
+            source=source,
+            key="tail.com_distance",
+        )
+    reach = robot.shell.minor_radius + robot.shell.offset
+    if robot.tail.length <= reach:
+        raise ProfileError(
+            f"the tail ({robot.tail.length * 100:g} cm) is too short to reach the ground from the inverted pose: "
+            f"it must be longer than r_h + h_c = {reach * 100:g} cm",
+            source=source,
+            key="tail.length",
+        )
+    if surface is not None:
+        for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ProfileError(f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key)
+
+
+__all__ = [
+    "GRAVITY",
+    "Body",
+    "Shell",
+    "Tail",
+    "Motor",
+    "Robot",
+    "Surface",
+    "PARAMETER_PATHS",
+    "column_name",
+    "get_parameter",
+    "with_parameters",
+    "validate",
+]

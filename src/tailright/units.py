@@ -1,0 +1,91 @@
+"""The one place that knows about units.
+
+A single pint registry parses quantities such as ``"583 g*cm^2"`` into SI floats.
+Nothing outside :mod:`tailright.units` and :mod:`tailright.profiles` sees pint;
+pint is imported lazily so that ``tailright --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+from tailright.errors import TailrightInputError
+
+# Dimension name -> (SI unit understood by pint, human-readable dimension).
+DIMENSIONS: dict[str, tuple[str, str]] = {
+    "mass": ("kg", "mass"),
+    "length": ("m", "length"),
+    "inertia": ("kg*m^2", "mass*length^2"),
+    "torque": ("N*m", "force*length (torque)"),
+    "angular_velocity": ("rad/s", "angle/time (angular velocity)"),
+    "velocity": ("m/s", "length/time (velocity)"),
+    "voltage": ("V", "voltage"),
+    "current": ("A", "current"),
+    "time": ("s", "time"),
+    "angle": ("rad", "angle"),
+    "power": ("W", "power"),
+}
+
+
+@lru_cache(maxsize=1)
+def registry() -> Any:
+    """The shared pint ``UnitRegistry`` (created on first use)."""
+    import pint
+
+    ureg = pint.UnitRegistry()
+    return ureg
+
+
+def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key: str | None = None) -> float:
+    """Parse ``value`` (``"76.7 g"``, ``"735 rpm"``, ``"20mN*m"``) into an SI float.
+
+    ``dimension`` is a key of :data:`DIMENSIONS`. A bare number is refused for
+    every dimension except ``angle`` (radians are dimensionless): physical values
+    must say their unit.
+    """
+    si_unit, human = DIMENSIONS[dimension]
+    if isinstance(value, bool) or value is None:
+        raise TailrightInputError(f"expected a {human} with a unit, e.g. '1 {si_unit}', got {value!r}", source=source, key=key)
+    if isinstance(value, (int, float)):
+        raise TailrightInputError(
+            f"expected a {human} with a unit, e.g. '{value} {si_unit}', got the bare number {value!r}",
+            source=source,
+            key=key,
+        )
+    if not isinstance(value, str):
+        raise TailrightInputError(f"expected a {human} with a unit, got {type(value).__name__} {value!r}", source=source, key=key)
+    text = value.strip()
+    ureg = registry()
+    import pint
+
+    try:
+        quantity = ureg.Quantity(text)
+    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+        raise TailrightInputError(f"cannot parse {text!r} as a {human}: {exc}", source=source, key=key) from None
+    except Exception as exc:  # pint raises a variety of tokenizer errors
+        raise TailrightInputError(f"cannot parse {text!r} as a {human}: {exc}", source=source, key=key) from None
+    if not isinstance(quantity, ureg.Quantity) or quantity.dimensionless and dimension != "angle":
+        raise TailrightInputError(
+            f"expected a {human} with a unit, e.g. '{text} {si_unit}', got {text!r}", source=source, key=key
+        )
+    try:
+        return float(quantity.to(si_unit).magnitude)
+    except pint.errors.DimensionalityError:
+        raise TailrightInputError(f"expected {human}, got {text!r}", source=source, key=key) from None
+
+
+def format_quantity(si_value: float, unit: str, digits: int = 4) -> str:
+    """Format an SI value in ``unit`` for display, e.g. ``format_quantity(0.0767, 'g') -> '76.7 g'``."""
+    magnitude = registry().Quantity(si_value, _si_of(unit)).to(unit).magnitude
+    return f"{magnitude:.{digits}g} {unit}"
+
+
+def convert(si_value: float, unit: str) -> float:
+    """Convert an SI value into ``unit`` (``convert(0.0295, 'mN*m') -> 29.5``)."""
+    return float(registry().Quantity(si_value, _si_of(unit)).to(unit).magnitude)
+
+
+def _si_of(unit: str) -> Any:
+    ureg = registry()
+    return ureg.Quantity(1.0, unit).to_base_units().units
