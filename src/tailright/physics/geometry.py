@@ -1,0 +1,80 @@
+"""Shell and tail contact geometry, eqs. (1)-(4) and (6).
+
+Frame: world E1 to the right, E2 up; body angle ``theta_b`` is counterclockwise
+from the inverted pose (0 = on its back, pi = on its legs). The half-ellipse
+shell has radii ``r_w`` (major, along the width) and ``r_h`` (minor, along the
+height) and its centre sits ``h_c`` above the body C.o.M. on the shell side.
+
+Everything is expressed through the *support height*
+
+    h(theta_b) = height of the body C.o.M. above flat ground when the shell touches it.
+
+For ``|theta_b| <= 90 deg`` the shell touches at the tangency point of eq. (3) and
+
+    h = h_c cos(theta_b) + sqrt(r_w^2 sin^2(theta_b) + r_h^2 cos^2(theta_b)),
+
+which is eqs. (1)-(4) evaluated at the tangency point (the ellipse's support
+function). Past 90 deg the body pivots on the shell edge (x^e = r_w, y^e = 0):
+``h = r_w |sin theta_b| + h_c cos theta_b``. The contact point relative to the body
+C.o.M. is ``r_P,b/G,b = (-h'(theta_b), -h(theta_b))`` (the envelope theorem:
+``dh/dtheta`` is the derivative holding the material contact point fixed),
+so rolling without slip, eq. (5), reads ``v_G,b = theta_b_dot * (-h, h')``.
+"""
+
+from __future__ import annotations
+
+import math
+
+HALF_PI = 0.5 * math.pi
+
+
+def ellipse_parameter(body_angle: float, major_radius: float, minor_radius: float) -> float:
+    """Ellipse parameter phi of the shell contact point, eq. (3), for 0 <= theta_b <= 90 deg."""
+    if body_angle <= 0.0:
+        return HALF_PI
+    return math.atan2(minor_radius, major_radius * math.tan(body_angle)) if body_angle < HALF_PI else 0.0
+
+
+def contact_offset_eq4(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float]:
+    """Body contact point relative to the body C.o.M., eqs. (1)-(4), literally (0 <= theta_b <= 90 deg)."""
+    phi = ellipse_parameter(body_angle, major_radius, minor_radius)
+    x_e = major_radius * math.cos(phi)
+    y_e = minor_radius * math.sin(phi)
+    c, s = math.cos(body_angle), math.sin(body_angle)
+    return (-x_e * c + (y_e + offset) * s, -((y_e + offset) * c + x_e * s))
+
+
+def support_height(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float, float]:
+    """C.o.M. height above the ground with the shell in contact, and its first two derivatives.
+
+    Returns ``(h, dh/dtheta_b, d2h/dtheta_b^2)``. Shell rolling (eq. 3) for
+    ``|theta_b| <= 90 deg``, edge pivot beyond.
+    """
+    c, s = math.cos(body_angle), math.sin(body_angle)
+    if abs(body_angle) <= HALF_PI:
+        a = major_radius * major_radius * s * s + minor_radius * minor_radius * c * c
+        root = math.sqrt(a)
+        k = major_radius * major_radius - minor_radius * minor_radius
+        d1 = k * s * c / root
+        d2 = (k * (c * c - s * s) - d1 * d1) / root
+        return (offset * c + root, -offset * s + d1, -offset * c + d2)
+    sign = 1.0 if body_angle > 0 else -1.0
+    return (
+        sign * major_radius * s + offset * c,
+        sign * major_radius * c - offset * s,
+        -sign * major_radius * s - offset * c,
+    )
+
+
+def contact_offset(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float]:
+    """Body contact point relative to the body C.o.M., r_P,b/G,b of eq. (4) (edge pivot past 90 deg)."""
+    h, dh, _ = support_height(body_angle, major_radius, minor_radius, offset)
+    return (-dh, -h)
+
+
+def initial_tail_angle(tail_length: float, minor_radius: float, offset: float) -> float:
+    """Tail contact angle theta_t0 at theta_b = 0, eq. (6): l_t sin(theta_t0) = -(r_h + h_c)."""
+    reach = minor_radius + offset
+    if tail_length <= reach:
+        raise ValueError(f"tail length {tail_length} m does not reach the ground (needs > r_h + h_c = {reach} m)")
+    return -math.asin(reach / tail_length)
