@@ -1,0 +1,56 @@
+"""Contact modes of the hybrid system.
+
+Each of the two contacts (the shell and the tail tip) is in one of four states:
+
+* ``STICK`` -- on the ground without slip (for the shell: rolling without slip, eq. 5);
+* ``SLIDE_POS`` / ``SLIDE_NEG`` -- on the ground, slipping in +E1 / -E1 with
+  Coulomb friction ``-mu N sign(slip)`` (eq. 20);
+* ``OFF`` -- off the ground.
+
+A :class:`Mode` is the pair. The choice of mode at a switch lives in
+:mod:`tailright.physics.switching`; the equations of each mode in
+:mod:`tailright.physics.dynamics`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+STICK = 0
+SLIDE_POS = 1
+SLIDE_NEG = -1
+OFF = 2
+
+CONTACT_STATES = (STICK, SLIDE_POS, SLIDE_NEG, OFF)
+
+_BODY_NAMES = {STICK: "roll", SLIDE_POS: "slip+", SLIDE_NEG: "slip-", OFF: "off"}
+_TAIL_NAMES = {STICK: "stick", SLIDE_POS: "slip+", SLIDE_NEG: "slip-", OFF: "off"}
+
+
+@dataclass(frozen=True)
+class Mode:
+    """Contact state of the shell (``body``) and of the tail tip (``tail``)."""
+
+    body: int
+    tail: int
+
+    @property
+    def label(self) -> str:
+        """Readable label, e.g. ``shell slip+ / tail slip-``."""
+        return f"shell {_BODY_NAMES[self.body]} / tail {_TAIL_NAMES[self.tail]}"
+
+    @property
+    def locked(self) -> bool:
+        """Both contacts stick: four constraints on four coordinates, no motion possible."""
+        return self.body == STICK and self.tail == STICK
+
+    @property
+    def airborne(self) -> bool:
+        """Neither contact touches the ground."""
+        return self.body == OFF and self.tail == OFF
+
+    def __str__(self) -> str:
+        return self.label
+
+
+ALL_MODES = tuple(Mode(b, t) for b in CONTACT_STATES for t in CONTACT_STATES)

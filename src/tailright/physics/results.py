@@ -1,0 +1,144 @@
+"""Result data of the terrestrial solver."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Event:
+    """A switch of the hybrid system: time, cause, mode before and after."""
+
+    time: float
+    cause: str
+    before: str
+    after: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form, time in ms."""
+        return {"t_ms": self.time * 1e3, "cause": self.cause, "before": self.before, "after": self.after}
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Sampled trajectory (SI). Forces are world-frame components in newtons."""
+
+    time: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    body_angle: np.ndarray
+    tail_angle: np.ndarray
+    x_rate: np.ndarray
+    y_rate: np.ndarray
+    body_rate: np.ndarray
+    tail_rate: np.ndarray
+    body_force_tangential: np.ndarray
+    body_force_normal: np.ndarray
+    tail_force_tangential: np.ndarray
+    tail_force_normal: np.ndarray
+    motor_torque: np.ndarray
+    mode: list[str]
+    phase: list[str]  # "contact", "flight"
+
+    def to_pandas(self) -> Any:
+        """The trajectory as a DataFrame with units in the column names."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "t_ms": self.time * 1e3,
+                "x_cm": self.x * 100,
+                "y_cm": self.y * 100,
+                "body_angle_deg": np.degrees(self.body_angle),
+                "tail_angle_deg": np.degrees(self.tail_angle),
+                "x_rate_m_s": self.x_rate,
+                "y_rate_m_s": self.y_rate,
+                "body_rate_rad_s": self.body_rate,
+                "tail_rate_rad_s": self.tail_rate,
+                "body_force_E1_N": self.body_force_tangential,
+                "body_force_E2_N": self.body_force_normal,
+                "tail_force_E1_N": self.tail_force_tangential,
+                "tail_force_E2_N": self.tail_force_normal,
+                "motor_torque_mNm": self.motor_torque * 1e3,
+                "mode": self.mode,
+                "phase": self.phase,
+            }
+        )
+
+
+@dataclass(frozen=True)
+class RightingResult:
+    """Outcome of one terrestrial righting maneuver.
+
+    Forces are in units of the robot's weight m g. Energies are over the
+    simulated dynamics (contact phase, and in ``ballistic`` flight the flight
+    too); with the ``paper`` flight model the flight is a kinematic
+    extrapolation and carries no energy terms.
+    """
+
+    righted: bool
+    righting_time: float | None
+    reason: str | None
+    flight_model: str
+    events: list[Event]
+    contact_end_time: float | None
+    body_angle_at_contact_end: float | None
+    body_normal_peak: float
+    body_normal_peak_time: float
+    body_tangential_range: tuple[float, float]
+    tail_normal_min: float
+    tail_normal_max: float
+    tail_tangential_range: tuple[float, float]
+    motor_work: float
+    friction_work: float
+    energy_change: float
+    body_slip_directions: tuple[int, ...]
+    tail_slip_directions: tuple[int, ...]
+    switches: int
+    final_time: float
+    detail: str = ""
+    trajectory: Trajectory | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def energy_residual(self) -> float:
+        """motor work - friction work - change in mechanical energy (J); ~0 for a correct solution."""
+        return self.motor_work - self.friction_work - self.energy_change
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of ``tailright simulate --json``."""
+
+        def ms(value: float | None) -> float | None:
+            return None if value is None or not math.isfinite(value) else value * 1e3
+
+        return {
+            "righted": self.righted,
+            "righting_time_ms": ms(self.righting_time) if self.righted else None,
+            "reason": None if self.righted else self.reason,
+            "detail": self.detail or None,
+            "flight_model": self.flight_model,
+            "contact_end_ms": ms(self.contact_end_time),
+            "body_angle_at_contact_end_deg": None
+            if self.body_angle_at_contact_end is None
+            else math.degrees(self.body_angle_at_contact_end),
+            "body_normal_peak": self.body_normal_peak,
+            "body_normal_peak_ms": self.body_normal_peak_time * 1e3,
+            "body_tangential_min": self.body_tangential_range[0],
+            "body_tangential_max": self.body_tangential_range[1],
+            "tail_normal_min": self.tail_normal_min,
+            "tail_normal_max": self.tail_normal_max,
+            "tail_tangential_min": self.tail_tangential_range[0],
+            "tail_tangential_max": self.tail_tangential_range[1],
+            "motor_work_J": self.motor_work,
+            "friction_work_J": self.friction_work,
+            "energy_change_J": self.energy_change,
+            "energy_residual_J": self.energy_residual,
+            "body_slip_directions": list(self.body_slip_directions),
+            "tail_slip_directions": list(self.tail_slip_directions),
+            "switches": self.switches,
+            "final_time_ms": self.final_time * 1e3,
+            "events": [e.to_dict() for e in self.events],
+        }
