@@ -86,6 +86,7 @@ class RightingResult:
     flight_model: str
     events: list[Event]
     contact_end_time: float | None
+    shell_liftoff_time: float | None
     body_angle_at_contact_end: float | None
     body_normal_peak: float
     body_normal_peak_time: float
@@ -121,6 +122,7 @@ class RightingResult:
             "detail": self.detail or None,
             "flight_model": self.flight_model,
             "contact_end_ms": ms(self.contact_end_time),
+            "shell_liftoff_ms": ms(self.shell_liftoff_time),
             "body_angle_at_contact_end_deg": None
             if self.body_angle_at_contact_end is None
             else math.degrees(self.body_angle_at_contact_end),

@@ -138,6 +138,7 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
     events: list[Event] = []
     segments: list[_Segment] = []
     contact_end: float | None = None
+    shell_liftoff: float | None = None
     z_contact_end: np.ndarray | None = None
     reason: str | None = None
     detail = ""
@@ -160,6 +161,8 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
         mode = selection.mode
         events.append(Event(t, cause, before, mode.label))
         switches += 1
+        if mode.body == OFF and shell_liftoff is None:
+            shell_liftoff = t
         if options.flight == "paper" and mode.body == OFF:
             contact_end, z_contact_end = t, z.copy()
             break
@@ -230,10 +233,15 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
             righting_time = t + (math.pi - body_angle) / body_rate
             events.append(Event(righting_time, "righted", "flight (constant rates)", "righted"))
         else:
-            reason = "fell_back"
-            detail = "the shell left the ground while the body rotated backwards"
+            reason = "lifted_without_rotation"
+            detail = (
+                f"the shell left the ground at {t * 1e3:.1f} ms with body rate {body_rate:.3g} rad/s; "
+                "the paper's constant-rate flight never reaches 180 deg (try --flight ballistic)"
+            )
 
-    return _build_result(p, options, segments, events, z, reason, detail, righting_time, contact_end, z_contact_end, switches)
+    return _build_result(
+        p, options, segments, events, z, reason, detail, righting_time, contact_end, z_contact_end, switches, shell_liftoff
+    )
 
 
 def _at_rest(p: Parameters, mode: Mode, z: np.ndarray, edge: bool, tol: Tolerances) -> bool:
@@ -305,6 +313,7 @@ def _build_result(
     contact_end: float | None,
     z_contact_end: np.ndarray | None,
     switches: int,
+    shell_liftoff: float | None,
 ) -> RightingResult:
     weight = p.weight
     rows: list[tuple[float, np.ndarray, ModeSolution, Mode, str]] = []
@@ -328,7 +337,7 @@ def _build_result(
     times = np.array([r[0] for r in rows]) if rows else np.zeros(1)
     peak = int(np.argmax(body_n))
 
-    z_end = z_final if segments else z_final
+    z_end = z_final
     motor_work = float(z_end[8])
     friction_work = float(z_end[9] + z_end[10])
     z0 = initial_state(p, options.initial_slip)
@@ -346,6 +355,7 @@ def _build_result(
         flight_model=options.flight,
         events=events,
         contact_end_time=contact_end,
+        shell_liftoff_time=shell_liftoff,
         body_angle_at_contact_end=None if z_contact_end is None else float(z_contact_end[2]),
         body_normal_peak=float(body_n[peak]),
         body_normal_peak_time=float(times[peak]),
