@@ -230,7 +230,7 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
         if body_angle >= math.pi:
             righting_time = t
         elif body_rate > 0:
-            righting_time = t + (math.pi - body_angle) / body_rate
+            righting_time = float(t + (math.pi - body_angle) / body_rate)
             events.append(Event(righting_time, "righted", "flight (constant rates)", "righted"))
         else:
             reason = "lifted_without_rotation"

@@ -1,0 +1,150 @@
+"""``tailright simulate``: one terrestrial righting maneuver."""
+
+from __future__ import annotations
+
+import os
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt, err_console, out_console
+
+EPILOG = """Examples:
+
+  tailright simulate --robot velociroach --surface wood
+
+  tailright simulate -s high-pile-carpet --initial-slip 12.5cm/s --json
+
+  tailright simulate -s wood --flight ballistic --set tail.length=12cm --out traj.parquet
+"""
+
+
+class Flight(str, Enum):
+    """Flight models after the shell leaves the ground."""
+
+    paper = "paper"
+    ballistic = "ballistic"
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``simulate`` to the app."""
+    app.command("simulate", epilog=EPILOG, help="Simulate one righting maneuver (terrestrial model, eqs. 1-20).")(
+        simulate
+    )
+
+
+def simulate(
+    robot: RobotOpt = "velociroach",
+    surface: SurfaceOpt = "wood",
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    flight: Annotated[
+        Flight,
+        typer.Option(
+            "--flight",
+            help="paper: contact ends when the shell lifts, then constant rates to 180 deg (the paper's reading). "
+            "ballistic: follow each contact until it is lost, then free flight.",
+        ),
+    ] = Flight.paper,
+    initial_slip: Annotated[
+        str,
+        typer.Option(
+            "--initial-slip",
+            metavar="VELOCITY",
+            help="Initial horizontal body velocity, positive = +E1 (the paper used 12.5cm/s on carpet and rocks).",
+        ),
+    ] = "0 m/s",
+    max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
+    out: Annotated[
+        Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write the sampled trajectory here.")
+    ] = None,
+    sample_step: Annotated[
+        str, typer.Option("--sample-step", metavar="TIME", help="Trajectory sample spacing.")
+    ] = "0.5 ms",
+    as_json: JsonOpt = False,
+) -> None:
+    """Simulate one righting maneuver and print a summary and the event sequence."""
+    from tailright.cli.common import print_json, resolve_inputs
+    from tailright.errors import TailrightInputError
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.units import parse_quantity
+
+    robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
+    slip = 0.0 if initial_slip.strip() in ("0", "0.0") else parse_quantity(initial_slip, "velocity", source="--initial-slip")
+    limit = parse_quantity(max_time, "time", source="--max-time")
+    step = parse_quantity(sample_step, "time", source="--sample-step")
+    if not limit > 0:
+        raise TailrightInputError("expected a positive time", source="--max-time")
+    if not step > 0:
+        raise TailrightInputError("expected a positive time", source="--sample-step")
+    if out is not None and out.suffix != ".parquet":
+        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    options = SimulationOptions(
+        flight=flight.value, initial_slip=slip, max_time=limit, trajectory=out is not None, sample_step=step
+    )
+    result = simulate_righting(robot_profile, surface_profile, options)
+    if out is not None and result.trajectory is not None:
+        _write_parquet_atomically(result.trajectory.to_pandas(), out)
+    data = result.to_dict()
+    data["robot"] = robot_profile.name
+    data["surface"] = surface_profile.name
+    if as_json:
+        print_json(data)
+    else:
+        _render(data, robot_profile.name, surface_profile)
+    if out is not None:
+        err_console.print(f"trajectory written to [bold]{out}[/]")
+
+
+def _write_parquet_atomically(frame: object, path: Path) -> None:
+    """Write to a temporary file beside ``path`` and rename it into place (never half-written)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        frame.to_parquet(tmp, index=False)  # type: ignore[attr-defined]
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:
+    return "—" if value is None else f"{value:{spec}}{unit}"
+
+
+def _render(data: dict, robot_name: str, surface: object) -> None:
+    from rich.table import Table
+
+    title = f"{robot_name} on {getattr(surface, 'name', '?')} (mu_body {surface.mu_body:g}, mu_tail {surface.mu_tail:g})"  # type: ignore[attr-defined]
+    summary = Table(title=title, show_header=False, title_justify="left")
+    summary.add_column("quantity")
+    summary.add_column("value", justify="right")
+    if data["righted"]:
+        summary.add_row("righted", f"[green]yes[/], in [bold]{data['righting_time_ms']:.1f} ms[/]")
+    else:
+        summary.add_row("righted", f"[red]no[/]: {data['reason']}")
+        if data.get("detail"):
+            summary.add_row("why", str(data["detail"]))
+    summary.add_row("flight model", data["flight_model"])
+    summary.add_row("shell leaves the ground", _fmt(data["shell_liftoff_ms"], ".1f", " ms"))
+    summary.add_row("ground contact ends", _fmt(data["contact_end_ms"], ".1f", " ms"))
+    summary.add_row(
+        "shell normal force peak",
+        f"{data['body_normal_peak']:.1%} of weight at {data['body_normal_peak_ms']:.1f} ms",
+    )
+    summary.add_row("tail normal force", f"{data['tail_normal_min']:.1%} – {data['tail_normal_max']:.1%} of weight")
+    summary.add_row("motor work", f"{data['motor_work_J'] * 1e3:.2f} mJ")
+    summary.add_row("friction dissipation", f"{data['friction_work_J'] * 1e3:.2f} mJ")
+    summary.add_row("mechanical energy change", f"{data['energy_change_J'] * 1e3:.2f} mJ")
+    summary.add_row("energy balance residual", f"{data['energy_residual_J']:.1e} J")
+    out_console.print(summary)
+    events = Table(title="Events", title_justify="left")
+    events.add_column("t (ms)", justify="right")
+    events.add_column("cause")
+    events.add_column("mode before")
+    events.add_column("mode after")
+    for e in data["events"]:
+        events.add_row(f"{e['t_ms']:.2f}", e["cause"], e["before"], e["after"])
+    out_console.print(events)
