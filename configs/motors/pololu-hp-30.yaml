@@ -1,0 +1,31 @@
+# The paper's tail motor: Pololu 30:1 high-power (HP) micro metal gearmotor,
+# run from the robot's single-cell LiPo at 3.7 V.
+#
+# Casarez & Fearing, Table I: tau_s = 29.5 mN*m, omega_nl = 77 rad/s; section II.C:
+# "a 30:1 reduction gear-motor (Pololu) ... at a voltage of 3.7 V"; section III.A: "Pololu
+# 30:1 reduction high power micro metal gearmotor". Peak power tau_s*omega_nl/4 = 0.57 W
+# (Table III).
+#
+# NOTE: these 3.7 V figures are the paper's own. They are NOT a linear scaling of
+# Pololu's 6 V figures for the same part (see pololu-micro-metal-hp-6v.yaml: scaling
+# the derived 6 V 30:1 entry to 3.7 V gives about 27 mN*m and 73 rad/s, and Pololu's
+# own figures changed between datasheet revisions). Use this profile to reproduce the
+# paper; use the catalog line for design studies.
+#
+# From Pololu's "Micro Metal Gearmotors" datasheet (Rev 2.0, May 2018): exact gear ratio
+# 29.86:1 (the gearbox is shared by every motor type of the line), rated voltage 6 V,
+# approximate weight 10 g (9.5 g in older product pages). The stall current at 3.7 V is
+# not given by the paper or Pololu, so it is left unknown.
+name: pololu-hp-30
+line: pololu-micro-metal-hp-6v
+description: Pololu 30:1 HP micro metal gearmotor at 3.7 V, as in the paper
+source: Casarez & Fearing, Table I (tau_s, omega_nl at 3.7 V); Pololu Micro Metal Gearmotors datasheet (ratio, rating, mass)
+voltage: 3.7 V
+rated_voltage: 6 V
+gear_ratio: 29.86
+gearbox_efficiency: null
+stall_torque: 29.5 mN*m
+no_load_speed: 77 rad/s
+stall_current: null
+mass: 10 g
+published: [stall_torque, no_load_speed, voltage, rated_voltage, gear_ratio, mass]
