@@ -8,6 +8,6 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail  # noqa: E402
+from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
 
 __all__ = ["Body", "Motor", "Robot", "Shell", "Surface", "Tail", "__version__"]

@@ -46,7 +46,9 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
     """
     si_unit, human = DIMENSIONS[dimension]
     if isinstance(value, bool) or value is None:
-        raise TailrightInputError(f"expected a {human} with a unit, e.g. '1 {si_unit}', got {value!r}", source=source, key=key)
+        raise TailrightInputError(
+            f"expected a {human} with a unit, e.g. '1 {si_unit}', got {value!r}", source=source, key=key
+        )
     if isinstance(value, (int, float)):
         raise TailrightInputError(
             f"expected a {human} with a unit, e.g. '{value} {si_unit}', got the bare number {value!r}",
@@ -54,18 +56,27 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
             key=key,
         )
     if not isinstance(value, str):
-        raise TailrightInputError(f"expected a {human} with a unit, got {type(value).__name__} {value!r}", source=source, key=key)
+        raise TailrightInputError(
+            f"expected a {human} with a unit, got {type(value).__name__} {value!r}", source=source, key=key
+        )
     text = value.strip()
     ureg = registry()
     import pint
 
     try:
         quantity = ureg.Quantity(text)
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+    except (
+        pint.errors.UndefinedUnitError,
+        pint.errors.DefinitionSyntaxError,
+        ValueError,
+        TypeError,
+        AttributeError,
+        SyntaxError,
+    ) as exc:
         raise TailrightInputError(f"cannot parse {text!r} as a {human}: {exc}", source=source, key=key) from None
     except Exception as exc:  # pint raises a variety of tokenizer errors
         raise TailrightInputError(f"cannot parse {text!r} as a {human}: {exc}", source=source, key=key) from None
-    if not isinstance(quantity, ureg.Quantity) or quantity.dimensionless and dimension != "angle":
+    if not isinstance(quantity, ureg.Quantity) or (quantity.dimensionless and dimension != "angle"):
         raise TailrightInputError(
             f"expected a {human} with a unit, e.g. '{text} {si_unit}', got {text!r}", source=source, key=key
         )

@@ -128,7 +128,9 @@ class Motor:
         taken as equal.
         """
         if self.gear_ratio is None:
-            raise ProfileError(f"motor {self.name!r} has no gear_ratio, so it cannot be re-geared", key="motor.gear_ratio")
+            raise ProfileError(
+                f"motor {self.name!r} has no gear_ratio, so it cannot be re-geared", key="motor.gear_ratio"
+            )
         if not gear_ratio > 0:
             raise ProfileError(f"expected a positive gear ratio, got {gear_ratio!r}", key="motor.gear_ratio")
         old_eff = self.gearbox_efficiency if self.gearbox_efficiency is not None else 1.0
@@ -212,6 +214,18 @@ UNIT_SUFFIX: dict[str, str] = {
 }
 
 
+# SI -> display-unit factors, so error messages need no unit registry.
+_DISPLAY_FACTOR: dict[str, float] = {"g": 1e3, "g*cm^2": 1e7, "cm": 1e2, "mN*m": 1e3, "rad/s": 1.0, "V": 1.0}
+
+
+def display_value(path: str, si_value: float) -> str:
+    """An SI value at a parameter path in its display unit: ``display_value("tail.length", 0.09) -> "9 cm"``."""
+    _, unit = PARAMETER_PATHS.get(path, (None, None))
+    if unit is None:
+        return f"{si_value:g}"
+    return f"{si_value * _DISPLAY_FACTOR[unit]:g} {unit}"
+
+
 def column_name(path: str) -> str:
     """Table column for a parameter path: ``tail.length`` -> ``tail_length_cm``."""
     _, unit = PARAMETER_PATHS[path]
@@ -282,7 +296,7 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
     }
     for key, value in positive.items():
         if not (math.isfinite(value) and value > 0):
-            raise ProfileError(f"expected a positive value, got {value!r} (SI)", source=source, key=key)
+            raise ProfileError(f"expected a positive value, got {display_value(key, value)}", source=source, key=key)
     if not (math.isfinite(robot.shell.offset)):
         raise ProfileError("expected a finite length", source=source, key="shell.offset")
     if not (math.isfinite(robot.tail.com_distance) and robot.tail.com_distance >= 0):
@@ -291,13 +305,15 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
         )
     if robot.shell.minor_radius > robot.shell.major_radius:
         raise ProfileError(
-            f"minor_radius ({robot.shell.minor_radius:g} m) must not exceed major_radius ({robot.shell.major_radius:g} m)",
+            f"minor_radius ({robot.shell.minor_radius * 100:g} cm) must not exceed "
+            f"major_radius ({robot.shell.major_radius * 100:g} cm)",
             source=source,
             key="shell.minor_radius",
         )
     if robot.tail.com_distance > robot.tail.length:
         raise ProfileError(
-            f"the tail C.o.M. ({robot.tail.com_distance * 100:g} cm) lies beyond its tip (length {robot.tail.length * 100:g} cm)",
+            f"the tail C.o.M. ({robot.tail.com_distance * 100:g} cm) lies beyond its tip "
+            f"(length {robot.tail.length * 100:g} cm)",
             source=source,
             key="tail.com_distance",
         )
@@ -312,20 +328,23 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
     if surface is not None:
         for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
             if not (math.isfinite(value) and value >= 0):
-                raise ProfileError(f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key)
+                raise ProfileError(
+                    f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key
+                )
 
 
 __all__ = [
     "GRAVITY",
+    "PARAMETER_PATHS",
     "Body",
-    "Shell",
-    "Tail",
     "Motor",
     "Robot",
+    "Shell",
     "Surface",
-    "PARAMETER_PATHS",
+    "Tail",
     "column_name",
+    "display_value",
     "get_parameter",
-    "with_parameters",
     "validate",
+    "with_parameters",
 ]
