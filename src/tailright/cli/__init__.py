@@ -1,0 +1,84 @@
+"""The ``tailright`` command line (typer + rich).
+
+The CLI is thin: parse arguments, call one library function, render the result.
+
+Adding a command
+----------------
+1. Create ``src/tailright/cli/<name>.py`` with a function ``register(app: typer.Typer) -> None``
+   that adds the command(s) to ``app`` (``@app.command(...)``, or ``app.add_typer(...)``
+   for a group such as ``tailright profiles``).
+2. Add ``"<name>"`` to :data:`COMMAND_MODULES` below. That is all.
+
+Use the shared options and helpers of :mod:`tailright.cli.common` (``--robot``,
+``--surface``, ``--set``, ``--profiles``, ``--json``, :func:`~tailright.cli.common.resolve_inputs`,
+:func:`~tailright.cli.common.print_json`). Give every command an example in its
+``epilog``. Keep heavy imports (numpy, scipy, pandas, pint, the physics) *inside*
+the command functions so that ``tailright --help`` stays fast (< 0.5 s).
+
+Errors: raise :class:`tailright.errors.TailrightInputError` for anything the user got
+wrong; :func:`main` prints it as one red line on stderr and exits with status 2,
+without a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Annotated
+
+import typer
+
+from tailright import __version__
+
+COMMAND_MODULES: list[str] = [
+    "profiles",
+    "simulate",
+    "simulate",
+]
+"""Command modules under ``tailright.cli``, registered in this order."""
+
+app = typer.Typer(
+    name="tailright",
+    help="Size and evaluate a tail that lets a small legged robot flip itself back upright "
+    "(Casarez & Fearing's terrestrial self-righting model).",
+    epilog="Example: [bold]tailright profiles show velociroach[/bold]",
+    no_args_is_help=True,
+    add_completion=False,
+    rich_markup_mode="rich",
+    pretty_exceptions_show_locals=False,
+)
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        typer.echo(f"tailright {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", help="Print the tailright version and exit.", callback=_show_version, is_eager=True),
+    ] = False,
+) -> None:
+    """Size and evaluate a ground-contact tail for self-righting legged robots."""
+
+
+for _name in COMMAND_MODULES:
+    importlib.import_module(f"{__name__}.{_name}").register(app)
+
+
+def main() -> None:
+    """Console-script entry point: run the app; bad input is one red line and exit status 2."""
+    from tailright.errors import TailrightInputError
+
+    try:
+        app()
+    except TailrightInputError as exc:
+        from tailright.cli.common import report_error
+
+        report_error(str(exc))
+        raise SystemExit(2) from None
+
+
+__all__ = ["COMMAND_MODULES", "app", "main"]

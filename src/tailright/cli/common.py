@@ -1,0 +1,138 @@
+"""Options and helpers shared by every tailright command.
+
+Use the ``Annotated`` option types as parameter annotations::
+
+    from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt, print_json, resolve_inputs
+
+    def simulate(robot: RobotOpt = "velociroach", surface: SurfaceOpt = "wood", sets: SetOpt = None,
+                 profiles: ProfilesOpt = None, as_json: JsonOpt = False) -> None:
+        robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
+        ...
+        if as_json:
+            print_json(result_dict)
+
+Data goes to stdout (with ``--json``: one JSON document and nothing else); progress,
+warnings and errors go to stderr (:data:`err_console`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+if TYPE_CHECKING:
+    from tailright.profiles.schema import Robot, Surface
+
+SURFACE_NAMES = "wood, polystyrene, tile, low-pile-carpet, high-pile-carpet, fixed-rocks, loose-rocks"
+
+RobotOpt = Annotated[
+    str,
+    typer.Option(
+        "--robot",
+        "-r",
+        metavar="NAME|PATH",
+        help="Robot profile: a name (velociroach) or a YAML file (./my-robot.yaml).",
+    ),
+]
+SurfaceOpt = Annotated[
+    str,
+    typer.Option(
+        "--surface",
+        "-s",
+        metavar="NAME|PATH",
+        help=f"Surface: {SURFACE_NAMES}, or a YAML file (./lab-floor.yaml).",
+    ),
+]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="PATH=VALUE",
+        help="Override a parameter, unit inside the value (repeatable): "
+        "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8",
+    ),
+]
+ProfilesOpt = Annotated[
+    list[Path] | None,
+    typer.Option(
+        "--profiles",
+        metavar="DIR",
+        help="Profile folder (robots/, shells/, tails/, motors/, surfaces/) searched before "
+        "$TAILRIGHT_PROFILES and the shipped configs/ (repeatable).",
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout and nothing else.")]
+
+out_console = Console()
+"""Console for data on stdout (tables)."""
+
+err_console = Console(stderr=True)
+"""Console for progress, warnings and errors on stderr."""
+
+
+def report_error(message: str) -> None:
+    """Print ``message`` as one red ``error:`` line on stderr (never wrapped)."""
+    line = " ".join(message.split())
+    Console(stderr=True, soft_wrap=True, highlight=False).print(f"[bold red]error:[/] [red]{escape(line)}[/]")
+
+
+def resolve_inputs(
+    robot: str, surface: str, sets: Sequence[str] | None = None, profiles: Sequence[Path] | None = None
+) -> tuple[Robot, Surface]:
+    """Load ``--robot`` and ``--surface`` (names or paths), then apply ``--set`` overrides in order."""
+    from tailright.profiles.load import apply_overrides, load_robot, load_surface
+
+    dirs = list(profiles) if profiles else None
+    return apply_overrides(load_robot(robot, dirs), load_surface(surface, dirs), sets)
+
+
+def jsonable(value: Any) -> Any:
+    """``value`` as plain JSON data: dataclasses become objects, paths strings, NaN/inf ``null``."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return jsonable(dataclasses.asdict(value))
+    if isinstance(value, Mapping):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        return [jsonable(v) for v in value]
+    if isinstance(value, Path):
+        return str(value)
+    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if hasattr(value, "item") and callable(value.item):  # numpy scalars, without importing numpy
+        return jsonable(value.item())
+    if hasattr(value, "tolist") and callable(value.tolist):  # numpy arrays
+        return jsonable(value.tolist())
+    return str(value)
+
+
+def print_json(data: Any) -> None:
+    """Write ``data`` as one JSON document on stdout (the only thing a ``--json`` command prints there)."""
+    sys.stdout.write(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n")
+    sys.stdout.flush()
+
+
+__all__ = [
+    "SURFACE_NAMES",
+    "JsonOpt",
+    "ProfilesOpt",
+    "RobotOpt",
+    "SetOpt",
+    "SurfaceOpt",
+    "err_console",
+    "jsonable",
+    "out_console",
+    "print_json",
+    "report_error",
+    "resolve_inputs",
+]

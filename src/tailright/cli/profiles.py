@@ -1,0 +1,233 @@
+"""``tailright profiles list`` and ``tailright profiles show NAME|PATH``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from tailright.cli.common import JsonOpt, ProfilesOpt, SetOpt, out_console, print_json
+
+# component -> [(field, paper symbol, dimension or None, display unit or None)]
+_ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
+    "body": [
+        ("mass", "m_b", "mass", "g"),
+        ("inertia", "J_b", "inertia", "g*cm^2"),
+        ("width", "w", "length", "cm"),
+        ("height", "h", "length", "cm"),
+    ],
+    "shell": [
+        ("major_radius", "r_w", "length", "cm"),
+        ("minor_radius", "r_h", "length", "cm"),
+        ("offset", "h_c", "length", "cm"),
+    ],
+    "tail": [
+        ("mass", "m_t", "mass", "g"),
+        ("inertia", "J_t", "inertia", "g*cm^2"),
+        ("length", "l_t", "length", "cm"),
+        ("com_distance", "l_G,t", "length", "cm"),
+    ],
+    "motor": [
+        ("stall_torque", "tau_s", "torque", "mN*m"),
+        ("no_load_speed", "omega_nl", "angular_velocity", "rad/s"),
+        ("voltage", "V", "voltage", "V"),
+        ("rated_voltage", "", "voltage", "V"),
+        ("gear_ratio", "", None, None),
+        ("gearbox_efficiency", "", None, None),
+        ("stall_current", "", "current", "A"),
+        ("mass", "", "mass", "g"),
+        ("peak_power", "tau_s omega_nl / 4", "power", "W"),
+    ],
+    "surface": [
+        ("mu_body", "mu_b", None, None),
+        ("mu_tail", "mu_t", None, None),
+    ],
+}
+
+
+def parameter_rows(kind: str, profile: Any) -> list[dict[str, Any]]:
+    """Every parameter of a profile: path, paper symbol, value in the paper's unit and in SI, provenance."""
+    from tailright.profiles.catalog import provenance
+    from tailright.units import DIMENSIONS, convert
+
+    parts = ["body", "shell", "tail", "motor"] if kind == "robot" else [kind]
+    rows: list[dict[str, Any]] = []
+    for part in parts:
+        obj = getattr(profile, part) if kind == "robot" else profile
+        origin = provenance(obj) if part == "motor" else {}
+        for field, symbol, dimension, unit in _ROWS[part]:
+            si = getattr(obj, field)
+            si_unit = DIMENSIONS[dimension][0] if dimension else None
+            value = None if si is None else (si if unit is None else convert(si, unit))
+            note = "derived" if field == "peak_power" else origin.get(field, "")
+            rows.append(
+                {
+                    "path": f"{part}.{field}",
+                    "symbol": symbol,
+                    "value": value,
+                    "unit": unit,
+                    "si": si,
+                    "si_unit": si_unit,
+                    "provenance": note,
+                }
+            )
+    if kind == "robot":
+        rows.append(
+            {
+                "path": "robot.total_mass",
+                "symbol": "m = m_b + m_t",
+                "value": convert(profile.total_mass, "g"),
+                "unit": "g",
+                "si": profile.total_mass,
+                "si_unit": "kg",
+                "provenance": "derived",
+            }
+        )
+    return rows
+
+
+def _fmt(value: Any, unit: str | None) -> str:
+    if value is None:
+        return "[dim]unknown[/dim]"
+    text = f"{value:.6g}"
+    return f"{text} {unit}" if unit else text
+
+
+def _components(kind: str, profile: Any) -> dict[str, dict[str, str]]:
+    if kind != "robot":
+        return {}
+    return {
+        part: {"name": getattr(profile, part).name, "source": getattr(profile, part).source}
+        for part in ("shell", "tail", "motor")
+    }
+
+
+def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
+    """List every profile by kind, user folders first, with its file and source."""
+    from rich.table import Table
+
+    from tailright.profiles.load import list_profiles
+
+    entries = list_profiles(profiles or None)
+    if as_json:
+        print_json(
+            [
+                {
+                    "kind": e.kind,
+                    "name": e.name,
+                    "origin": e.origin,
+                    "shadowed": e.shadowed,
+                    "file": str(e.path),
+                    "source": e.source,
+                    "description": e.description,
+                }
+                for e in entries
+            ]
+        )
+        return
+    table = Table(title="tailright profiles", show_lines=False)
+    table.add_column("kind", no_wrap=True)
+    table.add_column("name", no_wrap=True)
+    for column in ("origin", "file", "source"):
+        table.add_column(column, overflow="fold")
+    for e in sorted(entries, key=lambda e: ("robot", "shell", "tail", "motor", "surface").index(e.kind)):
+        origin = f"{e.origin} (shadowed)" if e.shadowed else e.origin
+        table.add_row(e.kind, e.name, origin, _short(e.path), e.source)
+    out_console.print(table)
+
+
+def _short(path: Path) -> str:
+    from tailright.profiles.load import display_path
+
+    return display_path(path)
+
+
+def _show(
+    name: Annotated[
+        str,
+        typer.Argument(
+            metavar="NAME|PATH", help="A profile name (velociroach, wood, pololu-hp-30, carbon-9cm...) or a YAML file."
+        ),
+    ],
+    sets: SetOpt = None,
+    as_json: JsonOpt = False,
+    profiles: ProfilesOpt = None,
+) -> None:
+    """Show every parameter of a robot, surface, motor, shell or tail in the paper's units and in SI.
+
+    With --set, show a robot or surface after the overrides (the check a simulation would do).
+    """
+    from rich.table import Table
+
+    from tailright.profiles.load import load_any
+
+    kind, profile, path = load_any(name, profiles or None)
+    if sets:
+        profile = _with_overrides(kind, profile, sets)
+    rows = parameter_rows(kind, profile)
+    info = {
+        "kind": kind,
+        "name": profile.name,
+        "file": str(path),
+        "source": profile.source,
+        "description": getattr(profile, "description", ""),
+        "components": _components(kind, profile),
+        "parameters": rows,
+    }
+    if as_json:
+        print_json(info)
+        return
+    table = Table(title=f"{kind} {profile.name}", caption=f"{_short(path)} — {profile.source}", caption_justify="left")
+    table.add_column("parameter", no_wrap=True)
+    for column in ("symbol", "value (paper units)", "SI", "note"):
+        table.add_column(column, overflow="fold")
+    for row in rows:
+        table.add_row(
+            row["path"],
+            row["symbol"],
+            _fmt(row["value"], row["unit"]),
+            _fmt(row["si"], row["si_unit"]),
+            row["provenance"],
+        )
+    out_console.print(table)
+    for part, comp in info["components"].items():
+        out_console.print(f"[bold]{part}[/bold]: {comp['name']} — {comp['source']}")
+
+
+def _with_overrides(kind: str, profile: Any, sets: list[str]) -> Any:
+    """Apply ``--set`` to a robot (``body/shell/tail/motor.*``) or a surface (``surface.*``)."""
+    from tailright.errors import TailrightInputError
+    from tailright.profiles.load import apply_overrides, load_robot, parse_override
+    from tailright.profiles.schema import Surface
+
+    if kind not in ("robot", "surface"):
+        raise TailrightInputError(f"--set applies to a robot or a surface, not to a {kind}", source="--set")
+    for text in sets:
+        path, _ = parse_override(text)
+        if (path.startswith("surface.")) != (kind == "surface"):
+            raise TailrightInputError(f"this path does not belong to a {kind} profile", source="--set", key=path)
+    if kind == "robot":
+        return apply_overrides(profile, Surface(name="-", mu_body=0.0, mu_tail=0.0), sets)[0]
+    return apply_overrides(load_robot("velociroach"), profile, sets)[1]
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``profiles`` command group to ``app``."""
+    group = typer.Typer(
+        help="Hardware profiles: robots, shells, tails, motors and surfaces.",
+        no_args_is_help=True,
+        epilog="Example: [bold]tailright profiles show velociroach[/bold]",
+    )
+    group.command(
+        "list",
+        epilog="Examples: [bold]tailright profiles list[/bold]   "
+        "[bold]tailright profiles list --profiles ./my-profiles --json[/bold]",
+    )(_list)
+    group.command(
+        "show",
+        epilog="Examples: [bold]tailright profiles show velociroach[/bold]   "
+        "[bold]tailright profiles show wood --json[/bold]   [bold]tailright profiles show ./my-robot.yaml[/bold]   "
+        "[bold]tailright profiles show velociroach --set tail.length=12cm[/bold]",
+    )(_show)
+    app.add_typer(group, name="profiles")
