@@ -32,7 +32,6 @@ from tailright import __version__
 COMMAND_MODULES: list[str] = [
     "profiles",
     "simulate",
-    "simulate",
 ]
 """Command modules under ``tailright.cli``, registered in this order."""
 
