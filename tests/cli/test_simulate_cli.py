@@ -42,8 +42,18 @@ def test_simulate_json_is_one_object_with_the_documented_keys() -> None:
 def test_simulate_initial_slip_and_overrides(tmp_path: Path) -> None:
     out = tmp_path / "traj.parquet"
     proc = run(
-        "simulate", "-s", "high-pile-carpet", "--initial-slip", "12.5cm/s", "--set", "tail.length=12cm",
-        "--flight", "ballistic", "--out", str(out), "--json",
+        "simulate",
+        "-s",
+        "high-pile-carpet",
+        "--initial-slip",
+        "12.5cm/s",
+        "--set",
+        "tail.length=12cm",
+        "--flight",
+        "ballistic",
+        "--out",
+        str(out),
+        "--json",
     )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)

@@ -205,7 +205,9 @@ def robots_and_surfaces(draw: st.DrawFn) -> tuple[Robot, Surface]:
             length=length,
             com_distance=length * draw(st.floats(0.0, 0.6)),
         ),
-        motor=Motor(name="m", stall_torque=draw(st.floats(0.005, 0.06)), no_load_speed=draw(st.floats(30, 150)), voltage=3.7),
+        motor=Motor(
+            name="m", stall_torque=draw(st.floats(0.005, 0.06)), no_load_speed=draw(st.floats(30, 150)), voltage=3.7
+        ),
     )
     return robot, surface(draw(st.floats(0.05, 1.2)), draw(st.floats(0.05, 1.2)))
 
@@ -243,8 +245,18 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
     for k in range(len(traj.time)):
         if traj.phase[k] != "contact" or traj.mode[k].startswith("flight"):
             continue
-        z = np.array([traj.x[k], traj.y[k], traj.body_angle[k], traj.tail_angle[k], traj.x_rate[k], traj.y_rate[k],
-                      traj.body_rate[k], traj.tail_rate[k]])
+        z = np.array(
+            [
+                traj.x[k],
+                traj.y[k],
+                traj.body_angle[k],
+                traj.tail_angle[k],
+                traj.x_rate[k],
+                traj.y_rate[k],
+                traj.body_rate[k],
+                traj.tail_rate[k],
+            ]
+        )
         kin = kinematics(p, z, traj.body_angle[k] > math.pi / 2)
         for contact, fn, ft, mu, slip in (
             ("shell", traj.body_force_normal[k], traj.body_force_tangential[k], ground.mu_body, kin.body_slip),

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
@@ -21,7 +21,7 @@ EPILOG = """Examples:
 """
 
 
-class Flight(str, Enum):
+class Flight(StrEnum):
     """Flight models after the shell leaves the ground."""
 
     paper = "paper"
@@ -72,7 +72,11 @@ def simulate(
     from tailright.units import parse_quantity
 
     robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
-    slip = 0.0 if initial_slip.strip() in ("0", "0.0") else parse_quantity(initial_slip, "velocity", source="--initial-slip")
+    slip = (
+        0.0
+        if initial_slip.strip() in ("0", "0.0")
+        else parse_quantity(initial_slip, "velocity", source="--initial-slip")
+    )
     limit = parse_quantity(max_time, "time", source="--max-time")
     step = parse_quantity(sample_step, "time", source="--sample-step")
     if not limit > 0:
@@ -117,7 +121,9 @@ def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:
 def _render(data: dict, robot_name: str, surface: object) -> None:
     from rich.table import Table
 
-    title = f"{robot_name} on {getattr(surface, 'name', '?')} (mu_body {surface.mu_body:g}, mu_tail {surface.mu_tail:g})"  # type: ignore[attr-defined]
+    title = (
+        f"{robot_name} on {getattr(surface, 'name', '?')} (mu_body {surface.mu_body:g}, mu_tail {surface.mu_tail:g})"  # type: ignore[attr-defined]
+    )
     summary = Table(title=title, show_header=False, title_justify="left")
     summary.add_column("quantity")
     summary.add_column("value", justify="right")

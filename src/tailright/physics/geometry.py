@@ -35,7 +35,9 @@ def ellipse_parameter(body_angle: float, major_radius: float, minor_radius: floa
     return math.atan2(minor_radius, major_radius * math.tan(body_angle)) if body_angle < HALF_PI else 0.0
 
 
-def contact_offset_eq4(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float]:
+def contact_offset_eq4(
+    body_angle: float, major_radius: float, minor_radius: float, offset: float
+) -> tuple[float, float]:
     """Body contact point relative to the body C.o.M., eqs. (1)-(4), literally (0 <= theta_b <= 90 deg)."""
     phi = ellipse_parameter(body_angle, major_radius, minor_radius)
     x_e = major_radius * math.cos(phi)
@@ -44,7 +46,9 @@ def contact_offset_eq4(body_angle: float, major_radius: float, minor_radius: flo
     return (-x_e * c + (y_e + offset) * s, -((y_e + offset) * c + x_e * s))
 
 
-def support_height(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float, float]:
+def support_height(
+    body_angle: float, major_radius: float, minor_radius: float, offset: float
+) -> tuple[float, float, float]:
     """C.o.M. height above the ground with the shell in contact, and its first two derivatives.
 
     Returns ``(h, dh/dtheta_b, d2h/dtheta_b^2)``. Shell rolling (eq. 3) for

@@ -64,7 +64,7 @@ class Condition:
 def gap_acceleration(p: Parameters, z: np.ndarray, sol: ModeSolution, edge: bool, contact: str) -> float:
     """Second time derivative of a contact's gap under a mode's accelerations."""
     _, _, tb, tt, _, _, wb, wt = z[:8]
-    xdd, ydd, tbdd, ttdd = sol.qdd
+    _, ydd, tbdd, ttdd = sol.qdd
     if contact == "body":
         _, dh, d2h = support(p, tb, edge)
         return float(ydd - dh * tbdd - d2h * wb * wb)
@@ -134,7 +134,9 @@ def mode_conditions(
         else:
             sigma = 1.0 if cmode > 0 else -1.0
             if at_switch and abs(slip) <= tol.velocity:
-                out.append(Condition(f"{contact}_slip_start", sigma * slip_acceleration(p, z, sol, edge, contact) / g_scale))
+                out.append(
+                    Condition(f"{contact}_slip_start", sigma * slip_acceleration(p, z, sol, edge, contact) / g_scale)
+                )
             elif at_switch and sigma * slip < 0:
                 return None
             else:

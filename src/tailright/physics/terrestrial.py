@@ -54,9 +54,18 @@ from tailright.profiles.schema import Robot, Surface
 FLIGHT_MODELS = ("paper", "ballistic")
 
 
+SOLVERS = ("fast", "reference")
+
+
 @dataclass(frozen=True)
 class SimulationOptions:
     """Solver options.
+
+    ``solver`` is ``fast`` (default: the compiled twin in :mod:`tailright.physics.fast`,
+    Dormand-Prince 5(4) with dense-output event location) or ``reference`` (scipy
+    ``solve_ivp`` DOP853 calling the readable Python equations). ``rtol``/``atol``
+    default per solver (fast 1e-9/1e-12, reference 1e-10/1e-12). A trajectory
+    (``trajectory=True``) is always computed with the reference path.
 
     ``initial_slip`` is the initial horizontal velocity of the body C.o.M.
     (m/s, positive = +E1; the paper used 0.125 m/s on its high-friction
@@ -67,19 +76,39 @@ class SimulationOptions:
 
     flight: str = "paper"
     initial_slip: float = 0.0
-    rtol: float = 1e-10
-    atol: float = 1e-12
+    solver: str = "fast"
+    rtol: float | None = None
+    atol: float | None = None
     max_step: float = 2e-3
     max_time: float = 3.0
     max_switches: int = 200
     sample_step: float = 2e-4
     trajectory: bool = False
-    tolerances: Tolerances = Tolerances()
+    tolerances: Tolerances = Tolerances()  # noqa: RUF009 (frozen, immutable default)
     method: str = "DOP853"
 
     def __post_init__(self) -> None:
         if self.flight not in FLIGHT_MODELS:
             raise ValueError(f"flight must be one of {FLIGHT_MODELS}, got {self.flight!r}")
+        if self.solver not in SOLVERS:
+            raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
+
+    @property
+    def effective_rtol(self) -> float:
+        """Relative tolerance actually used."""
+        if self.rtol is not None:
+            return self.rtol
+        return 1e-9 if self.solver == "fast" and not self.trajectory else 1e-10
+
+    @property
+    def effective_atol(self) -> float:
+        """Absolute tolerance actually used."""
+        return self.atol if self.atol is not None else 1e-12
+
+    @property
+    def uses_fast_path(self) -> bool:
+        """Whether the compiled solver runs (it does not record trajectories)."""
+        return self.solver == "fast" and not self.trajectory
 
 
 @dataclass
@@ -131,6 +160,15 @@ def simulate_righting(robot: Robot, surface: Surface, options: SimulationOptions
 
 def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingResult:
     """:func:`simulate_righting` on a flat parameter set."""
+    if options.uses_fast_path:
+        from tailright.physics.fast_api import simulate_fast
+
+        return simulate_fast(p, options)
+    return simulate_reference(p, options)
+
+
+def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingResult:
+    """The reference path: scipy ``solve_ivp`` over the Python equations of :mod:`dynamics`."""
     tol = options.tolerances
     z = initial_state(p, options.initial_slip)
     t = 0.0
@@ -188,8 +226,8 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
             (t, options.max_time),
             z,
             method=options.method,
-            rtol=options.rtol,
-            atol=options.atol,
+            rtol=options.effective_rtol,
+            atol=options.effective_atol,
             max_step=options.max_step,
             events=event_fns,
             dense_output=True,
@@ -240,7 +278,18 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
             )
 
     return _build_result(
-        p, options, segments, events, z, reason, detail, righting_time, contact_end, z_contact_end, switches, shell_liftoff
+        p,
+        options,
+        segments,
+        events,
+        z,
+        reason,
+        detail,
+        righting_time,
+        contact_end,
+        z_contact_end,
+        switches,
+        shell_liftoff,
     )
 
 
@@ -250,7 +299,10 @@ def _at_rest(p: Parameters, mode: Mode, z: np.ndarray, edge: bool, tol: Toleranc
         return False
     sol = solve_mode(p, mode, z, edge)
     scale = p.gravity / p.tail_length
-    return bool(np.max(np.abs(sol.qdd[[0, 1]])) <= tol.acceleration and np.max(np.abs(sol.qdd[[2, 3]])) <= tol.acceleration * scale)
+    return bool(
+        np.max(np.abs(sol.qdd[[0, 1]])) <= tol.acceleration
+        and np.max(np.abs(sol.qdd[[2, 3]])) <= tol.acceleration * scale
+    )
 
 
 def _segment_events(
@@ -297,7 +349,7 @@ def _segment_events(
 
 
 def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
-    n = max(2, int(math.ceil((t1 - t0) / step)) + 1)
+    n = max(2, math.ceil((t1 - t0) / step) + 1)
     return np.linspace(t0, t1, n)
 
 
@@ -327,7 +379,15 @@ def _build_result(
             continue
         for tk in _sample_times(seg.t0, seg.t1, options.sample_step):
             zk = seg.dense(tk)
-            rows.append((float(tk), zk, solve_mode(p, seg.mode, zk, seg.edge), seg.mode, "contact" if not seg.mode.airborne else "flight"))
+            rows.append(
+                (
+                    float(tk),
+                    zk,
+                    solve_mode(p, seg.mode, zk, seg.edge),
+                    seg.mode,
+                    "contact" if not seg.mode.airborne else "flight",
+                )
+            )
 
     body_n = np.array([r[2].body_force[1] for r in rows]) / weight if rows else np.zeros(1)
     body_t = np.array([r[2].body_force[0] for r in rows]) / weight if rows else np.zeros(1)
@@ -388,7 +448,12 @@ def _trajectory(
     sols = [r[2] for r in rows]
     modes = [r[3].label for r in rows]
     phases = [r[4] for r in rows]
-    if options.flight == "paper" and z_contact_end is not None and contact_end is not None and righting_time is not None:
+    if (
+        options.flight == "paper"
+        and z_contact_end is not None
+        and contact_end is not None
+        and righting_time is not None
+    ):
         # Kinematic flight of the paper's model: constant angular velocities.
         for tk in _sample_times(contact_end, righting_time, options.sample_step)[1:]:
             zk = z_contact_end.copy()
@@ -421,4 +486,11 @@ def _trajectory(
     )
 
 
-__all__ = ["FLIGHT_MODELS", "SimulationOptions", "initial_state", "kinematics", "simulate_parameters", "simulate_righting"]
+__all__ = [
+    "FLIGHT_MODELS",
+    "SimulationOptions",
+    "initial_state",
+    "kinematics",
+    "simulate_parameters",
+    "simulate_righting",
+]
