@@ -863,6 +863,9 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
     result[R_REASON] = reason
     result[R_CONTACT_END] = contact_end
     result[R_ANGLE_END] = angle_end
+    if stats[0] == -np.inf:  # nothing was integrated: no forces were sampled
+        for k in range(8):
+            stats[k] = 0.0
     result[R_BN_PEAK] = stats[0]
     result[R_BN_PEAK_T] = stats[1]
     result[R_BT_MIN] = stats[2]

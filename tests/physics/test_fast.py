@@ -1,0 +1,116 @@
+"""The compiled solver against the reference path: same equations, same verdicts, same events."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from tailright.physics import fast
+from tailright.physics.dynamics import Parameters, solve_mode
+from tailright.physics.fast_api import option_vector, parameter_vector
+from tailright.physics.modes import ALL_MODES
+from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.profiles.schema import Robot, Surface
+
+from .test_terrestrial import robots_and_surfaces
+
+REFERENCE = SimulationOptions(solver="reference")  # DOP853, rtol 1e-10
+AGREEMENT_MS = 0.1  # issue 7: every righting time within 0.1 ms of the reference
+
+
+def _grid_cases(paper_robot: Robot) -> list[tuple[Robot, Surface, float]]:
+    cases = []
+    for length in (0.05, 0.07, 0.09, 0.11, 0.13, 0.15):
+        robot = dataclasses.replace(paper_robot, tail=dataclasses.replace(paper_robot.tail, length=length))
+        for mu in (0.1, 0.3, 0.5, 0.7, 0.9):
+            cases.append((robot, Surface(f"mu{mu}", mu, mu), 0.0))
+    for mu_b, mu_t, slip in (
+        (0.4, 0.5, 0),
+        (0.3, 0.3, 0),
+        (0.35, 0.45, 0),
+        (0.25, 1.0, 0.125),
+        (0.35, 1.0, 0.125),
+        (0.35, 1.2, 0.125),
+        (0.25, 1.0, 0.0),
+        (0.35, 1.2, 0.0),
+    ):
+        cases.append((paper_robot, Surface("table-ii", mu_b, mu_t), slip))
+    return cases
+
+
+@pytest.mark.parametrize("flight", ["paper", "ballistic"])
+def test_fast_agrees_with_reference_on_fig6b_grid_and_table_ii(paper_robot: Robot, flight: str) -> None:
+    worst = 0.0
+    for robot, ground, slip in _grid_cases(paper_robot):
+        a = simulate_righting(robot, ground, SimulationOptions(flight=flight, initial_slip=slip))
+        b = simulate_righting(robot, ground, dataclasses.replace(REFERENCE, flight=flight, initial_slip=slip))
+        label = f"l_t {robot.tail.length * 100:.0f} cm, {ground.mu_body}/{ground.mu_tail}, slip {slip}"
+        assert a.righted == b.righted and a.reason == b.reason, f"{label}: verdicts differ {a.reason} vs {b.reason}"
+        assert [e.cause for e in a.events] == [e.cause for e in b.events], label
+        assert [e.after for e in a.events] == [e.after for e in b.events], label
+        if a.righted:
+            diff = abs(a.righting_time - b.righting_time) * 1e3
+            worst = max(worst, diff)
+            assert diff <= AGREEMENT_MS, f"{label}: fast vs reference differ by {diff:.3g} ms (limit {AGREEMENT_MS})"
+        assert a.body_slip_directions == b.body_slip_directions and a.tail_slip_directions == b.tail_slip_directions
+        assert abs(a.energy_residual) < 1e-8
+        assert abs(a.body_normal_peak - b.body_normal_peak) < 0.01, label
+    assert worst < AGREEMENT_MS
+
+
+def test_batch_equals_single_runs(paper_robot: Robot) -> None:
+    cases = _grid_cases(paper_robot)[:10]
+    options = SimulationOptions()
+    prms = np.array([parameter_vector(Parameters.from_profiles(r, s)) for r, s, _ in cases])
+    batch = fast.simulate_batch(prms, option_vector(options))
+    for k, (robot, ground, _) in enumerate(cases):
+        single = simulate_righting(robot, ground, options)
+        if single.righted:
+            assert batch[k, fast.R_TIME] == single.righting_time  # bit-identical
+        assert fast.REASONS[int(batch[k, fast.R_REASON])] == single.reason
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    case=robots_and_surfaces(),
+    mode_index=st.integers(0, len(ALL_MODES) - 1),
+    state=st.lists(st.floats(-3, 3), min_size=8, max_size=8),
+    edge=st.booleans(),
+)
+def test_compiled_mode_equations_equal_the_reference(case, mode_index, state, edge) -> None:
+    robot, ground = case
+    p = Parameters.from_profiles(robot, ground)
+    mode = ALL_MODES[mode_index]
+    z = np.zeros(11)
+    z[0] = state[0] * 0.01
+    z[1] = 0.05 + state[1] * 0.01
+    z[2] = state[2]
+    z[3] = state[3]
+    z[4:8] = state[4:8]
+    ref = solve_mode(p, mode, z, edge)
+    out = np.empty(9)
+    ok = fast.solve_mode(parameter_vector(p), mode.body, mode.tail, z, edge, out)
+    assert ok == ref.ok
+    if ok:
+        np.testing.assert_allclose(out[:4], ref.qdd, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(out[4:8], [*ref.body_force, *ref.tail_force], rtol=1e-9, atol=1e-12)
+        assert out[8] == ref.torque
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(case=robots_and_surfaces(), flight=st.sampled_from(["paper", "ballistic"]))
+def test_fast_path_invariants_and_verdicts_on_random_robots(case, flight) -> None:
+    robot, ground = case
+    a = simulate_righting(robot, ground, SimulationOptions(flight=flight, max_time=1.0))
+    scale = max(a.motor_work, 1e-4)
+    assert abs(a.energy_residual) <= 1e-6 * scale, "motor work - friction work = change in T + V"
+    assert a.friction_work >= -1e-12
+    assert a.body_normal_peak >= -1e-9 and a.tail_normal_min >= -1e-6, "normal forces are never negative"
+    b = simulate_righting(robot, ground, dataclasses.replace(REFERENCE, flight=flight, max_time=1.0))
+    assert a.reason == b.reason
+    if a.righted:
+        assert abs(a.righting_time - b.righting_time) * 1e3 <= AGREEMENT_MS
