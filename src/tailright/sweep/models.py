@@ -1,0 +1,421 @@
+"""The models a sweep can run: one registry entry per model, one function per model.
+
+Every model is a :class:`Model` in :data:`MODELS`. Its ``evaluate(robot, surface, options)``
+takes the profiles of one point (SI dataclasses) and the model's resolved options (SI
+values, see :attr:`Model.options`) and returns one row: a flat dict of JSON-compatible
+values named as in the model's JSON output (``righting_time_ms``, ``required_torque_mNm``).
+Adding a model is one entry here; the sweep machinery never branches on the model name.
+
+``version`` is part of every point id (:func:`tailright.sweep.spec.point_id`): bump it when
+a model's results change, so that checkpoints and committed tables made by the old model
+are not mistaken for the new one's.
+
+``evaluate_batch`` runs a list of points; today it loops over ``evaluate``. A model with a
+vectorised or compiled batch path (issue 7) can supply its own ``batch`` function with the
+same contract and the sweep runner picks it up unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from tailright.errors import TailrightInputError
+from tailright.profiles.schema import Robot, Surface
+
+Row = dict[str, Any]
+Evaluate = Callable[[Robot, Surface, Mapping[str, Any]], Row]
+Batch = Callable[[Sequence[tuple[Robot, Surface, Mapping[str, Any]]]], list[Row]]
+
+
+# --------------------------------------------------------------------------------------
+# Options
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    """One model option, settable in a spec's ``options:`` block and sweepable as ``options.<name>``.
+
+    ``kind`` is ``quantity`` (a value with a unit of ``dimension``; ``unit`` is the
+    display unit of its table column), ``number`` (a plain positive or non-negative number),
+    ``integer``, ``bool`` or ``choice`` (one of ``choices``). ``excludes`` names options
+    that setting this one clears (``end_mass`` and ``end_mass_fraction``).
+    """
+
+    name: str
+    kind: str
+    default: Any
+    help: str
+    dimension: str | None = None
+    unit: str | None = None
+    factor: float = 1.0
+    choices: tuple[str, ...] = ()
+    minimum: float = 0.0
+    strict: bool = False
+    excludes: tuple[str, ...] = ()
+
+    @property
+    def column(self) -> str:
+        """The table column of this option when it is swept (``initial_slip_cm_s``)."""
+        if self.unit is None:
+            return self.name
+        suffix = self.unit.replace("/", "_").replace("*", "").replace("^", "")
+        return f"{self.name}_{suffix}"
+
+    def display(self, value: Any) -> Any:
+        """The value as shown in a table column (SI -> ``unit``)."""
+        if self.kind == "quantity" and value is not None:
+            return float(f"{value * self.factor:.12g}")
+        return value
+
+    def parse(self, value: Any, *, source: str | None, key: str) -> Any:
+        """Validate and convert one spec value (units -> SI)."""
+        if self.kind == "quantity":
+            from tailright.units import parse_quantity
+
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and value == 0:
+                return 0.0
+            si = parse_quantity(value, self.dimension or "", source=source, key=key)
+            return _check_range(si, self, source, key, value)
+        if self.kind in ("number", "integer"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise TailrightInputError(f"expected a plain number, got {value!r}", source=source, key=key)
+            if self.kind == "integer" and not float(value).is_integer():
+                raise TailrightInputError(f"expected a whole number, got {value!r}", source=source, key=key)
+            number = int(value) if self.kind == "integer" else float(value)
+            return _check_range(number, self, source, key, value)
+        if self.kind == "bool":
+            if not isinstance(value, bool):
+                raise TailrightInputError(f"expected true or false, got {value!r}", source=source, key=key)
+            return value
+        if self.kind == "choice":
+            if value not in self.choices:
+                raise TailrightInputError(
+                    f"expected one of {', '.join(self.choices)}, got {value!r}", source=source, key=key
+                )
+            return str(value)
+        raise AssertionError(self.kind)  # pragma: no cover
+
+
+def _check_range(number: Any, spec: OptionSpec, source: str | None, key: str, raw: Any) -> Any:
+    if not math.isfinite(number) or number < spec.minimum or (spec.strict and number == spec.minimum):
+        bound = f"greater than {spec.minimum:g}" if spec.strict else f"at least {spec.minimum:g}"
+        raise TailrightInputError(f"expected a value {bound}, got {raw!r}", source=source, key=key)
+    return number
+
+
+# --------------------------------------------------------------------------------------
+# The registry entry
+
+
+@dataclass(frozen=True)
+class Model:
+    """A sweepable model: its function, version, output columns and options."""
+
+    name: str
+    version: str
+    evaluate: Evaluate
+    outputs: tuple[tuple[str, str], ...]
+    """``(column, type)`` in table order; types are ``bool``, ``float64``, ``int64``, ``string``."""
+    options: Mapping[str, OptionSpec]
+    chunk_size: int
+    """Points per task: big enough to amortise dispatch, small enough to checkpoint often."""
+    description: str
+    option_paths: Mapping[str, str] = field(default_factory=dict)
+    """Extra sweep-only axis paths that set an option (``aerial.end_mass`` -> ``end_mass``)."""
+    batch: Batch | None = None
+    settings: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
+    """Full solver settings for the table metadata (defaults included)."""
+
+    def resolve_options(self, given: Mapping[str, Any]) -> dict[str, Any]:
+        """Defaults overlaid with ``given`` (already parsed)."""
+        options = {name: spec.default for name, spec in self.options.items()}
+        for name, value in given.items():
+            options = set_option(self, options, name, value)
+        return options
+
+    def evaluate_batch(self, points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
+        """Rows for many points (the model's own batch path when it has one)."""
+        if self.batch is not None:
+            return self.batch(points)
+        return [self.evaluate(robot, surface, options) for robot, surface, options in points]
+
+    def solver_settings(self, options: Mapping[str, Any]) -> dict[str, Any]:
+        """What the table metadata records as solver settings."""
+        return self.settings(options) if self.settings is not None else dict(options)
+
+
+def set_option(model: Model, options: Mapping[str, Any], name: str, value: Any) -> dict[str, Any]:
+    """``options`` with ``name`` set to ``value``, clearing the options it excludes."""
+    result = dict(options)
+    for other in model.options[name].excludes:
+        result[other] = None
+    result[name] = value
+    return result
+
+
+# --------------------------------------------------------------------------------------
+# terrestrial
+
+
+_TERRESTRIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("righted", "bool"),
+    ("righting_time_ms", "float64"),
+    ("reason", "string"),
+    ("detail", "string"),
+    ("flight_model", "string"),
+    ("contact_end_ms", "float64"),
+    ("shell_liftoff_ms", "float64"),
+    ("body_angle_at_contact_end_deg", "float64"),
+    ("body_normal_peak", "float64"),
+    ("body_normal_peak_ms", "float64"),
+    ("body_tangential_min", "float64"),
+    ("body_tangential_max", "float64"),
+    ("tail_normal_min", "float64"),
+    ("tail_normal_max", "float64"),
+    ("tail_tangential_min", "float64"),
+    ("tail_tangential_max", "float64"),
+    ("motor_work_J", "float64"),
+    ("friction_work_J", "float64"),
+    ("energy_change_J", "float64"),
+    ("energy_residual_J", "float64"),
+    ("body_slip_directions", "string"),
+    ("tail_slip_directions", "string"),
+    ("switches", "int64"),
+    ("final_time_ms", "float64"),
+    ("events", "string"),
+)
+
+
+def _simulation_options(options: Mapping[str, Any]) -> Any:
+    from tailright.physics.terrestrial import SimulationOptions
+
+    return SimulationOptions(
+        flight=options["flight"],
+        initial_slip=options["initial_slip"],
+        solver=options["solver"],
+        rtol=options["rtol"],
+        atol=options["atol"],
+        max_step=options["max_step"],
+        max_time=options["max_time"],
+        max_switches=options["max_switches"],
+    )
+
+
+def terrestrial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
+    """One terrestrial righting simulation (:func:`tailright.physics.terrestrial.simulate_righting`).
+
+    The row is ``RightingResult.to_dict()`` (the JSON of ``tailright simulate --json``) with
+    the slip-direction lists as text (``"+1,-1"``) and the events as a JSON string.
+    """
+    from tailright.physics.terrestrial import simulate_righting
+
+    data = simulate_righting(robot, surface, _simulation_options(options)).to_dict()
+    for key in ("body_slip_directions", "tail_slip_directions"):
+        data[key] = ",".join(f"{int(d):+d}" for d in data[key])
+    data["events"] = json.dumps(data["events"], separators=(",", ":"))
+    return data
+
+
+def _terrestrial_settings(options: Mapping[str, Any]) -> dict[str, Any]:
+    import dataclasses
+
+    simulation = _simulation_options(options)
+    settings = dataclasses.asdict(simulation)
+    settings["effective_rtol"] = simulation.effective_rtol
+    settings["effective_atol"] = simulation.effective_atol
+    settings["model"] = "tailright.physics.terrestrial.simulate_righting"
+    return settings
+
+
+# --------------------------------------------------------------------------------------
+# quasi-static
+
+
+_QUASI_STATIC_OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("feasible", "bool"),
+    ("reason", "string"),
+    ("required_torque_mNm", "float64"),
+    ("peak_angle_deg", "float64"),
+    ("critical_angle_deg", "float64"),
+    ("shell_in_cone", "bool"),
+    ("cone_exit_angle_deg", "float64"),
+    ("tail_reaches", "bool"),
+    ("reach_angle_deg", "float64"),
+)
+
+
+def _deg(value: float | None) -> float | None:
+    return None if value is None else math.degrees(value)
+
+
+def quasi_static(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
+    """Quasi-static torque requirement (:func:`tailright.physics.quasistatic.quasi_static_torque`)."""
+    from tailright.physics.quasistatic import quasi_static_torque
+
+    result = quasi_static_torque(robot, surface, num_angles=options["num_angles"])
+    return {
+        "feasible": result.feasible,
+        "reason": result.reason or None,
+        "required_torque_mNm": result.required_torque * 1e3,
+        "peak_angle_deg": math.degrees(result.peak_angle),
+        "critical_angle_deg": math.degrees(result.critical_angle),
+        "shell_in_cone": result.shell_in_cone,
+        "cone_exit_angle_deg": _deg(result.cone_exit_angle),
+        "tail_reaches": result.tail_reaches,
+        "reach_angle_deg": _deg(result.reach_angle),
+    }
+
+
+# --------------------------------------------------------------------------------------
+# aerial
+
+
+_AERIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("righted", "bool"),
+    ("righting_time_ms", "float64"),
+    ("reason", "string"),
+    ("tail_revolutions", "float64"),
+    ("needs_multiple_revolutions", "bool"),
+    ("end_mass_g", "float64"),
+    ("end_mass_fraction", "float64"),
+    ("tail_inertia_gcm2", "float64"),
+    ("time_constant_ms", "float64"),
+)
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def aerial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
+    """Aerial righting with an inertial end mass (:func:`tailright.physics.aerial.aerial_righting`).
+
+    The end mass is ``options["end_mass"]`` (kg) or ``options["end_mass_fraction"]`` of the
+    robot's total mass (:func:`tailright.physics.aerial.robot_mass`); ``surface`` is unused.
+    """
+    from tailright.physics.aerial import aerial_righting, end_mass_fraction, end_mass_from_fraction
+
+    if options.get("end_mass") is not None:
+        end_mass = float(options["end_mass"])
+    elif options.get("end_mass_fraction") is not None:
+        end_mass = end_mass_from_fraction(robot, float(options["end_mass_fraction"]))
+    else:
+        raise TailrightInputError(
+            "the aerial model needs a tail end mass: set options.end_mass or options.end_mass_fraction, "
+            "or sweep aerial.end_mass / aerial.end_mass_fraction",
+            key="options",
+        )
+    result = aerial_righting(robot, end_mass, include_tail_rod=bool(options["include_tail_rod"]))
+    return {
+        "righted": result.righted,
+        "righting_time_ms": _finite(result.righting_time * 1e3),
+        "reason": result.reason or None,
+        "tail_revolutions": _finite(result.tail_revolutions),
+        "needs_multiple_revolutions": result.needs_multiple_revolutions,
+        "end_mass_g": end_mass * 1e3,
+        "end_mass_fraction": end_mass_fraction(robot, end_mass),
+        "tail_inertia_gcm2": result.tail_inertia * 1e7,
+        "time_constant_ms": result.time_constant * 1e3,
+    }
+
+
+# --------------------------------------------------------------------------------------
+# Registry
+
+MODELS: dict[str, Model] = {
+    "terrestrial": Model(
+        name="terrestrial",
+        version="terrestrial-1",
+        evaluate=terrestrial,
+        outputs=_TERRESTRIAL_OUTPUTS,
+        options={
+            "flight": OptionSpec(
+                "flight", "choice", "paper", "flight model: paper or ballistic", choices=("paper", "ballistic")
+            ),
+            "initial_slip": OptionSpec(
+                "initial_slip",
+                "quantity",
+                0.0,
+                "initial horizontal body velocity (the paper: 12.5 cm/s on carpet and rocks)",
+                dimension="velocity",
+                unit="cm/s",
+                factor=100.0,
+                minimum=-math.inf,
+            ),
+            "solver": OptionSpec(
+                "solver", "choice", "fast", "fast (compiled) or reference (scipy)", choices=("fast", "reference")
+            ),
+            "rtol": OptionSpec(
+                "rtol", "number", None, "integrator relative tolerance [default: the solver's]", strict=True
+            ),
+            "atol": OptionSpec(
+                "atol", "number", None, "integrator absolute tolerance [default: the solver's]", strict=True
+            ),
+            "max_step": OptionSpec(
+                "max_step", "quantity", 2e-3, "largest integrator step", dimension="time", unit="ms", factor=1e3,
+                strict=True,
+            ),
+            "max_time": OptionSpec(
+                "max_time", "quantity", 3.0, "give up after this long", dimension="time", unit="s", strict=True
+            ),
+            "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
+        },
+        chunk_size=64,
+        description="terrestrial righting simulation (stick/slip hybrid model, eqs. 1-20)",
+        settings=_terrestrial_settings,
+    ),
+    "quasi-static": Model(
+        name="quasi-static",
+        version="quasi-static-1",
+        evaluate=quasi_static,
+        outputs=_QUASI_STATIC_OUTPUTS,
+        options={
+            "num_angles": OptionSpec("num_angles", "integer", 721, "body angles sampled before refining", minimum=3),
+        },
+        chunk_size=32,
+        description="quasi-static tail torque required for righting (section II.C, Fig. 4)",
+    ),
+    "aerial": Model(
+        name="aerial",
+        version="aerial-1",
+        evaluate=aerial,
+        outputs=_AERIAL_OUTPUTS,
+        options={
+            "end_mass": OptionSpec(
+                "end_mass", "quantity", None, "tail end mass", dimension="mass", unit="g", factor=1e3,
+                excludes=("end_mass_fraction",),
+            ),
+            "end_mass_fraction": OptionSpec(
+                "end_mass_fraction", "number", None, "tail end mass as a fraction of the robot's total mass",
+                excludes=("end_mass",),
+            ),
+            "include_tail_rod": OptionSpec(
+                "include_tail_rod", "bool", False, "lump the Table I tail rod with the end mass"
+            ),
+        },
+        chunk_size=256,
+        description="aerial righting with an inertial tail end mass (Fig. 6a)",
+        option_paths={"aerial.end_mass": "end_mass", "aerial.end_mass_fraction": "end_mass_fraction"},
+    ),
+}
+"""Model name (the spec's ``model:``) -> :class:`Model`."""
+
+
+def get_model(name: str, *, source: str | None = None) -> Model:
+    """The registered model ``name``; an unknown name is a one-line input error."""
+    if name not in MODELS:
+        import difflib
+
+        close = difflib.get_close_matches(str(name), MODELS, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise TailrightInputError(
+            f"unknown model {name!r}{hint}; known models: {', '.join(MODELS)}", source=source, key="model"
+        )
+    return MODELS[name]
+
+
+__all__ = ["MODELS", "Model", "OptionSpec", "aerial", "get_model", "quasi_static", "set_option", "terrestrial"]

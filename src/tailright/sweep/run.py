@@ -1,0 +1,390 @@
+"""Run a sweep: chunks of points through joblib (loky or dask), checkpointed, resumable.
+
+* The points are cut into chunks of a fixed size (the model's
+  :attr:`~tailright.sweep.models.Model.chunk_size` unless given). Chunk boundaries never
+  depend on ``jobs`` or the backend and every point is computed on its own, so the table's
+  data are bit-identical however the sweep ran.
+* Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
+  beside the output, with a ``manifest.json`` holding the spec's fingerprint. ``resume=True``
+  skips the chunks already there and refuses parts made by a different spec.
+* Workers only compute and return rows; the parent process writes every file, so a dask
+  cluster needs no shared filesystem.
+* When every chunk is there, the parts are streamed into the output (temporary file + rename)
+  and the parts folder is removed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from tailright.errors import TailrightInputError
+from tailright.sweep.spec import Resolver, SweepSpec, chunks
+from tailright.sweep.tables import (
+    ID_COLUMNS,
+    STATUS_COLUMNS,
+    assemble,
+    git_commit,
+    library_versions,
+    read_metadata,
+    rows_to_table,
+    table_schema,
+    write_atomically,
+)
+
+DEFAULT_MAX_POINTS = 1_000_000
+BACKENDS: tuple[str, ...] = ("loky", "dask")
+MANIFEST = "manifest.json"
+
+
+class SweepInterrupted(Exception):
+    """The sweep stopped (Ctrl-C) with ``done`` of ``total`` chunks saved in ``parts``."""
+
+    def __init__(self, done: int, total: int, parts: Path):
+        self.done, self.total, self.parts = done, total, parts
+        super().__init__(f"interrupted with {done} of {total} chunks saved in {parts}")
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a run did."""
+
+    out: Path
+    points: int
+    computed: int
+    reused: int
+    errors: int
+    seconds: float
+    already_complete: bool = False
+
+    @property
+    def rate(self) -> float:
+        """Points computed per second of wall time in this run."""
+        return self.computed / self.seconds if self.seconds > 0 else float("inf")
+
+
+def parts_dir(out: Path) -> Path:
+    """Where the checkpoints of ``out`` live: ``TABLE.parquet.parts/``."""
+    return out.with_name(out.name + ".parts")
+
+
+def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
+    """The table's ``(column, type)`` list: ids, swept inputs, model outputs, status."""
+    columns: list[tuple[str, str]] = list(ID_COLUMNS)
+    for axis in spec.axis_paths:
+        if axis.kind == "surface":
+            kind = "string"
+        elif axis.option is not None:
+            kind = {"quantity": "float64", "number": "float64", "integer": "int64", "bool": "bool"}.get(
+                axis.option.kind, "string"
+            )
+        else:
+            kind = "float64"
+        columns.append((axis.column, kind))
+    taken = {name for name, _ in columns}
+    columns += [(name, kind) for name, kind in spec.model.outputs if name not in taken]
+    columns += list(STATUS_COLUMNS)
+    return columns
+
+
+def run_chunk(resolver: Resolver, points: Sequence[tuple[int, str, dict[str, Any]]]) -> list[dict[str, Any]]:
+    """Evaluate one chunk of ``(index, point_id, values)``; a point that raises becomes an error row.
+
+    Runs in the worker. Pure: the same points give the same rows in any process.
+    """
+    from tailright.sweep.models import MODELS
+
+    model = MODELS[resolver.model_name]
+    rows: list[dict[str, Any]] = []
+    resolved: list[tuple[int, Any]] = []
+    for position, (index, pid, values) in enumerate(points):
+        row: dict[str, Any] = {"point_id": pid, "point_index": index}
+        for axis in resolver.axis_paths:
+            row[axis.column] = axis.display(values[axis.path])
+        rows.append(row)
+        try:
+            resolved.append((position, resolver.resolve(values)))
+        except Exception as exc:
+            row.update(status="error", error=_message(exc))
+    outputs: list[dict[str, Any] | BaseException]
+    try:
+        outputs = list(model.evaluate_batch([r for _, r in resolved]))
+    except Exception:  # one bad point in a batch: evaluate them one by one
+        outputs = []
+        for _, (robot, surface, options) in resolved:
+            try:
+                outputs.append(model.evaluate(robot, surface, options))
+            except Exception as exc:
+                outputs.append(exc)
+    for (position, _), output in zip(resolved, outputs, strict=True):
+        row = rows[position]
+        if isinstance(output, BaseException):
+            row.update(status="error", error=_message(output))
+            continue
+        for key, value in output.items():
+            row.setdefault(key, value)
+        row.update(status="ok", error=None)
+    return rows
+
+
+def _message(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
+    return chunk, run_chunk(resolver, points)
+
+
+def _chunk_points(spec: SweepSpec, start: int, stop: int) -> list[tuple[int, str, dict[str, Any]]]:
+    return [(p.index, p.point_id, p.values) for p in spec.points(start, stop)]
+
+
+def _part_path(parts: Path, chunk: int) -> Path:
+    return parts / f"chunk-{chunk:06d}.parquet"
+
+
+def _write_json_atomically(data: dict[str, Any], path: Path) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(data, indent=2, sort_keys=True, default=str) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def check_size(spec: SweepSpec, max_points: int) -> None:
+    """Refuse a spec with more than ``max_points`` points, saying how many it has."""
+    if spec.count > max_points:
+        raise TailrightInputError(
+            f"the spec has {spec.count:,} points, more than --max-points {max_points:,}; "
+            "shrink the axes or raise --max-points",
+            source=spec.source,
+        )
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: Path,
+    *,
+    jobs: int | None = None,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    max_points: int = DEFAULT_MAX_POINTS,
+    chunk_size: int | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> SweepReport:
+    """Run ``spec`` into the Parquet table ``out``.
+
+    ``on_progress(done_points, total_points)`` is called as chunks finish (and once at the
+    start with the points already checkpointed). Raises :class:`SweepInterrupted` on Ctrl-C.
+    """
+    started = time.perf_counter()
+    check_size(spec, max_points)
+    if backend not in BACKENDS:
+        raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
+    if scheduler is not None and backend != "dask":
+        raise TailrightInputError("--scheduler needs --backend dask", source="--scheduler")
+    if out.suffix != ".parquet":
+        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    size = chunk_size or spec.model.chunk_size
+    if size < 1:
+        raise TailrightInputError(f"expected a positive chunk size, got {size}", source="--chunk-size")
+    parts = parts_dir(out)
+    fingerprint = spec.fingerprint()
+
+    if force:
+        if parts.exists():
+            shutil.rmtree(parts)
+        if out.exists():
+            out.unlink()
+    elif not resume and (out.exists() or parts.exists()):
+        what = str(out) if out.exists() else f"{parts} (an interrupted run)"
+        raise TailrightInputError(
+            f"{what} already exists; pass --resume to complete it or --force to overwrite it", source="--out"
+        )
+    if resume and out.exists() and not parts.exists():
+        previous = read_metadata(out)
+        if previous.get("spec_fingerprint") != fingerprint:
+            raise TailrightInputError(
+                f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
+                "pass --force to overwrite it",
+                source="--resume",
+            )
+        return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
+
+    manifest = {
+        "spec_fingerprint": fingerprint,
+        "chunk_size": size,
+        "point_count": spec.count,
+        "model": spec.model.name,
+        "model_version": spec.model.version,
+        "spec_file": spec.source,
+        "started_at": _now(),
+    }
+    if parts.exists():
+        old = json.loads((parts / MANIFEST).read_text()) if (parts / MANIFEST).exists() else {}
+        for key in ("spec_fingerprint", "chunk_size", "point_count"):
+            if old.get(key) != manifest[key]:
+                raise TailrightInputError(
+                    f"the checkpoints in {parts} belong to a different sweep ({key} {old.get(key)} != "
+                    f"{manifest[key]}); pass --force to start over",
+                    source="--resume",
+                )
+        manifest["started_at"] = old.get("started_at", manifest["started_at"])
+        manifest["resumed_at"] = [*old.get("resumed_at", []), _now()]
+    parts.mkdir(parents=True, exist_ok=True)
+    _write_json_atomically(manifest, parts / MANIFEST)
+
+    all_chunks = list(chunks(spec.count, size))
+    done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
+    reused = sum(stop - start for c, start, stop in all_chunks if c in done)
+    todo = [(c, start, stop) for c, start, stop in all_chunks if c not in done]
+    schema = table_schema(column_types(spec))
+    completed = reused
+    if on_progress:
+        on_progress(completed, spec.count)
+
+    try:
+        for chunk, rows in _execute(spec, todo, jobs=jobs, backend=backend, scheduler=scheduler):
+            write_atomically(rows_to_table(rows, schema), _part_path(parts, chunk))
+            done.add(chunk)
+            completed += len(rows)
+            if on_progress:
+                on_progress(completed, spec.count)
+    except KeyboardInterrupt:
+        raise SweepInterrupted(len(done), len(all_chunks), parts) from None
+
+    metadata = {
+        "tailright_version": _version(),
+        "git_commit": git_commit(),
+        "model": spec.model.name,
+        "model_version": spec.model.version,
+        "model_description": spec.model.description,
+        "spec_file": spec.source,
+        "spec_text": spec.text,
+        "spec_fingerprint": fingerprint,
+        "description": spec.description,
+        "point_count": spec.count,
+        "input_columns": spec.input_columns,
+        "axes": [[p.path for p in g.paths] for g in spec.groups],
+        "profiles": {
+            "robot_ref": spec.robot_ref,
+            "surface_ref": spec.surface_ref,
+            "robot": _asdict(spec.robot),
+            "surface": _asdict(spec.surface),
+            "surfaces": {name: _asdict(s) for name, s in spec.surfaces.items()},
+            "profile_dirs": spec.profiles_dirs,
+        },
+        "options": spec.options,
+        "solver_settings": spec.model.solver_settings(spec.options),
+        "libraries": library_versions(),
+        "run": {"backend": backend, "jobs": jobs, "chunk_size": size, "scheduler": scheduler},
+        "started_at": manifest["started_at"],
+        "resumed_at": manifest.get("resumed_at", []),
+        "finished_at": _now(),
+    }
+    rows, errors = _count_errors_then_assemble(parts, all_chunks, out, spec, metadata)
+    shutil.rmtree(parts)
+    return SweepReport(out, rows, spec.count - reused, reused, errors, time.perf_counter() - started)
+
+
+def _count_errors_then_assemble(
+    parts: Path, all_chunks: list[tuple[int, int, int]], out: Path, spec: SweepSpec, metadata: dict[str, Any]
+) -> tuple[int, int]:
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    files = [_part_path(parts, c) for c, _, _ in all_chunks]
+    errors = 0
+    for f in files:
+        status = pq.read_table(f, columns=["status"])["status"]
+        errors += int(pc.sum(pc.equal(status, "error")).as_py() or 0)
+    metadata["error_count"] = errors
+    return assemble(files, out, table_schema(column_types(spec), metadata))
+
+
+def _asdict(obj: Any) -> dict[str, Any]:
+    from dataclasses import asdict
+
+    return asdict(obj)
+
+
+def _version() -> str:
+    from tailright import __version__
+
+    return __version__
+
+
+def _execute(
+    spec: SweepSpec, todo: list[tuple[int, int, int]], *, jobs: int | None, backend: str, scheduler: str | None
+) -> Iterator[tuple[int, list[dict[str, Any]]]]:
+    """Yield ``(chunk, rows)`` as chunks finish (any order)."""
+    if not todo:
+        return
+    from joblib import Parallel, delayed, parallel_config
+
+    resolver = spec.resolver
+    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
+    n_jobs = jobs if jobs is not None else -1
+    if backend == "loky":
+        if n_jobs == -1:
+            n_jobs = os.cpu_count() or 1
+        n_jobs = min(n_jobs, len(todo))
+        if n_jobs == 1:  # in-process: no worker start-up, same results
+            for c, start, stop in todo:
+                yield _task(resolver, c, _chunk_points(spec, start, stop))
+            return
+        with parallel_config(backend="loky", n_jobs=n_jobs):
+            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
+        return
+    client, cluster = _dask_client(scheduler, jobs)
+    try:
+        with parallel_config(backend="dask", n_jobs=n_jobs):
+            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
+    """A client of the scheduler at ``scheduler`` (or of a new local cluster of ``jobs`` workers)."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise TailrightInputError(
+            "the dask backend needs the dask extra: pip install 'tailright[dask]'", source="--backend"
+        ) from None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=jobs or os.cpu_count() or 1, threads_per_worker=1, processes=True)
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, timeout="10s"), None
+    except (OSError, TimeoutError) as exc:
+        raise TailrightInputError(
+            f"cannot reach the dask scheduler {scheduler!r}: {exc}", source="--scheduler"
+        ) from None
+
+
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_MAX_POINTS",
+    "SweepInterrupted",
+    "SweepReport",
+    "check_size",
+    "column_types",
+    "parts_dir",
+    "run_chunk",
+    "run_sweep",
+]

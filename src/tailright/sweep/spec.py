@@ -1,0 +1,713 @@
+"""Sweep specs: YAML -> a validated :class:`SweepSpec` that generates its points lazily.
+
+A spec (``sweeps/fig6b.yaml``)::
+
+    model: terrestrial            # terrestrial | quasi-static | aerial (tailright.sweep.models.MODELS)
+    robot: velociroach            # base profiles: names or paths, as on the CLI
+    surface: wood
+    set: {tail.length: 9 cm}      # parameter paths held fixed for every point (like --set)
+    options: {initial_slip: 0 m/s} # model options (tailright.sweep.models), units inside the values
+    axes:
+      tail.length: {from: 5 cm, to: 15 cm, num: 6}   # a range (dimensionless ranges without units)
+      zip:                                            # paths that move together
+        surface.mu_body: [0.1, 0.3, 0.5, 0.7, 0.9]
+        surface.mu_tail: [0.1, 0.3, 0.5, 0.7, 0.9]
+
+The points are the product of the axis groups (a plain axis is a group of one path; every
+key starting with ``zip`` is a group of several paths of equal length), in the order
+written, the first axis varying slowest. Axis paths are
+
+* parameter paths (:data:`tailright.profiles.schema.PARAMETER_PATHS`: ``tail.length``,
+  ``surface.mu_body``, ...), values with units as in ``--set``;
+* ``surface``: surface profile names or paths (``[wood, tile]``), applied before the
+  parameter paths, so ``surface.mu_tail`` can still override the chosen surface;
+* ``options.<name>``: a model option (``options.initial_slip``, ``options.flight``);
+* sweep-only paths of a model (:attr:`tailright.sweep.models.Model.option_paths`):
+  ``aerial.end_mass`` (a mass) and ``aerial.end_mass_fraction`` (of the robot's total mass).
+
+For larger spaces, ``sampling: {method: sobol | lhs, n: 4096, seed: 1, bounds: {PATH: {low:
+5 cm, high: 15 cm}}}`` draws ``n`` points (scipy.stats.qmc, scrambled and seeded); it is
+combined with any ``axes`` as one more group (the product of the grid and the sample).
+
+Errors are one line naming the spec file and the key (``fig6b.yaml: axes.zip: ...``).
+Nothing is materialised: the point count is the product of the group sizes, and
+:meth:`SweepSpec.point` decodes any index directly, so chunks can be cut anywhere.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import itertools
+import json
+import math
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+from tailright.errors import TailrightInputError
+from tailright.profiles.schema import PARAMETER_PATHS, Robot, Surface, column_name, with_parameters
+from tailright.sweep.models import Model, OptionSpec, get_model, set_option
+
+TOP_KEYS: tuple[str, ...] = (
+    "model", "robot", "surface", "profiles", "description", "set", "options", "axes", "sampling"
+)
+SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
+DEFAULT_ROBOT = "velociroach"
+DEFAULT_SURFACE = "wood"
+
+
+# --------------------------------------------------------------------------------------
+# What an axis path means
+
+
+@dataclass(frozen=True)
+class AxisPath:
+    """One sweepable path: what it sets, its dimension, and its table column."""
+
+    path: str
+    kind: str
+    """``parameter`` (a profile value), ``surface`` (a surface profile) or ``option`` (a model option)."""
+    column: str
+    dimension: str | None = None
+    factor: float = 1.0
+    option: OptionSpec | None = None
+
+    @property
+    def numeric(self) -> bool:
+        """Whether the values are numbers (rangeable, sampleable)."""
+        if self.kind == "surface":
+            return False
+        if self.option is not None:
+            return self.option.kind in ("quantity", "number", "integer")
+        return True
+
+    def parse(self, value: Any, *, source: str | None, key: str) -> Any:
+        """One spec value -> SI float (or name)."""
+        if self.option is not None:
+            return self.option.parse(value, source=source, key=key)
+        if self.kind == "surface":
+            if not isinstance(value, str) or not value.strip():
+                raise TailrightInputError(f"expected a surface name or path, got {value!r}", source=source, key=key)
+            return value.strip()
+        if self.dimension is None:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise TailrightInputError(
+                    f"expected a plain number (dimensionless), got {value!r}", source=source, key=key
+                )
+            number = float(value)
+        else:
+            from tailright.units import parse_quantity
+
+            number = parse_quantity(value, self.dimension, source=source, key=key)
+        if not math.isfinite(number):
+            raise TailrightInputError(f"expected a finite value, got {value!r}", source=source, key=key)
+        return number
+
+    def display(self, value: Any) -> Any:
+        """The table-column value (display units, rounded to 12 significant digits)."""
+        if self.option is not None:
+            return self.option.display(value)
+        if isinstance(value, float):
+            return float(f"{value * self.factor:.12g}")
+        return value
+
+
+def axis_path(path: str, model: Model, *, source: str | None = None, key: str | None = None) -> AxisPath:
+    """What ``path`` means for ``model``; an unknown path is an input error with a suggestion."""
+    if path == "surface":
+        return AxisPath("surface", "surface", "surface")
+    if path in PARAMETER_PATHS:
+        dimension, unit = PARAMETER_PATHS[path]
+        factor = 1.0
+        if unit is not None:
+            from tailright.units import convert
+
+            factor = convert(1.0, unit)
+        return AxisPath(path, "parameter", column_name(path), dimension, factor)
+    option_name = model.option_paths.get(path)
+    if option_name is None and path.startswith("options."):
+        option_name = path.split(".", 1)[1]
+        if option_name not in model.options:
+            close = difflib.get_close_matches(option_name, model.options, n=1)
+            hint = f" (did you mean 'options.{close[0]}'?)" if close else ""
+            raise TailrightInputError(
+                f"the {model.name} model has no option {option_name!r}{hint}; "
+                f"its options: {', '.join(model.options) or '(none)'}",
+                source=source,
+                key=key or path,
+            )
+    if option_name is not None:
+        option = model.options[option_name]
+        return AxisPath(path, "option", option.column, option.dimension, option.factor, option)
+    known = ["surface", *PARAMETER_PATHS, *model.option_paths, *(f"options.{o}" for o in model.options)]
+    close = difflib.get_close_matches(path, known, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    others = [m for m in _models_with_path(path) if m != model.name]
+    where = f"; it belongs to the {others[0]} model" if others else ""
+    raise TailrightInputError(f"unknown axis path {path!r}{hint}{where}", source=source, key=key or path)
+
+
+def _models_with_path(path: str) -> list[str]:
+    from tailright.sweep.models import MODELS
+
+    return [name for name, m in MODELS.items() if path in m.option_paths]
+
+
+# --------------------------------------------------------------------------------------
+# Value sequences and groups
+
+
+@dataclass(frozen=True)
+class Values:
+    """The values of one path in a grid group: a list, or an evenly spaced range (never materialised)."""
+
+    items: tuple[Any, ...] | None = None
+    start: float = 0.0
+    stop: float = 0.0
+    num: int = 0
+
+    def __len__(self) -> int:
+        return len(self.items) if self.items is not None else self.num
+
+    def __getitem__(self, index: int) -> Any:
+        if self.items is not None:
+            return self.items[index]
+        if index == self.num - 1:
+            return self.stop
+        return self.start + (self.stop - self.start) * index / (self.num - 1) if self.num > 1 else self.start
+
+
+@dataclass(frozen=True)
+class Group:
+    """Paths that move together: a grid axis or zip (``values``), or a qmc sample (``sampling``)."""
+
+    paths: tuple[AxisPath, ...]
+    values: tuple[Values, ...] = ()
+    method: str = ""
+    n: int = 0
+    seed: int | None = None
+    lows: tuple[float, ...] = ()
+    highs: tuple[float, ...] = ()
+
+    @property
+    def size(self) -> int:
+        return self.n if self.method else len(self.values[0])
+
+    def row(self, index: int) -> tuple[Any, ...]:
+        """The values of this group's paths at position ``index``."""
+        if not self.method:
+            return tuple(v[index] for v in self.values)
+        unit = self._unit_sample[index]
+        return tuple(
+            float(lo + (hi - lo) * u) for lo, hi, u in zip(self.lows, self.highs, unit.tolist(), strict=True)
+        )
+
+    @cached_property
+    def _unit_sample(self) -> Any:
+        return unit_sample(self.method, len(self.paths), self.n, self.seed)
+
+
+def unit_sample(method: str, dimensions: int, n: int, seed: int | None) -> Any:
+    """``n`` points in the unit cube ``[0, 1)^d``, scrambled Sobol' or Latin hypercube, seeded."""
+    import warnings
+
+    from scipy.stats import qmc
+
+    engine_cls = qmc.Sobol if method == "sobol" else qmc.LatinHypercube
+    try:
+        engine = engine_cls(dimensions, rng=seed)  # scipy >= 1.15
+    except TypeError:  # pragma: no cover - older scipy
+        engine = engine_cls(dimensions, seed=seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # Sobol' balance warning for n not a power of 2
+        return engine.random(n)
+
+
+# --------------------------------------------------------------------------------------
+# The spec
+
+
+@dataclass(frozen=True)
+class Point:
+    """One point of a sweep: its index in the spec's order, its values (path -> SI or name), its id."""
+
+    index: int
+    values: dict[str, Any]
+    point_id: str
+
+
+@dataclass(frozen=True)
+class Resolver:
+    """Base profiles, named surfaces, options and swept paths: enough to resolve any point."""
+
+    model_name: str
+    robot: Robot
+    surface: Surface
+    surfaces: Mapping[str, Surface]
+    options: Mapping[str, Any]
+    axis_paths: tuple[AxisPath, ...]
+    fixed: Mapping[str, float] = field(default_factory=dict)
+    """The spec's ``set:`` values (SI), applied before the swept parameters."""
+
+    def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
+        """The profiles and options of a point: surface, then parameter paths, then options.
+
+        Raises :class:`~tailright.errors.ProfileError` when the point's parameters are not
+        physical (a too-short tail); the sweep records that point as an error row.
+        """
+        from tailright.sweep.models import MODELS
+
+        model = MODELS[self.model_name]
+        surface = self.surface
+        parameters: dict[str, float] = dict(self.fixed)
+        options = dict(self.options)
+        for path in self.axis_paths:
+            value = values[path.path]
+            if path.kind == "surface":
+                surface = self.surfaces[value]
+            elif path.kind == "parameter":
+                parameters[path.path] = value
+            else:
+                assert path.option is not None
+                options = set_option(model, options, path.option.name, value)
+        robot = self.robot
+        if parameters:
+            robot, surface = with_parameters(robot, surface, parameters)
+        return robot, surface, options
+
+
+@dataclass
+class SweepSpec:
+    """A validated sweep spec. Build it with :func:`load_spec` or :func:`parse_spec`."""
+
+    source: str
+    text: str
+    model: Model
+    robot_ref: str
+    surface_ref: str
+    robot: Robot
+    surface: Surface
+    options: dict[str, Any]
+    groups: list[Group]
+    profiles_dirs: list[str] = field(default_factory=list)
+    description: str = ""
+    surfaces: dict[str, Surface] = field(default_factory=dict)
+    """Surfaces named by a ``surface`` axis, loaded and validated up front."""
+    fixed: dict[str, float] = field(default_factory=dict)
+    """The ``set:`` block: parameter paths held at one value (SI), applied to every point."""
+
+    @property
+    def count(self) -> int:
+        """Number of points (the product of the group sizes), without generating any."""
+        return math.prod(g.size for g in self.groups)
+
+    @property
+    def axis_paths(self) -> list[AxisPath]:
+        """Every swept path, in application order."""
+        return [p for g in self.groups for p in g.paths]
+
+    @property
+    def input_columns(self) -> list[str]:
+        """Table columns of the swept inputs."""
+        return [p.column for p in self.axis_paths]
+
+    def point(self, index: int) -> Point:
+        """The point at ``index`` (``0 <= index < count``), decoded directly (mixed radix)."""
+        if not 0 <= index < self.count:
+            raise IndexError(index)
+        values: dict[str, Any] = {}
+        remainder = index
+        positions = []
+        for group in reversed(self.groups):
+            remainder, position = divmod(remainder, group.size)
+            positions.append(position)
+        for group, position in zip(self.groups, reversed(positions), strict=True):
+            for path, value in zip(group.paths, group.row(position), strict=True):
+                values[path.path] = value
+        return Point(index, values, self.point_id(values))
+
+    def points(self, start: int = 0, stop: int | None = None) -> Iterator[Point]:
+        """Points ``start`` to ``stop`` (default: all), lazily."""
+        stop = self.count if stop is None else min(stop, self.count)
+        for index in range(start, stop):
+            yield self.point(index)
+
+    @cached_property
+    def resolver(self) -> Resolver:
+        """What a worker needs to turn a point's values into profiles and options (small, picklable)."""
+        return Resolver(self.model.name, self.robot, self.surface, self.surfaces, self.options,
+                        tuple(self.axis_paths), dict(self.fixed))
+
+    def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
+        """The profiles and options of a point (see :meth:`Resolver.resolve`)."""
+        return self.resolver.resolve(values)
+
+    def point_id(self, values: Mapping[str, Any]) -> str:
+        """Stable id: a hash of the canonical inputs (base profiles, point values, options) and model version."""
+        surface_json = self._surface_json(values.get("surface"))
+        sets = [[path, value] for path, value in self.fixed.items()]
+        sets += [[p.path, values[p.path]] for p in self.axis_paths if p.kind == "parameter"]
+        options = dict(self.options)
+        for p in self.axis_paths:
+            if p.kind == "option":
+                assert p.option is not None
+                options = set_option(self.model, options, p.option.name, values[p.path])
+        text = "|".join(
+            (
+                self._prefix,
+                surface_json,
+                _canonical_json(sets),
+                _canonical_json(options),
+            )
+        )
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @cached_property
+    def _prefix(self) -> str:
+        return _canonical_json({"model": self.model.name, "version": self.model.version, "robot": asdict(self.robot)})
+
+    @cached_property
+    def _surface_jsons(self) -> dict[str | None, str]:
+        table = {None: _canonical_json(asdict(self.surface))}
+        table.update({name: _canonical_json(asdict(s)) for name, s in self.surfaces.items()})
+        return table
+
+    def _surface_json(self, name: str | None) -> str:
+        return self._surface_jsons[name]
+
+    def canonical(self) -> dict[str, Any]:
+        """Everything that defines the points and their results (comments and layout excluded)."""
+        groups = []
+        for g in self.groups:
+            if g.method:
+                groups.append(
+                    {
+                        "paths": [p.path for p in g.paths],
+                        "method": g.method,
+                        "n": g.n,
+                        "seed": g.seed,
+                        "low": list(g.lows),
+                        "high": list(g.highs),
+                    }
+                )
+            else:
+                groups.append(
+                    {
+                        "paths": [p.path for p in g.paths],
+                        "values": [
+                            list(v.items) if v.items is not None else {"from": v.start, "to": v.stop, "num": v.num}
+                            for v in g.values
+                        ],
+                    }
+                )
+        return {
+            "model": self.model.name,
+            "model_version": self.model.version,
+            "robot": asdict(self.robot),
+            "surface": asdict(self.surface),
+            "surfaces": {name: asdict(s) for name, s in self.surfaces.items()},
+            "set": self.fixed,
+            "options": self.options,
+            "groups": groups,
+            "count": self.count,
+        }
+
+    def fingerprint(self) -> str:
+        """Hash of :meth:`canonical`: checkpoints of a different sweep are never resumed."""
+        return hashlib.sha256(_canonical_json(self.canonical()).encode()).hexdigest()[:16]
+
+
+def _canonical_json(data: Any) -> str:
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+
+
+# --------------------------------------------------------------------------------------
+# Parsing
+
+
+def load_spec(path: str | Path, *, profiles_dirs: Sequence[str | Path] | None = None) -> SweepSpec:
+    """Read and validate the spec file ``path`` (errors name the file and the key)."""
+    from tailright.profiles.load import display_path, read_yaml
+
+    spec_path = Path(path)
+    data = read_yaml(spec_path)  # safe YAML, duplicate keys refused, one-line errors
+    text = spec_path.read_text(encoding="utf-8")
+    return parse_spec(data, source=display_path(spec_path), text=text, base_dir=spec_path.parent,
+                      profiles_dirs=profiles_dirs)
+
+
+def parse_spec(
+    data: Mapping[str, Any],
+    *,
+    source: str = "<spec>",
+    text: str = "",
+    base_dir: Path | None = None,
+    profiles_dirs: Sequence[str | Path] | None = None,
+) -> SweepSpec:
+    """Validate a spec mapping (see the module docstring)."""
+    from tailright.errors import ProfileError
+    from tailright.profiles.load import is_path_reference, load_robot, load_surface
+
+    if not isinstance(data, Mapping):
+        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
+    for key in data:
+        if key not in TOP_KEYS:
+            close = difflib.get_close_matches(str(key), TOP_KEYS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
+            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+    if "model" not in data:
+        raise TailrightInputError("missing key: which model to run (terrestrial, quasi-static or aerial)",
+                                  source=source, key="model")
+    model = get_model(str(data["model"]), source=source)
+    base = base_dir or Path.cwd()
+
+    dirs = [str(d) for d in (profiles_dirs or [])]
+    raw_dirs = data.get("profiles") or []
+    if isinstance(raw_dirs, str):
+        raw_dirs = [raw_dirs]
+    if not isinstance(raw_dirs, list) or not all(isinstance(d, str) for d in raw_dirs):
+        raise TailrightInputError(f"expected a list of profile folders, got {raw_dirs!r}", source=source,
+                                  key="profiles")
+    for d in raw_dirs:
+        folder = Path(d).expanduser()
+        folder = folder if folder.is_absolute() else base / folder
+        if not folder.is_dir():
+            raise TailrightInputError(f"profile folder {d!r} does not exist", source=source, key="profiles")
+        dirs.append(str(folder))
+
+    def ref(value: Any) -> str:
+        text_value = str(value).strip()
+        if is_path_reference(text_value) and not Path(text_value).expanduser().is_absolute():
+            return str(base / text_value)
+        return text_value
+
+    def load(kind: str, value: Any, key: str) -> Any:
+        if not isinstance(value, str) or not value.strip():
+            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source,
+                                      key=key)
+        try:
+            return (load_robot if kind == "robot" else load_surface)(ref(value), dirs or None)
+        except ProfileError as exc:
+            if exc.source is None or exc.source == "--profiles":
+                raise TailrightInputError(exc.message, source=source, key=key) from None
+            raise
+
+    robot_ref = data.get("robot", DEFAULT_ROBOT)
+    surface_ref = data.get("surface", DEFAULT_SURFACE)
+    robot = load("robot", robot_ref, "robot")
+    surface = load("surface", surface_ref, "surface")
+
+    raw_set = data.get("set") or {}
+    if not isinstance(raw_set, Mapping):
+        raise TailrightInputError(f"expected a mapping of parameter paths to values, got {raw_set!r}",
+                                  source=source, key="set")
+    fixed: dict[str, float] = {}
+    for path, value in raw_set.items():
+        if str(path) not in PARAMETER_PATHS:
+            close = difflib.get_close_matches(str(path), PARAMETER_PATHS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else "; set takes parameter paths (options go in options:)"
+            raise TailrightInputError(f"unknown parameter path{hint}", source=source, key=f"set.{path}")
+        fixed[str(path)] = axis_path(str(path), model).parse(value, source=source, key=f"set.{path}")
+    if fixed:
+        try:
+            with_parameters(robot, surface, fixed)
+        except ProfileError as exc:
+            raise TailrightInputError(exc.message, source=source, key=f"set.{exc.key}") from None
+
+    raw_options = data.get("options") or {}
+    if not isinstance(raw_options, Mapping):
+        raise TailrightInputError(f"expected a mapping of model options, got {raw_options!r}", source=source,
+                                  key="options")
+    given: dict[str, Any] = {}
+    for name, value in raw_options.items():
+        if name not in model.options:
+            close = difflib.get_close_matches(str(name), model.options, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise TailrightInputError(
+                f"unknown option for the {model.name} model{hint}; its options: {', '.join(model.options) or '(none)'}",
+                source=source,
+                key=f"options.{name}",
+            )
+        given[str(name)] = model.options[name].parse(value, source=source, key=f"options.{name}")
+    options = model.resolve_options(given)
+
+    groups: list[Group] = []
+    seen: dict[str, str] = {path: f"set.{path}" for path in fixed}
+    raw_axes = data.get("axes") or {}
+    if not isinstance(raw_axes, Mapping):
+        raise TailrightInputError("expected a mapping of parameter paths to values", source=source, key="axes")
+    for name, value in raw_axes.items():
+        name = str(name)
+        if name.startswith("zip"):
+            groups.append(_zip_group(name, value, model, source, seen))
+        else:
+            axis = axis_path(name, model, source=source, key=f"axes.{name}")
+            _claim(axis.path, f"axes.{name}", seen, source)
+            groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
+    if "sampling" in data:
+        groups.append(_sampling_group(data["sampling"], model, source, seen))
+
+    surfaces: dict[str, Surface] = {}
+    for group in groups:
+        for i, axis in enumerate(group.paths):
+            if axis.kind == "surface":
+                for j in range(len(group.values[i])):
+                    name = group.values[i][j]
+                    if name not in surfaces:
+                        surfaces[name] = load("surface", name, f"axes.surface[{j}]")
+
+    if model.name == "aerial" and options.get("end_mass") is None and options.get("end_mass_fraction") is None:
+        if not any(p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
+                   for g in groups for p in g.paths):
+            raise TailrightInputError(
+                "the aerial model needs a tail end mass: sweep aerial.end_mass or aerial.end_mass_fraction, "
+                "or set options.end_mass / options.end_mass_fraction",
+                source=source,
+                key="axes",
+            )
+    description = data.get("description") or ""
+    return SweepSpec(
+        source=source,
+        text=text,
+        model=model,
+        robot_ref=str(robot_ref),
+        surface_ref=str(surface_ref),
+        robot=robot,
+        surface=surface,
+        options=options,
+        groups=groups,
+        profiles_dirs=dirs,
+        description=str(description),
+        surfaces=surfaces,
+        fixed=fixed,
+    )
+
+
+def _claim(path: str, key: str, seen: dict[str, str], source: str) -> None:
+    if path in seen:
+        raise TailrightInputError(f"{path!r} is already swept by {seen[path]}", source=source, key=key)
+    seen[path] = key
+
+
+def _values(axis: AxisPath, value: Any, source: str, key: str) -> Values:
+    """A list of values, a ``{from, to, num}`` range, or a single value."""
+    if isinstance(value, Mapping):
+        allowed = ("from", "to", "num")
+        for k in value:
+            if k not in allowed:
+                close = difflib.get_close_matches(str(k), allowed, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise TailrightInputError(f"unknown range key{hint}; a range is {{from, to, num}}", source=source,
+                                          key=f"{key}.{k}")
+        for k in allowed:
+            if k not in value:
+                raise TailrightInputError("missing range key; a range is {from, to, num}", source=source,
+                                          key=f"{key}.{k}")
+        if not axis.numeric:
+            raise TailrightInputError(f"{axis.path!r} takes a list of values, not a range", source=source, key=key)
+        num = value["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise TailrightInputError(f"expected a positive whole number, got {num!r}", source=source,
+                                      key=f"{key}.num")
+        start = axis.parse(value["from"], source=source, key=f"{key}.from")
+        stop = axis.parse(value["to"], source=source, key=f"{key}.to")
+        if num == 1 and start != stop:
+            raise TailrightInputError("a range of 1 value needs from == to", source=source, key=f"{key}.num")
+        return Values(start=float(start), stop=float(stop), num=num)
+    items = value if isinstance(value, list) else [value]
+    if not items:
+        raise TailrightInputError("expected at least one value", source=source, key=key)
+    return Values(items=tuple(axis.parse(v, source=source, key=f"{key}[{i}]") for i, v in enumerate(items)))
+
+
+def _zip_group(name: str, value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
+    key = f"axes.{name}"
+    if not isinstance(value, Mapping) or not value:
+        raise TailrightInputError("expected a mapping of parameter paths to lists of equal length", source=source,
+                                  key=key)
+    paths, values = [], []
+    for path, raw in value.items():
+        axis = axis_path(str(path), model, source=source, key=f"{key}.{path}")
+        _claim(axis.path, f"{key}.{path}", seen, source)
+        paths.append(axis)
+        values.append(_values(axis, raw, source, f"{key}.{path}"))
+    lengths = {p.path: len(v) for p, v in zip(paths, values, strict=True)}
+    if len(set(lengths.values())) > 1:
+        listing = ", ".join(f"{p} has {n}" for p, n in lengths.items())
+        raise TailrightInputError(f"zipped paths need the same number of values: {listing}", source=source, key=key)
+    return Group(tuple(paths), tuple(values))
+
+
+def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
+    key = "sampling"
+    allowed = ("method", "n", "seed", "bounds")
+    if not isinstance(value, Mapping):
+        raise TailrightInputError("expected {method, n, seed, bounds}", source=source, key=key)
+    for k in value:
+        if k not in allowed:
+            close = difflib.get_close_matches(str(k), allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(allowed)}"
+            raise TailrightInputError(f"unknown sampling key{hint}", source=source, key=f"{key}.{k}")
+    for k in ("method", "n", "bounds"):
+        if k not in value:
+            raise TailrightInputError("missing sampling key", source=source, key=f"{key}.{k}")
+    method = value["method"]
+    if method not in SAMPLING_METHODS:
+        raise TailrightInputError(f"expected one of {', '.join(SAMPLING_METHODS)}, got {method!r}", source=source,
+                                  key=f"{key}.method")
+    n = value["n"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise TailrightInputError(f"expected a positive whole number, got {n!r}", source=source, key=f"{key}.n")
+    seed = value.get("seed")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+        raise TailrightInputError(f"expected a non-negative whole number, got {seed!r}", source=source,
+                                  key=f"{key}.seed")
+    bounds = value["bounds"]
+    if not isinstance(bounds, Mapping) or not bounds:
+        raise TailrightInputError("expected a mapping of parameter paths to {low, high}", source=source,
+                                  key=f"{key}.bounds")
+    paths, lows, highs = [], [], []
+    for path, bound in bounds.items():
+        bkey = f"{key}.bounds.{path}"
+        axis = axis_path(str(path), model, source=source, key=bkey)
+        if not axis.numeric:
+            raise TailrightInputError(f"{axis.path!r} cannot be sampled (not a number)", source=source, key=bkey)
+        _claim(axis.path, bkey, seen, source)
+        if not isinstance(bound, Mapping) or set(bound) != {"low", "high"}:
+            raise TailrightInputError(f"expected {{low, high}}, got {bound!r}", source=source, key=bkey)
+        low = axis.parse(bound["low"], source=source, key=f"{bkey}.low")
+        high = axis.parse(bound["high"], source=source, key=f"{bkey}.high")
+        if not high > low:
+            raise TailrightInputError(f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})",
+                                      source=source, key=bkey)
+        paths.append(axis)
+        lows.append(float(low))
+        highs.append(float(high))
+    return Group(tuple(paths), method=method, n=n, seed=seed, lows=tuple(lows), highs=tuple(highs))
+
+
+def chunks(count: int, chunk_size: int) -> Iterator[tuple[int, int, int]]:
+    """``(chunk_index, start, stop)`` covering ``range(count)`` in chunks of ``chunk_size``."""
+    for index in itertools.count():
+        start = index * chunk_size
+        if start >= count:
+            return
+        yield index, start, min(start + chunk_size, count)
+
+
+__all__ = [
+    "AxisPath",
+    "Group",
+    "Point",
+    "Resolver",
+    "SweepSpec",
+    "Values",
+    "axis_path",
+    "chunks",
+    "load_spec",
+    "parse_spec",
+    "unit_sample",
+]

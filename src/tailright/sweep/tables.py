@@ -1,0 +1,335 @@
+"""Sweep tables: Parquet with typed columns and provenance in the schema metadata.
+
+Layout of a table (one row per point, in the spec's point order):
+
+``point_id``, ``point_index``
+    the stable id (hash of the canonical inputs and the model version) and the position.
+swept inputs
+    one column per swept path, units in the name (``tail_length_cm``, ``mu_body``,
+    ``surface``, ``initial_slip_cm_s``, ``end_mass_fraction``).
+outputs
+    the model's row (:attr:`tailright.sweep.models.Model.outputs`), named as in the
+    model's JSON (``righted``, ``righting_time_ms``, ``required_torque_mNm``). An output
+    with the same name as a swept input is left out (the input column holds it).
+``status``, ``error``
+    ``ok``, or ``error`` with the exception's message when evaluating the point raised.
+
+The schema metadata holds pandas' own ``pandas`` key (so ``pd.read_parquet`` restores the
+dtypes) and a ``tailright`` key: one JSON document with the tailright version, the git
+commit, the spec text, the resolved profiles, the solver settings, the library versions
+and the start and end time (:func:`read_metadata`). Plain pyarrow, pandas, polars or duckdb
+read the tables without tailright.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tailright.errors import TailrightInputError
+
+METADATA_KEY = b"tailright"
+"""Schema-metadata key of tailright's provenance document."""
+
+ID_COLUMNS: tuple[tuple[str, str], ...] = (("point_id", "string"), ("point_index", "int64"))
+STATUS_COLUMNS: tuple[tuple[str, str], ...] = (("status", "string"), ("error", "string"))
+
+
+def arrow_type(name: str) -> Any:
+    """The pyarrow type for one of ``bool``, ``float64``, ``int64``, ``string``."""
+    import pyarrow as pa
+
+    return {"bool": pa.bool_(), "float64": pa.float64(), "int64": pa.int64(), "string": pa.string()}[name]
+
+
+def table_schema(columns: Sequence[tuple[str, str]], metadata: Mapping[str, Any] | None = None) -> Any:
+    """A pyarrow schema for ``(name, type)`` columns; with ``metadata``, merged with pandas' key."""
+    import pyarrow as pa
+
+    schema = pa.schema([pa.field(name, arrow_type(kind)) for name, kind in columns])
+    if metadata is None:
+        return schema
+    pandas_schema = pa.Schema.from_pandas(schema.empty_table().to_pandas(), preserve_index=False)
+    merged = dict(pandas_schema.metadata or {})
+    merged[METADATA_KEY] = json.dumps(metadata, sort_keys=True, default=str).encode()
+    return schema.with_metadata(merged)
+
+
+def rows_to_table(rows: Sequence[Mapping[str, Any]], schema: Any) -> Any:
+    """Rows (dicts) as a pyarrow table of ``schema``; missing keys are nulls, non-finite floats nulls."""
+    import pyarrow as pa
+
+    columns = {}
+    for f in schema:
+        values = [_clean(row.get(f.name)) for row in rows]
+        columns[f.name] = pa.array(values, type=f.type)
+    return pa.table(columns, schema=schema)
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def write_atomically(table: Any, path: Path) -> None:
+    """Write a table to ``path`` through a temporary file and a rename: never half-written."""
+    import pyarrow.parquet as pq
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def assemble(parts: Iterable[Path], path: Path, schema: Any) -> tuple[int, int]:
+    """Stream the part files into one table at ``path`` (atomically); returns ``(rows, errors)``.
+
+    Parts are read one at a time, so memory stays flat however many points the sweep has.
+    """
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    rows = errors = 0
+    try:
+        with pq.ParquetWriter(tmp, schema) as writer:
+            for part in parts:
+                table = pq.read_table(part).cast(schema)
+                rows += table.num_rows
+                errors += int(pc.sum(pc.equal(table["status"], "error")).as_py() or 0)
+                writer.write_table(table)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return rows, errors
+
+
+# --------------------------------------------------------------------------------------
+# Provenance
+
+
+def git_commit() -> str | None:
+    """The commit of the tailright checkout (``+dirty`` when it has local changes), or ``None``."""
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--", ":/src"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return f"{commit}+dirty" if dirty else commit or None
+
+
+def library_versions() -> dict[str, str]:
+    """Versions of Python and the libraries that shape the results."""
+    import platform
+    from importlib import metadata
+
+    versions = {"python": platform.python_version()}
+    for name in ("numpy", "scipy", "pandas", "pyarrow", "joblib", "pint", "dask", "distributed"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    return versions
+
+
+def read_metadata(path: str | Path) -> dict[str, Any]:
+    """The ``tailright`` provenance document of a table (plain pyarrow, no tailright needed to do the same)."""
+    import pyarrow.parquet as pq
+
+    source = str(path)
+    if not Path(path).is_file():
+        raise TailrightInputError("no such file", source=source)
+    try:
+        schema = pq.read_schema(path)
+    except Exception as exc:  # pyarrow raises ArrowInvalid and friends
+        raise TailrightInputError(f"not a Parquet file: {exc}", source=source) from None
+    raw = (schema.metadata or {}).get(METADATA_KEY)
+    if raw is None:
+        raise TailrightInputError("no tailright metadata: not a table written by `tailright sweep`", source=source)
+    return json.loads(raw)
+
+
+# --------------------------------------------------------------------------------------
+# Comparing tables
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """``|fresh - reference| <= abs + rel * |reference|``."""
+
+    abs: float = 1e-6
+    rel: float = 1e-6
+
+    def accepts(self, fresh: float, reference: float) -> bool:
+        return abs(fresh - reference) <= self.abs + self.rel * abs(reference)
+
+
+DEFAULT_TOLERANCES: dict[str, Tolerance] = {
+    "_ms": Tolerance(abs=1e-3, rel=1e-6),
+    "_deg": Tolerance(abs=1e-6, rel=1e-6),
+    "_mNm": Tolerance(abs=1e-6, rel=1e-6),
+    "_J": Tolerance(abs=1e-9, rel=1e-6),
+}
+"""Default tolerances by column-name suffix; other float columns use :class:`Tolerance`'s defaults.
+
+Strings, booleans and integers must match exactly.
+"""
+
+
+def tolerance_for(column: str, overrides: Mapping[str, Tolerance] | None = None) -> Tolerance:
+    """The tolerance of ``column``: an override, else its suffix default, else the general default."""
+    if overrides and column in overrides:
+        return overrides[column]
+    for suffix, tol in DEFAULT_TOLERANCES.items():
+        if column.endswith(suffix):
+            return tol
+    return Tolerance()
+
+
+def parse_tolerance(text: str) -> tuple[str, Tolerance]:
+    """``"righting_time_ms=0.5"`` (absolute) or ``"required_torque_mNm=0:1e-3"`` (absolute:relative)."""
+    if "=" not in text:
+        raise TailrightInputError(f"expected COLUMN=ABS or COLUMN=ABS:REL, got {text!r}", source="--tol")
+    column, value = (p.strip() for p in text.split("=", 1))
+    try:
+        parts = [float(v) for v in value.split(":")]
+    except ValueError:
+        raise TailrightInputError(f"expected numbers, got {value!r}", source="--tol", key=column) from None
+    if len(parts) > 2 or any(p < 0 or not math.isfinite(p) for p in parts):
+        raise TailrightInputError(f"expected ABS or ABS:REL, non-negative, got {value!r}", source="--tol", key=column)
+    return column, Tolerance(abs=parts[0], rel=parts[1] if len(parts) == 2 else 0.0)
+
+
+@dataclass
+class Difference:
+    """One differing cell (or a missing/extra row when ``column`` is ``"(row)"``)."""
+
+    point_id: str
+    inputs: dict[str, Any]
+    column: str
+    fresh: Any
+    reference: Any
+
+
+@dataclass
+class Comparison:
+    """The result of comparing a fresh table with its reference."""
+
+    fresh: str
+    reference: str
+    rows: int = 0
+    differences: list[Difference] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)
+    """Table-level mismatches: columns missing or extra, a different model."""
+
+    @property
+    def ok(self) -> bool:
+        return not self.differences and not self.problems
+
+
+_SKIP_COLUMNS = {"point_index"}
+
+
+def compare_tables(
+    fresh: str | Path, reference: str | Path, tolerances: Mapping[str, Tolerance] | None = None
+) -> Comparison:
+    """Compare ``fresh`` with ``reference`` row by row (matched on ``point_id``), column by column."""
+    import pyarrow.parquet as pq
+
+    result = Comparison(str(fresh), str(reference))
+    for p in (fresh, reference):
+        read_metadata(p)  # a clear error if either is not a sweep table
+    fresh_table = pq.read_table(fresh)
+    reference_table = pq.read_table(reference)
+    fresh_cols, ref_cols = set(fresh_table.column_names), set(reference_table.column_names)
+    for name in sorted(ref_cols - fresh_cols):
+        result.problems.append(f"column {name!r} is missing from the fresh table")
+    for name in sorted(fresh_cols - ref_cols):
+        result.problems.append(f"column {name!r} is new (not in the reference)")
+    input_columns = read_metadata(reference).get("input_columns", [])
+    fresh_rows = {r["point_id"]: r for r in fresh_table.to_pylist()}
+    ref_rows = {r["point_id"]: r for r in reference_table.to_pylist()}
+    result.rows = len(ref_rows)
+    for pid, ref in ref_rows.items():
+        inputs = {c: ref.get(c) for c in input_columns}
+        new = fresh_rows.get(pid)
+        if new is None:
+            result.differences.append(Difference(pid, inputs, "(row)", None, "present"))
+            continue
+        for column in reference_table.column_names:
+            if column in _SKIP_COLUMNS or column not in fresh_cols:
+                continue
+            a, b = new.get(column), ref.get(column)
+            if not _same(a, b, tolerance_for(column, tolerances)):
+                result.differences.append(Difference(pid, inputs, column, a, b))
+    for pid, new in fresh_rows.items():
+        if pid not in ref_rows:
+            inputs = {c: new.get(c) for c in input_columns}
+            result.differences.append(Difference(pid, inputs, "(row)", "present", None))
+    return result
+
+
+def _same(a: Any, b: Any, tol: Tolerance) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    if isinstance(a, float) and isinstance(b, float):
+        if math.isnan(a) or math.isnan(b):
+            return math.isnan(a) and math.isnan(b)
+        return tol.accepts(a, b)
+    return bool(a == b)
+
+
+def table_pairs(fresh: Path, reference: Path) -> list[tuple[Path, Path]]:
+    """``(fresh, reference)`` file pairs: two files, or two folders matched by ``*.parquet`` name."""
+    if fresh.is_dir() != reference.is_dir():
+        raise TailrightInputError("give two tables or two folders of tables", source=str(fresh))
+    if not fresh.is_dir():
+        return [(fresh, reference)]
+    references = sorted(reference.glob("*.parquet"))
+    if not references:
+        raise TailrightInputError("no *.parquet tables in this folder", source=str(reference))
+    return [(fresh / r.name, r) for r in references]
+
+
+__all__ = [
+    "DEFAULT_TOLERANCES",
+    "METADATA_KEY",
+    "Comparison",
+    "Difference",
+    "Tolerance",
+    "assemble",
+    "compare_tables",
+    "git_commit",
+    "library_versions",
+    "parse_tolerance",
+    "read_metadata",
+    "rows_to_table",
+    "table_pairs",
+    "table_schema",
+    "tolerance_for",
+    "write_atomically",
+]
