@@ -32,6 +32,8 @@ from tailright import __version__
 COMMAND_MODULES: list[str] = [
     "profiles",
     "simulate",
+    "sweep",
+    "table",
 ]
 """Command modules under ``tailright.cli``, registered in this order."""
 

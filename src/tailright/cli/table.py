@@ -1,0 +1,151 @@
+"""``tailright table info FILE`` and ``tailright table check FRESH REFERENCE``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from tailright.cli.common import JsonOpt, out_console
+
+INFO_EPILOG = """Example:
+
+  tailright table info sweeps/fig6b.parquet
+"""
+
+CHECK_EPILOG = """Examples:
+
+  tailright table check build/tables/fig6b.parquet sweeps/fig6b.parquet
+
+  tailright table check build/tables sweeps --tol righting_time_ms=0.5
+
+Exit status 0 when every table matches, 1 when some row differs.
+Default tolerances (|fresh - ref| <= abs + rel |ref|): *_ms abs 1e-3; *_J abs 1e-9; other
+floats abs 1e-6, rel 1e-6; text, booleans and integers exactly.
+"""
+
+table_app = typer.Typer(
+    name="table",
+    help="Inspect and compare sweep tables (Parquet written by `tailright sweep`).",
+    no_args_is_help=True,
+    rich_markup_mode="rich",
+)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``table`` group to the app."""
+    table_app.command("info", epilog=INFO_EPILOG, help="Print a table's provenance: spec, profiles, versions.")(info)
+    table_app.command(
+        "check", epilog=CHECK_EPILOG, help="Compare fresh tables with reference ones; print the rows that differ."
+    )(check)
+    app.add_typer(table_app)
+
+
+def info(
+    file: Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A table written by tailright sweep.")],
+    as_json: JsonOpt = False,
+) -> None:
+    """Print a table's provenance metadata and columns."""
+    import pyarrow.parquet as pq
+    from rich.table import Table
+
+    from tailright.cli.common import print_json
+    from tailright.sweep.tables import read_metadata
+
+    meta = read_metadata(file)
+    parquet = pq.ParquetFile(file)
+    schema = parquet.schema_arrow
+    if as_json:
+        print_json({"file": str(file), "rows": parquet.metadata.num_rows,
+                    "columns": {f.name: str(f.type) for f in schema}, "metadata": meta})
+        return
+    summary = Table(title=f"{file}", show_header=False, title_justify="left")
+    summary.add_column("key", style="bold")
+    summary.add_column("value")
+    libs = ", ".join(f"{k} {v}" for k, v in meta.get("libraries", {}).items())
+    run = meta.get("run", {})
+    profiles = meta.get("profiles", {})
+    for key, value in (
+        ("rows", f"{parquet.metadata.num_rows:,} ({meta.get('error_count', 0)} error rows)"),
+        ("model", f"{meta.get('model')} ({meta.get('model_version')})"),
+        ("spec", f"{meta.get('spec_file')} (fingerprint {meta.get('spec_fingerprint')})"),
+        ("axes", " x ".join("+".join(g) for g in meta.get("axes", []))),
+        ("robot", f"{profiles.get('robot_ref')} -> {profiles.get('robot', {}).get('name')}"),
+        ("surface", f"{profiles.get('surface_ref')}"),
+        ("options", _compact(meta.get("options", {}))),
+        ("solver", _compact(meta.get("solver_settings", {}))),
+        ("tailright", f"{meta.get('tailright_version')} (git {meta.get('git_commit') or 'unknown'})"),
+        ("libraries", libs),
+        ("ran", f"{run.get('backend')} backend, jobs {run.get('jobs') or 'all'}, chunks of {run.get('chunk_size')}"),
+        ("started", str(meta.get("started_at"))),
+        ("finished", str(meta.get("finished_at"))),
+    ):
+        summary.add_row(key, value)
+    out_console.print(summary)
+    columns = Table(title="Columns", title_justify="left")
+    columns.add_column("name")
+    columns.add_column("type")
+    for f in schema:
+        columns.add_row(f.name, str(f.type))
+    out_console.print(columns)
+    out_console.print("[bold]Spec[/]")
+    out_console.print(meta.get("spec_text", ""), markup=False, highlight=False)
+
+
+def _compact(data: dict[str, Any]) -> str:
+    return ", ".join(f"{k}={v}" for k, v in data.items())
+
+
+def check(
+    fresh: Annotated[Path, typer.Argument(metavar="FRESH", help="Fresh table, or a folder of them.")],
+    reference: Annotated[Path, typer.Argument(metavar="REFERENCE", help="Reference table, or a folder of them.")],
+    tol: Annotated[
+        list[str] | None,
+        typer.Option("--tol", metavar="COLUMN=ABS[:REL]", help="Tolerance for one column (repeatable)."),
+    ] = None,
+    max_rows: Annotated[int, typer.Option("--max-rows", metavar="N", help="Differences to print per table.")] = 20,
+    as_json: JsonOpt = False,
+) -> None:
+    """Compare fresh tables with reference tables (per-column tolerances); exit 1 on a difference."""
+    from rich.table import Table
+
+    from tailright.cli.common import err_console, print_json
+    from tailright.errors import TailrightInputError
+    from tailright.sweep.tables import compare_tables, parse_tolerance, table_pairs
+
+    tolerances = dict(parse_tolerance(t) for t in tol or [])
+    results = []
+    for new, ref in table_pairs(fresh, reference):
+        if not new.exists():
+            raise TailrightInputError(f"no fresh table to compare with {ref}", source=str(new))
+        results.append(compare_tables(new, ref, tolerances))
+    failed = [r for r in results if not r.ok]
+    if as_json:
+        print_json([
+            {"fresh": r.fresh, "reference": r.reference, "rows": r.rows, "ok": r.ok, "problems": r.problems,
+             "differences": [d.__dict__ for d in r.differences]}
+            for r in results
+        ])
+    else:
+        for r in results:
+            if r.ok:
+                out_console.print(f"[green]same[/]  {r.fresh} ({r.rows} rows) matches {r.reference}")
+                continue
+            out_console.print(
+                f"[red]differs[/] {r.fresh} vs {r.reference}: {len(r.differences)} differing cells"
+                + (f"; {'; '.join(r.problems)}" if r.problems else "")
+            )
+            if r.differences:
+                table = Table()
+                for name in ("point_id", "inputs", "column", "fresh", "reference"):
+                    table.add_column(name)
+                for d in r.differences[:max_rows]:
+                    inputs = ", ".join(f"{k}={v}" for k, v in d.inputs.items())
+                    table.add_row(d.point_id, inputs, d.column, repr(d.fresh), repr(d.reference))
+                out_console.print(table)
+                if len(r.differences) > max_rows:
+                    out_console.print(f"... and {len(r.differences) - max_rows} more")
+    if failed:
+        err_console.print(f"[red]{len(failed)} of {len(results)} tables differ[/]")
+        raise typer.Exit(1)
