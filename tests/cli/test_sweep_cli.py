@@ -1,0 +1,175 @@
+"""``tailright sweep`` and ``tailright table`` through the real command, on real files."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "COLUMNS": "200"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    return subprocess.run(
+        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=timeout
+    )
+
+
+def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str) -> None:
+    assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
+    assert "Traceback" not in result.stderr + result.stdout
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error:"), result.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], (fragment, lines[0])
+
+
+def data(path: Path):
+    return pq.read_table(path).replace_schema_metadata(None)
+
+
+BAD_SPECS = [
+    ("model: terrestrail\n", "model", "did you mean 'terrestrial'"),
+    ("model: quasi-static\naxes:\n  tail.length: {from: 5 cm, to: 15, num: 3}\n", "axes.tail.length.to", "unit"),
+    (
+        "model: terrestrial\naxes:\n  zip:\n    surface.mu_body: [0.1, 0.3]\n    surface.mu_tail: [0.1]\n",
+        "axes.zip",
+        "surface.mu_body has 2, surface.mu_tail has 1",
+    ),
+    ("model: quasi-static\naxes:\n  tail.length: [9 cm]\n  tail.length: [8 cm]\n", "tail.length", "duplicate key"),
+    ("model: aerial\nsampling: {method: sobol, n: 0, bounds: {tail.length: {low: 5 cm, high: 9 cm}}}\n",
+     "sampling.n", "positive"),
+    ("model: terrestrial\noptions: {initial_slip: 12.5}\n", "options.initial_slip", "with a unit"),
+]
+
+
+@pytest.mark.parametrize(("text", "key", "fragment"), BAD_SPECS)
+def test_bad_spec_is_one_line_naming_file_and_key(tmp_path: Path, text: str, key: str, fragment: str) -> None:
+    (tmp_path / "bad.yaml").write_text(text)
+    result = run_cli("sweep", "bad.yaml", "--out", "t.parquet", cwd=tmp_path)
+    assert_input_error(result, "bad.yaml", key, fragment)
+    assert not (tmp_path / "t.parquet").exists()
+
+
+def test_max_points_is_refused_with_the_count_before_running(tmp_path: Path) -> None:
+    (tmp_path / "big.yaml").write_text(
+        "model: quasi-static\naxes:\n  tail.length: {from: 5 cm, to: 15 cm, num: 100}\n"
+        "  shell.offset: {from: 0 cm, to: 1 cm, num: 30}\n"
+    )
+    result = run_cli("sweep", "big.yaml", "--out", "t.parquet", "--max-points", "2000", cwd=tmp_path)
+    assert_input_error(result, "big.yaml", "3,000 points", "--max-points 2,000")
+    assert not (tmp_path / "t.parquet").exists() and not (tmp_path / "t.parquet.parts").exists()
+    dry = run_cli("sweep", "big.yaml", "--dry-run", cwd=tmp_path)
+    assert dry.returncode == 0 and "3,000 points of the quasi-static model (100 x 30)" in dry.stdout, dry.stdout
+
+
+def test_no_silent_overwrite_through_the_cli(tmp_path: Path) -> None:
+    spec = tmp_path / "s.yaml"
+    spec.write_text("model: aerial\noptions: {end_mass: 2 g}\naxes:\n  tail.length: [7 cm, 9 cm]\n")
+    first = run_cli("sweep", "s.yaml", "--out", "t.parquet", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    assert "wrote t.parquet: 2 points" in first.stdout
+    before = (tmp_path / "t.parquet").read_bytes()
+    second = run_cli("sweep", "s.yaml", "--out", "t.parquet", cwd=tmp_path)
+    assert_input_error(second, "--out", "t.parquet already exists", "--resume", "--force")
+    assert (tmp_path / "t.parquet").read_bytes() == before
+    forced = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--force", "--json", cwd=tmp_path)
+    assert forced.returncode == 0 and '"computed": 2' in forced.stdout, forced.stdout
+
+
+KILL_SPEC = """
+model: quasi-static
+axes:
+  tail.length: {from: 5 cm, to: 15 cm, num: 40}
+  shell.offset: {from: 0 cm, to: 1 cm, num: 15}
+"""
+
+
+@pytest.mark.slow
+def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path) -> None:
+    (tmp_path / "s.yaml").write_text(KILL_SPEC)  # 600 points, 60 chunks of 10
+    full = run_cli("sweep", "s.yaml", "--out", "full.parquet", "--jobs", "1", "--chunk-size", "10", cwd=tmp_path)
+    assert full.returncode == 0, full.stderr
+
+    env = {**os.environ, "COLUMNS": "200"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tailright", "sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2",
+         "--chunk-size", "10"],
+        cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+    )
+    parts = tmp_path / "t.parquet.parts"
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and len(list(parts.glob("chunk-*.parquet"))) < 3:
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # the loky workers of the killed run
+        except ProcessLookupError:
+            pass
+    saved = len(list(parts.glob("chunk-*.parquet")))
+    assert proc.returncode == -signal.SIGKILL
+    assert not (tmp_path / "t.parquet").exists(), "killed before the table was assembled"
+    assert 3 <= saved < 60, saved
+
+    plain = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "10", cwd=tmp_path)
+    assert_input_error(plain, "an interrupted run", "--resume")
+    resumed = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "10", "--resume",
+                      cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr
+    assert "from checkpoints" in resumed.stdout, resumed.stdout
+    table = data(tmp_path / "t.parquet")
+    assert table.num_rows == 600 and len(set(table.column("point_id").to_pylist())) == 600
+    assert table.equals(data(tmp_path / "full.parquet")), "resumed table differs from the uninterrupted run"
+    assert not parts.exists()
+
+
+def test_table_info_and_check(tmp_path: Path) -> None:
+    spec = tmp_path / "s.yaml"
+    spec.write_text("model: quasi-static\naxes:\n  tail.length: [7 cm, 9 cm, 11 cm]\n")
+    for name in ("a", "b"):
+        assert run_cli("sweep", "s.yaml", "--out", f"{name}.parquet", "--jobs", "1", cwd=tmp_path).returncode == 0
+    info = run_cli("table", "info", "a.parquet", cwd=tmp_path)
+    assert info.returncode == 0, info.stderr
+    for fragment in ("quasi-static (quasi-static-1)", "s.yaml", "required_torque_mNm", "tail.length: [7 cm"):
+        assert fragment in info.stdout, fragment
+    same = run_cli("table", "check", "a.parquet", "b.parquet", cwd=tmp_path)
+    assert same.returncode == 0 and "same" in same.stdout, same.stdout
+
+    table = pq.read_table(tmp_path / "b.parquet")
+    torque = table.column("required_torque_mNm").to_pylist()
+    torque[1] += 0.01
+    changed = table.set_column(table.schema.get_field_index("required_torque_mNm"), "required_torque_mNm",
+                               [torque])
+    pq.write_table(changed.replace_schema_metadata(table.schema.metadata), tmp_path / "b.parquet")
+    differs = run_cli("table", "check", "a.parquet", "b.parquet", cwd=tmp_path)
+    assert differs.returncode == 1, differs.stdout
+    assert "1 differing cells" in differs.stdout and "tail_length_cm=9.0" in differs.stdout, differs.stdout
+    loose = run_cli("table", "check", "a.parquet", "b.parquet", "--tol", "required_torque_mNm=0.1", cwd=tmp_path)
+    assert loose.returncode == 0, loose.stdout
+    not_a_table = run_cli("table", "info", "s.yaml", cwd=tmp_path)
+    assert_input_error(not_a_table, "s.yaml", "not a Parquet file")
+
+
+def test_committed_paper_tables_match_their_specs() -> None:
+    """Every sweeps/*.yaml has its committed table, made from the same spec."""
+    import json
+
+    specs = sorted((ROOT / "sweeps").glob("*.yaml"))
+    assert {p.stem for p in specs} >= {"fig4a", "fig4b", "fig6a", "fig6b", "table2"}
+    from tailright.sweep.spec import load_spec
+
+    for path in specs:
+        table = path.with_suffix(".parquet")
+        meta = json.loads(pq.read_schema(table).metadata[b"tailright"])
+        assert meta["spec_fingerprint"] == load_spec(path).fingerprint(), f"{table.name} is stale: run make tables"
