@@ -1,7 +1,7 @@
 # tailright — the two-command quick start is `make demo` and `make test`.
 #
 # Every target that needs Python creates (or updates) the virtualenv $(VENV) itself,
-# from python3.11 or python3 on PATH, and installs tailright with its dev extras.
+# from python3.11 or python3 on PATH, and installs tailright with its dev, dask and plot extras.
 # The install is redone only when pyproject.toml or setup.py changes (stamp file).
 # Override the venv location with `make test VENV=/tmp/venv-check`.
 
@@ -11,7 +11,7 @@ PY          := $(VENV)/bin/python
 STAMP       := $(VENV)/.tailright-installed
 PIP_FLAGS   ?= --disable-pip-version-check --quiet
 
-.PHONY: demo test lint tables bench clean venv
+.PHONY: demo test lint tables check-tables bench clean venv
 
 venv: $(STAMP)
 
@@ -21,12 +21,13 @@ $(PY):
 
 $(STAMP): pyproject.toml setup.py | $(PY)
 	$(PY) -m pip install $(PIP_FLAGS) --upgrade pip
-	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev]"
+	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot]"
 	@touch $(STAMP)
 
-## demo: the main job (until `tailright sweep` lands, issue 5: show the paper's robot)
+## demo: the main job: the paper's Fig. 6b sweep (terrestrial righting time vs tail length and mu)
 demo: $(STAMP)
-	$(VENV)/bin/tailright profiles show velociroach
+	$(VENV)/bin/tailright sweep sweeps/fig6b.yaml --out build/demo/fig6b.parquet --force
+	@echo "demo table: build/demo/fig6b.parquet (see: $(VENV)/bin/tailright table info build/demo/fig6b.parquet)"
 
 ## test: the whole test suite (slow tests included)
 test: $(STAMP)
@@ -36,9 +37,19 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(PY) -m ruff check src tests
 
-## tables: regenerate the paper's tables (issue 5)
-tables:
-	@echo "make tables: not yet implemented (issue 5: tailright sweep and the paper's sweeps/); nothing to do."
+## tables: regenerate the paper's tables from sweeps/*.yaml into $(TABLES_DIR) (TABLES_DIR=sweeps updates the committed ones)
+TABLES_DIR ?= build/tables
+SWEEP_SPECS := $(wildcard sweeps/*.yaml)
+tables: $(STAMP)
+	@mkdir -p $(TABLES_DIR)
+	@set -e; for spec in $(SWEEP_SPECS); do \
+	  name=$$(basename $$spec .yaml); \
+	  $(VENV)/bin/tailright sweep $$spec --out $(TABLES_DIR)/$$name.parquet --force; \
+	done
+
+## check-tables: compare the regenerated tables in $(TABLES_DIR) with the committed sweeps/*.parquet
+check-tables: $(STAMP)
+	$(VENV)/bin/tailright table check $(TABLES_DIR) sweeps
 
 ## bench: benchmarks (issue 3 / the performance issue)
 bench:
