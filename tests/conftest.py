@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import builtins
+
 import pytest
 
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
@@ -29,3 +31,16 @@ def paper_robot() -> Robot:
 def wood() -> Surface:
     """Wood, Table II: mu_b 0.4, mu_t 0.5."""
     return Surface(name="wood", mu_body=0.4, mu_tail=0.5, source="Casarez & Fearing, Table II")
+
+
+@pytest.fixture
+def no_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make ``import matplotlib`` (and its submodules) raise ImportError, as without the ``plot`` extra."""
+    real_import = builtins.__import__
+
+    def fake_import(name: str, *args, **kwargs):
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            raise ImportError(f"No module named {name!r}")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", fake_import)

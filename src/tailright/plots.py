@@ -1,0 +1,407 @@
+"""Figures: the paper's Fig. 4, 5 and 6 layouts and a heatmap, from tables and trajectories.
+
+Every function takes data (a pandas DataFrame: a sweep table or a trajectory frame from
+:meth:`tailright.physics.results.Trajectory.to_pandas`) and returns a matplotlib
+``Figure``; :func:`save_figure` writes it as PNG or SVG by the file's suffix. matplotlib is
+an optional dependency (the ``plot`` extra), imported only here and only when a function
+runs, always with the non-interactive Agg backend. Without it every function raises a
+:class:`~tailright.errors.TailrightInputError` that says how to install it.
+
+Physics stays out: the functions only read columns. Column names carry their units
+(``tail_length_cm``, ``righting_time_ms``); :func:`column_label` turns them into axis labels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from tailright.errors import TailrightInputError
+
+INSTALL_HINT = "plotting needs matplotlib: pip install 'tailright[plot]'"
+FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
+DEFAULT_SIZE: tuple[float, float] = (8.0, 5.0)
+"""Default figure size in inches; at :data:`DEFAULT_DPI` a PNG is 800 x 500 pixels."""
+DEFAULT_DPI = 100
+
+# Known columns: readable name and unit. Anything else: the suffix after the last "_" names the unit.
+_LABELS: dict[str, str] = {
+    "tail_length_cm": "tail length $l_t$ (cm)",
+    "mu_body": r"body friction $\mu_b$",
+    "mu_tail": r"tail friction $\mu_t$",
+    "shell_minor_radius_cm": "shell height radius $r_h$ (cm)",
+    "shell_major_radius_cm": "shell width radius $r_w$ (cm)",
+    "shell_offset_cm": "shell offset $h_c$ (cm)",
+    "required_torque_mNm": "required tail torque (mN·m)",
+    "righting_time_ms": "righting time $t_r$ (ms)",
+    "end_mass_fraction": "tail end mass (fraction of robot mass)",
+    "end_mass_g": "tail end mass (g)",
+    "motor_stall_torque_mNm": "motor stall torque (mN·m)",
+    "initial_slip_cm_s": "initial slip (cm/s)",
+    "contact_end_ms": "contact lost (ms)",
+    "body_normal_peak": "shell normal force peak (× weight)",
+}
+_UNITS: dict[str, str] = {
+    "cm": "cm",
+    "ms": "ms",
+    "mNm": "mN·m",
+    "deg": "°",
+    "gcm2": "g·cm²",
+    "g": "g",
+    "J": "J",
+    "W": "W",
+    "N": "N",
+    "s": "s",
+}
+
+
+def require_matplotlib() -> Any:
+    """Import matplotlib with the Agg backend, or raise the one-line install hint."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg", force=True)
+        import matplotlib.pyplot  # registers the backend
+    except ImportError:
+        raise TailrightInputError(INSTALL_HINT) from None
+    return matplotlib
+
+
+def column_label(column: str) -> str:
+    """An axis label with its unit for a table column: ``tail_length_cm`` -> ``tail length $l_t$ (cm)``."""
+    if column in _LABELS:
+        return _LABELS[column]
+    if column.endswith("_cm_s"):
+        return column[: -len("_cm_s")].replace("_", " ") + " (cm/s)"
+    stem, _, unit = column.rpartition("_")
+    if stem and unit in _UNITS:
+        return f"{stem.replace('_', ' ')} ({_UNITS[unit]})"
+    return column.replace("_", " ")
+
+
+def save_figure(figure: Any, path: str | Path, *, dpi: int = DEFAULT_DPI) -> Path:
+    """Write ``figure`` to ``path`` (``.png`` or ``.svg``), creating the folder; deterministic bytes."""
+    target = Path(path)
+    suffix = target.suffix.lower()
+    if suffix not in FIGURE_SUFFIXES:
+        raise TailrightInputError(f"expected a .png or .svg file name, got {str(target)!r}", source="--out")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    # No software version or date in the file: the same data give the same bytes.
+    metadata: dict[str, Any] = {"Software": None} if suffix == ".png" else {"Date": None, "Creator": None}
+    extra: dict[str, Any] = {"svg.hashsalt": "tailright"} if suffix == ".svg" else {}
+    import matplotlib
+
+    with matplotlib.rc_context(extra):
+        figure.savefig(target, dpi=dpi, metadata=metadata)
+    import matplotlib.pyplot as plt
+
+    plt.close(figure)
+    return target
+
+
+def _new_figure(size: tuple[float, float] | None, nrows: int = 1, **kwargs: Any) -> tuple[Any, Any]:
+    require_matplotlib()
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(nrows, 1, figsize=size or DEFAULT_SIZE, layout="constrained", **kwargs)
+    return figure, axes
+
+
+def _require_columns(table: Any, columns: Sequence[str], what: str) -> None:
+    missing = [c for c in columns if c not in table.columns]
+    if missing:
+        raise TailrightInputError(
+            f"{what} needs the column(s) {', '.join(missing)}; the table has {', '.join(map(str, table.columns))}",
+            source="table",
+        )
+
+
+def _ok_rows(table: Any) -> Any:
+    return table[table["status"] == "ok"] if "status" in table.columns else table
+
+
+def _line_plot(
+    table: Any,
+    *,
+    x: str,
+    y: str,
+    group: str,
+    group_label: Any,
+    title: str,
+    size: tuple[float, float] | None,
+    ok_column: str | None = None,
+    legend_title: str | None = None,
+) -> tuple[Any, Any]:
+    """One line per value of ``group``; points where ``ok_column`` is false drawn hollow (and excluded)."""
+    _require_columns(table, [x, y, group], title)
+    figure, ax = _new_figure(size)
+    rows = _ok_rows(table)
+    hollow_drawn = False
+    for value, part in rows.groupby(group, sort=True):
+        part = part.sort_values(x)
+        good = part if ok_column is None else part[part[ok_column].astype(bool)]
+        (line,) = ax.plot(good[x], good[y], marker="o", linewidth=2, label=group_label(value))
+        if ok_column is not None:
+            bad = part[~part[ok_column].astype(bool)]
+            if len(bad):
+                ax.plot(bad[x], bad[y], linestyle="none", marker="o", markerfacecolor="white",
+                        markeredgecolor=line.get_color(), markersize=8)
+                hollow_drawn = True
+    if hollow_drawn and ok_column is not None:  # one legend entry for the hollow points, after the lines
+        ax.plot([], [], linestyle="none", marker="o", markerfacecolor="white", markeredgecolor="0.3", markersize=8,
+                label=f"not {ok_column.replace('_', ' ')} (excluded)")
+    ax.set_xlabel(column_label(x))
+    ax.set_ylabel(column_label(y))
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    return figure, ax
+
+
+def fig4a_figure(
+    table: Any,
+    *,
+    stall_torque_mNm: float | None = None,
+    motor_label: str = "motor stall torque",
+    size: tuple[float, float] | None = None,
+) -> Any:
+    """Fig. 4a: quasi-static required torque vs tail length, one line per mu, the motor's stall torque as a line."""
+    figure, ax = _line_plot(
+        table,
+        x="tail_length_cm",
+        y="required_torque_mNm",
+        group="mu_tail" if "mu_tail" in table.columns else "mu_body",
+        group_label=lambda mu: rf"$\mu$ = {mu:g}",
+        title="Fig. 4a: torque for quasi-static righting vs tail length",
+        size=size,
+        ok_column="feasible" if "feasible" in table.columns else None,
+    )
+    if stall_torque_mNm is not None:
+        ax.axhline(stall_torque_mNm, color="black", linestyle="--", linewidth=1.5,
+                   label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m")
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="best")
+    return figure
+
+
+def fig4b_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
+    """Fig. 4b: quasi-static required torque vs shell height radius r_h, one line per shell offset h_c."""
+    figure, ax = _line_plot(
+        table,
+        x="shell_minor_radius_cm",
+        y="required_torque_mNm",
+        group="shell_offset_cm",
+        group_label=lambda h: f"$h_c$ = {h:g} cm",
+        title="Fig. 4b: torque for quasi-static righting vs shell shape",
+        size=size,
+        ok_column="feasible" if "feasible" in table.columns else None,
+    )
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="best")
+    return figure
+
+
+def fig6a_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
+    """Fig. 6a: aerial righting time vs tail length, one line per tail end mass."""
+    masses = {}
+    if "end_mass_g" in table.columns:
+        masses = dict(zip(table["end_mass_fraction"], table["end_mass_g"], strict=False))
+
+    def label(fraction: float) -> str:
+        grams = masses.get(fraction)
+        return f"end mass {fraction:.1%}" + (f" ({grams:.1f} g)" if grams is not None else "")
+
+    figure, ax = _line_plot(
+        table,
+        x="tail_length_cm",
+        y="righting_time_ms",
+        group="end_mass_fraction",
+        group_label=label,
+        title="Fig. 6a: aerial righting (inertial tail) vs tail length",
+        size=size,
+        ok_column="righted" if "righted" in table.columns else None,
+    )
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="best")
+    return figure
+
+
+def fig6b_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
+    """Fig. 6b: terrestrial righting time vs tail length, one line per mu; maneuvers that fail are marked."""
+    x, y, group = "tail_length_cm", "righting_time_ms", "mu_body"
+    _require_columns(table, [x, y, group], "Fig. 6b")
+    figure, ax = _line_plot(
+        table,
+        x=x,
+        y=y,
+        group=group,
+        group_label=lambda mu: rf"$\mu$ = {mu:g}",
+        title="Fig. 6b: terrestrial righting vs tail length",
+        size=size,
+    )
+    rows = _ok_rows(table)
+    failed = rows[rows[y].isna()] if "righted" not in rows.columns else rows[~rows["righted"].astype(bool)]
+    ax.set_ylim(bottom=0)
+    if len(failed):
+        reasons = sorted({str(r) for r in failed.get("reason", [])} - {"None", "nan"})
+        ax.plot(failed[x], [0.03 * ax.get_ylim()[1]] * len(failed), linestyle="none", marker="x",
+                color="crimson", markersize=10,
+                label="not righted" + (f" ({', '.join(reasons)})" if reasons else ""))
+    ax.legend(loc="best")
+    return figure
+
+
+def heatmap_figure(
+    table: Any,
+    *,
+    x: str,
+    y: str,
+    z: str,
+    title: str | None = None,
+    size: tuple[float, float] | None = None,
+    annotate: bool | None = None,
+) -> Any:
+    """A heatmap of ``z`` over the two swept axes ``x`` and ``y`` (one cell per point; blank where missing)."""
+    _require_columns(table, [x, y, z], "heatmap")
+    rows = _ok_rows(table)
+    try:
+        grid = rows.pivot_table(index=y, columns=x, values=z, aggfunc="mean", dropna=False)
+    except (TypeError, ValueError) as exc:
+        raise TailrightInputError(f"cannot grid {z!r} over {x!r} and {y!r}: {exc}", source="table") from None
+    if grid.empty:
+        raise TailrightInputError(f"no numeric values of {z!r} to plot", source="table")
+    import numpy as np
+
+    figure, ax = _new_figure(size)
+    values = grid.to_numpy(dtype=float)
+    image = ax.imshow(np.ma.masked_invalid(values), origin="lower", aspect="auto", cmap="viridis")
+    ax.set_xticks(range(len(grid.columns)), [f"{v:g}" if isinstance(v, float) else str(v) for v in grid.columns])
+    ax.set_yticks(range(len(grid.index)), [f"{v:g}" if isinstance(v, float) else str(v) for v in grid.index])
+    ax.set_xlabel(column_label(x))
+    ax.set_ylabel(column_label(y))
+    ax.set_title(title or f"{column_label(z)} over {column_label(x)} and {column_label(y)}")
+    figure.colorbar(image, ax=ax, label=column_label(z))
+    if annotate is None:
+        annotate = values.size <= 150
+    if annotate:
+        finite = values[np.isfinite(values)]
+        middle = float(finite.min() + finite.max()) / 2 if finite.size else 0.0
+        for (i, j), value in np.ndenumerate(values):
+            text = "—" if not math.isfinite(value) else f"{value:.3g}"
+            color = "black" if math.isfinite(value) and value > middle else "white"
+            ax.text(j, i, text, ha="center", va="center", fontsize=8, color=color if math.isfinite(value) else "gray")
+    return figure
+
+
+# ----------------------------------------------------------------------------- Fig. 5 (a trajectory)
+
+_FORCE_SERIES: tuple[tuple[str, str, str, str], ...] = (
+    ("body_force_E1_N", r"shell $F_b\cdot E_1$", "tab:blue", "--"),
+    ("body_force_E2_N", r"shell $F_b\cdot E_2$", "tab:blue", "-"),
+    ("tail_force_E1_N", r"tail $F_t\cdot E_1$", "tab:orange", "--"),
+    ("tail_force_E2_N", r"tail $F_t\cdot E_2$", "tab:orange", "-"),
+)
+
+
+def mode_intervals(times: Sequence[float], labels: Sequence[str]) -> list[tuple[float, float, str]]:
+    """Consecutive runs of equal labels as ``(start, end, label)``; each run ends where the next begins."""
+    runs: list[tuple[float, float, str]] = []
+    if len(times) == 0:
+        return runs
+    start = 0
+    for k in range(1, len(labels) + 1):
+        if k == len(labels) or labels[k] != labels[start]:
+            end = times[k] if k < len(labels) else times[-1]
+            runs.append((float(times[start]), float(end), str(labels[start])))
+            start = k
+    return runs
+
+
+def trajectory_figure(
+    frame: Any,
+    *,
+    weight: float,
+    title: str | None = None,
+    size: tuple[float, float] | None = None,
+) -> Any:
+    """Fig. 5 layout: contact modes, body and tail angle, contact forces / weight and motor torque vs time.
+
+    ``frame`` is :meth:`Trajectory.to_pandas` output (``t_ms``, ``body_angle_deg``, ...,
+    ``mode``, ``phase``); ``weight`` is the robot's m g in newtons. The interval without
+    ground contact (``phase == "flight"``) is shaded in every panel.
+    """
+    needed = ["t_ms", "body_angle_deg", "tail_angle_deg", "motor_torque_mNm", "mode", "phase"]
+    _require_columns(frame, needed + [c for c, *_ in _FORCE_SERIES], "the Fig. 5 plot")
+    if not weight > 0:
+        raise TailrightInputError(f"expected a positive robot weight, got {weight}", source="weight")
+    require_matplotlib()
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(
+        4, 1, figsize=size or (8.0, 8.0), sharex=True, layout="constrained",
+        gridspec_kw={"height_ratios": [0.55, 2, 2, 1.5]},
+    )
+    band_ax, angle_ax, force_ax, torque_ax = axes
+    t = frame["t_ms"].to_numpy(dtype=float)
+    modes = [str(m) for m in frame["mode"]]
+    phases = [str(p) for p in frame["phase"]]
+
+    # contact modes as bands
+    colors = plt.get_cmap("Pastel1").colors
+    palette: dict[str, Any] = {}
+    for start, end, label in mode_intervals(t, modes):
+        color = palette.setdefault(label, colors[len(palette) % len(colors)])
+        band_ax.axvspan(start, end, color=color, ec="gray", lw=0.5)
+        band_ax.text((start + end) / 2, 0.5, label, ha="center", va="center", fontsize=8, clip_on=True)
+    band_ax.set_yticks([])
+    band_ax.set_ylim(0, 1)
+    band_ax.set_ylabel("mode", rotation=0, ha="right", va="center")
+    band_ax.set_title(title or "Righting maneuver (Fig. 5 layout)")
+
+    flights = [(s, e) for s, e, p in mode_intervals(t, phases) if p == "flight"]
+    for ax in (angle_ax, force_ax, torque_ax):
+        for start, end in flights:
+            ax.axvspan(start, end, color="0.85", zorder=0)
+        ax.grid(True, alpha=0.3)
+
+    angle_ax.plot(t, frame["body_angle_deg"], label=r"body $\theta_b$", color="tab:green", linewidth=2)
+    angle_ax.plot(t, frame["tail_angle_deg"], label=r"tail $\theta_t$", color="tab:purple", linewidth=2)
+    angle_ax.set_ylabel("angle (°)")
+    angle_ax.set_yticks(range(-90, 181, 45))
+    angle_ax.legend(loc="upper left", fontsize=9)
+
+    for column, label, color, style in _FORCE_SERIES:
+        force_ax.plot(t, frame[column].to_numpy(dtype=float) / weight, label=label, color=color, linestyle=style,
+                      linewidth=1.8)
+    force_ax.axhline(0, color="black", linewidth=0.8)
+    force_ax.set_ylabel("contact force (× weight)")
+    force_ax.legend(loc="upper right", fontsize=9, ncols=2)
+
+    torque_ax.plot(t, frame["motor_torque_mNm"], color="tab:red", linewidth=2, label=r"motor torque $\tau$")
+    torque_ax.set_ylabel("motor torque (mN·m)")
+    torque_ax.set_xlabel("time (ms)")
+    if flights:
+        start, end = flights[0]
+        torque_ax.text((start + end) / 2, 0.5, "no ground contact", transform=torque_ax.get_xaxis_transform(),
+                       ha="center", va="center", fontsize=9, color="0.35")
+    torque_ax.set_xlim(t[0], t[-1])
+    return figure
+
+
+__all__ = [
+    "DEFAULT_DPI",
+    "DEFAULT_SIZE",
+    "FIGURE_SUFFIXES",
+    "INSTALL_HINT",
+    "column_label",
+    "fig4a_figure",
+    "fig4b_figure",
+    "fig6a_figure",
+    "fig6b_figure",
+    "heatmap_figure",
+    "mode_intervals",
+    "require_matplotlib",
+    "save_figure",
+    "trajectory_figure",
+]

@@ -1,0 +1,128 @@
+"""Plot and animation functions on the committed paper tables and a real maneuver."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from PIL import Image
+
+from tailright import plots
+from tailright.animation import RobotOutline, animate, frame_indices, shell_contact_point, shell_outline
+from tailright.errors import TailrightInputError
+from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.profiles.schema import Robot, Surface
+
+SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"
+
+
+@pytest.fixture(scope="module")
+def wood_frame(paper_robot: Robot) -> pd.DataFrame:
+    result = simulate_righting(paper_robot, Surface("wood", 0.4, 0.5), SimulationOptions(trajectory=True))
+    assert result.trajectory is not None
+    return result.trajectory.to_pandas()
+
+
+def _table(name: str) -> pd.DataFrame:
+    return pd.read_parquet(SWEEPS / f"{name}.parquet")
+
+
+@pytest.mark.parametrize(
+    ("make", "table"),
+    [
+        (lambda t: plots.fig4a_figure(t, stall_torque_mNm=29.5), "fig4a"),
+        (plots.fig4b_figure, "fig4b"),
+        (plots.fig6a_figure, "fig6a"),
+        (plots.fig6b_figure, "fig6b"),
+        (lambda t: plots.heatmap_figure(t, x="tail_length_cm", y="mu_body", z="righting_time_ms"), "fig6b"),
+    ],
+)
+def test_table_figures_write_pngs_of_the_requested_size(tmp_path: Path, make, table: str) -> None:
+    out = plots.save_figure(make(_table(table)), tmp_path / f"{table}.png", dpi=100)
+    assert out.stat().st_size > 10_000
+    with Image.open(out) as image:
+        assert image.size == (800, 500), "8 x 5 in at 100 dpi"
+
+
+def test_fig4a_draws_one_line_per_mu_and_the_stall_torque(tmp_path: Path) -> None:
+    figure = plots.fig4a_figure(_table("fig4a"), stall_torque_mNm=29.5, motor_label="paper motor")
+    ax = figure.axes[0]
+    labels = [line.get_label() for line in ax.get_lines() if not line.get_label().startswith("_")]
+    assert [lb for lb in labels if lb.startswith("$\\mu$")] == ["$\\mu$ = 0", "$\\mu$ = 0.5", "$\\mu$ = 1"]
+    assert "paper motor: 29.5 mN·m" in labels
+    assert ax.get_xlabel() == "tail length $l_t$ (cm)" and ax.get_ylabel() == "required tail torque (mN·m)"
+
+
+def test_trajectory_figure_shades_the_flight_and_bands_the_modes(tmp_path: Path, wood_frame, paper_robot) -> None:
+    figure = plots.trajectory_figure(wood_frame, weight=paper_robot.weight)
+    band, _angles, forces, torque = figure.axes
+    texts = [t.get_text() for t in band.texts]
+    assert texts == ["shell slip+ / tail slip-", "flight (constant rates)"]
+    peak = max(line.get_ydata().max() for line in forces.get_lines() if "E_2" in line.get_label())
+    assert 1.09 < peak < 1.15, "Fig. 5: shell normal force peaks at 112 % of the weight"
+    assert torque.get_xlabel() == "time (ms)" and forces.get_ylabel() == "contact force (× weight)"
+    out = plots.save_figure(figure, tmp_path / "fig5.svg")
+    assert out.read_text().startswith("<?xml") and "<dc:date>" not in out.read_text()
+
+
+def test_svg_and_png_are_deterministic(tmp_path: Path) -> None:
+    for suffix in (".png", ".svg"):
+        a = plots.save_figure(plots.fig6a_figure(_table("fig6a")), tmp_path / f"a{suffix}").read_bytes()
+        b = plots.save_figure(plots.fig6a_figure(_table("fig6a")), tmp_path / f"b{suffix}").read_bytes()
+        assert a == b, suffix
+
+
+def test_column_labels_carry_units() -> None:
+    assert plots.column_label("righting_time_ms") == "righting time $t_r$ (ms)"
+    assert plots.column_label("peak_angle_deg") == "peak angle (°)"
+    assert plots.column_label("initial_slip_cm_s") == "initial slip (cm/s)"
+    assert plots.column_label("motor_work_J") == "motor work (J)"
+
+
+def test_bad_inputs_are_one_line_errors(tmp_path: Path) -> None:
+    with pytest.raises(TailrightInputError, match=r"\.png or \.svg"):
+        plots.save_figure(plots.fig6a_figure(_table("fig6a")), tmp_path / "x.jpg")
+    with pytest.raises(TailrightInputError, match="needs the column"):
+        plots.fig4b_figure(_table("fig6a"))
+
+
+def test_missing_matplotlib_gives_the_install_hint(no_matplotlib: None) -> None:
+    with pytest.raises(TailrightInputError) as info:
+        plots.fig6a_figure(_table("fig6a"))
+    assert str(info.value) == "plotting needs matplotlib: pip install 'tailright[plot]'"
+
+
+def test_frame_indices_one_per_sampled_time() -> None:
+    times = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.2]
+    assert frame_indices(times, 1.0) == [0, 2, 4, 6, 7]
+    assert frame_indices(times, 0.1) == list(range(8)), "never the same row twice"
+    with pytest.raises(TailrightInputError):
+        frame_indices(times, 0.0)
+
+
+def test_shell_geometry_follows_the_conventions(paper_robot: Robot) -> None:
+    outline = RobotOutline.from_robot(paper_robot)
+    # inverted at rest: C.o.M. r_h above the ground, shell below it, lowest point on the ground under the C.o.M.
+    x, y = shell_contact_point(outline, 0.0, 3.5, 0.0)
+    assert abs(x) < 1e-9 and abs(y) < 1e-9
+    points = shell_outline(outline, 0.0, 3.5, 0.0)
+    assert points[:, 1].max() == pytest.approx(3.5) and abs(points[:, 0]).max() == pytest.approx(5.5)
+
+
+def test_animation_has_one_frame_per_sampled_time(tmp_path: Path, wood_frame, paper_robot) -> None:
+    out = tmp_path / "wood.gif"
+    count = animate(wood_frame, RobotOutline.from_robot(paper_robot), out, fps=10, frame_step_ms=20.0, dpi=40)
+    expected = frame_indices(wood_frame["t_ms"].to_numpy(), 20.0)
+    assert count == len(expected) == 13, "0, 20, ..., 220 ms and the last sample (234.8 ms)"
+    with Image.open(out) as gif:
+        assert gif.n_frames == count
+        assert gif.size == (256, 192), "6.4 x 4.8 in at 40 dpi"
+
+
+def test_mp4_without_ffmpeg_says_so(tmp_path: Path, wood_frame, paper_robot, monkeypatch) -> None:
+    from matplotlib import animation as mpl_animation
+
+    monkeypatch.setattr(mpl_animation.writers, "is_available", lambda name: False)
+    with pytest.raises(TailrightInputError, match="ffmpeg"):
+        animate(wood_frame, RobotOutline.from_robot(paper_robot), tmp_path / "a.mp4")
