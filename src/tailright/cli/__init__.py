@@ -34,6 +34,9 @@ COMMAND_MODULES: list[str] = [
     "simulate",
     "sweep",
     "table",
+    "plot",
+    "animate",
+    "reproduce",
 ]
 """Command modules under ``tailright.cli``, registered in this order."""
 

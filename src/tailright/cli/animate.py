@@ -1,0 +1,67 @@
+"""``tailright animate``: the maneuver in the roll plane as a GIF (or MP4 with ffmpeg)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from tailright.cli._maneuver import Flight, FlightOpt, InitialSlipOpt, TrajectoryOpt
+from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt
+
+EPILOG = """Examples:
+
+  tailright animate --surface wood --out wood.gif
+
+  tailright animate --trajectory traj.parquet --set tail.length=12cm --out traj.gif --fps 25 --frame-step 2ms
+
+  tailright animate -s high-pile-carpet --initial-slip 12.5cm/s --out carpet.mp4      (needs ffmpeg)
+"""
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``animate`` to the app."""
+    app.command(
+        "animate",
+        epilog=EPILOG,
+        help="Animate a righting maneuver in the roll plane: ground, shell, body, tail, contact forces, clock, mode.",
+    )(animate)
+
+
+def animate(
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="FILE.gif|FILE.mp4", help="Animation to write.")],
+    trajectory: TrajectoryOpt = None,
+    robot: RobotOpt = "velociroach",
+    surface: SurfaceOpt = "wood",
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    flight: FlightOpt = Flight.paper,
+    initial_slip: InitialSlipOpt = "0 m/s",
+    fps: Annotated[float, typer.Option("--fps", metavar="N", help="Playback frames per second.")] = 20.0,
+    frame_step: Annotated[
+        str, typer.Option("--frame-step", metavar="TIME", help="Maneuver time between frames (one frame each).")
+    ] = "5 ms",
+    dpi: Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch (6.4 x 4.8 in).")] = 80,
+) -> None:
+    """Animate a righting maneuver."""
+    from tailright.animation import ANIMATION_SUFFIXES, RobotOutline
+    from tailright.animation import animate as write_animation
+    from tailright.cli._maneuver import maneuver_frame
+    from tailright.cli.common import err_console
+    from tailright.errors import TailrightInputError
+    from tailright.plots import require_matplotlib
+    from tailright.units import parse_quantity
+
+    if out.suffix.lower() not in ANIMATION_SUFFIXES:
+        raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(out)!r}", source="--out")
+    require_matplotlib()
+    step = parse_quantity(frame_step, "time", source="--frame-step")
+    if not step > 0:
+        raise TailrightInputError("expected a positive time", source="--frame-step")
+    frame, robot_profile, _surface, title = maneuver_frame(
+        trajectory, robot, surface, sets, profiles, flight, initial_slip
+    )
+    count = write_animation(frame, RobotOutline.from_robot(robot_profile), out, fps=fps, frame_step_ms=step * 1e3,
+                            title=title, dpi=dpi)
+    err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")

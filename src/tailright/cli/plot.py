@@ -1,0 +1,167 @@
+"""``tailright plot``: the paper's figures from a maneuver or a sweep table (PNG or SVG)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from tailright.cli._maneuver import Flight, FlightOpt, InitialSlipOpt, TrajectoryOpt
+from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt
+
+EPILOG = """Examples:
+
+  tailright plot trajectory --surface wood --out fig5.png
+
+  tailright plot trajectory --trajectory traj.parquet --out fig5.svg
+
+  tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png
+
+  tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms --out map.png
+"""
+
+OutOpt = Annotated[Path, typer.Option("--out", "-o", metavar="FILE.png|FILE.svg", help="Image to write (by suffix).")]
+TableArg = Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A sweep table (tailright sweep).")]
+SizeOpt = Annotated[str, typer.Option("--size", metavar="WxH", help="Figure size in inches.")]
+DpiOpt = Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch (PNG).")]
+
+app = typer.Typer(
+    name="plot",
+    help="Plot the paper's figures: a maneuver (Fig. 5) or a sweep table (Fig. 4a/4b, 6a/6b, any heatmap).",
+    epilog=EPILOG,
+    no_args_is_help=True,
+    rich_markup_mode="rich",
+)
+
+
+def register(main_app: typer.Typer) -> None:
+    """Add the ``plot`` group to the app."""
+    main_app.add_typer(app, name="plot")
+
+
+def _table(path: Path) -> Any:
+    import pandas as pd
+
+    from tailright.errors import TailrightInputError
+
+    if not path.is_file():
+        raise TailrightInputError("no such file", source=str(path))
+    try:
+        return pd.read_parquet(path)
+    except Exception as exc:  # pyarrow's errors
+        raise TailrightInputError(f"not a Parquet file: {exc}", source=str(path)) from None
+
+
+def _save(figure: Any, out: Path, dpi: int) -> None:
+    from tailright.cli.common import err_console
+    from tailright.plots import save_figure
+
+    save_figure(figure, out, dpi=dpi)
+    err_console.print(f"figure written to [bold]{out}[/]")
+
+
+def _check_out(out: Path) -> None:
+    from tailright.errors import TailrightInputError
+    from tailright.plots import FIGURE_SUFFIXES, require_matplotlib
+
+    if out.suffix.lower() not in FIGURE_SUFFIXES:
+        raise TailrightInputError(f"expected a .png or .svg file name, got {str(out)!r}", source="--out")
+    require_matplotlib()
+
+
+@app.command("trajectory", epilog=EPILOG)
+def trajectory_cmd(
+    out: OutOpt,
+    trajectory: TrajectoryOpt = None,
+    robot: RobotOpt = "velociroach",
+    surface: SurfaceOpt = "wood",
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    flight: FlightOpt = Flight.paper,
+    initial_slip: InitialSlipOpt = "0 m/s",
+    size: SizeOpt = "8x8",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Fig. 5 layout: contact modes, body and tail angle, contact forces (x weight), motor torque vs time."""
+    from tailright.cli._maneuver import maneuver_frame, parse_size
+    from tailright.plots import trajectory_figure
+
+    _check_out(out)
+    figsize = parse_size(size)
+    frame, robot_profile, _surface, title = maneuver_frame(
+        trajectory, robot, surface, sets, profiles, flight, initial_slip
+    )
+    _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize), out, dpi)
+
+
+@app.command("fig4a", epilog=EPILOG)
+def fig4a_cmd(
+    table: TableArg,
+    out: OutOpt,
+    motor: Annotated[
+        str | None,
+        typer.Option("--motor", metavar="NAME|PATH", help="Motor whose stall torque is drawn [default: the robot's]."),
+    ] = None,
+    robot: RobotOpt = "velociroach",
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Fig. 4a: quasi-static required torque vs tail length, one line per mu, the motor's stall torque as a line."""
+    from tailright.cli._maneuver import parse_size
+    from tailright.cli.common import resolve_inputs
+    from tailright.plots import fig4a_figure
+    from tailright.profiles.load import load_motor
+
+    _check_out(out)
+    figsize = parse_size(size)
+    data = _table(table)
+    if motor is not None:
+        chosen = load_motor(motor, list(profiles) if profiles else None)
+    else:
+        chosen = resolve_inputs(robot, "wood", sets, profiles)[0].motor
+    figure = fig4a_figure(data, stall_torque_mNm=chosen.stall_torque * 1e3, motor_label=f"{chosen.name} stall torque",
+                          size=figsize)
+    _save(figure, out, dpi)
+
+
+def _simple(name: str, doc: str, make: str) -> None:
+    def command(table: TableArg, out: OutOpt, size: SizeOpt = "8x5", dpi: DpiOpt = 100) -> None:
+        from tailright import plots
+        from tailright.cli._maneuver import parse_size
+
+        _check_out(out)
+        figsize = parse_size(size)
+        _save(getattr(plots, make)(_table(table), size=figsize), out, dpi)
+
+    command.__doc__ = doc
+    app.command(name, epilog=EPILOG)(command)
+
+
+_simple("fig4b", "Fig. 4b: quasi-static required torque vs shell height radius r_h, one line per offset h_c.",
+        "fig4b_figure")
+_simple("fig6a", "Fig. 6a: aerial righting time vs tail length, one line per tail end mass.", "fig6a_figure")
+_simple("fig6b", "Fig. 6b: terrestrial righting time vs tail length, one line per mu (failed maneuvers marked).",
+        "fig6b_figure")
+
+
+@app.command("heatmap", epilog=EPILOG)
+def heatmap_cmd(
+    table: TableArg,
+    out: OutOpt,
+    x: Annotated[str, typer.Option("--x", metavar="COLUMN", help="Column along the horizontal axis.")],
+    y: Annotated[str, typer.Option("--y", metavar="COLUMN", help="Column along the vertical axis.")],
+    z: Annotated[str, typer.Option("--z", metavar="COLUMN", help="Column shown as colour.")],
+    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """A heatmap of any output over two swept columns of a table."""
+    from tailright.cli._maneuver import parse_size
+    from tailright.plots import heatmap_figure
+
+    _check_out(out)
+    figsize = parse_size(size)
+    _save(heatmap_figure(_table(table), x=x, y=y, z=z, title=title, size=figsize), out, dpi)
