@@ -38,7 +38,9 @@ lint: $(STAMP)
 	$(PY) -m ruff check src tests
 
 ## tables: regenerate the paper's tables from sweeps/*.yaml into $(TABLES_DIR) (TABLES_DIR=sweeps updates the committed ones)
+##         and, from those tables, the reproduction report $(REPORT_DIR)/README.md + PNGs (fails on an unexpected `fail` row)
 TABLES_DIR ?= build/tables
+REPORT_DIR ?= report
 SWEEP_SPECS := $(wildcard sweeps/*.yaml)
 tables: $(STAMP)
 	@mkdir -p $(TABLES_DIR)
@@ -46,6 +48,7 @@ tables: $(STAMP)
 	  name=$$(basename $$spec .yaml); \
 	  $(VENV)/bin/tailright sweep $$spec --out $(TABLES_DIR)/$$name.parquet --force; \
 	done
+	$(VENV)/bin/tailright reproduce --out $(REPORT_DIR) --tables $(TABLES_DIR)
 
 ## check-tables: compare the regenerated tables in $(TABLES_DIR) with the committed sweeps/*.parquet
 check-tables: $(STAMP)
