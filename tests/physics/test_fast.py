@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 
 import numpy as np
 import pytest
@@ -101,7 +102,11 @@ def test_compiled_mode_equations_equal_the_reference(case, mode_index, state, ed
         assert out[8] == ref.torque
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=int(os.environ.get("TAILRIGHT_FUZZ_EXAMPLES", "40")),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(case=robots_and_surfaces(), flight=st.sampled_from(["paper", "ballistic"]))
 def test_fast_path_invariants_and_verdicts_on_random_robots(case, flight) -> None:
     robot, ground = case
@@ -114,3 +119,26 @@ def test_fast_path_invariants_and_verdicts_on_random_robots(case, flight) -> Non
     assert a.reason == b.reason
     if a.righted:
         assert abs(a.righting_time - b.righting_time) * 1e3 <= AGREEMENT_MS
+
+
+def test_marginal_slip_reversal_does_not_chatter() -> None:
+    """Regression (found by hypothesis): a slide entered at zero slip must not re-fire its own event at t0."""
+    from tailright.profiles.schema import Body, Motor, Shell, Tail
+
+    robot = Robot(
+        name="random",
+        body=Body(mass=0.09375, inertia=3.905580333693373e-05, width=0.07, height=0.04),
+        shell=Shell(major_radius=0.04296875, minor_radius=0.015106201171875, offset=0.00377655029296875),
+        tail=Tail(
+            mass=0.001953125,
+            inertia=1.70881209837519e-05,
+            length=0.02463608980178833,
+            com_distance=0.012318044900894165,
+        ),
+        motor=Motor(name="m", stall_torque=0.0078125, no_load_speed=30.0, voltage=3.7),
+    )
+    ground = Surface("x", 0.05078125, 1.0)
+    a = simulate_righting(robot, ground, SimulationOptions(max_time=1.0))
+    b = simulate_righting(robot, ground, dataclasses.replace(REFERENCE, max_time=1.0))
+    assert a.reason == b.reason == "tail_touchdown"
+    assert [e.cause for e in a.events] == [e.cause for e in b.events]

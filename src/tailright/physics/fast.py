@@ -217,6 +217,14 @@ def solve_mode(prm: np.ndarray, bm: int, tm: int, z: np.ndarray, edge: bool, out
 
     ``out`` = (x'', y'', theta_b'', theta_t'', F_b.E1, F_b.E2, F_t.E1, F_t.E2, tau).
     """
+    return solve_mode_ws(prm, bm, tm, z, edge, out, np.empty((8, 8)), np.empty(8))
+
+
+@njit(cache=True)
+def solve_mode_ws(
+    prm: np.ndarray, bm: int, tm: int, z: np.ndarray, edge: bool, out: np.ndarray, a: np.ndarray, b: np.ndarray
+) -> bool:
+    """:func:`solve_mode` with caller-provided work arrays ``a`` (8 x 8) and ``b`` (8)."""
     tb = z[2]
     tt = z[3]
     wb = z[6]
@@ -231,8 +239,8 @@ def solve_mode(prm: np.ndarray, bm: int, tm: int, z: np.ndarray, edge: bool, out
     st = math.sin(tt)
     tau = motor_torque(prm, wt - wb)
     h, dh, d2h = support(prm, tb, edge)
-    a = np.zeros((8, 8))
-    b = np.zeros(8)
+    a[:, :] = 0.0
+    b[:] = 0.0
     a[0, 0] = m
     a[0, 3] = -mt * lg * st
     a[1, 1] = m
@@ -627,6 +635,8 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
     z_root = np.empty(N_STATE)
     sol_new = np.empty(9)
     sol_mid = np.empty(9)
+    wa = np.empty((8, 8))
+    wb_ = np.empty(8)
 
     while True:
         nb, nt, problem, mask = select_mode(prm, z, edge, opt)
@@ -660,7 +670,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
         if bm == OFF and tm == OFF and not (contact_end == contact_end):
             contact_end = t
             angle_end = z[2]
-        solve_mode(prm, bm, tm, z, edge, sol)
+        solve_mode_ws(prm, bm, tm, z, edge, sol, wa, wb_)
         if bm == STICK and tm == STICK:
             reason = 1
             break
@@ -699,6 +709,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
 
         fired = -1
         t_fire = 0.0
+        h = min(h, 1e-4)  # a new mode starts with a small step (its conditions start at their boundary)
         while True:
             if t >= max_time:
                 break
@@ -710,14 +721,14 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                     for j in range(s):
                         acc += _A[s, j] * k_stages[j, i]
                     zs[i] = z[i] + h * acc
-                solve_mode(prm, bm, tm, zs, edge, sol)
+                solve_mode_ws(prm, bm, tm, zs, edge, sol, wa, wb_)
                 derivative(prm, zs, sol, edge, k_stages[s])
             for i in range(N_STATE):
                 acc = 0.0
                 for j in range(6):
                     acc += _B[j] * k_stages[j, i]
                 z_new[i] = z[i] + h * acc
-            ok = solve_mode(prm, bm, tm, z_new, edge, sol_new)
+            ok = solve_mode_ws(prm, bm, tm, z_new, edge, sol_new, wa, wb_)
             derivative(prm, z_new, sol_new, edge, k_stages[6])
             err = 0.0
             for i in range(N_STATE):
@@ -754,6 +765,25 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                     f_lo = g_old[i]
                     a_hi = 1.0
                     f_hi = gn
+                    if f_lo <= 1e-9:
+                        # The function started on its boundary (the mode was just entered): it may rise
+                        # and come back within the step. Bracket the first crossing after it was
+                        # positive by sampling, so the root at the start is not taken for it.
+                        for k in range(1, 9):
+                            th = k / 8.0
+                            if k < 8:
+                                _dense(z, h, q, th, z_root)
+                                solve_mode_ws(prm, bm, tm, z_root, edge, sol_mid, wa, wb_)
+                                event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp)
+                                fk = g_tmp[i] - shift[i]
+                            else:
+                                fk = gn
+                            if fk <= 0.0:
+                                a_hi = th
+                                f_hi = fk
+                                break
+                            a_lo = th
+                            f_lo = fk
                     side = 0
                     th = 1.0
                     for _ in range(60):
@@ -762,7 +792,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                             break
                         th = (a_lo * f_hi - a_hi * f_lo) / (f_hi - f_lo)
                         _dense(z, h, q, th, z_root)
-                        solve_mode(prm, bm, tm, z_root, edge, sol_mid)
+                        solve_mode_ws(prm, bm, tm, z_root, edge, sol_mid, wa, wb_)
                         event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp)
                         fm = g_tmp[i] - shift[i]
                         if fm > 0.0:
@@ -791,16 +821,16 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                 _dense(z, h, q, earliest, z_root)
                 # statistics inside the step up to the event
                 _dense(z, h, q, 0.5 * earliest, zs)
-                solve_mode(prm, bm, tm, zs, edge, sol_mid)
+                solve_mode_ws(prm, bm, tm, zs, edge, sol_mid, wa, wb_)
                 _update_stats(stats, t + 0.5 * earliest * h, sol_mid, bm, tm, weight, contact_phase)
-                solve_mode(prm, bm, tm, z_root, edge, sol_mid)
+                solve_mode_ws(prm, bm, tm, z_root, edge, sol_mid, wa, wb_)
                 _update_stats(stats, t_fire, sol_mid, bm, tm, weight, contact_phase)
                 for i in range(N_STATE):
                     z[i] = z_root[i]
                 t = t_fire
                 break
             _dense(z, h, q, 0.5, zs)
-            solve_mode(prm, bm, tm, zs, edge, sol_mid)
+            solve_mode_ws(prm, bm, tm, zs, edge, sol_mid, wa, wb_)
             _update_stats(stats, t + 0.5 * h, sol_mid, bm, tm, weight, contact_phase)
             _update_stats(stats, t + h, sol_new, bm, tm, weight, contact_phase)
             t = t + h

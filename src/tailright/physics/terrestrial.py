@@ -229,6 +229,9 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
             rtol=options.effective_rtol,
             atol=options.effective_atol,
             max_step=options.max_step,
+            # a new mode's own conditions start on their boundary: a tiny first step lets them
+            # become clearly positive before any step can bracket a later crossing
+            first_step=min(1e-6, options.max_step),
             events=event_fns,
             dense_output=True,
         )
