@@ -213,11 +213,31 @@ def terrestrial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> R
     """
     from tailright.physics.terrestrial import simulate_righting
 
-    data = simulate_righting(robot, surface, _simulation_options(options)).to_dict()
+    return _terrestrial_row(simulate_righting(robot, surface, _simulation_options(options)))
+
+
+def _terrestrial_row(result: Any) -> Row:
+    data = result.to_dict()
     for key in ("body_slip_directions", "tail_slip_directions"):
         data[key] = ",".join(f"{int(d):+d}" for d in data[key])
     data["events"] = json.dumps(data["events"], separators=(",", ":"))
     return data
+
+
+def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
+    """Many terrestrial points: the same rows as :func:`terrestrial`, with the per-point
+    Python overhead (options objects, imports) paid once per distinct option set."""
+    from tailright.physics.terrestrial import simulate_righting
+
+    cache: dict[tuple[tuple[str, Any], ...], Any] = {}
+    rows: list[Row] = []
+    for robot, surface, options in points:
+        key = tuple(sorted(options.items()))
+        simulation = cache.get(key)
+        if simulation is None:
+            simulation = cache[key] = _simulation_options(options)
+        rows.append(_terrestrial_row(simulate_righting(robot, surface, simulation)))
+    return rows
 
 
 def _terrestrial_settings(options: Mapping[str, Any]) -> dict[str, Any]:
@@ -364,9 +384,10 @@ MODELS: dict[str, Model] = {
             ),
             "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
         },
-        chunk_size=64,
+        chunk_size=250,
         description="terrestrial righting simulation (stick/slip hybrid model, eqs. 1-20)",
         settings=_terrestrial_settings,
+        batch=terrestrial_batch,
     ),
     "quasi-static": Model(
         name="quasi-static",

@@ -200,10 +200,31 @@ Strings, booleans and integers must match exactly.
 """
 
 
+_SAMPLED = Tolerance(abs=2e-3, rel=0.0)
+COLUMN_TOLERANCES: dict[str, Tolerance] = {
+    # force statistics are maxima/minima over the solver's samples (its step ends and midpoints),
+    # so they move with the step sequence: fractions of weight to 0.2 %, the peak's time to 1 ms
+    "body_normal_peak": _SAMPLED,
+    "body_normal_peak_ms": Tolerance(abs=1.0, rel=0.0),
+    "body_tangential_min": _SAMPLED,
+    "body_tangential_max": _SAMPLED,
+    "tail_normal_min": _SAMPLED,
+    "tail_normal_max": _SAMPLED,
+    "tail_tangential_min": _SAMPLED,
+    "tail_tangential_max": _SAMPLED,
+}
+"""Tolerances of particular columns (before the suffix defaults)."""
+
+EVENT_TIME_TOLERANCE = Tolerance(abs=1e-3, rel=0.0)
+"""``events`` (JSON text) match when their causes and modes are equal and their times within this (ms)."""
+
+
 def tolerance_for(column: str, overrides: Mapping[str, Tolerance] | None = None) -> Tolerance:
-    """The tolerance of ``column``: an override, else its suffix default, else the general default."""
+    """The tolerance of ``column``: an override, else its column or suffix default, else the general default."""
     if overrides and column in overrides:
         return overrides[column]
+    if column in COLUMN_TOLERANCES:
+        return COLUMN_TOLERANCES[column]
     for suffix, tol in DEFAULT_TOLERANCES.items():
         if column.endswith(suffix):
             return tol
@@ -284,13 +305,33 @@ def compare_tables(
             if column in _SKIP_COLUMNS or column not in fresh_cols:
                 continue
             a, b = new.get(column), ref.get(column)
-            if not _same(a, b, tolerance_for(column, tolerances)):
+            if column == "events" and isinstance(a, str) and isinstance(b, str):
+                same = _same_events(a, b, (tolerances or {}).get(column, EVENT_TIME_TOLERANCE))
+            else:
+                same = _same(a, b, tolerance_for(column, tolerances))
+            if not same:
                 result.differences.append(Difference(pid, inputs, column, a, b))
     for pid, new in fresh_rows.items():
         if pid not in ref_rows:
             inputs = {c: new.get(c) for c in input_columns}
             result.differences.append(Difference(pid, inputs, "(row)", "present", None))
     return result
+
+
+def _same_events(a: str, b: str, tol: Tolerance) -> bool:
+    """Event lists (JSON) with equal causes and modes and times within ``tol`` (ms)."""
+    try:
+        fresh, reference = json.loads(a), json.loads(b)
+    except ValueError:
+        return a == b
+    if len(fresh) != len(reference):
+        return False
+    for x, y in zip(fresh, reference, strict=True):
+        if {k: v for k, v in x.items() if k != "t_ms"} != {k: v for k, v in y.items() if k != "t_ms"}:
+            return False
+        if not tol.accepts(float(x["t_ms"]), float(y["t_ms"])):
+            return False
+    return True
 
 
 def _same(a: Any, b: Any, tol: Tolerance) -> bool:
