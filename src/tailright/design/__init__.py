@@ -1,0 +1,1 @@
+"""Design tools built on the physics: actuator selection (:mod:`tailright.design.motor_size`)."""

@@ -1,0 +1,483 @@
+"""Actuator selection: which tail motor rights a robot, how fast, and with what torque margin.
+
+Pure logic, no files and no terminal: :func:`size_motors` takes a robot, its surfaces
+(profiles) and a list of :class:`~tailright.profiles.schema.Motor` candidates, and returns
+a :class:`MotorSizing` of :class:`MotorEvaluation` rows. ``tailright motor-size`` loads the
+catalog and renders the result.
+
+For every candidate motor
+-------------------------
+* **Torque margin** (section II.C, Fig. 4): the quasi-static torque the motor must hold at
+  stall is computed once per surface (it does not depend on the motor); the motor's
+  requirement is the largest over the surfaces, and ``margin = stall torque / required
+  torque``. A motor needs ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`, 1.5:
+  the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and the
+  spread of the measured friction coefficients, so a bare margin of 1 is not enough).
+* **Righting time** (section II.D): the terrestrial solver on each surface, from rest (or
+  with a per-surface initial slip, such as the paper's 12.5 cm/s on Table II's starred
+  surfaces: :data:`tailright.design.paper.PAPER_INITIAL_SLIP`). The worst and the mean over
+  the surfaces are reported only when the motor rights the robot on every one of them.
+* **Peak mechanical power** ``tau_s omega_nl / 4`` (the paper's 0.57 W), the mass and the
+  stall current where the catalog knows them.
+* **Feasible** when the margin reaches the safety factor, the robot rights on every
+  surface, and the optional limits hold (``max_mass``, ``max_stall_current``). A limit that
+  cannot be checked because the value is unknown makes the motor infeasible, with that
+  reason: an unknown stall current is not taken to be small. Every failed condition is
+  named in ``reason``.
+
+Ranking: feasible motors by worst-case righting time, then mass (unknown mass last), then
+name; ``rank`` 1 is the best. Catalog motors and a gear-ratio family are ranked separately
+(``group``), so that the family's hypothetical gearboxes do not push real products out of
+the ranking; the family's rank 1 is its best ratio.
+
+Gear-ratio families (:func:`log_spaced_ratios`): a continuous family of one motor line is
+sampled logarithmically (the torque and speed scale with the ratio, so equal ratio *steps*
+are equal relative changes); 40 points over 5:1 to 300:1 is a step of about 11 %.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from tailright.profiles.schema import Motor, Robot, Surface
+
+SAFETY_FACTOR = 1.5
+"""Default factor on the quasi-static required torque that a motor's stall torque must reach."""
+
+FAMILY_POINTS = 40
+"""Default number of gear ratios sampled in a family (logarithmically spaced)."""
+
+REASON_HELP: dict[str, str] = {
+    "stalled": "stalled (too little torque)",
+    "lifted_without_rotation": "lifted off without rotating (so much torque that the stuck tail lifts the shell)",
+    "shell_touchdown": "shell touched down before 180 deg",
+    "tail_touchdown": "tail touched down before 180 deg",
+    "timeout": "too slow (timed out)",
+}
+"""Readable forms of the terrestrial solver's failure reasons."""
+
+
+@dataclass(frozen=True)
+class SizingOptions:
+    """How candidates are judged.
+
+    ``safety_factor`` multiplies the quasi-static required torque; ``max_mass`` (kg) and
+    ``max_stall_current`` (A) are optional limits; ``initial_slip`` maps a surface name to
+    its initial horizontal body velocity (m/s, default 0: from rest); ``flight``,
+    ``solver`` and ``max_time`` (s) go to the terrestrial solver.
+    """
+
+    safety_factor: float = SAFETY_FACTOR
+    max_mass: float | None = None
+    max_stall_current: float | None = None
+    initial_slip: Mapping[str, float] = field(default_factory=dict)
+    flight: str = "paper"
+    solver: str = "fast"
+    max_time: float = 3.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.safety_factor) and self.safety_factor > 0):
+            raise ValueError(f"safety_factor must be positive, got {self.safety_factor!r}")
+
+
+@dataclass(frozen=True)
+class SurfaceRequirement:
+    """The quasi-static torque requirement on one surface (independent of the motor; SI)."""
+
+    surface: str
+    required_torque: float
+    peak_angle: float
+    shell_in_cone: bool
+    feasible: bool
+    reason: str
+
+
+@dataclass(frozen=True)
+class SurfaceRun:
+    """One terrestrial righting of one candidate on one surface (SI)."""
+
+    surface: str
+    righted: bool
+    righting_time: float | None
+    reason: str | None
+    initial_slip: float
+
+
+@dataclass(frozen=True)
+class MotorEvaluation:
+    """One candidate motor judged over all surfaces."""
+
+    motor: Motor
+    group: str
+    required_torque: float
+    required_surface: str
+    safety_factor: float
+    runs: tuple[SurfaceRun, ...]
+    feasible: bool
+    reason: str
+    rank: int | None = None
+
+    @property
+    def margin(self) -> float:
+        """Stall torque over the largest quasi-static required torque."""
+        return self.motor.stall_torque / self.required_torque if self.required_torque > 0 else math.inf
+
+    @property
+    def righted_everywhere(self) -> bool:
+        """The robot rights on every surface."""
+        return all(run.righted for run in self.runs)
+
+    @property
+    def worst_righting_time(self) -> float | None:
+        """Longest righting time over the surfaces (s); ``None`` unless it rights on all of them."""
+        if not self.righted_everywhere or not self.runs:
+            return None
+        return max(run.righting_time for run in self.runs if run.righting_time is not None)
+
+    @property
+    def mean_righting_time(self) -> float | None:
+        """Mean righting time over the surfaces (s); ``None`` unless it rights on all of them."""
+        if not self.righted_everywhere or not self.runs:
+            return None
+        return sum(run.righting_time or 0.0 for run in self.runs) / len(self.runs)
+
+    @property
+    def worst_surface(self) -> str | None:
+        """The surface of the worst righting time."""
+        if self.worst_righting_time is None:
+            return None
+        return max(self.runs, key=lambda run: run.righting_time or 0.0).surface
+
+    @property
+    def outcome(self) -> str:
+        """``righted`` everywhere, else the commonest failure (``stalled``, ``lifted_without_rotation``, ...)."""
+        failures = [run.reason or "failed" for run in self.runs if not run.righted]
+        if not failures:
+            return "righted"
+        return max(dict.fromkeys(failures), key=failures.count)
+
+    def to_row(self, surface_columns: bool = True) -> dict[str, Any]:
+        """The table row (display units in the column names)."""
+        motor = self.motor
+        worst, mean = self.worst_righting_time, self.mean_righting_time
+        row: dict[str, Any] = {
+            "rank": self.rank,
+            "motor": motor.name,
+            "group": self.group,
+            "line": motor.line or None,
+            "voltage_V": motor.voltage,
+            "gear_ratio": motor.gear_ratio,
+            "stall_torque_mNm": motor.stall_torque * 1e3,
+            "no_load_speed_rad_s": motor.no_load_speed,
+            "required_torque_mNm": self.required_torque * 1e3,
+            "required_surface": self.required_surface,
+            "safety_factor": self.safety_factor,
+            "margin": self.margin,
+            "feasible": self.feasible,
+            "reason": self.reason or None,
+            "outcome": self.outcome,
+            "worst_righting_time_ms": None if worst is None else worst * 1e3,
+            "worst_surface": self.worst_surface,
+            "mean_righting_time_ms": None if mean is None else mean * 1e3,
+            "righted_surfaces": sum(run.righted for run in self.runs),
+            "peak_power_W": motor.peak_power,
+            "mass_g": None if motor.mass is None else motor.mass * 1e3,
+            "stall_current_A": motor.stall_current,
+        }
+        if surface_columns:
+            for run in self.runs:
+                time = None if run.righting_time is None else run.righting_time * 1e3
+                row[surface_column(run.surface)] = time
+        return row
+
+
+@dataclass(frozen=True)
+class MotorSizing:
+    """The result of :func:`size_motors`: requirements, ranked catalog, and the optional family."""
+
+    robot: str
+    requirements: tuple[SurfaceRequirement, ...]
+    catalog: tuple[MotorEvaluation, ...]
+    family: tuple[MotorEvaluation, ...]
+    family_line: str | None
+    family_base: str | None
+    options: SizingOptions
+
+    @property
+    def best(self) -> MotorEvaluation | None:
+        """The catalog's rank-1 motor."""
+        return _best(self.catalog)
+
+    @property
+    def family_best(self) -> MotorEvaluation | None:
+        """The family's best gear ratio."""
+        return _best(self.family)
+
+    @property
+    def evaluations(self) -> tuple[MotorEvaluation, ...]:
+        """Catalog rows, then family rows."""
+        return self.catalog + self.family
+
+    def rows(self) -> list[dict[str, Any]]:
+        """Every evaluation as a table row."""
+        return [evaluation.to_row() for evaluation in self.evaluations]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of ``tailright motor-size --json``."""
+        best, family_best = self.best, self.family_best
+        return {
+            "robot": self.robot,
+            "safety_factor": self.options.safety_factor,
+            "limits": {
+                "max_mass_g": None if self.options.max_mass is None else self.options.max_mass * 1e3,
+                "max_stall_current_A": self.options.max_stall_current,
+            },
+            "flight_model": self.options.flight,
+            "surfaces": [
+                {
+                    "surface": req.surface,
+                    "required_torque_mNm": req.required_torque * 1e3,
+                    "peak_angle_deg": math.degrees(req.peak_angle),
+                    "shell_in_cone": req.shell_in_cone,
+                    "feasible": req.feasible,
+                    "reason": req.reason or None,
+                    "initial_slip_cm_s": self.options.initial_slip.get(req.surface, 0.0) * 100.0,
+                }
+                for req in self.requirements
+            ],
+            "best": None if best is None else best.motor.name,
+            "motors": [evaluation.to_row() for evaluation in self.catalog],
+            "family": None
+            if self.family_line is None
+            else {
+                "line": self.family_line,
+                "base_motor": self.family_base,
+                "best_gear_ratio": None if family_best is None else family_best.motor.gear_ratio,
+                "best": None if family_best is None else family_best.to_row(),
+                "trend": family_trend(self.family),
+                "motors": [evaluation.to_row() for evaluation in self.family],
+            },
+        }
+
+
+def surface_column(surface: str) -> str:
+    """The per-surface righting-time column: ``righting_time_ms_low_pile_carpet``."""
+    return "righting_time_ms_" + "".join(c if c.isalnum() else "_" for c in surface)
+
+
+def log_spaced_ratios(low: float, high: float, num: int = FAMILY_POINTS) -> list[float]:
+    """``num`` gear ratios from ``low`` to ``high`` (both included), equally spaced in log, 4 significant digits."""
+    if not (0 < low <= high and math.isfinite(high)):
+        raise ValueError(f"expected 0 < low <= high, got {low!r}:{high!r}")
+    if num < 1 or (num == 1 and low != high):
+        raise ValueError(f"expected at least 2 ratios for a range, got {num!r}")
+    if num == 1:
+        return [float(f"{low:.4g}")]
+    step = math.log(high / low) / (num - 1)
+    return [float(f"{low * math.exp(step * i):.4g}") for i in range(num)]
+
+
+def family_base(line_motors: Sequence[Motor], near_ratio: float | None) -> Motor:
+    """The motor of a line to re-gear from: the one whose ratio is nearest ``near_ratio`` (in log), else the first."""
+    geared = [m for m in line_motors if m.gear_ratio]
+    if not geared:
+        raise ValueError("the line has no motor with a gear ratio")
+    if near_ratio is None or near_ratio <= 0:
+        return geared[0]
+    return min(geared, key=lambda m: abs(math.log(float(m.gear_ratio or 1.0) / near_ratio)))
+
+
+def surface_requirements(robot: Robot, surfaces: Sequence[Surface]) -> list[SurfaceRequirement]:
+    """The quasi-static required torque on each surface (:func:`~tailright.physics.quasistatic.quasi_static_torque`)."""
+    from tailright.physics.quasistatic import quasi_static_torque
+
+    requirements = []
+    for surface in surfaces:
+        result = quasi_static_torque(robot, surface)
+        requirements.append(
+            SurfaceRequirement(
+                surface=surface.name,
+                required_torque=result.required_torque,
+                peak_angle=result.peak_angle,
+                shell_in_cone=result.shell_in_cone,
+                feasible=result.feasible,
+                reason=result.reason,
+            )
+        )
+    return requirements
+
+
+def evaluate_motor(
+    robot: Robot,
+    motor: Motor,
+    surfaces: Sequence[Surface],
+    requirements: Sequence[SurfaceRequirement],
+    options: SizingOptions,
+    group: str = "catalog",
+) -> MotorEvaluation:
+    """Judge one motor on ``robot`` over ``surfaces`` (``requirements`` from :func:`surface_requirements`)."""
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+
+    candidate = dataclasses.replace(robot, motor=motor)
+    runs = []
+    for surface in surfaces:
+        slip = float(options.initial_slip.get(surface.name, 0.0))
+        simulation = SimulationOptions(
+            flight=options.flight, initial_slip=slip, solver=options.solver, max_time=options.max_time
+        )
+        result = simulate_righting(candidate, surface, simulation)
+        runs.append(
+            SurfaceRun(
+                surface=surface.name,
+                righted=result.righted,
+                righting_time=result.righting_time if result.righted else None,
+                reason=result.reason,
+                initial_slip=slip,
+            )
+        )
+    worst_requirement = max(requirements, key=lambda req: req.required_torque)
+    evaluation = MotorEvaluation(
+        motor=motor,
+        group=group,
+        required_torque=worst_requirement.required_torque,
+        required_surface=worst_requirement.surface,
+        safety_factor=options.safety_factor,
+        runs=tuple(runs),
+        feasible=False,
+        reason="",
+    )
+    reasons = _infeasibility(evaluation, requirements, options)
+    return dataclasses.replace(evaluation, feasible=not reasons, reason="; ".join(reasons))
+
+
+def _infeasibility(
+    evaluation: MotorEvaluation, requirements: Sequence[SurfaceRequirement], options: SizingOptions
+) -> list[str]:
+    """Every failed condition, in words."""
+    motor, reasons = evaluation.motor, []
+    for req in requirements:
+        if not req.feasible:
+            reasons.append(f"quasi-static on {req.surface}: {req.reason}")
+    short = [req for req in requirements if motor.stall_torque < options.safety_factor * req.required_torque]
+    if short:
+        worst = max(short, key=lambda req: req.required_torque)
+        names = ", ".join(req.surface for req in short)
+        reasons.append(
+            f"margin {motor.stall_torque / worst.required_torque:.2f} < safety factor {options.safety_factor:g} "
+            f"on {names} (needs {options.safety_factor * worst.required_torque * 1e3:.1f} mN·m)"
+        )
+    failures: dict[str, list[str]] = {}
+    for run in evaluation.runs:
+        if not run.righted:
+            failures.setdefault(run.reason or "failed", []).append(run.surface)
+    for reason, names in failures.items():
+        reasons.append(f"{REASON_HELP.get(reason, reason)} on {', '.join(names)}")
+    if options.max_mass is not None:
+        if motor.mass is None:
+            reasons.append(f"mass unknown (limit {options.max_mass * 1e3:g} g)")
+        elif motor.mass > options.max_mass:
+            reasons.append(f"mass {motor.mass * 1e3:g} g > {options.max_mass * 1e3:g} g")
+    if options.max_stall_current is not None:
+        if motor.stall_current is None:
+            reasons.append(f"stall current unknown (limit {options.max_stall_current:g} A)")
+        elif motor.stall_current > options.max_stall_current:
+            reasons.append(f"stall current {motor.stall_current:.3g} A > {options.max_stall_current:g} A")
+    return reasons
+
+
+def rank(evaluations: Sequence[MotorEvaluation]) -> list[MotorEvaluation]:
+    """Feasible motors first, by worst righting time, then mass (unknown last), then name, numbered from 1;
+    infeasible ones after them in their given order, without a rank."""
+    feasible = sorted((e for e in evaluations if e.feasible), key=_rank_key)
+    ranked = [dataclasses.replace(e, rank=i) for i, e in enumerate(feasible, start=1)]
+    return ranked + [dataclasses.replace(e, rank=None) for e in evaluations if not e.feasible]
+
+
+def _rank_key(evaluation: MotorEvaluation) -> tuple[float, float, str]:
+    mass = evaluation.motor.mass
+    return (evaluation.worst_righting_time or math.inf, math.inf if mass is None else mass, evaluation.motor.name)
+
+
+def _best(evaluations: Sequence[MotorEvaluation]) -> MotorEvaluation | None:
+    return next((e for e in evaluations if e.rank == 1), None)
+
+
+def size_motors(
+    robot: Robot,
+    surfaces: Sequence[Surface],
+    motors: Sequence[Motor],
+    options: SizingOptions | None = None,
+    *,
+    family: Sequence[Motor] = (),
+    family_line: str | None = None,
+    family_base_name: str | None = None,
+) -> MotorSizing:
+    """Evaluate and rank ``motors`` (and a gear-ratio ``family``) for ``robot`` over ``surfaces``."""
+    if not surfaces:
+        raise ValueError("size_motors needs at least one surface")
+    options = options or SizingOptions()
+    requirements = surface_requirements(robot, surfaces)
+    catalog_rows = [evaluate_motor(robot, m, surfaces, requirements, options, "catalog") for m in motors]
+    family_rows = [evaluate_motor(robot, m, surfaces, requirements, options, "family") for m in family]
+    ranked_family = rank(family_rows)
+    return MotorSizing(
+        robot=robot.name,
+        requirements=tuple(requirements),
+        catalog=tuple(rank(catalog_rows)),
+        family=tuple(sorted(ranked_family, key=lambda e: float(e.motor.gear_ratio or 0.0))),
+        family_line=family_line if family else None,
+        family_base=family_base_name if family else None,
+        options=options,
+    )
+
+
+def family_trend(family: Sequence[MotorEvaluation]) -> dict[str, Any]:
+    """How the worst righting time of a gear-ratio family varies with the ratio.
+
+    ``stalls_up_to``: the largest ratio at which the robot stalls on some surface (too little
+    torque); ``lifts_from``: the smallest ratio past the righting window at which the stall
+    torque lifts the shell off on the stuck tail; ``fastest_gear_ratio`` and its worst-case time;
+    ``slower_above_fastest``: the righting time rises again past the fastest ratio before the
+    window closes (too little speed); ``window``: the ratios that right on every surface.
+    """
+    by_ratio = sorted(family, key=lambda e: float(e.motor.gear_ratio or 0.0))
+    righted = [e for e in by_ratio if e.worst_righting_time is not None]
+    stalled = [e for e in by_ratio if any(run.reason == "stalled" for run in e.runs)]
+    lifted = [e for e in by_ratio if e.outcome == "lifted_without_rotation"]
+    fastest = min(righted, key=lambda e: e.worst_righting_time or math.inf) if righted else None
+    after = [e for e in righted if fastest is not None and (e.motor.gear_ratio or 0) > (fastest.motor.gear_ratio or 0)]
+    return {
+        "stalls_up_to": max((e.motor.gear_ratio or 0.0 for e in stalled), default=None),
+        "lifts_from": min((e.motor.gear_ratio or 0.0 for e in lifted), default=None),
+        "window": None if not righted else [righted[0].motor.gear_ratio, righted[-1].motor.gear_ratio],
+        "fastest_gear_ratio": None if fastest is None else fastest.motor.gear_ratio,
+        "fastest_worst_righting_time_ms": None
+        if fastest is None or fastest.worst_righting_time is None
+        else fastest.worst_righting_time * 1e3,
+        "slower_above_fastest": bool(after),
+        "slowest_above_fastest_ms": max(((e.worst_righting_time or 0.0) * 1e3 for e in after), default=None),
+    }
+
+
+__all__ = [
+    "FAMILY_POINTS",
+    "REASON_HELP",
+    "SAFETY_FACTOR",
+    "MotorEvaluation",
+    "MotorSizing",
+    "SizingOptions",
+    "SurfaceRequirement",
+    "SurfaceRun",
+    "evaluate_motor",
+    "family_base",
+    "family_trend",
+    "log_spaced_ratios",
+    "rank",
+    "size_motors",
+    "surface_column",
+    "surface_requirements",
+]
