@@ -1,0 +1,338 @@
+"""``tailright motor-size``: rank the motor catalog (and a gear-ratio family) for a robot's tail."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.compare import PaperSlipOpt
+
+if TYPE_CHECKING:
+    from tailright.design.motor_size import MotorEvaluation, MotorSizing
+
+EPILOG = """Examples:
+
+  tailright motor-size --robot velociroach
+
+  tailright motor-size --gear-ratios 5:300 --voltage 3.7V --out motors.parquet
+
+  tailright motor-size -s wood -s tile --max-stall-current 1A --safety-factor 2 --json
+"""
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``motor-size`` to the app."""
+    app.command(
+        "motor-size",
+        epilog=EPILOG,
+        help="Evaluate every catalog motor (and optionally a continuous gear-ratio family) for the robot's tail: "
+        "quasi-static torque margin, terrestrial righting time on each surface, power, mass; rank the feasible ones.",
+    )(motor_size)
+
+
+def _parse_ratios(text: str) -> tuple[float, float]:
+    from tailright.errors import TailrightInputError
+
+    parts = text.split(":")
+    try:
+        low, high = (float(p) for p in parts)
+    except ValueError:
+        raise TailrightInputError(f"expected LOW:HIGH such as 5:300, got {text!r}", source="--gear-ratios") from None
+    if not (0 < low <= high < float("inf")):
+        raise TailrightInputError(f"expected 0 < LOW <= HIGH, got {text!r}", source="--gear-ratios")
+    return low, high
+
+
+def _positive(text: str | None, dimension: str, source: str) -> float | None:
+    from tailright.errors import TailrightInputError
+    from tailright.units import parse_quantity
+
+    if text is None:
+        return None
+    value = parse_quantity(text, dimension, source=source)
+    if not value > 0:
+        raise TailrightInputError(f"expected a positive {dimension}, got {text!r}", source=source)
+    return value
+
+
+def motor_size(
+    robot: RobotOpt = "velociroach",
+    surfaces: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--surface", "-s", metavar="NAME|PATH", help="Surface to right on (repeatable) [default: Table II's seven]."
+        ),
+    ] = None,
+    safety_factor: Annotated[
+        float,
+        typer.Option(
+            "--safety-factor", min=0.01, help="Stall torque must be at least this times the quasi-static requirement."
+        ),
+    ] = 1.5,
+    voltage: Annotated[
+        str | None,
+        typer.Option(
+            "--voltage", metavar="VOLTAGE", help="Drive every motor at this voltage [default: its catalog voltage]."
+        ),
+    ] = None,
+    max_mass: Annotated[str | None, typer.Option("--max-mass", metavar="MASS", help="Heaviest motor allowed.")] = None,
+    max_stall_current: Annotated[
+        str | None, typer.Option("--max-stall-current", metavar="CURRENT", help="Largest stall current allowed.")
+    ] = None,
+    gear_ratios: Annotated[
+        str | None,
+        typer.Option(
+            "--gear-ratios",
+            metavar="LOW:HIGH",
+            help="Also evaluate a continuous gear-ratio family of one motor line over this range.",
+        ),
+    ] = None,
+    ratio_points: Annotated[
+        int, typer.Option("--ratio-points", min=2, help="Gear ratios sampled in the family (log-spaced).")
+    ] = 40,
+    line: Annotated[
+        str | None,
+        typer.Option("--line", metavar="NAME", help="Motor line of the family [default: the robot's motor's line]."),
+    ] = None,
+    paper_slip: PaperSlipOpt = False,
+    flight: Annotated[
+        str, typer.Option("--flight", metavar="paper|ballistic", help="Flight model after the shell lifts.")
+    ] = "paper",
+    out: Annotated[
+        Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write every evaluated motor as a table.")
+    ] = None,
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Rank motors for the robot's tail and show how a line's gear ratio trades torque for speed."""
+    from tailright.cli.common import err_console, print_json, resolve_inputs
+    from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
+    from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
+    from tailright.errors import TailrightInputError
+    from tailright.profiles.catalog import catalog, gear_ratio_family, motor_line
+
+    if flight not in ("paper", "ballistic"):
+        raise TailrightInputError(f"expected paper or ballistic, got {flight!r}", source="--flight")
+    if out is not None and out.suffix != ".parquet":
+        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    for item in sets or []:
+        if item.strip().startswith("motor."):
+            raise TailrightInputError(
+                f"motor-size replaces the robot's motor with each candidate, so {item!r} would have no effect",
+                source="--set",
+            )
+    volts = _positive(voltage, "voltage", "--voltage")
+    dirs = list(profiles) if profiles else None
+    loaded = [resolve_inputs(robot, name, sets, profiles) for name in (surfaces or PAPER_SURFACES)]
+    robot_profile = loaded[0][0]
+    surface_profiles = [surface for _, surface in loaded]
+    motors = catalog(dirs)
+    if volts is not None:
+        motors = [m.at_voltage(volts) for m in motors]
+    family, family_line, base_name = [], None, None
+    if gear_ratios is not None:
+        low, high = _parse_ratios(gear_ratios)
+        family_line = line or robot_profile.motor.line
+        if not family_line:
+            raise TailrightInputError("the robot's motor belongs to no line: name one with --line", source="--line")
+        members = motor_line(family_line, dirs)
+        if not members:
+            known = sorted({m.line for m in catalog(dirs) if m.line})
+            raise TailrightInputError(
+                f"no catalog motor of line {family_line!r}; lines: {', '.join(known)}", source="--line"
+            )
+        base = family_base(members, robot_profile.motor.gear_ratio)
+        base_name = base.name
+        if volts is not None:
+            base = base.at_voltage(volts)
+        family = gear_ratio_family(base, log_spaced_ratios(low, high, ratio_points))
+    elif line is not None:
+        raise TailrightInputError("--line names the motor line of a --gear-ratios family", source="--line")
+    options = SizingOptions(
+        safety_factor=safety_factor,
+        max_mass=_positive(max_mass, "mass", "--max-mass"),
+        max_stall_current=_positive(max_stall_current, "current", "--max-stall-current"),
+        initial_slip=dict(PAPER_INITIAL_SLIP) if paper_slip else {},
+        flight=flight,
+    )
+    count = (len(motors) + len(family)) * len(surface_profiles)
+    err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
+    started = time.perf_counter()
+    sizing = size_motors(
+        robot_profile,
+        surface_profiles,
+        motors,
+        options,
+        family=family,
+        family_line=family_line,
+        family_base_name=base_name,
+    )
+    elapsed = time.perf_counter() - started
+    err_console.print(f"{count} righting simulations in {elapsed:.2f} s")
+    if out is not None:
+        _write_table(sizing, out)
+        err_console.print(f"table written to [bold]{out}[/]")
+    if as_json:
+        data = sizing.to_dict()
+        data["elapsed_s"] = elapsed
+        print_json(data)
+    else:
+        _render(sizing)
+
+
+def _write_table(sizing: MotorSizing, path: Path) -> None:
+    """Every evaluated motor as one typed Parquet table with the settings in its metadata (atomic)."""
+    import dataclasses
+
+    from tailright import __version__
+    from tailright.sweep.tables import rows_to_table, table_schema, write_atomically
+
+    rows = sizing.rows()
+    kinds = {bool: "bool", int: "int64", float: "float64", str: "string"}
+    types = {"rank": "int64", "gear_ratio": "float64", "mass_g": "float64", "stall_current_A": "float64"}
+    for row in rows:
+        for key, value in row.items():
+            if value is not None and key not in types:
+                types[key] = kinds.get(type(value), "string")
+    columns = [(key, types.get(key, "float64")) for key in rows[0]] if rows else []
+    metadata = {
+        "tailright_version": __version__,
+        "command": "motor-size",
+        "robot": sizing.robot,
+        "options": dataclasses.asdict(sizing.options),
+        "surfaces": [dataclasses.asdict(req) for req in sizing.requirements],
+        "family_line": sizing.family_line,
+        "family_base": sizing.family_base,
+    }
+    write_atomically(rows_to_table(rows, table_schema(columns, metadata)), path)
+
+
+def _ms(value: float | None) -> str:
+    return "—" if value is None else f"{value:.1f}"
+
+
+def _render(sizing: MotorSizing) -> None:
+    from tailright.cli.common import out_console
+    from tailright.design.motor_size import family_trend
+
+    reqs = ", ".join(f"{r.surface} {r.required_torque * 1e3:.1f}" for r in sizing.requirements)
+    out_console.print(
+        f"[bold]{sizing.robot}[/]: quasi-static required torque (mN·m) {reqs}; "
+        f"safety factor {sizing.options.safety_factor:g}"
+    )
+    table = _table("Catalog motors (feasible ranked by worst-case righting time, then mass)", with_name=True)
+    for e in sizing.catalog:
+        table.add_row(*_cells(e, sizing, with_name=True))
+    out_console.print(table)
+    best = sizing.best
+    if best is not None:
+        out_console.print(
+            f"best: [bold green]{best.motor.name}[/] at {best.motor.voltage:g} V, worst case "
+            f"{_ms(best.worst_righting_time and best.worst_righting_time * 1e3)} ms on {best.worst_surface}"
+        )
+    else:
+        out_console.print("[red]no catalog motor is feasible[/]")
+    if sizing.family_line is None:
+        return
+    first = sizing.family[0].motor
+    mass = "" if first.mass is None else f", {first.mass * 1e3:g} g"
+    family = _table(
+        f"Gear-ratio family of {sizing.family_line} at {first.voltage:g} V{mass} (re-geared from {sizing.family_base})",
+        with_name=False,
+    )
+    for e in sizing.family:
+        family.add_row(*_cells(e, sizing, with_name=False))
+    out_console.print(family)
+    trend = family_trend(sizing.family)
+    fbest = sizing.family_best
+    parts = []
+    if trend["stalls_up_to"] is not None:
+        parts.append(f"stalls up to {trend['stalls_up_to']:g}:1 (too little torque)")
+    if trend["window"] is not None:
+        parts.append(
+            f"rights everywhere from {trend['window'][0]:g}:1 to {trend['window'][1]:g}:1, fastest at "
+            f"{trend['fastest_gear_ratio']:g}:1 ({trend['fastest_worst_righting_time_ms']:.1f} ms worst case)"
+        )
+    if trend["slower_above_fastest"]:
+        parts.append(f"slower above it (too little speed; up to {trend['slowest_above_fastest_ms']:.1f} ms)")
+    if trend["lifts_from"] is not None:
+        parts.append(f"from {trend['lifts_from']:g}:1 the stall torque lifts the shell off on the stuck tail")
+    out_console.print("; ".join(parts) + ".")
+    if fbest is not None:
+        out_console.print(f"best ratio of the family: [bold green]{fbest.motor.gear_ratio:g}:1[/]")
+    else:
+        out_console.print("[red]no ratio of the family is feasible[/]")
+
+
+_COLUMNS = ("#", "motor", "V", "ratio", "τs mN·m", "ω rad/s", "margin", "worst ms", "mean ms", "W", "g", "verdict")
+
+
+def _table(title: str, *, with_name: bool) -> Any:
+    from rich import box
+    from rich.table import Table
+
+    table = Table(
+        title=title,
+        title_justify="left",
+        caption="τs stall torque, ω no-load speed, W peak power, g mass; full reasons: --json or --out",
+        caption_justify="left",
+        box=box.SIMPLE_HEAD,
+        padding=(0, 1),
+        collapse_padding=True,
+        pad_edge=False,
+    )
+    for name in _COLUMNS:
+        if name in ("motor", "V", "g") and not with_name:
+            continue
+        left = name in ("motor", "verdict")
+        table.add_column(
+            name, justify="left" if left else "right", no_wrap=name != "verdict", min_width=14 if left else None
+        )
+    return table
+
+
+def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
+    """A few words for the table; the full reason is in ``e.reason``."""
+    if e.feasible:
+        return "[green]feasible[/]"
+    options, motor, tags = sizing.options, e.motor, []
+    if any(not req.feasible for req in sizing.requirements):
+        tags.append("tail too short")
+    if e.margin < options.safety_factor:
+        tags.append(f"margin < {options.safety_factor:g}")
+    failures: dict[str, int] = {}
+    for run in e.runs:
+        if not run.righted:
+            failures[run.reason or "failed"] = failures.get(run.reason or "failed", 0) + 1
+    words = {"stalled": "stalls", "lifted_without_rotation": "lifts off", "timeout": "too slow"}
+    tags += [f"{words.get(reason, reason)} ×{n}" for reason, n in failures.items()]
+    if options.max_mass is not None and (motor.mass is None or motor.mass > options.max_mass):
+        tags.append("mass")
+    if options.max_stall_current is not None and (
+        motor.stall_current is None or motor.stall_current > options.max_stall_current
+    ):
+        tags.append("current?" if motor.stall_current is None else "current")
+    return "[red]" + ", ".join(tags) + "[/]"
+
+
+def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[str]:
+    m = e.motor
+    worst, mean = e.worst_righting_time, e.mean_righting_time
+    return [
+        "" if e.rank is None else str(e.rank),
+        *([m.name, f"{m.voltage:g}"] if with_name else []),
+        "—" if m.gear_ratio is None else f"{m.gear_ratio:.4g}",
+        f"{m.stall_torque * 1e3:.1f}",
+        f"{m.no_load_speed:.1f}",
+        f"{e.margin:.2f}",
+        _ms(None if worst is None else worst * 1e3),
+        _ms(None if mean is None else mean * 1e3),
+        f"{m.peak_power:.2f}",
+        *(["—" if m.mass is None else f"{m.mass * 1e3:g}"] if with_name else []),
+        _verdict(e, sizing),
+    ]
