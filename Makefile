@@ -54,9 +54,9 @@ tables: $(STAMP)
 check-tables: $(STAMP)
 	$(VENV)/bin/tailright table check $(TABLES_DIR) sweeps
 
-## bench: benchmarks (issue 3 / the performance issue)
-bench:
-	@echo "make bench: not yet implemented (benchmarks/ arrive with the solver issues); nothing to do."
+## bench: throughput, sweep wall time, memory, start-up, fast-vs-reference accuracy -> benchmarks/results.json
+bench: $(STAMP)
+	$(PY) benchmarks/bench.py $(if $(QUICK),--quick,)
 
 ## clean: build and test leftovers (keeps the virtualenv; `rm -rf .venv` for that)
 clean:

@@ -28,6 +28,13 @@ class Flight(StrEnum):
     ballistic = "ballistic"
 
 
+class Solver(StrEnum):
+    """Terrestrial solvers."""
+
+    reference = "reference"
+    fast = "fast"
+
+
 def register(app: typer.Typer) -> None:
     """Add ``simulate`` to the app."""
     app.command("simulate", epilog=EPILOG, help="Simulate one righting maneuver (terrestrial model, eqs. 1-20).")(
@@ -56,6 +63,15 @@ def simulate(
             help="Initial horizontal body velocity, positive = +E1 (the paper used 12.5cm/s on carpet and rocks).",
         ),
     ] = "0 m/s",
+    solver: Annotated[
+        Solver,
+        typer.Option(
+            "--solver",
+            help="reference: scipy DOP853 at rtol 1e-10 over the Python equations (one maneuver in ~0.1 s, no "
+            "compilation). fast: the compiled twin used by sweeps (~0.5 ms once compiled; the first use on a "
+            "machine compiles for ~20 s). Both agree to 0.1 ms; trajectories (--out) always use reference.",
+        ),
+    ] = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
     out: Annotated[
         Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write the sampled trajectory here.")
@@ -86,7 +102,12 @@ def simulate(
     if out is not None and out.suffix != ".parquet":
         raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
     options = SimulationOptions(
-        flight=flight.value, initial_slip=slip, max_time=limit, trajectory=out is not None, sample_step=step
+        flight=flight.value,
+        initial_slip=slip,
+        max_time=limit,
+        trajectory=out is not None,
+        sample_step=step,
+        solver=solver.value,
     )
     result = simulate_righting(robot_profile, surface_profile, options)
     if out is not None and result.trajectory is not None:
