@@ -63,14 +63,18 @@ def test_paper_motor_is_feasible_over_the_papers_friction_range(robot, motors) -
     assert abs(paper.motor.peak_power - 0.57) < 0.005, f"Table III: 0.57 W, got {paper.motor.peak_power:.3f}"
 
 
-def test_paper_motor_on_all_seven_surfaces_misses_the_default_safety_factor_on_rocks(sizing) -> None:
+def test_paper_motor_is_feasible_but_below_the_default_safety_factor_on_rocks(sizing) -> None:
     paper = by_name(sizing.catalog, "pololu-hp-30")
     # It rights on every surface (234.8 ms worst, wood) but rocks' mu_tail 1.2 needs 20.4 mN·m quasi-statically.
     assert paper.righted_everywhere
     assert abs(paper.worst_righting_time * 1e3 - 234.8) < 1.0, "Table II wood 235 ms is the worst of the seven"
     assert paper.required_surface in ("fixed-rocks", "loose-rocks")
     assert abs(paper.margin - 1.444) < 0.005
-    assert not paper.feasible and "margin 1.44 < safety factor 1.5 on fixed-rocks, loose-rocks" in paper.reason
+    assert paper.feasible, f"issue 4: the paper's 30:1 motor at 3.7 V must be feasible ({paper.reason})"
+    assert not paper.meets_safety_factor and paper.warning.startswith("margin 1.44 < safety factor 1.5 on ")
+    # ranked after the three motors that meet the safety factor
+    assert paper.rank == 1 + sum(e.feasible and e.meets_safety_factor for e in sizing.catalog)
+    assert paper.rank == 4
 
 
 def test_paper_motor_is_feasible_on_all_seven_at_safety_factor_1_4_and_ranks_behind_its_6v_twin(
@@ -86,7 +90,7 @@ def test_paper_motor_is_feasible_on_all_seven_at_safety_factor_1_4_and_ranks_beh
 def test_ranking_is_by_worst_time_then_mass_and_infeasible_are_unranked(sizing) -> None:
     feasible = [e for e in sizing.catalog if e.feasible]
     assert [e.rank for e in feasible] == list(range(1, len(feasible) + 1))
-    keys = [(e.worst_righting_time, e.motor.mass) for e in feasible]
+    keys = [(not e.meets_safety_factor, e.worst_righting_time, e.motor.mass) for e in feasible]
     assert keys == sorted(keys)
     assert all(e.rank is None and e.reason for e in sizing.catalog if not e.feasible)
     assert sizing.best is feasible[0]
@@ -121,7 +125,7 @@ def test_rank_property_sorted_feasible_first(cases) -> None:
 def test_too_weak_motor_is_infeasible_with_its_reasons(sizing) -> None:
     weak = by_name(sizing.catalog, "pololu-hp-6v-5")  # 7.4 mN·m
     assert not weak.feasible and weak.rank is None
-    assert "margin 0.36 < safety factor 1.5" in weak.reason
+    assert "stall torque 7.4 mN·m below the quasi-static requirement 20.4 mN·m" in weak.reason
     assert "stalled (too little torque) on wood" in weak.reason
     assert weak.worst_righting_time is None and weak.outcome == "stalled"
 

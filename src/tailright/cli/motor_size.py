@@ -225,7 +225,7 @@ def _render(sizing: MotorSizing) -> None:
         f"[bold]{sizing.robot}[/]: quasi-static required torque (mN·m) {reqs}; "
         f"safety factor {sizing.options.safety_factor:g}"
     )
-    table = _table("Catalog motors (feasible ranked by worst-case righting time, then mass)", with_name=True)
+    table = _table("Catalog motors (feasible: safety factor met first, then by worst-case righting time, then mass)", with_name=True)
     for e in sizing.catalog:
         table.add_row(*_cells(e, sizing, with_name=True))
     out_console.print(table)
@@ -298,13 +298,15 @@ def _table(title: str, *, with_name: bool) -> Any:
 
 def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
     """A few words for the table; the full reason is in ``e.reason``."""
-    if e.feasible:
-        return "[green]feasible[/]"
     options, motor, tags = sizing.options, e.motor, []
+    if e.feasible:
+        if e.meets_safety_factor:
+            return "[green]feasible[/]"
+        return f"[yellow]feasible, margin < {options.safety_factor:g}[/]"
     if any(not req.feasible for req in sizing.requirements):
         tags.append("tail too short")
-    if e.margin < options.safety_factor:
-        tags.append(f"margin < {options.safety_factor:g}")
+    if e.margin < 1.0:
+        tags.append("margin < 1")
     failures: dict[str, int] = {}
     for run in e.runs:
         if not run.righted:

@@ -10,23 +10,29 @@ For every candidate motor
 * **Torque margin** (section II.C, Fig. 4): the quasi-static torque the motor must hold at
   stall is computed once per surface (it does not depend on the motor); the motor's
   requirement is the largest over the surfaces, and ``margin = stall torque / required
-  torque``. A motor needs ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`, 1.5:
-  the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and the
-  spread of the measured friction coefficients, so a bare margin of 1 is not enough).
+  torque``. The design target is ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`,
+  1.5: the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and
+  the spread of the measured friction coefficients, so a bare margin of 1 is thin).
 * **Righting time** (section II.D): the terrestrial solver on each surface, from rest (or
   with a per-surface initial slip, such as the paper's 12.5 cm/s on Table II's starred
   surfaces: :data:`tailright.design.paper.PAPER_INITIAL_SLIP`). The worst and the mean over
   the surfaces are reported only when the motor rights the robot on every one of them.
 * **Peak mechanical power** ``tau_s omega_nl / 4`` (the paper's 0.57 W), the mass and the
   stall current where the catalog knows them.
-* **Feasible** when the margin reaches the safety factor, the robot rights on every
-  surface, and the optional limits hold (``max_mass``, ``max_stall_current``). A limit that
+* **Feasible** when the motor can hold the quasi-static requirement at all (``margin >= 1``),
+  the robot rights on every surface, and the optional limits hold (``max_mass``,
+  ``max_stall_current``). A feasible motor whose margin is below the safety factor is kept,
+  flagged (``meets_safety_factor`` false, with a ``warning``) and ranked after every motor that
+  meets it: the safety factor is a design margin, not physics, and the paper's own motor
+  (29.5 mN·m) sits just below 1.5 on the rock surfaces (mu_t 1.2, beyond Fig. 4a's range)
+  although the paper's robot rights on them. A limit that
   cannot be checked because the value is unknown makes the motor infeasible, with that
   reason: an unknown stall current is not taken to be small. Every failed condition is
   named in ``reason``.
 
-Ranking: feasible motors by worst-case righting time, then mass (unknown mass last), then
-name; ``rank`` 1 is the best. Catalog motors and a gear-ratio family are ranked separately
+Ranking: feasible motors that meet the safety factor first, then those below it; within
+each, by worst-case righting time, then mass (unknown mass last), then name; ``rank`` 1 is
+the best. Catalog motors and a gear-ratio family are ranked separately
 (``group``), so that the family's hypothetical gearboxes do not push real products out of
 the ranking; the family's rank 1 is its best ratio.
 
@@ -127,6 +133,22 @@ class MotorEvaluation:
         return self.motor.stall_torque / self.required_torque if self.required_torque > 0 else math.inf
 
     @property
+    def meets_safety_factor(self) -> bool:
+        """``margin >= safety_factor`` on every surface."""
+        return self.margin >= self.safety_factor
+
+    @property
+    def warning(self) -> str | None:
+        """Why a feasible motor ranks after those that meet the safety factor."""
+        if self.meets_safety_factor:
+            return None
+        needed = self.safety_factor * self.required_torque * 1e3
+        return (
+            f"margin {self.margin:.2f} < safety factor {self.safety_factor:g} on {self.required_surface} "
+            f"(needs {needed:.1f} mN·m)"
+        )
+
+    @property
     def righted_everywhere(self) -> bool:
         """The robot rights on every surface."""
         return all(run.righted for run in self.runs)
@@ -177,8 +199,10 @@ class MotorEvaluation:
             "required_surface": self.required_surface,
             "safety_factor": self.safety_factor,
             "margin": self.margin,
+            "meets_safety_factor": self.meets_safety_factor,
             "feasible": self.feasible,
             "reason": self.reason or None,
+            "warning": self.warning,
             "outcome": self.outcome,
             "worst_righting_time_ms": None if worst is None else worst * 1e3,
             "worst_surface": self.worst_surface,
@@ -362,13 +386,13 @@ def _infeasibility(
     for req in requirements:
         if not req.feasible:
             reasons.append(f"quasi-static on {req.surface}: {req.reason}")
-    short = [req for req in requirements if motor.stall_torque < options.safety_factor * req.required_torque]
+    short = [req for req in requirements if motor.stall_torque < req.required_torque]
     if short:
         worst = max(short, key=lambda req: req.required_torque)
         names = ", ".join(req.surface for req in short)
         reasons.append(
-            f"margin {motor.stall_torque / worst.required_torque:.2f} < safety factor {options.safety_factor:g} "
-            f"on {names} (needs {options.safety_factor * worst.required_torque * 1e3:.1f} mN·m)"
+            f"stall torque {motor.stall_torque * 1e3:.1f} mN·m below the quasi-static requirement "
+            f"{worst.required_torque * 1e3:.1f} mN·m on {names}"
         )
     failures: dict[str, list[str]] = {}
     for run in evaluation.runs:
@@ -390,16 +414,22 @@ def _infeasibility(
 
 
 def rank(evaluations: Sequence[MotorEvaluation]) -> list[MotorEvaluation]:
-    """Feasible motors first, by worst righting time, then mass (unknown last), then name, numbered from 1;
-    infeasible ones after them in their given order, without a rank."""
+    """Feasible motors first (those meeting the safety factor before those below it), by worst righting
+    time, then mass (unknown last), then name, numbered from 1; infeasible ones after them in their
+    given order, without a rank."""
     feasible = sorted((e for e in evaluations if e.feasible), key=_rank_key)
     ranked = [dataclasses.replace(e, rank=i) for i, e in enumerate(feasible, start=1)]
     return ranked + [dataclasses.replace(e, rank=None) for e in evaluations if not e.feasible]
 
 
-def _rank_key(evaluation: MotorEvaluation) -> tuple[float, float, str]:
+def _rank_key(evaluation: MotorEvaluation) -> tuple[bool, float, float, str]:
     mass = evaluation.motor.mass
-    return (evaluation.worst_righting_time or math.inf, math.inf if mass is None else mass, evaluation.motor.name)
+    return (
+        not evaluation.meets_safety_factor,
+        evaluation.worst_righting_time or math.inf,
+        math.inf if mass is None else mass,
+        evaluation.motor.name,
+    )
 
 
 def _best(evaluations: Sequence[MotorEvaluation]) -> MotorEvaluation | None:

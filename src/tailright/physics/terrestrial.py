@@ -32,7 +32,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from tailright.physics.dynamics import (
     N_STATE,
@@ -169,6 +168,8 @@ def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingRe
 
 def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingResult:
     """The reference path: scipy ``solve_ivp`` over the Python equations of :mod:`dynamics`."""
+    from scipy.integrate import solve_ivp  # imported here: the fast path never needs scipy.integrate
+
     tol = options.tolerances
     z = initial_state(p, options.initial_slip)
     t = 0.0
