@@ -258,5 +258,12 @@ def test_normal_forces_push_and_cone_flag_matches_the_forces(case):
     assert result.required_torque >= float(np.max(np.abs(curve.torque))) - 1e-15
     assert 0.0 <= result.peak_angle <= float(curve.body_angle[-1]) + 1e-12
     if result.feasible and result.critical_angle > 0.0:
-        assert com_offset(robot, result.critical_angle) == pytest.approx(0.0, abs=1e-9 * robot.shell.major_radius)
-        assert (np.array([com_offset(robot, a) for a in curve.body_angle[1:-1]]) > 0.0).all()
+        # The critical angle is the first crossing of x_G from >= 0 to < 0. x_G may jump there (at the
+        # tail's reach limit the tail stops holding the C.o.M. right of the contact) and may stay at 0
+        # (a circular shell with the tail's mass on the pivot is neutral), so check the crossing itself.
+        tol = 1e-9 * robot.shell.major_radius
+        eps = 1e-7
+        assert com_offset(robot, result.critical_angle - eps) >= -tol
+        if result.critical_angle < math.pi:
+            assert com_offset(robot, result.critical_angle + eps) <= tol
+        assert (np.array([com_offset(robot, a) for a in curve.body_angle[1:-1]]) >= -tol).all()
