@@ -39,15 +39,17 @@ def test_json_lists_every_catalog_motor_with_the_documented_columns(full) -> Non
     assert paper["voltage_V"] == 3.7 and paper["stall_torque_mNm"] == pytest.approx(29.5)
     assert paper["peak_power_W"] == pytest.approx(0.57, abs=0.005), "Table III: 0.57 W"
     assert abs(paper["worst_righting_time_ms"] - 234.8) < 1
-    # At the default safety factor 1.5 the rocks (mu_tail 1.2, 20.4 mN·m) need 30.6 mN·m: 29.5 falls 4 % short.
-    assert paper["feasible"] is False and "margin 1.44 < safety factor 1.5 on fixed-rocks" in paper["reason"]
+    # At the default safety factor 1.5 the rocks (mu_tail 1.2, 20.4 mN·m) need 30.6 mN·m: 29.5 falls 4 % short,
+    # so the paper's motor is feasible (issue 4) but flagged and ranked after the motors that meet 1.5.
+    assert paper["feasible"] is True and paper["meets_safety_factor"] is False and paper["rank"] == 4
+    assert paper["warning"].startswith("margin 1.44 < safety factor 1.5 on ")
 
 
 def test_ranking_order(full) -> None:
     data, _ = full
     feasible = [r for r in data["motors"] if r["feasible"]]
     assert [r["rank"] for r in feasible] == list(range(1, len(feasible) + 1))
-    keys = [(r["worst_righting_time_ms"], r["mass_g"]) for r in feasible]
+    keys = [(not r["meets_safety_factor"], r["worst_righting_time_ms"], r["mass_g"]) for r in feasible]
     assert keys == sorted(keys)
     assert data["best"] == feasible[0]["motor"] == "pololu-hp-6v-30"
     assert all(r["rank"] is None for r in data["motors"] if not r["feasible"])
