@@ -142,27 +142,46 @@ def _write_spec(folder: Path, name: str, text: str) -> Path:
     return path
 
 
-def sweep_wall_times(folder: Path, side: int) -> dict[str, float]:
-    """A side x side terrestrial grid through ``tailright sweep`` with --jobs 1 and 2 (start-up included)."""
-    spec = _write_spec(
+def _grid_spec(folder: Path, name: str, lengths: int, mus: int) -> Path:
+    return _write_spec(
         folder,
-        "grid.yaml",
+        name,
         f"""model: terrestrial
 robot: velociroach
 surface: wood
 axes:
-  tail.length: {{from: 5 cm, to: 15 cm, num: {side}}}
+  tail.length: {{from: 5 cm, to: 15 cm, num: {lengths}}}
   zip:
-    surface.mu_body: {{from: 0.1, to: 0.9, num: {side}}}
-    surface.mu_tail: {{from: 0.1, to: 0.9, num: {side}}}
+    surface.mu_body: {{from: 0.1, to: 0.9, num: {mus}}}
+    surface.mu_tail: {{from: 0.1, to: 0.9, num: {mus}}}
 """,
     )
+
+
+def sweep_wall_times(folder: Path, side: int) -> dict[str, float]:
+    """A side x side terrestrial grid through ``tailright sweep`` with --jobs 1 and 2 (start-up included).
+
+    Also a grid of a twentieth of the points, so that the fixed start-up can be told apart from
+    the per-point cost: ``marginal_parallel_efficiency_2_jobs`` compares the per-point costs.
+    """
+    spec = _grid_spec(folder, "grid.yaml", side, side)
+    small = _grid_spec(folder, "small.yaml", max(1, side // 20), side)
     out: dict[str, float] = {"grid_points": float(side * side)}
-    for jobs in (1, 2):
-        table = folder / f"grid-{jobs}.parquet"
-        wall, _ = _timed([*TAILRIGHT, "sweep", str(spec), "--out", str(table), "--jobs", str(jobs), "--force"])
-        out[f"grid_wall_s_jobs{jobs}"] = wall
-    out["parallel_efficiency_2_jobs"] = out["grid_wall_s_jobs1"] / (2 * out["grid_wall_s_jobs2"])
+    walls: dict[tuple[str, int], float] = {}
+    for label, path in (("big", spec), ("small", small)):
+        for jobs in (1, 2):
+            table = folder / f"{label}-{jobs}.parquet"
+            wall, _ = _timed([*TAILRIGHT, "sweep", str(path), "--out", str(table), "--jobs", str(jobs), "--force"])
+            walls[label, jobs] = wall
+    out["grid_wall_s_jobs1"] = walls["big", 1]
+    out["grid_wall_s_jobs2"] = walls["big", 2]
+    out["parallel_efficiency_2_jobs"] = walls["big", 1] / (2 * walls["big", 2])
+    marginal_1 = walls["big", 1] - walls["small", 1]
+    marginal_2 = walls["big", 2] - walls["small", 2]
+    out["startup_s_jobs1"] = walls["small", 1] - marginal_1 * (max(1, side // 20) * side) / (
+        side * side - max(1, side // 20) * side
+    )
+    out["marginal_parallel_efficiency_2_jobs"] = marginal_1 / (2 * marginal_2) if marginal_2 > 0 else float("nan")
     return out
 
 
