@@ -225,7 +225,10 @@ def _render(sizing: MotorSizing) -> None:
         f"[bold]{sizing.robot}[/]: quasi-static required torque (mN·m) {reqs}; "
         f"safety factor {sizing.options.safety_factor:g}"
     )
-    table = _table("Catalog motors (feasible: safety factor met first, then by worst-case righting time, then mass)", with_name=True)
+    table = _table(
+        "Catalog motors (feasible: safety factor met first, then by worst-case righting time, then mass)",
+        with_name=True,
+    )
     for e in sizing.catalog:
         table.add_row(*_cells(e, sizing, with_name=True))
     out_console.print(table)
