@@ -267,3 +267,19 @@ def test_normal_forces_push_and_cone_flag_matches_the_forces(case):
         if result.critical_angle < math.pi:
             assert com_offset(robot, result.critical_angle + eps) <= tol
         assert (np.array([com_offset(robot, a) for a in curve.body_angle[1:-1]]) >= -tol).all()
+
+
+@settings(max_examples=30, deadline=None)
+@given(robots_and_surfaces())
+def test_vectorised_curve_equals_the_scalar_statics(case):
+    """The sweep's curve is computed over an array; it must equal quasi_static_state point by point."""
+    robot, surface, _ = case
+    result = quasi_static_torque(robot, surface, num_angles=25)
+    for k in (0, 7, 12, 24):
+        state = quasi_static_state(robot, surface, float(result.curve.body_angle[k]))
+        scale = robot.weight * robot.tail.length
+        assert result.curve.torque[k] == pytest.approx(state.torque, rel=1e-9, abs=1e-12 * scale)
+        assert result.curve.tail_force_normal[k] == pytest.approx(state.tail_force_normal, rel=1e-9, abs=1e-12)
+        assert result.curve.body_force_horizontal[k] == pytest.approx(state.body_force_horizontal, rel=1e-9,
+                                                                       abs=1e-12)
+        assert result.curve.tail_angle[k] == pytest.approx(state.tail_angle, rel=1e-12, abs=1e-12)

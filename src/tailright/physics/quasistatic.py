@@ -174,13 +174,19 @@ def critical_angle(robot: Robot) -> float:
     the tail's weight to the right), and is 0 when the inverted pose is already
     unstable (e.g. a large shell offset ``h_c``).
     """
-    return _first_crossing(lambda a: com_offset(robot, a), strict=True)
+    return _first_crossing(
+        lambda a: com_offset(robot, a), strict=True, vectorised=lambda a: _com_offset_array(robot, a)
+    )
 
 
 def reach_angle(robot: Robot) -> float | None:
     """First body angle at which the support height reaches the tail length, or ``None``."""
     length = robot.tail.length
-    angle = _first_crossing(lambda a: length - _support(robot, a)[0], strict=False)
+    angle = _first_crossing(
+        lambda a: length - _support(robot, a)[0],
+        strict=False,
+        vectorised=lambda a: length - _support_array(robot, a)[0],
+    )
     return None if angle >= math.pi else angle
 
 
@@ -228,10 +234,10 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
     reaches = reach is None or reach >= critical
     end = critical if reaches else float(reach)  # type: ignore[arg-type]
     angles = np.linspace(0.0, end, num_angles)
-    states = [quasi_static_state(robot, surface, float(a)) for a in angles]
-    torque = np.array([st.torque for st in states])
-    body_horizontal = np.array([st.body_force_horizontal for st in states])
-    body_normal = np.array([st.body_force_normal for st in states])
+    states = _states_array(robot, surface, angles)
+    torque = states["torque"]
+    body_horizontal = states["body_force_horizontal"]
+    body_normal = states["body_force_normal"]
 
     peak_index = int(np.argmax(np.abs(torque)))
     peak_angle, required = float(angles[peak_index]), float(abs(torque[peak_index]))
@@ -260,12 +266,12 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
     )
     curve = QuasiStaticCurve(
         body_angle=angles,
-        tail_angle=np.array([st.tail_angle for st in states]),
+        tail_angle=states["tail_angle"],
         torque=torque,
         body_force_horizontal=body_horizontal,
         body_force_normal=body_normal,
-        tail_force_horizontal=np.array([st.tail_force_horizontal for st in states]),
-        tail_force_normal=np.array([st.tail_force_normal for st in states]),
+        tail_force_horizontal=states["tail_force_horizontal"],
+        tail_force_normal=states["tail_force_normal"],
     )
     return QuasiStaticResult(
         required_torque=required,
@@ -281,15 +287,84 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
     )
 
 
+def _support_array(robot: Robot, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`tailright.physics.geometry.support_height` over an array of body angles."""
+    shell = robot.shell
+    rw, rh, hc = shell.major_radius, shell.minor_radius, shell.offset
+    c, s = np.cos(angles), np.sin(angles)
+    root = np.sqrt(rw * rw * s * s + rh * rh * c * c)
+    k = rw * rw - rh * rh
+    d1 = k * s * c / root
+    d2 = (k * (c * c - s * s) - d1 * d1) / root
+    ellipse = np.abs(angles) <= math.pi / 2
+    sign = np.where(angles > 0, 1.0, -1.0)
+    h = np.where(ellipse, hc * c + root, sign * rw * s + hc * c)
+    dh = np.where(ellipse, -hc * s + d1, sign * rw * c - hc * s)
+    d2h = np.where(ellipse, -hc * c + d2, -sign * rw * s - hc * c)
+    return h, dh, d2h
+
+
+def _com_offset_array(robot: Robot, angles: np.ndarray) -> np.ndarray:
+    """:func:`com_offset` over an array of body angles."""
+    h, dh, _ = _support_array(robot, angles)
+    tail = robot.tail
+    tail_angle = -np.arcsin(np.minimum(1.0, h / tail.length))
+    return dh + tail.mass * tail.com_distance / robot.total_mass * np.cos(tail_angle)
+
+
+def _states_array(robot: Robot, surface: Surface, angles: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`quasi_static_state` over an array of body angles (the same closed form, vectorised)."""
+    h, dh, _ = _support_array(robot, angles)
+    tail = robot.tail
+    weight = robot.weight
+    tail_angle = -np.arcsin(np.minimum(1.0, h / tail.length))
+    c, s = np.cos(tail_angle), np.sin(tail_angle)
+    x_g = dh + tail.mass * tail.com_distance / robot.total_mass * c
+    lever = tail.length * c + dh
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tail_normal = np.where(
+            lever != 0.0, weight * x_g / np.where(lever != 0.0, lever, 1.0), np.copysign(np.inf, x_g)
+        )
+    direction = -np.sign(h * lever)
+    tail_horizontal = -surface.mu_tail * tail_normal * direction
+    torque = -tail.length * (c * tail_normal - s * tail_horizontal) + tail.mass * GRAVITY * tail.com_distance * c
+    return {
+        "tail_angle": tail_angle,
+        "torque": torque,
+        "body_force_horizontal": -tail_horizontal,
+        "body_force_normal": weight - tail_normal,
+        "tail_force_horizontal": tail_horizontal,
+        "tail_force_normal": tail_normal,
+    }
+
+
 def _support(robot: Robot, body_angle: float) -> tuple[float, float, float]:
     shell = robot.shell
     return support_height(body_angle, shell.major_radius, shell.minor_radius, shell.offset)
 
 
-def _first_crossing(func: Callable[[float], float], *, strict: bool) -> float:
-    """First angle in (0, pi] where ``func`` turns negative (``strict``) or non-positive; pi if none."""
+def _first_crossing(
+    func: Callable[[float], float],
+    *,
+    strict: bool,
+    vectorised: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> float:
+    """First angle in (0, pi] where ``func`` turns negative (``strict``) or non-positive; pi if none.
+
+    The bracketing scan evaluates ``vectorised`` (the same function over an array) on the
+    whole grid at once when given; the root inside the bracket is found with ``func``.
+    """
     angles = np.arange(_SCAN_STEP, math.pi + _SCAN_STEP / 2, _SCAN_STEP)
     previous_angle, previous_value = 0.0, func(0.0)
+    if vectorised is not None:
+        values = vectorised(angles)
+        crossed_all = values < 0.0 if strict else values <= 0.0
+        if not crossed_all.any():
+            return math.pi
+        first = int(np.argmax(crossed_all))
+        if first > 0:
+            previous_angle, previous_value = float(angles[first - 1]), float(func(float(angles[first - 1])))
+        angles = angles[first:]
     for angle in angles:
         value = func(float(angle))
         crossed = value < 0.0 if strict else value <= 0.0
