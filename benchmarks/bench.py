@@ -165,8 +165,10 @@ def sweep_wall_times(folder: Path, side: int) -> dict[str, float]:
     the per-point cost: ``marginal_parallel_efficiency_2_jobs`` compares the per-point costs.
     """
     spec = _grid_spec(folder, "grid.yaml", side, side)
-    small = _grid_spec(folder, "small.yaml", max(1, side // 20), side)
-    out: dict[str, float] = {"grid_points": float(side * side)}
+    small_lengths = max(2, side // 20)
+    small = _grid_spec(folder, "small.yaml", small_lengths, side)
+    n_big, n_small = side * side, small_lengths * side
+    out: dict[str, float] = {"grid_points": float(n_big)}
     walls: dict[tuple[str, int], float] = {}
     for label, path in (("big", spec), ("small", small)):
         for jobs in (1, 2):
@@ -178,9 +180,7 @@ def sweep_wall_times(folder: Path, side: int) -> dict[str, float]:
     out["parallel_efficiency_2_jobs"] = walls["big", 1] / (2 * walls["big", 2])
     marginal_1 = walls["big", 1] - walls["small", 1]
     marginal_2 = walls["big", 2] - walls["small", 2]
-    out["startup_s_jobs1"] = walls["small", 1] - marginal_1 * (max(1, side // 20) * side) / (
-        side * side - max(1, side // 20) * side
-    )
+    out["startup_s_jobs1"] = walls["small", 1] - marginal_1 * n_small / (n_big - n_small)
     out["marginal_parallel_efficiency_2_jobs"] = marginal_1 / (2 * marginal_2) if marginal_2 > 0 else float("nan")
     return out
 
