@@ -134,8 +134,19 @@ def animate(
         raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(target)!r}", source="--out")
     if not fps > 0:
         raise TailrightInputError(f"expected a positive frame rate, got {fps}", source="--fps")
-    needed = ("t_ms", "x_cm", "y_cm", "body_angle_deg", "tail_angle_deg", "body_force_E1_N", "body_force_E2_N",
-              "tail_force_E1_N", "tail_force_E2_N", "mode", "phase")
+    needed = (
+        "t_ms",
+        "x_cm",
+        "y_cm",
+        "body_angle_deg",
+        "tail_angle_deg",
+        "body_force_E1_N",
+        "body_force_E2_N",
+        "tail_force_E1_N",
+        "tail_force_E2_N",
+        "mode",
+        "phase",
+    )
     missing = [c for c in needed if c not in frame.columns]
     if missing:
         raise TailrightInputError(f"not a trajectory: missing column(s) {', '.join(missing)}", source="trajectory")
@@ -182,8 +193,16 @@ def animate(
     arrows: list[Any] = []
     clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=11, family="monospace")
     mode_text = ax.text(0.02, 0.88, "", transform=ax.transAxes, ha="left", va="top", fontsize=9)
-    ax.text(0.98, 0.96, f"arrow: 1 weight = {FORCE_SCALE_CM:g} cm", transform=ax.transAxes, ha="right", va="top",
-            fontsize=8, color="crimson")
+    ax.text(
+        0.98,
+        0.96,
+        f"arrow: 1 weight = {FORCE_SCALE_CM:g} cm",
+        transform=ax.transAxes,
+        ha="right",
+        va="top",
+        fontsize=8,
+        color="crimson",
+    )
     ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9), fontsize=8)
 
     def draw(k: int) -> None:
@@ -202,19 +221,26 @@ def animate(
         com_dot.set_data([x[k]], [y[k]])
         points = []
         for point, fx, fy in (
-            (shell_contact_point(outline, x[k], y[k], tb[k]), forces["body_force_E1_N"][k],
-             forces["body_force_E2_N"][k]),
+            (
+                shell_contact_point(outline, x[k], y[k], tb[k]),
+                forces["body_force_E1_N"][k],
+                forces["body_force_E2_N"][k],
+            ),
             (tip, forces["tail_force_E1_N"][k], forces["tail_force_E2_N"][k]),
         ):
             if math.hypot(fx, fy) > 1e-9:
                 points.append(point)
-                arrows.append(ax.annotate(
-                    "", xy=(point[0] + FORCE_SCALE_CM * fx, point[1] + FORCE_SCALE_CM * fy), xytext=point,
-                    arrowprops={"arrowstyle": "-|>", "color": "crimson", "linewidth": 2},
-                ))
+                arrows.append(
+                    ax.annotate(
+                        "",
+                        xy=(point[0] + FORCE_SCALE_CM * fx, point[1] + FORCE_SCALE_CM * fy),
+                        xytext=point,
+                        arrowprops={"arrowstyle": "-|>", "color": "crimson", "linewidth": 2},
+                    )
+                )
         contacts.set_data([p[0] for p in points], [p[1] for p in points])
         clock.set_text(f"t = {t[k]:6.1f} ms   body {math.degrees(tb[k]):5.1f}°")
-        mode_text.set_text(f"{phases[k]}: {modes[k]}")
+        mode_text.set_text(modes[k] if modes[k].startswith(phases[k]) else f"{phases[k]}: {modes[k]}")
 
     with matplotlib.rc_context({"animation.embed_limit": 50}):
         with writer.saving(figure, str(target), dpi=dpi):

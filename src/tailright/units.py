@@ -28,6 +28,22 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
 }
 
 
+EXAMPLE_UNITS: dict[str, str] = {
+    "mass": "g",
+    "length": "cm",
+    "inertia": "g*cm^2",
+    "torque": "mN*m",
+    "angular_velocity": "rad/s",
+    "velocity": "cm/s",
+    "voltage": "V",
+    "current": "A",
+    "time": "ms",
+    "angle": "deg",
+    "power": "W",
+}
+"""The unit suggested in error messages: the scale of a small robot, not SI (``'12 cm'``, not ``'12 m'``)."""
+
+
 @lru_cache(maxsize=1)
 def registry() -> Any:
     """The shared pint ``UnitRegistry`` (created on first use).
@@ -52,13 +68,14 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
     must say their unit.
     """
     si_unit, human = DIMENSIONS[dimension]
+    example = EXAMPLE_UNITS.get(dimension, si_unit)
     if isinstance(value, bool) or value is None:
         raise TailrightInputError(
-            f"expected a {human} with a unit, e.g. '1 {si_unit}', got {value!r}", source=source, key=key
+            f"expected a {human} with a unit, e.g. '1 {example}', got {value!r}", source=source, key=key
         )
     if isinstance(value, (int, float)):
         raise TailrightInputError(
-            f"expected a {human} with a unit, e.g. '{value} {si_unit}', got the bare number {value!r}",
+            f"expected a {human} with a unit, e.g. '{value} {example}', got the bare number {value!r}",
             source=source,
             key=key,
         )
@@ -85,7 +102,7 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
         raise TailrightInputError(f"cannot parse {text!r} as a {human}: {exc}", source=source, key=key) from None
     if not isinstance(quantity, ureg.Quantity) or (quantity.dimensionless and dimension != "angle"):
         raise TailrightInputError(
-            f"expected a {human} with a unit, e.g. '{text} {si_unit}', got {text!r}", source=source, key=key
+            f"expected a {human} with a unit, e.g. '{text} {example}', got {text!r}", source=source, key=key
         )
     try:
         return float(quantity.to(si_unit).magnitude)

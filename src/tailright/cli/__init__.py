@@ -77,16 +77,42 @@ for _name in COMMAND_MODULES:
 
 
 def main() -> None:
-    """Console-script entry point: run the app; bad input is one red line and exit status 2."""
+    """Console-script entry point: run the app; bad input is one red line and exit status 2.
+
+    That holds for the command line's own usage errors too (an unknown option, a value not
+    among an option's choices, a missing argument): they are printed as one line with a
+    pointer to ``--help`` instead of typer's boxed block, with click's exit status (2).
+    """
     from tailright.errors import TailrightInputError
 
     try:
-        app()
+        status = app(standalone_mode=False)
     except TailrightInputError as exc:
         from tailright.cli.common import report_error
 
         report_error(str(exc))
         raise SystemExit(2) from None
+    except KeyboardInterrupt:
+        from tailright.cli.common import report_error
+
+        report_error("interrupted")
+        raise SystemExit(130) from None
+    except Exception as exc:
+        if not (hasattr(exc, "format_message") and hasattr(exc, "exit_code")):
+            raise
+        from tailright.cli.common import report_error
+
+        if type(exc).__name__ == "Abort":
+            report_error("aborted")
+            raise SystemExit(130) from None
+        message = " ".join(str(exc.format_message()).replace("Value error, ", "").split())
+        if message:  # (no message: a bare group or command, whose help was printed instead)
+            ctx = getattr(exc, "ctx", None)
+            where = f" (see: {ctx.command_path} --help)" if ctx is not None else ""
+            report_error(f"{message}{where}")
+        raise SystemExit(exc.exit_code) from None
+    if isinstance(status, int) and status != 0:
+        raise SystemExit(status)
 
 
 __all__ = ["COMMAND_MODULES", "app", "main"]

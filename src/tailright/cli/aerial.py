@@ -50,7 +50,12 @@ def parse_end_mass(text: str, robot: Robot, *, source: str = "--tail-end-mass") 
         if not 0 < percent <= 100:
             raise TailrightInputError(f"expected a percentage above 0% and at most 100%, got {text!r}", source=source)
         return end_mass_from_fraction(robot, percent / 100.0)
-    mass = parse_quantity(value, "mass", source=source)
+    try:
+        mass = parse_quantity(value, "mass", source=source)
+    except TailrightInputError:
+        raise TailrightInputError(
+            f"expected a fraction of the robot's mass such as 5% or a mass such as 4g, got {text!r}", source=source
+        ) from None
     if not mass > 0:
         raise TailrightInputError(f"expected a positive mass, got {text!r}", source=source)
     return mass

@@ -273,6 +273,17 @@ def _render(sizing: MotorSizing) -> None:
 
 
 _COLUMNS = ("#", "motor", "V", "ratio", "τs mN·m", "ω rad/s", "margin", "worst ms", "mean ms", "W", "g", "verdict")
+_NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g"}
+"""Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
+_WIDE = 130
+
+
+def _shown(name: str, *, with_name: bool) -> bool:
+    from tailright.cli.common import out_console
+
+    if name in ("motor", "V", "g") and not with_name:
+        return False
+    return not (out_console.width < _WIDE and name in _NARROW_DROPS)
 
 
 def _table(title: str, *, with_name: bool) -> Any:
@@ -290,7 +301,7 @@ def _table(title: str, *, with_name: bool) -> Any:
         pad_edge=False,
     )
     for name in _COLUMNS:
-        if name in ("motor", "V", "g") and not with_name:
+        if not _shown(name, with_name=with_name):
             continue
         left = name in ("motor", "verdict")
         table.add_column(
@@ -328,16 +339,18 @@ def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
 def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[str]:
     m = e.motor
     worst, mean = e.worst_righting_time, e.mean_righting_time
-    return [
-        "" if e.rank is None else str(e.rank),
-        *([m.name, f"{m.voltage:g}"] if with_name else []),
-        "—" if m.gear_ratio is None else f"{m.gear_ratio:.4g}",
-        f"{m.stall_torque * 1e3:.1f}",
-        f"{m.no_load_speed:.1f}",
-        f"{e.margin:.2f}",
-        _ms(None if worst is None else worst * 1e3),
-        _ms(None if mean is None else mean * 1e3),
-        f"{m.peak_power:.2f}",
-        *(["—" if m.mass is None else f"{m.mass * 1e3:g}"] if with_name else []),
-        _verdict(e, sizing),
-    ]
+    cells = {
+        "#": "" if e.rank is None else str(e.rank),
+        "motor": m.name,
+        "V": f"{m.voltage:g}",
+        "ratio": "—" if m.gear_ratio is None else f"{m.gear_ratio:.4g}",
+        "τs mN·m": f"{m.stall_torque * 1e3:.1f}",
+        "ω rad/s": f"{m.no_load_speed:.1f}",
+        "margin": f"{e.margin:.2f}",
+        "worst ms": _ms(None if worst is None else worst * 1e3),
+        "mean ms": _ms(None if mean is None else mean * 1e3),
+        "W": f"{m.peak_power:.2f}",
+        "g": "—" if m.mass is None else f"{m.mass * 1e3:g}",
+        "verdict": _verdict(e, sizing),
+    }
+    return [cells[name] for name in _COLUMNS if _shown(name, with_name=with_name)]

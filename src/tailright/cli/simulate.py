@@ -172,6 +172,12 @@ def _render(data: dict, robot_name: str, surface: object) -> None:
     events.add_column("cause")
     events.add_column("mode before")
     events.add_column("mode after")
+    contact_end = data.get("contact_end_ms")
     for e in data["events"]:
-        events.add_row(f"{e['t_ms']:.2f}", e["cause"], e["before"], e["after"])
+        after = e["after"]
+        if data["flight_model"] == "paper" and contact_end is not None and after.startswith("shell off"):
+            if abs(e["t_ms"] - contact_end) < 1e-9:
+                # the contact solver's mode at lift-off; the paper's model stops following the tail here
+                after = f"{after}: contact phase ends; constant rates (paper flight)"
+        events.add_row(f"{e['t_ms']:.2f}", e["cause"], e["before"], after)
     out_console.print(events)
