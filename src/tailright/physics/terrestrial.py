@@ -45,7 +45,7 @@ from tailright.physics.dynamics import (
     support,
 )
 from tailright.physics.geometry import HALF_PI, initial_tail_angle
-from tailright.physics.modes import OFF, SLIDE_NEG, SLIDE_POS, Mode
+from tailright.physics.modes import OFF, Mode, slip_directions
 from tailright.physics.results import Event, RightingResult, Trajectory
 from tailright.physics.switching import Tolerances, mode_conditions, select_mode
 from tailright.profiles.schema import Robot, Surface
@@ -120,20 +120,35 @@ class _Segment:
 
 
 class _CachedSolver:
-    """One-entry cache: the integrator evaluates events at the points it evaluates the RHS."""
+    """One-entry cache of a segment's mode solution and its event-condition values.
 
-    def __init__(self, p: Parameters, mode: Mode, edge: bool):
-        self.p, self.mode, self.edge = p, mode, edge
+    The integrator evaluates every event function at the points it evaluates the RHS, so
+    the mode's linear system and its conditions are computed once per state, not once per
+    event function.
+    """
+
+    def __init__(self, p: Parameters, mode: Mode, edge: bool, tol: Tolerances):
+        self.p, self.mode, self.edge, self.tol = p, mode, edge, tol
         self._key: bytes | None = None
         self._sol: ModeSolution | None = None
+        self._conditions: list[float] | None = None
 
     def __call__(self, z: np.ndarray) -> ModeSolution:
         key = z.tobytes()
         if key != self._key:
             self._sol = solve_mode(self.p, self.mode, z, self.edge)
+            self._conditions = None
             self._key = key
         assert self._sol is not None
         return self._sol
+
+    def conditions(self, z: np.ndarray) -> list[float]:
+        """The values of the mode's event conditions at ``z`` (see ``switching.mode_conditions``)."""
+        sol = self(z)
+        if self._conditions is None:
+            conds = mode_conditions(self.p, self.mode, z, sol, self.edge, self.tol, at_switch=False) or []
+            self._conditions = [c.value for c in conds]
+        return self._conditions
 
 
 def initial_state(p: Parameters, initial_slip: float = 0.0) -> np.ndarray:
@@ -216,7 +231,7 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
             detail = f"more than {options.max_switches} mode switches"
             break
 
-        seg_solver = _CachedSolver(p, mode, edge)
+        seg_solver = _CachedSolver(p, mode, edge, tol)
         event_fns, names = _segment_events(p, mode, edge, z, seg_solver, tol)
 
         def rhs(_t: float, y: np.ndarray, _s: _CachedSolver = seg_solver, _edge: bool = edge) -> np.ndarray:
@@ -257,15 +272,13 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
             righting_time = t
             events.append(Event(t, cause, before, "righted"))
             break
-        if cause == "body_90":
-            edge = not edge
-        elif cause in ("body_touchdown", "tail_touchdown"):
+        if cause in ("body_touchdown", "tail_touchdown"):
             which = "shell" if cause.startswith("body") else "tail"
             reason = f"{which}_touchdown"
             detail = f"the {which} touched down at body angle {math.degrees(z[2]):.1f} deg (no impact model)"
             events.append(Event(t, cause, before, reason))
             break
-        edge = edge_region(z[2], z[6]) if cause != "body_90" else edge
+        edge = (not edge) if cause == "body_90" else edge_region(z[2], z[6])
 
     if options.flight == "paper" and z_contact_end is not None and righting_time is None and reason is None:
         body_angle, body_rate = z_contact_end[2], z_contact_end[6]
@@ -318,11 +331,7 @@ def _segment_events(
     names = [c.name for c in conds0]
 
     def condition(index: int) -> Callable[[np.ndarray], float]:
-        def f(y: np.ndarray) -> float:
-            conds = mode_conditions(p, mode, y, solver(y), edge, tol, at_switch=False) or []
-            return conds[index].value
-
-        return f
+        return lambda y: solver.conditions(y)[index]
 
     raw: list[Callable[[np.ndarray], float]] = [condition(i) for i in range(len(conds0))]
 
@@ -373,12 +382,8 @@ def _build_result(
 ) -> RightingResult:
     weight = p.weight
     rows: list[tuple[float, np.ndarray, ModeSolution, Mode, str]] = []
-    body_dirs: list[int] = []
-    tail_dirs: list[int] = []
+    body_dirs, tail_dirs = slip_directions(seg.mode for seg in segments)
     for seg in segments:
-        for dirs, state in ((body_dirs, seg.mode.body), (tail_dirs, seg.mode.tail)):
-            if state in (SLIDE_POS, SLIDE_NEG) and (not dirs or dirs[-1] != state):
-                dirs.append(state)
         if seg.t1 <= seg.t0:
             continue
         for tk in _sample_times(seg.t0, seg.t1, options.sample_step):
@@ -430,8 +435,8 @@ def _build_result(
         motor_work=motor_work,
         friction_work=friction_work,
         energy_change=float(energy_change),
-        body_slip_directions=tuple(body_dirs),
-        tail_slip_directions=tuple(tail_dirs),
+        body_slip_directions=body_dirs,
+        tail_slip_directions=tail_dirs,
         switches=switches,
         final_time=float(righting_time if righting_time is not None else (segments[-1].t1 if segments else 0.0)),
         detail=detail,
