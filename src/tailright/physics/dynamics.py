@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tailright.physics.geometry import HALF_PI
+from tailright.physics.geometry import HALF_PI, support_height
 from tailright.physics.modes import OFF, STICK, Mode
 from tailright.physics.motor import motor_torque
 from tailright.profiles.schema import GRAVITY, Robot, Surface
@@ -118,17 +118,7 @@ def support(p: Parameters, body_angle: float, edge: bool) -> tuple[float, float,
     region per integration segment so that the kink at exactly 90 deg is never
     evaluated on the wrong side.
     """
-    c, s = math.cos(body_angle), math.sin(body_angle)
-    if edge:
-        r, hc = p.major_radius, p.shell_offset
-        return (r * s + hc * c, r * c - hc * s, -r * s - hc * c)
-    rw2, rh2 = p.major_radius**2, p.minor_radius**2
-    root = math.sqrt(rw2 * s * s + rh2 * c * c)
-    k = rw2 - rh2
-    d1 = k * s * c / root
-    d2 = (k * (c * c - s * s) - d1 * d1) / root
-    hc = p.shell_offset
-    return (hc * c + root, -hc * s + d1, -hc * c + d2)
+    return support_height(body_angle, p.major_radius, p.minor_radius, p.shell_offset, edge=edge)
 
 
 def edge_region(body_angle: float, body_rate: float) -> bool:

@@ -525,9 +525,9 @@ def event_values(
     opt: np.ndarray,
     kink_sign: float,
     out: np.ndarray,
+    kinds: np.ndarray,
 ) -> None:
-    """The segment's event functions (terrestrial._segment_events), unshifted."""
-    kinds = np.empty(6, dtype=np.int64)
+    """The segment's event functions (terrestrial._segment_events), unshifted; ``kinds`` is work space."""
     conditions(prm, bm, tm, z, sol, edge, opt, False, out, kinds)
     out[6] = (z[2] - HALF_PI) if edge else (HALF_PI - z[2])
     out[7] = math.pi - z[2]
@@ -635,6 +635,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
     z_root = np.empty(N_STATE)
     sol_new = np.empty(9)
     sol_mid = np.empty(9)
+    kinds_ws = np.empty(6, dtype=np.int64)
     wa = np.empty((8, 8))
     wb_ = np.empty(8)
 
@@ -699,7 +700,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
         else:
             dq = sol[3] - sol[2]
             kink_sign = 1.0 if dq > 0 else -1.0
-        event_values(prm, bm, tm, z, sol, edge, opt, kink_sign, g_old)
+        event_values(prm, bm, tm, z, sol, edge, opt, kink_sign, g_old, kinds_ws)
         for i in range(N_EVENTS):
             shift[i] = min(g_old[i], 0.0)
             g_old[i] -= shift[i]
@@ -755,7 +756,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                     for j in range(7):
                         acc += k_stages[j, i] * _P[j, c]
                     q[i, c] = acc
-            event_values(prm, bm, tm, z_new, sol_new, edge, opt, kink_sign, g_new)
+            event_values(prm, bm, tm, z_new, sol_new, edge, opt, kink_sign, g_new, kinds_ws)
             earliest = 2.0
             for i in range(N_EVENTS):
                 gn = g_new[i] - shift[i]
@@ -774,7 +775,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                             if k < 8:
                                 _dense(z, h, q, th, z_root)
                                 solve_mode_ws(prm, bm, tm, z_root, edge, sol_mid, wa, wb_)
-                                event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp)
+                                event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp, kinds_ws)
                                 fk = g_tmp[i] - shift[i]
                             else:
                                 fk = gn
@@ -793,7 +794,7 @@ def simulate_core(prm: np.ndarray, opt: np.ndarray, result: np.ndarray, events: 
                         th = (a_lo * f_hi - a_hi * f_lo) / (f_hi - f_lo)
                         _dense(z, h, q, th, z_root)
                         solve_mode_ws(prm, bm, tm, z_root, edge, sol_mid, wa, wb_)
-                        event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp)
+                        event_values(prm, bm, tm, z_root, sol_mid, edge, opt, kink_sign, g_tmp, kinds_ws)
                         fm = g_tmp[i] - shift[i]
                         if fm > 0.0:
                             a_lo = th

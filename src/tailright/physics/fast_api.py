@@ -9,7 +9,7 @@ import numpy as np
 
 from tailright.physics import fast
 from tailright.physics.dynamics import Parameters
-from tailright.physics.modes import OFF, SLIDE_NEG, SLIDE_POS, STICK, Mode
+from tailright.physics.modes import OFF, SLIDE_NEG, SLIDE_POS, STICK, Mode, slip_directions
 from tailright.physics.results import Event, RightingResult
 
 if TYPE_CHECKING:
@@ -129,19 +129,12 @@ def decode(p: Parameters, options: SimulationOptions, result: np.ndarray, events
         for k in range(n_events)
     ]
     # modes that were integrated: every selected mode followed by another event (or by the time limit)
-    body_dirs: list[int] = []
-    tail_dirs: list[int] = []
-    for k in range(n_events):
-        code = int(events[k, 3])
-        if code >= 100:
-            continue
-        integrated = k + 1 < n_events or reason in ("timeout", "integration_failed")
-        if not integrated:
-            continue
-        mode = Mode(code // 4 - 1, code % 4 - 1)
-        for dirs, state in ((body_dirs, mode.body), (tail_dirs, mode.tail)):
-            if state in (SLIDE_POS, SLIDE_NEG) and (not dirs or dirs[-1] != state):
-                dirs.append(state)
+    integrated = [
+        Mode(int(events[k, 3]) // 4 - 1, int(events[k, 3]) % 4 - 1)
+        for k in range(n_events)
+        if int(events[k, 3]) < 100 and (k + 1 < n_events or reason in ("timeout", "integration_failed"))
+    ]
+    body_dirs, tail_dirs = slip_directions(integrated)
     detail = ""
     if reason in ("ambiguous_contact", "inconsistent_contact"):
         detail = "consistent modes: " + _consistent_labels(int(result[fast.R_CONSISTENT_MASK]))
@@ -179,8 +172,8 @@ def decode(p: Parameters, options: SimulationOptions, result: np.ndarray, events
         motor_work=float(result[fast.R_WORK]),
         friction_work=float(result[fast.R_FRICTION]),
         energy_change=float(result[fast.R_DENERGY]),
-        body_slip_directions=tuple(body_dirs),
-        tail_slip_directions=tuple(tail_dirs),
+        body_slip_directions=body_dirs,
+        tail_slip_directions=tail_dirs,
         switches=int(result[fast.R_SWITCHES]),
         final_time=float(result[fast.R_FINAL_T]),
         detail=detail,

@@ -14,6 +14,7 @@ A :class:`Mode` is the pair. The choice of mode at a switch lives in
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 STICK = 0
@@ -54,3 +55,18 @@ class Mode:
 
 
 ALL_MODES = tuple(Mode(b, t) for b in CONTACT_STATES for t in CONTACT_STATES)
+
+
+def slip_directions(modes: Iterable[Mode]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The successive sliding directions of the shell and of the tail over a sequence of modes.
+
+    Each is the sequence of ``SLIDE_POS``/``SLIDE_NEG`` states in the order they occur, with
+    repeats collapsed: ``(1,)`` for a shell that only slips in +E1.
+    """
+    body: list[int] = []
+    tail: list[int] = []
+    for mode in modes:
+        for dirs, state in ((body, mode.body), (tail, mode.tail)):
+            if state in (SLIDE_POS, SLIDE_NEG) and (not dirs or dirs[-1] != state):
+                dirs.append(state)
+    return tuple(body), tuple(tail)

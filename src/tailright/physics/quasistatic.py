@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from tailright.physics.geometry import support_height
+from tailright.physics.geometry import support_height, support_height_array
 from tailright.profiles.schema import GRAVITY, Robot, Surface
 
 _SCAN_STEP = math.radians(0.25)
@@ -288,20 +288,9 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
 
 
 def _support_array(robot: Robot, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`tailright.physics.geometry.support_height` over an array of body angles."""
+    """:func:`tailright.physics.geometry.support_height_array` for this robot's shell."""
     shell = robot.shell
-    rw, rh, hc = shell.major_radius, shell.minor_radius, shell.offset
-    c, s = np.cos(angles), np.sin(angles)
-    root = np.sqrt(rw * rw * s * s + rh * rh * c * c)
-    k = rw * rw - rh * rh
-    d1 = k * s * c / root
-    d2 = (k * (c * c - s * s) - d1 * d1) / root
-    ellipse = np.abs(angles) <= math.pi / 2
-    sign = np.where(angles > 0, 1.0, -1.0)
-    h = np.where(ellipse, hc * c + root, sign * rw * s + hc * c)
-    dh = np.where(ellipse, -hc * s + d1, sign * rw * c - hc * s)
-    d2h = np.where(ellipse, -hc * c + d2, -sign * rw * s - hc * c)
-    return h, dh, d2h
+    return support_height_array(angles, shell.major_radius, shell.minor_radius, shell.offset)
 
 
 def _com_offset_array(robot: Robot, angles: np.ndarray) -> np.ndarray:
