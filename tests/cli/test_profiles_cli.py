@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from .helpers import assert_input_error
+
 BODY = "body:\n  mass: 76.7 g\n  inertia: 583 g*cm^2\n  width: 7.5 cm\n  height: 4.5 cm\n"
 PARTS = "shell: velociroach-shell\ntail: carbon-9cm\nmotor: pololu-hp-30\n"
 TAIL = "mass: 0.8 g\ninertia: 135 g*cm^2\nlength: 9 cm\ncom_distance: 1.5 cm\n"
@@ -27,43 +29,57 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
     )
 
 
-def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str) -> None:
-    assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
-    assert "Traceback" not in result.stderr + result.stdout
-    lines = [line for line in result.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error:"), result.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], (fragment, lines[0])
-
-
 # (file, kind folder, text, fragments expected in the one-line error besides the file name)
 BAD_FILES = [
     ("broken.yaml", "robots", BODY + "shell: [velociroach-shell\n" + "tail: carbon-9cm\n", ["malformed YAML", "line"]),
     ("typo.yaml", "robots", BODY.replace("mass: 76.7", "mas: 76.7") + PARTS, ["body.mas", "did you mean 'mass'"]),
     ("missing.yaml", "robots", BODY.replace("  inertia: 583 g*cm^2\n", "") + PARTS, ["body.inertia", "missing key"]),
-    ("dimension.yaml", "tails", TAIL.replace("135 g*cm^2", "583 g"),
-     ["tail.inertia", "expected mass*length^2, got '583 g'"]),
+    (
+        "dimension.yaml",
+        "tails",
+        TAIL.replace("135 g*cm^2", "583 g"),
+        ["tail.inertia", "expected mass*length^2, got '583 g'"],
+    ),
     ("bare.yaml", "robots", BODY.replace("76.7 g", "76.7") + PARTS, ["body.mass", "with a unit"]),
     ("negative-mass.yaml", "tails", TAIL.replace("0.8 g", "-0.8 g"), ["tail.mass", "positive"]),
     ("zero-radius.yaml", "shells", "major_radius: 0 cm\nminor_radius: 3.5 cm\n", ["shell.major_radius", "positive"]),
     ("negative-mu.yaml", "surfaces", "mu_body: 0.4\nmu_tail: -0.2\n", ["surface.mu_tail", "at least 0"]),
     ("com-beyond.yaml", "tails", TAIL.replace("1.5 cm", "10 cm"), ["tail.com_distance", "beyond its tip"]),
-    ("short-tail.yaml", "robots",
-     BODY + "shell: velociroach-shell\ntail: {mass: 1 g, inertia: 10 g*cm^2, length: 3 cm, com_distance: 1 cm}\n"
-     "motor: pololu-hp-30\n", ["tail.length", "too short", "r_h + h_c = 3.5 cm"]),
-    ("unknown-name.yaml", "robots", BODY + PARTS.replace("carbon-9cm", "carbon-99cm"),
-     ["tail", "unknown tail profile 'carbon-99cm'", "carbon-9cm"]),
-    ("python-tag.yaml", "robots", BODY.replace("76.7 g", "!!python/object/apply:os.system ['echo pwned']") + PARTS,
-     ["body.mass", "python/object/apply:os.system", "refused"]),
+    (
+        "short-tail.yaml",
+        "robots",
+        BODY + "shell: velociroach-shell\ntail: {mass: 1 g, inertia: 10 g*cm^2, length: 3 cm, com_distance: 1 cm}\n"
+        "motor: pololu-hp-30\n",
+        ["tail.length", "too short", "r_h + h_c = 3.5 cm"],
+    ),
+    (
+        "unknown-name.yaml",
+        "robots",
+        BODY + PARTS.replace("carbon-9cm", "carbon-99cm"),
+        ["tail", "unknown tail profile 'carbon-99cm'", "carbon-9cm"],
+    ),
+    (
+        "python-tag.yaml",
+        "robots",
+        BODY.replace("76.7 g", "!!python/object/apply:os.system ['echo pwned']") + PARTS,
+        ["body.mass", "python/object/apply:os.system", "refused"],
+    ),
     ("duplicate.yaml", "tails", TAIL + "mass: 1 g\n", ["tail.mass", "duplicate key"]),
     ("empty.yaml", "robots", "\n", ["empty"]),
     ("not-mapping.yaml", "robots", "body: 76.7 g\n" + PARTS, ["body", "expected a mapping"]),
     ("bad-unit.yaml", "shells", "major_radius: 5.5 zorks\nminor_radius: 3.5 cm\n", ["shell.major_radius"]),
-    ("bad-published.yaml", "motors",
-     "stall_torque: 29.5 mN*m\nno_load_speed: 77 rad/s\nvoltage: 3.7 V\npublished: [stall_torqe]\n",
-     ["motor.published", "did you mean 'stall_torque'"]),
-    ("negative-inertia.yaml", "robots", BODY.replace("583 g*cm^2", "-583 g*cm^2") + PARTS,
-     ["body.inertia", "positive"]),
+    (
+        "bad-published.yaml",
+        "motors",
+        "stall_torque: 29.5 mN*m\nno_load_speed: 77 rad/s\nvoltage: 3.7 V\npublished: [stall_torqe]\n",
+        ["motor.published", "did you mean 'stall_torque'"],
+    ),
+    (
+        "negative-inertia.yaml",
+        "robots",
+        BODY.replace("583 g*cm^2", "-583 g*cm^2") + PARTS,
+        ["body.inertia", "positive"],
+    ),
 ]
 
 
@@ -110,8 +126,17 @@ def test_missing_profiles_dir_is_an_input_error(tmp_path: Path) -> None:
 def test_show_velociroach_prints_paper_and_si_units() -> None:
     result = run_cli("profiles", "show", "velociroach")
     assert result.returncode == 0, result.stderr
-    for text in ("body.inertia", "583 g*cm^2", "5.83e-05 kg*m^2", "29.5 mN*m", "0.0295 N*m", "77 rad/s",
-                 "tail.com_distance", "motor.peak_power", "Table I"):
+    for text in (
+        "body.inertia",
+        "583 g*cm^2",
+        "5.83e-05 kg*m^2",
+        "29.5 mN*m",
+        "0.0295 N*m",
+        "77 rad/s",
+        "tail.com_distance",
+        "motor.peak_power",
+        "Table I",
+    ):
         assert text in result.stdout, text
 
 

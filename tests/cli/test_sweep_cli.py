@@ -12,6 +12,8 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
+from .helpers import assert_input_error
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -21,15 +23,6 @@ def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subpro
     return subprocess.run(
         [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=timeout
     )
-
-
-def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str) -> None:
-    assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
-    assert "Traceback" not in result.stderr + result.stdout
-    lines = [line for line in result.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error:"), result.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], (fragment, lines[0])
 
 
 def data(path: Path):
@@ -45,8 +38,11 @@ BAD_SPECS = [
         "surface.mu_body has 2, surface.mu_tail has 1",
     ),
     ("model: quasi-static\naxes:\n  tail.length: [9 cm]\n  tail.length: [8 cm]\n", "tail.length", "duplicate key"),
-    ("model: aerial\nsampling: {method: sobol, n: 0, bounds: {tail.length: {low: 5 cm, high: 9 cm}}}\n",
-     "sampling.n", "positive"),
+    (
+        "model: aerial\nsampling: {method: sobol, n: 0, bounds: {tail.length: {low: 5 cm, high: 9 cm}}}\n",
+        "sampling.n",
+        "positive",
+    ),
     ("model: terrestrial\noptions: {initial_slip: 12.5}\n", "options.initial_slip", "with a unit"),
 ]
 
@@ -101,9 +97,24 @@ def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path)
 
     env = {**os.environ, "COLUMNS": "200"}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "tailright", "sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2",
-         "--chunk-size", "10"],
-        cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+        [
+            sys.executable,
+            "-m",
+            "tailright",
+            "sweep",
+            "s.yaml",
+            "--out",
+            "t.parquet",
+            "--jobs",
+            "2",
+            "--chunk-size",
+            "10",
+        ],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
     )
     parts = tmp_path / "t.parquet.parts"
     try:
@@ -124,8 +135,9 @@ def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path)
 
     plain = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "10", cwd=tmp_path)
     assert_input_error(plain, "an interrupted run", "--resume")
-    resumed = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "10", "--resume",
-                      cwd=tmp_path)
+    resumed = run_cli(
+        "sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "10", "--resume", cwd=tmp_path
+    )
     assert resumed.returncode == 0, resumed.stderr
     assert "from checkpoints" in resumed.stdout, resumed.stdout
     table = data(tmp_path / "t.parquet")
@@ -149,8 +161,7 @@ def test_table_info_and_check(tmp_path: Path) -> None:
     table = pq.read_table(tmp_path / "b.parquet")
     torque = table.column("required_torque_mNm").to_pylist()
     torque[1] += 0.01
-    changed = table.set_column(table.schema.get_field_index("required_torque_mNm"), "required_torque_mNm",
-                               [torque])
+    changed = table.set_column(table.schema.get_field_index("required_torque_mNm"), "required_torque_mNm", [torque])
     pq.write_table(changed.replace_schema_metadata(table.schema.metadata), tmp_path / "b.parquet")
     differs = run_cli("table", "check", "a.parquet", "b.parquet", cwd=tmp_path)
     assert differs.returncode == 1, differs.stdout

@@ -57,18 +57,15 @@ def maneuver_frame(
         except Exception as exc:  # pyarrow's errors
             raise TailrightInputError(f"not a Parquet file: {exc}", source=str(trajectory)) from None
         if "t_ms" not in frame.columns or "mode" not in frame.columns:
-            raise TailrightInputError("not a trajectory (written by `tailright simulate --out`)",
-                                      source=str(trajectory))
+            raise TailrightInputError(
+                "not a trajectory (written by `tailright simulate --out`)", source=str(trajectory)
+            )
         return frame, robot_profile, surface_profile, f"{trajectory.name} ({robot_profile.name})"
 
+    from tailright.cli.simulate import parse_initial_slip
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
-    from tailright.units import parse_quantity
 
-    slip = (
-        0.0
-        if initial_slip.strip() in ("0", "0.0")
-        else parse_quantity(initial_slip, "velocity", source="--initial-slip")
-    )
+    slip = parse_initial_slip(initial_slip)
     result = simulate_righting(
         robot_profile, surface_profile, SimulationOptions(flight=flight.value, initial_slip=slip, trajectory=True)
     )
@@ -88,8 +85,9 @@ def parse_size(text: str) -> tuple[float, float]:
     try:
         width, height = (float(v) for v in text.lower().split("x"))
     except ValueError:
-        raise TailrightInputError(f"expected WIDTHxHEIGHT in inches such as 8x5, got {text!r}",
-                                  source="--size") from None
+        raise TailrightInputError(
+            f"expected WIDTHxHEIGHT in inches such as 8x5, got {text!r}", source="--size"
+        ) from None
     if not (width > 0 and height > 0):
         raise TailrightInputError(f"expected positive sizes, got {text!r}", source="--size")
     return width, height

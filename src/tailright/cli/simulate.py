@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -88,11 +87,7 @@ def simulate(
     from tailright.units import parse_quantity
 
     robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
-    slip = (
-        0.0
-        if initial_slip.strip() in ("0", "0.0")
-        else parse_quantity(initial_slip, "velocity", source="--initial-slip")
-    )
+    slip = parse_initial_slip(initial_slip)
     limit = parse_quantity(max_time, "time", source="--max-time")
     step = parse_quantity(sample_step, "time", source="--sample-step")
     if not limit > 0:
@@ -111,7 +106,11 @@ def simulate(
     )
     result = simulate_righting(robot_profile, surface_profile, options)
     if out is not None and result.trajectory is not None:
-        _write_parquet_atomically(result.trajectory.to_pandas(), out)
+        import pyarrow as pa
+
+        from tailright.sweep.tables import write_atomically
+
+        write_atomically(pa.Table.from_pandas(result.trajectory.to_pandas(), preserve_index=False), out)
     data = result.to_dict()
     data["robot"] = robot_profile.name
     data["surface"] = surface_profile.name
@@ -123,16 +122,11 @@ def simulate(
         err_console.print(f"trajectory written to [bold]{out}[/]")
 
 
-def _write_parquet_atomically(frame: object, path: Path) -> None:
-    """Write to a temporary file beside ``path`` and rename it into place (never half-written)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        frame.to_parquet(tmp, index=False)  # type: ignore[attr-defined]
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+def parse_initial_slip(text: str) -> float:
+    """``--initial-slip`` (``"12.5cm/s"``; a bare ``0`` is accepted) -> m/s."""
+    from tailright.units import parse_quantity
+
+    return 0.0 if text.strip() in ("0", "0.0") else parse_quantity(text, "velocity", source="--initial-slip")
 
 
 def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:
