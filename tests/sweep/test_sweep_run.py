@@ -118,6 +118,22 @@ def test_resume_reuses_checkpoints_and_refuses_another_spec(tmp_path: Path) -> N
     assert not parts.exists()
 
 
+def test_error_rows_in_reused_checkpoints_are_counted(tmp_path: Path) -> None:
+    s = spec("model: quasi-static\naxes:\n  tail.length: [3 cm, 9 cm, 12 cm]\n")  # 3 cm: an error row
+    out = tmp_path / "t.parquet"
+    first = run_sweep(s, out, jobs=1, chunk_size=1)
+    assert first.errors == 1 and 0 < first.compute_seconds <= first.seconds
+    parts = parts_dir(out)
+    parts.mkdir()
+    pq.write_table(pq.read_table(out).slice(0, 1).replace_schema_metadata(None), parts / "chunk-000000.parquet")
+    (parts / "manifest.json").write_text(json.dumps({
+        "spec_fingerprint": s.fingerprint(), "chunk_size": 1, "point_count": s.count, "started_at": "then"}))
+    out.unlink()
+    again = run_sweep(s, out, jobs=1, chunk_size=1, resume=True)
+    assert (again.computed, again.reused, again.errors) == (2, 1, 1)
+    assert json.loads(pq.read_schema(out).metadata[b"tailright"])["error_count"] == 1
+
+
 def test_metadata_is_readable_by_plain_pyarrow_and_keeps_pandas_key(tmp_path: Path) -> None:
     s = spec(QUASI_STATIC)
     out = tmp_path / "t.parquet"

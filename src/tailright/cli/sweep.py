@@ -134,6 +134,7 @@ def sweep(
         "reused": report.reused,
         "errors": report.errors,
         "seconds": round(report.seconds, 3),
+        "compute_seconds": round(report.compute_seconds, 3),
         "points_per_second": round(report.rate, 2) if report.computed else None,
         "already_complete": report.already_complete,
     }

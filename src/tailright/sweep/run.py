@@ -7,8 +7,8 @@
 * Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
   beside the output, with a ``manifest.json`` holding the spec's fingerprint. ``resume=True``
   skips the chunks already there and refuses parts made by a different spec.
-* Workers only compute and return rows; the parent process writes every file, so a dask
-  cluster needs no shared filesystem.
+* Workers compute a chunk and return it as a pyarrow table; the parent process only writes
+  files (every file), so a dask cluster needs no shared filesystem and the parent stays light.
 * When every chunk is there, the parts are streamed into the output (temporary file + rename)
   and the parts folder is removed.
 """
@@ -63,6 +63,9 @@ class SweepReport:
     errors: int
     seconds: float
     already_complete: bool = False
+    compute_seconds: float = 0.0
+    """Wall time from handing out the first chunk to writing the last one (starting the
+    workers included); ``seconds`` adds the checks before it and the assembly after it."""
 
     @property
     def rate(self) -> float:
@@ -139,8 +142,11 @@ def _message(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
-def _task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
-    return chunk, run_chunk(resolver, points)
+def _task(
+    resolver: Resolver, schema: Any, chunk: int, points: list[tuple[int, str, dict[str, Any]]]
+) -> tuple[int, Any]:
+    """One chunk as a pyarrow table, built in the worker (the parent only writes it)."""
+    return chunk, rows_to_table(run_chunk(resolver, points), schema)
 
 
 def _chunk_points(spec: SweepSpec, start: int, stop: int) -> list[tuple[int, str, dict[str, Any]]]:
@@ -255,15 +261,19 @@ def run_sweep(
     if on_progress:
         on_progress(completed, spec.count)
 
+    errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
+    compute_started = time.perf_counter()
     try:
-        for chunk, rows in _execute(spec, todo, jobs=jobs, backend=backend, scheduler=scheduler):
-            write_atomically(rows_to_table(rows, schema), _part_path(parts, chunk))
+        for chunk, table in _execute(spec, schema, todo, jobs=jobs, backend=backend, scheduler=scheduler):
+            write_atomically(table, _part_path(parts, chunk))
             done.add(chunk)
-            completed += len(rows)
+            completed += table.num_rows
+            errors += _error_count(table)
             if on_progress:
                 on_progress(completed, spec.count)
     except KeyboardInterrupt:
         raise SweepInterrupted(len(done), len(all_chunks), parts) from None
+    compute_seconds = time.perf_counter() - compute_started
 
     metadata = {
         "tailright_version": _version(),
@@ -293,25 +303,30 @@ def run_sweep(
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
         "finished_at": _now(),
+        "error_count": errors,
     }
-    rows, errors = _count_errors_then_assemble(parts, all_chunks, out, spec, metadata)
+    files = [_part_path(parts, c) for c, _, _ in all_chunks]
+    rows, assembled_errors = assemble(files, out, table_schema(column_types(spec), metadata))
+    if assembled_errors != errors:  # pragma: no cover - a part changed under us
+        raise RuntimeError(f"{parts}: {assembled_errors} error rows in the parts, {errors} counted while running")
     shutil.rmtree(parts)
-    return SweepReport(out, rows, spec.count - reused, reused, errors, time.perf_counter() - started)
+    return SweepReport(
+        out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
+        compute_seconds=compute_seconds,
+    )
 
 
-def _count_errors_then_assemble(
-    parts: Path, all_chunks: list[tuple[int, int, int]], out: Path, spec: SweepSpec, metadata: dict[str, Any]
-) -> tuple[int, int]:
+def _error_count(table: Any) -> int:
     import pyarrow.compute as pc
+
+    return int(pc.sum(pc.equal(table["status"], "error")).as_py() or 0)
+
+
+def _errors_in(part: Path) -> int:
+    """Error rows of a checkpointed chunk (read back when resuming)."""
     import pyarrow.parquet as pq
 
-    files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    errors = 0
-    for f in files:
-        status = pq.read_table(f, columns=["status"])["status"]
-        errors += int(pc.sum(pc.equal(status, "error")).as_py() or 0)
-    metadata["error_count"] = errors
-    return assemble(files, out, table_schema(column_types(spec), metadata))
+    return _error_count(pq.read_table(part, columns=["status"]))
 
 
 def _asdict(obj: Any) -> dict[str, Any]:
@@ -327,15 +342,21 @@ def _version() -> str:
 
 
 def _execute(
-    spec: SweepSpec, todo: list[tuple[int, int, int]], *, jobs: int | None, backend: str, scheduler: str | None
-) -> Iterator[tuple[int, list[dict[str, Any]]]]:
-    """Yield ``(chunk, rows)`` as chunks finish (any order)."""
+    spec: SweepSpec,
+    schema: Any,
+    todo: list[tuple[int, int, int]],
+    *,
+    jobs: int | None,
+    backend: str,
+    scheduler: str | None,
+) -> Iterator[tuple[int, Any]]:
+    """Yield ``(chunk, table)`` as chunks finish (any order)."""
     if not todo:
         return
     from joblib import Parallel, delayed, parallel_config
 
     resolver = spec.resolver
-    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
+    tasks = (delayed(_task)(resolver, schema, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     n_jobs = jobs if jobs is not None else -1
     if backend == "loky":
         if n_jobs == -1:
@@ -343,7 +364,7 @@ def _execute(
         n_jobs = min(n_jobs, len(todo))
         if n_jobs == 1:  # in-process: no worker start-up, same results
             for c, start, stop in todo:
-                yield _task(resolver, c, _chunk_points(spec, start, stop))
+                yield _task(resolver, schema, c, _chunk_points(spec, start, stop))
             return
         with parallel_config(backend="loky", n_jobs=n_jobs):
             yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
