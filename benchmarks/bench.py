@@ -158,30 +158,93 @@ axes:
     )
 
 
-def sweep_wall_times(folder: Path, side: int) -> dict[str, float]:
-    """A side x side terrestrial grid through ``tailright sweep`` with --jobs 1 and 2 (start-up included).
+def _sweep(path: Path, table: Path, jobs: int) -> tuple[float, float]:
+    """End-to-end wall time of ``tailright sweep`` (a fresh process) and its own compute_seconds."""
+    cmd = [*TAILRIGHT, "sweep", str(path), "--out", str(table), "--jobs", str(jobs), "--force", "--json"]
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
+    wall = time.perf_counter() - start
+    return wall, float(json.loads(proc.stdout)["compute_seconds"])
 
-    Also a grid of a twentieth of the points, so that the fixed start-up can be told apart from
-    the per-point cost: ``marginal_parallel_efficiency_2_jobs`` compares the per-point costs.
+
+def sweep_wall_times(folder: Path, side: int, large_mus: int, repeats: int) -> dict[str, float]:
+    """Terrestrial grids through ``tailright sweep`` with --jobs 1 and 2, start-up included.
+
+    * ``side x side`` (10,000 points): the issue's grid. ``parallel_efficiency_2_jobs`` is
+      wall(1 job) / (2 x wall(2 jobs)), everything included.
+    * ``side/20 x side``: the same per-point work minus 95 % of the points, so the fixed cost
+      of a run (interpreter, imports, spec, JIT cache load, worker start, assembly) can be told
+      apart from the per-point cost. ``marginal_parallel_efficiency_2_jobs`` compares the
+      per-point costs; ``startup_s_jobs1/2`` are the fixed costs.
+    * ``side x large_mus`` (100,000 points): end-to-end efficiency once the fixed cost is small
+      beside the work.
+
+    The two smaller grids are run ``repeats`` times, alternating the job counts, and the median
+    is kept (this VM's timings move by +-20 % between runs); the large grid runs once.
     """
-    spec = _grid_spec(folder, "grid.yaml", side, side)
     small_lengths = max(2, side // 20)
-    small = _grid_spec(folder, "small.yaml", small_lengths, side)
-    n_big, n_small = side * side, small_lengths * side
-    out: dict[str, float] = {"grid_points": float(n_big)}
+    grids = {
+        "big": (_grid_spec(folder, "grid.yaml", side, side), side * side),
+        "small": (_grid_spec(folder, "small.yaml", small_lengths, side), small_lengths * side),
+        "large": (_grid_spec(folder, "large.yaml", side, large_mus), side * large_mus),
+    }
     walls: dict[tuple[str, int], float] = {}
-    for label, path in (("big", spec), ("small", small)):
-        for jobs in (1, 2):
-            table = folder / f"{label}-{jobs}.parquet"
-            wall, _ = _timed([*TAILRIGHT, "sweep", str(path), "--out", str(table), "--jobs", str(jobs), "--force"])
-            walls[label, jobs] = wall
+    computes: dict[tuple[str, int], float] = {}
+    for label, (path, _) in grids.items():
+        runs: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
+        for _ in range(1 if label == "large" else repeats):
+            for jobs in (1, 2):
+                runs[jobs].append(_sweep(path, folder / f"{label}-{jobs}.parquet", jobs))
+        for jobs, timings in runs.items():
+            walls[label, jobs] = statistics.median(wall for wall, _ in timings)
+            computes[label, jobs] = statistics.median(compute for _, compute in timings)
+    n_big, n_small, n_large = (grids[k][1] for k in ("big", "small", "large"))
+    out: dict[str, float] = {"grid_points": float(n_big)}
     out["grid_wall_s_jobs1"] = walls["big", 1]
     out["grid_wall_s_jobs2"] = walls["big", 2]
+    out["grid_compute_s_jobs1"] = computes["big", 1]
+    out["grid_compute_s_jobs2"] = computes["big", 2]
     out["parallel_efficiency_2_jobs"] = walls["big", 1] / (2 * walls["big", 2])
-    marginal_1 = walls["big", 1] - walls["small", 1]
-    marginal_2 = walls["big", 2] - walls["small", 2]
-    out["startup_s_jobs1"] = walls["small", 1] - marginal_1 * n_small / (n_big - n_small)
-    out["marginal_parallel_efficiency_2_jobs"] = marginal_1 / (2 * marginal_2) if marginal_2 > 0 else float("nan")
+    marginal = {j: (walls["big", j] - walls["small", j]) / (n_big - n_small) for j in (1, 2)}
+    for jobs in (1, 2):
+        out[f"startup_s_jobs{jobs}"] = walls["small", jobs] - marginal[jobs] * n_small
+    out["marginal_parallel_efficiency_2_jobs"] = marginal[1] / (2 * marginal[2]) if marginal[2] > 0 else float("nan")
+    out["large_grid_points"] = float(n_large)
+    out["large_grid_wall_s_jobs1"] = walls["large", 1]
+    out["large_grid_wall_s_jobs2"] = walls["large", 2]
+    out["large_parallel_efficiency_2_jobs"] = walls["large", 1] / (2 * walls["large", 2])
+    return out
+
+
+_STARTUP_PARTS = """
+import json, sys, time
+t0 = time.perf_counter()
+import tailright.cli  # noqa: F401
+t1 = time.perf_counter()
+from tailright.sweep.spec import load_spec
+spec = load_spec(sys.argv[1])
+t2 = time.perf_counter()
+from tailright.sweep.run import run_chunk
+run_chunk(spec.resolver, [(p.index, p.point_id, p.values) for p in spec.points(0, 1)])
+t3 = time.perf_counter()
+import pyarrow.parquet  # noqa: F401
+t4 = time.perf_counter()
+print(json.dumps({"cli": t1 - t0, "spec": t2 - t1, "first_point": t3 - t2, "pyarrow": t4 - t3}))
+"""
+
+
+def startup_breakdown(folder: Path) -> dict[str, float]:
+    """Where a sweep's fixed cost goes (one fresh process): CLI import, spec (YAML, pint), the first
+    terrestrial point (numba import + loading the compiled solver from its disk cache), pyarrow."""
+    spec = _grid_spec(folder, "one.yaml", 2, 2)
+    start = time.perf_counter()
+    proc = subprocess.run(
+        [sys.executable, "-c", _STARTUP_PARTS, str(spec)], check=True, capture_output=True, text=True, cwd=ROOT
+    )
+    total = time.perf_counter() - start
+    parts = json.loads(proc.stdout)
+    out = {f"startup_{name}_s": value for name, value in parts.items()}
+    out["startup_interpreter_and_exit_s"] = total - sum(parts.values())
     return out
 
 
@@ -255,7 +318,13 @@ def main() -> None:
             ),
             ("fast vs reference", terrestrial_accuracy),
             ("quasi-static / aerial", lambda: model_throughput(repeats=1 if quick else 5, count=50 if quick else 5000)),
-            ("10,000-point sweep", lambda: sweep_wall_times(folder, side=10 if quick else 100)),
+            (
+                "10,000- and 100,000-point sweeps",
+                lambda: sweep_wall_times(
+                    folder, side=10 if quick else 100, large_mus=20 if quick else 1000, repeats=1 if quick else 3
+                ),
+            ),
+            ("start-up breakdown", lambda: startup_breakdown(folder)),
             ("1,000,000-point stream", lambda: streaming_memory(folder, points=400 if quick else 1_000_000)),
             ("start-up", lambda: startup_times(repeats=1 if quick else 5)),
         ]
