@@ -7,8 +7,8 @@
 * Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
   beside the output, with a ``manifest.json`` holding the spec's fingerprint. ``resume=True``
   skips the chunks already there and refuses parts made by a different spec.
-* Workers compute a chunk and return it as a pyarrow table; the parent process only writes
-  files (every file), so a dask cluster needs no shared filesystem and the parent stays light.
+* Workers only compute and return rows; the parent process builds the tables and writes
+  every file, so a dask cluster needs no shared filesystem.
 * When every chunk is there, the parts are streamed into the output (temporary file + rename)
   and the parts folder is removed.
 """
@@ -142,11 +142,32 @@ def _message(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
-def _task(
-    resolver: Resolver, schema: Any, chunk: int, points: list[tuple[int, str, dict[str, Any]]]
-) -> tuple[int, Any]:
-    """One chunk as a pyarrow table, built in the worker (the parent only writes it)."""
-    return chunk, rows_to_table(run_chunk(resolver, points), schema)
+def _task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
+    """One chunk's rows. The parent turns them into a table: building Arrow arrays from Python
+    objects imports pandas (pyarrow's pandas shim), 0.3 s that each worker would pay at start."""
+    return chunk, run_chunk(resolver, points)
+
+
+_GC_FROZEN = False
+
+
+def _loky_task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
+    """:func:`_task` in a local loky worker, which after its first chunk calls ``gc.freeze()`` once.
+
+    That takes the objects of the imports (numba's registries, the compiled solver) out of the
+    cyclic collector's reach, as ``gc.freeze`` is meant for, so the worker's shutdown at the end
+    of the sweep, which the parent waits for, takes 0.03 s instead of 0.3 s. Objects created
+    later are collected as usual. Not done in-process (``--jobs 1``: the caller's process) nor
+    on Dask workers (long-lived processes of somebody else's cluster).
+    """
+    global _GC_FROZEN
+    result = _task(resolver, chunk, points)
+    if not _GC_FROZEN:
+        import gc
+
+        gc.freeze()
+        _GC_FROZEN = True
+    return result
 
 
 def _chunk_points(spec: SweepSpec, start: int, stop: int) -> list[tuple[int, str, dict[str, Any]]]:
@@ -264,7 +285,8 @@ def run_sweep(
     errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
     compute_started = time.perf_counter()
     try:
-        for chunk, table in _execute(spec, schema, todo, jobs=jobs, backend=backend, scheduler=scheduler):
+        for chunk, rows in _execute(spec, todo, jobs=jobs, backend=backend, scheduler=scheduler):
+            table = rows_to_table(rows, schema)
             write_atomically(table, _part_path(parts, chunk))
             done.add(chunk)
             completed += table.num_rows
@@ -343,20 +365,19 @@ def _version() -> str:
 
 def _execute(
     spec: SweepSpec,
-    schema: Any,
     todo: list[tuple[int, int, int]],
     *,
     jobs: int | None,
     backend: str,
     scheduler: str | None,
-) -> Iterator[tuple[int, Any]]:
-    """Yield ``(chunk, table)`` as chunks finish (any order)."""
+) -> Iterator[tuple[int, list[dict[str, Any]]]]:
+    """Yield ``(chunk, rows)`` as chunks finish (any order)."""
     if not todo:
         return
     from joblib import Parallel, delayed, parallel_config
 
     resolver = spec.resolver
-    tasks = (delayed(_task)(resolver, schema, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
+    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     n_jobs = jobs if jobs is not None else -1
     if backend == "loky":
         if n_jobs == -1:
@@ -364,10 +385,11 @@ def _execute(
         n_jobs = min(n_jobs, len(todo))
         if n_jobs == 1:  # in-process: no worker start-up, same results
             for c, start, stop in todo:
-                yield _task(resolver, schema, c, _chunk_points(spec, start, stop))
+                yield _task(resolver, c, _chunk_points(spec, start, stop))
             return
+        local = (delayed(_loky_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
         with parallel_config(backend="loky", n_jobs=n_jobs):
-            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
+            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
         return
     client, cluster = _dask_client(scheduler, jobs)
     try:
