@@ -1,6 +1,6 @@
 """``python -m tailright``: the same as the ``tailright`` console script."""
 
-from tailright.cli import main
+from tailright.cli import entry
 
 if __name__ == "__main__":
-    main()
+    entry()
