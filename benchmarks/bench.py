@@ -230,6 +230,8 @@ t3 = time.perf_counter()
 import pyarrow.parquet  # noqa: F401
 t4 = time.perf_counter()
 print(json.dumps({"cli": t1 - t0, "spec": t2 - t1, "first_point": t3 - t2, "pyarrow": t4 - t3}))
+import gc
+gc.freeze()  # as tailright.cli.entry does before the interpreter shuts down
 """
 
 
