@@ -150,6 +150,17 @@ def test_show_json_is_only_json() -> None:
     assert rows["motor.stall_torque"]["provenance"] == "published"
 
 
+def test_show_labels_set_values_and_keeps_unchanged_motor_figures_published() -> None:
+    sets = ["--set", "tail.length=12cm", "--set", "motor.voltage=6V"]
+    result = run_cli("profiles", "show", "velociroach", "--json", *sets)
+    assert result.returncode == 0, result.stderr
+    origin = {row["path"]: row["provenance"] for row in json.loads(result.stdout)["parameters"]}
+    assert origin["tail.length"] == origin["motor.voltage"] == "--set"
+    assert origin["motor.stall_torque"] == origin["motor.no_load_speed"] == "derived", "scaled to 6 V"
+    assert origin["motor.gear_ratio"] == origin["motor.mass"] == origin["motor.rated_voltage"] == "published"
+    assert origin["tail.mass"] == "", "a value nobody set carries no label"
+
+
 def test_list_shows_user_and_shipped_profiles(tmp_path: Path) -> None:
     (tmp_path / "surfaces").mkdir()
     (tmp_path / "surfaces" / "lab-floor.yaml").write_text("mu_body: 0.3\nmu_tail: 0.6\nsource: our lab\n")

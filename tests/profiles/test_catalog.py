@@ -70,7 +70,10 @@ def test_voltage_scaling_is_linear() -> None:
     assert half.no_load_speed == pytest.approx(motor.no_load_speed / 2)
     assert half.stall_current == pytest.approx(0.75)
     assert half.peak_power == pytest.approx(motor.peak_power / 4), "power scales with V^2"
-    assert half.published == (), "a re-evaluated motor is derived"
+    changed = {"stall_torque", "no_load_speed", "stall_current", "voltage"}
+    assert not changed & set(half.published), "the re-evaluated figures are derived"
+    assert set(half.published) == set(motor.published) - changed, "the others stay published"
+    assert provenance(half)["gear_ratio"] == provenance(motor)["gear_ratio"] == "published"
 
 
 def test_regearing_trades_speed_for_torque() -> None:
@@ -82,3 +85,8 @@ def test_regearing_trades_speed_for_torque() -> None:
     lossy = motor.with_gear_ratio(59.72, gearbox_efficiency=0.5)
     assert lossy.stall_torque == pytest.approx(motor.stall_torque), "x2 ratio at half efficiency"
     assert family[0].peak_power == pytest.approx(motor.peak_power), "an ideal gearbox keeps the power"
+    origin, before = provenance(family[0]), provenance(motor)
+    assert before["voltage"] == before["rated_voltage"] == before["mass"] == "published"
+    assert origin["voltage"] == origin["rated_voltage"] == "published", "the motor side is unchanged"
+    assert origin["stall_current"] == before["stall_current"], "unchanged by the gearbox, and so is its origin"
+    assert origin["gear_ratio"] == origin["mass"] == "derived", "a gearbox nobody published (same mass assumed)"

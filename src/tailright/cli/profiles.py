@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -46,8 +47,12 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
 }
 
 
-def parameter_rows(kind: str, profile: Any) -> list[dict[str, Any]]:
-    """Every parameter of a profile: path, paper symbol, value in the paper's unit and in SI, provenance."""
+def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) -> list[dict[str, Any]]:
+    """Every parameter of a profile: path, paper symbol, value in the paper's unit and in SI, provenance.
+
+    Provenance is ``--set`` for the ``overridden`` paths; for motor fields ``published``,
+    ``derived`` or ``unknown`` (:func:`tailright.profiles.catalog.provenance`).
+    """
     from tailright.profiles.catalog import provenance
     from tailright.units import DIMENSIONS, convert
 
@@ -61,6 +66,8 @@ def parameter_rows(kind: str, profile: Any) -> list[dict[str, Any]]:
             si_unit = DIMENSIONS[dimension][0] if dimension else None
             value = None if si is None else (si if unit is None else convert(si, unit))
             note = "derived" if field == "peak_power" else origin.get(field, "")
+            if f"{part}.{field}" in overridden:
+                note = "--set"
             rows.append(
                 {
                     "path": f"{part}.{field}",
@@ -160,12 +167,12 @@ def _show(
     """
     from rich.table import Table
 
-    from tailright.profiles.load import load_any
+    from tailright.profiles.load import load_any, parse_override
 
     kind, profile, path = load_any(name, profiles or None)
     if sets:
         profile = _with_overrides(kind, profile, sets)
-    rows = parameter_rows(kind, profile)
+    rows = parameter_rows(kind, profile, {parse_override(text)[0] for text in sets or ()})
     info = {
         "kind": kind,
         "name": profile.name,

@@ -116,7 +116,7 @@ class Motor:
             no_load_speed=self.no_load_speed * scale,
             stall_current=None if self.stall_current is None else self.stall_current * scale,
             voltage=voltage,
-            published=(),
+            published=_kept(self.published, "stall_torque", "no_load_speed", "stall_current", "voltage"),
         )
 
     def with_gear_ratio(self, gear_ratio: float, gearbox_efficiency: float | None = None) -> Motor:
@@ -143,8 +143,16 @@ class Motor:
             no_load_speed=self.no_load_speed / ratio,
             gear_ratio=gear_ratio,
             gearbox_efficiency=gearbox_efficiency if gearbox_efficiency is not None else self.gearbox_efficiency,
-            published=(),
+            # the mass is assumed unchanged, which is not a published figure for the new gearbox
+            published=_kept(
+                self.published, "stall_torque", "no_load_speed", "gear_ratio", "gearbox_efficiency", "mass"
+            ),
         )
+
+
+def _kept(published: tuple[str, ...], *changed: str) -> tuple[str, ...]:
+    """``published`` without the fields a re-evaluation changed (the others stay the maker's figures)."""
+    return tuple(field for field in published if field not in changed)
 
 
 @dataclass(frozen=True)
