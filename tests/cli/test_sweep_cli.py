@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -168,6 +169,17 @@ def test_table_info_and_check(tmp_path: Path) -> None:
     assert "1 differing cells" in differs.stdout and "tail_length_cm=9.0" in differs.stdout, differs.stdout
     loose = run_cli("table", "check", "a.parquet", "b.parquet", "--tol", "required_torque_mNm=0.1", cwd=tmp_path)
     assert loose.returncode == 0, loose.stdout
+    # another spec: the rows that have no counterpart are counted, and the note says why
+    spec.write_text("model: quasi-static\naxes:\n  tail.length: [7 cm, 10 cm, 11 cm]\n")
+    assert run_cli("sweep", "s.yaml", "--out", "c.parquet", "--jobs", "1", cwd=tmp_path).returncode == 0
+    other = run_cli("table", "check", "c.parquet", "a.parquet", "--json", cwd=tmp_path)
+    assert other.returncode == 1, other.stdout
+    [result] = json.loads(other.stdout)
+    assert (result["missing_rows"], result["extra_rows"]) == (1, 1), "9 cm only in a, 10 cm only in c"
+    assert any("different specs" in note for note in result["notes"]), result["notes"]
+    text = run_cli("table", "check", "c.parquet", "a.parquet", cwd=tmp_path).stdout
+    for fragment in ("1 rows only in the reference", "1 rows only in the fresh table", "no such point", "note"):
+        assert fragment in text, text
     not_a_table = run_cli("table", "info", "s.yaml", cwd=tmp_path)
     assert_input_error(not_a_table, "s.yaml", "not a Parquet file")
 

@@ -124,6 +124,7 @@ def check(
     if as_json:
         print_json([
             {"fresh": r.fresh, "reference": r.reference, "rows": r.rows, "ok": r.ok, "problems": r.problems,
+             "notes": r.notes, "missing_rows": r.missing_rows, "extra_rows": r.extra_rows,
              "differences": [d.__dict__ for d in r.differences]}
             for r in results
         ])
@@ -132,17 +133,28 @@ def check(
             if r.ok:
                 out_console.print(f"[green]same[/]  {r.fresh} ({r.rows} rows) matches {r.reference}")
                 continue
-            out_console.print(
-                f"[red]differs[/] {r.fresh} vs {r.reference}: {len(r.differences)} differing cells"
-                + (f"; {'; '.join(r.problems)}" if r.problems else "")
-            )
+            cells = len(r.differences) - r.missing_rows - r.extra_rows
+            counts = [f"{cells} differing cells"] if cells else []
+            if r.missing_rows:
+                counts.append(f"{r.missing_rows} rows only in the reference")
+            if r.extra_rows:
+                counts.append(f"{r.extra_rows} rows only in the fresh table")
+            what = ([", ".join(counts)] if counts else []) + r.problems
+            out_console.print(f"[red]differs[/] {r.fresh} vs {r.reference}: {'; '.join(what)}")
+            for note in r.notes:
+                out_console.print(f"  [yellow]note[/]: {note}")
             if r.differences:
                 table = Table()
                 for name in ("point_id", "inputs", "column", "fresh", "reference"):
                     table.add_column(name)
                 for d in r.differences[:max_rows]:
                     inputs = ", ".join(f"{k}={v}" for k, v in d.inputs.items())
-                    table.add_row(d.point_id, inputs, d.column, repr(d.fresh), repr(d.reference))
+                    if d.column == "(row)":
+                        fresh_text = "[dim]no such point[/]" if d.fresh is None else "present"
+                        reference_text = "[dim]no such point[/]" if d.reference is None else "present"
+                    else:
+                        fresh_text, reference_text = repr(d.fresh), repr(d.reference)
+                    table.add_row(d.point_id, inputs, d.column, fresh_text, reference_text)
                 out_console.print(table)
                 if len(r.differences) > max_rows:
                     out_console.print(f"... and {len(r.differences) - max_rows} more")

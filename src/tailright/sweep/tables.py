@@ -266,6 +266,18 @@ class Comparison:
     differences: list[Difference] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)
     """Table-level mismatches: columns missing or extra, a different model."""
+    notes: list[str] = field(default_factory=list)
+    """Why rows may not match (a different model version or spec); not failures by themselves."""
+
+    @property
+    def missing_rows(self) -> int:
+        """Reference rows with no fresh row of the same ``point_id``."""
+        return sum(1 for d in self.differences if d.column == "(row)" and d.fresh is None)
+
+    @property
+    def extra_rows(self) -> int:
+        """Fresh rows with no reference row of the same ``point_id``."""
+        return sum(1 for d in self.differences if d.column == "(row)" and d.reference is None)
 
     @property
     def ok(self) -> bool:
@@ -282,8 +294,8 @@ def compare_tables(
     import pyarrow.parquet as pq
 
     result = Comparison(str(fresh), str(reference))
-    for p in (fresh, reference):
-        read_metadata(p)  # a clear error if either is not a sweep table
+    fresh_meta, reference_meta = read_metadata(fresh), read_metadata(reference)  # clear errors if not tables
+    result.notes = _provenance_notes(fresh_meta, reference_meta)
     fresh_table = pq.read_table(fresh)
     reference_table = pq.read_table(reference)
     fresh_cols, ref_cols = set(fresh_table.column_names), set(reference_table.column_names)
@@ -291,7 +303,7 @@ def compare_tables(
         result.problems.append(f"column {name!r} is missing from the fresh table")
     for name in sorted(fresh_cols - ref_cols):
         result.problems.append(f"column {name!r} is new (not in the reference)")
-    input_columns = read_metadata(reference).get("input_columns", [])
+    input_columns = reference_meta.get("input_columns", [])
     fresh_rows = {r["point_id"]: r for r in fresh_table.to_pylist()}
     ref_rows = {r["point_id"]: r for r in reference_table.to_pylist()}
     result.rows = len(ref_rows)
@@ -316,6 +328,28 @@ def compare_tables(
             inputs = {c: new.get(c) for c in input_columns}
             result.differences.append(Difference(pid, inputs, "(row)", "present", None))
     return result
+
+
+def _provenance_notes(fresh: Mapping[str, Any], reference: Mapping[str, Any]) -> list[str]:
+    """What differs in how the two tables were made that explains unmatched rows.
+
+    A point's id hashes the model version, the profiles and the point's inputs, so a new model
+    version or a changed profile gives every point a new id, and a changed axis new points.
+    """
+    notes = []
+    if fresh.get("model") != reference.get("model"):
+        notes.append(f"different models: {fresh.get('model')} (fresh) vs {reference.get('model')} (reference)")
+    elif fresh.get("model_version") != reference.get("model_version"):
+        notes.append(
+            f"model version {fresh.get('model_version')} (fresh) vs {reference.get('model_version')} (reference): "
+            "point ids include the model version, so no row can match"
+        )
+    if fresh.get("spec_fingerprint") != reference.get("spec_fingerprint"):
+        notes.append(
+            f"made from different specs (fingerprint {fresh.get('spec_fingerprint')} vs "
+            f"{reference.get('spec_fingerprint')}): different axes, profiles or options give different points"
+        )
+    return notes
 
 
 def _same_events(a: str, b: str, tol: Tolerance) -> bool:
