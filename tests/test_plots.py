@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -52,6 +53,19 @@ def test_fig4a_draws_one_line_per_mu_and_the_stall_torque(tmp_path: Path) -> Non
     assert [lb for lb in labels if lb.startswith("$\\mu$")] == ["$\\mu$ = 0", "$\\mu$ = 0.5", "$\\mu$ = 1"]
     assert "paper motor: 29.5 mN·m" in labels
     assert ax.get_xlabel() == "tail length $l_t$ (cm)" and ax.get_ylabel() == "required tail torque (mN·m)"
+
+
+def test_fig6b_marks_failed_tail_lengths_without_inventing_a_time() -> None:
+    table = _table("fig6b")
+    failed = sorted(set(table.loc[~table["righted"], "tail_length_cm"]))
+    assert failed == [5.0], "the 5 cm tail does not right in the model (see README)"
+    ax = plots.fig6b_figure(table).axes[0]
+    marks = [line for line in ax.get_lines() if line.get_linestyle() == ":"]
+    assert [list(line.get_xdata()) for line in marks] == [[5.0, 5.0]], "one vertical line at 5 cm"
+    data = [line for line in ax.get_lines() if line not in marks]
+    drawn = [(x, y) for line in data for x, y in zip(line.get_xdata(), line.get_ydata(), strict=True)]
+    assert all(math.isnan(y) for x, y in drawn if x == 5.0), "no point drawn at 5 cm: a failure has no time"
+    assert [t.get_text() for t in ax.texts] == ["5 of 5 $\\mu$\nnot righted"]
 
 
 def test_trajectory_figure_shades_the_flight_and_bands_the_modes(tmp_path: Path, wood_frame, paper_robot) -> None:

@@ -244,10 +244,24 @@ def fig6b_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
     failed = rows[rows[y].isna()] if "righted" not in rows.columns else rows[~rows["righted"].astype(bool)]
     ax.set_ylim(bottom=0)
     if len(failed):
+        # a failure has no righting time: mark its tail length with a vertical band and a count,
+        # never with a marker at some height that would read as a time
         reasons = sorted({str(r) for r in failed.get("reason", [])} - {"None", "nan"})
-        ax.plot(failed[x], [0.03 * ax.get_ylim()[1]] * len(failed), linestyle="none", marker="x",
-                color="crimson", markersize=10,
-                label="not righted" + (f" ({', '.join(reasons)})" if reasons else ""))
+        label = "not righted" + (f" ({', '.join(reasons)})" if reasons else "")
+        counts = rows.groupby(x).size()
+        for length, group_rows in failed.groupby(x):
+            ax.axvline(length, color="crimson", linestyle=":", linewidth=1.5, label=label)
+            label = "_nolegend_"
+            ax.annotate(
+                f"{len(group_rows)} of {counts[length]} $\\mu$\nnot righted",
+                xy=(length, 0.5),
+                xycoords=("data", "axes fraction"),
+                xytext=(4, 0),
+                textcoords="offset points",
+                color="crimson",
+                fontsize=8,
+                va="center",
+            )
     ax.legend(loc="best")
     return figure
 
