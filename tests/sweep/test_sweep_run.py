@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from tailright.errors import TailrightInputError
-from tailright.sweep.run import parts_dir, run_sweep
+from tailright.sweep.run import auto_jobs, parts_dir, run_sweep
 from tailright.sweep.spec import parse_spec
 
 QUASI_STATIC = """
@@ -53,6 +53,22 @@ def test_jobs_1_and_2_give_bit_identical_tables(tmp_path: Path, text: str) -> No
     assert a.equals(b), "tables differ between --jobs 1 and --jobs 2"
     assert a.column("point_index").to_pylist() == list(range(s.count))
     assert set(a.column("status").to_pylist()) == {"ok"}
+
+
+def test_unset_jobs_start_workers_only_when_the_work_pays_for_them(tmp_path: Path) -> None:
+    grid = "model: terrestrial\n{options}axes:\n  tail.length: {{from: 5 cm, to: 15 cm, num: {n}}}\n"
+    assert auto_jobs(spec(grid.format(options="", n=500)), 500, cores=8) == 1, "0.25 s of work: in-process"
+    assert auto_jobs(spec(grid.format(options="", n=10_000)), 10_000, cores=2) == 2, "5 s: both cores"
+    assert auto_jobs(spec(grid.format(options="", n=10_000)), 10_000, cores=8) == 2, "5 s: 2 workers of 2 s"
+    reference = grid.format(options="options: {solver: reference}\n", n=100)
+    assert auto_jobs(spec(reference), 100, cores=8) == 5, "the reference solver: ~0.1 s per point"
+    assert auto_jobs(spec("model: aerial\noptions: {end_mass: 2 g}\n"), 1_000_000, cores=8) == 8
+    small = spec(TERRESTRIAL)
+    report = run_sweep(small, tmp_path / "t.parquet")  # jobs unset: 6 points run in-process
+    assert report.workers == 1
+    run = json.loads(pq.read_schema(tmp_path / "t.parquet").metadata[b"tailright"])["run"]
+    assert (run["jobs"], run["workers"]) == (None, 1)
+    assert run_sweep(small, tmp_path / "two.parquet", jobs=2, chunk_size=2).workers == 2, "asked for: honoured"
 
 
 def test_failing_points_are_error_rows_and_the_sweep_goes_on(tmp_path: Path) -> None:

@@ -38,7 +38,14 @@ def sweep(
         typer.Option("--out", "-o", metavar="TABLE.parquet", help="Output table [default: SPEC with .parquet]."),
     ] = None,
     jobs: Annotated[
-        int | None, typer.Option("--jobs", "-j", metavar="N", help="Parallel workers [default: all cores].")
+        int | None,
+        typer.Option(
+            "--jobs",
+            "-j",
+            metavar="N",
+            help="Parallel workers, -1 for all cores [default: all cores once the sweep has about 2 s of "
+            "work per worker, fewer (down to in-process) for a small sweep].",
+        ),
     ] = None,
     backend: Annotated[
         str, typer.Option("--backend", metavar="loky|dask", help="joblib backend: loky (local processes) or dask.")
@@ -135,6 +142,7 @@ def sweep(
         "errors": report.errors,
         "seconds": round(report.seconds, 3),
         "compute_seconds": round(report.compute_seconds, 3),
+        "workers": report.workers,
         "points_per_second": round(report.rate, 2) if report.computed else None,
         "already_complete": report.already_complete,
     }
@@ -148,8 +156,14 @@ def sweep(
     errors = f", [red]{report.errors:,} error rows[/]" if report.errors else ""
     out_console.print(
         f"wrote [bold]{report.out}[/]: {report.points:,} points{reused}{errors} in {report.seconds:.1f} s"
-        + (f" ({report.rate:.1f} points/s)" if report.computed else "")
+        + (f" ({report.rate:.1f} points/s, {_workers(report.workers)})" if report.computed else "")
     )
+
+
+def _workers(workers: int | None) -> str:
+    if workers is None:
+        return "every Dask worker"
+    return "in-process" if workers == 1 else f"{workers} workers"
 
 
 def _summary(spec: Any, target: Path) -> dict[str, Any]:

@@ -77,7 +77,7 @@ def info(
         ("solver", _compact(meta.get("solver_settings", {}))),
         ("tailright", f"{meta.get('tailright_version')} (git {meta.get('git_commit') or 'unknown'})"),
         ("libraries", libs),
-        ("ran", f"{run.get('backend')} backend, jobs {run.get('jobs') or 'all'}, chunks of {run.get('chunk_size')}"),
+        ("ran", f"{run.get('backend')} backend, {_ran_with(run)}, chunks of {run.get('chunk_size')}"),
         ("started", str(meta.get("started_at"))),
         ("finished", str(meta.get("finished_at"))),
     ):
@@ -95,6 +95,16 @@ def info(
 
 def _compact(data: dict[str, Any]) -> str:
     return ", ".join(f"{k}={v}" for k, v in data.items())
+
+
+def _ran_with(run: dict[str, Any]) -> str:
+    """``--jobs`` as asked and the workers it gave (tables made before ``workers`` was recorded: jobs only)."""
+    if "workers" not in run:  # then an unset --jobs meant all cores
+        return f"jobs {run.get('jobs') or 'all'}"
+    jobs = "auto" if run.get("jobs") is None else run.get("jobs")
+    workers = run["workers"]
+    used = "every Dask worker" if workers is None else "in-process" if workers == 1 else f"{workers} workers"
+    return f"{used} (--jobs {jobs})"
 
 
 def check(

@@ -129,6 +129,9 @@ class Model:
     batch: Batch | None = None
     settings: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
     """Full solver settings for the table metadata (defaults included)."""
+    point_seconds: Callable[[Mapping[str, Any]], float] | None = None
+    """Rough cost of one point on one core (s) with these options: only for choosing how many
+    workers a sweep is worth (``--jobs`` unset), never for results."""
 
     def resolve_options(self, given: Mapping[str, Any]) -> dict[str, Any]:
         """Defaults overlaid with ``given`` (already parsed)."""
@@ -142,6 +145,10 @@ class Model:
         if self.batch is not None:
             return self.batch(points)
         return [self.evaluate(robot, surface, options) for robot, surface, options in points]
+
+    def work_seconds(self, options: Mapping[str, Any], points: int) -> float:
+        """Rough single-core time for ``points`` points (:attr:`point_seconds`; 1 ms each if unset)."""
+        return points * (self.point_seconds(options) if self.point_seconds is not None else 1e-3)
 
     def solver_settings(self, options: Mapping[str, Any]) -> dict[str, Any]:
         """What the table metadata records as solver settings."""
@@ -240,6 +247,11 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
     return rows
 
 
+def _terrestrial_point_seconds(options: Mapping[str, Any]) -> float:
+    """Measured in sweeps of the paper's grids: ~0.5 ms with the compiled solver, ~0.1 s with the reference."""
+    return 0.1 if options.get("solver") == "reference" else 5e-4
+
+
 def _terrestrial_settings(options: Mapping[str, Any]) -> dict[str, Any]:
     import dataclasses
 
@@ -270,6 +282,11 @@ _QUASI_STATIC_OUTPUTS: tuple[tuple[str, str], ...] = (
 
 def _deg(value: float | None) -> float | None:
     return None if value is None else math.degrees(value)
+
+
+def _quasi_static_point_seconds(options: Mapping[str, Any]) -> float:
+    """~2,000 evaluations per second at the default 721 angles, proportional to the angle count."""
+    return 5e-4 * (options.get("num_angles") or 721) / 721
 
 
 def quasi_static(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
@@ -309,6 +326,11 @@ _AERIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
 
 def _finite(value: float) -> float | None:
     return value if math.isfinite(value) else None
+
+
+def _aerial_point_seconds(options: Mapping[str, Any]) -> float:
+    """A closed form: ~60,000 points per second in a sweep."""
+    return 2e-5
 
 
 def aerial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
@@ -385,6 +407,7 @@ MODELS: dict[str, Model] = {
             "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
         },
         chunk_size=250,
+        point_seconds=_terrestrial_point_seconds,
         description="terrestrial righting simulation (stick/slip hybrid model, eqs. 1-20)",
         settings=_terrestrial_settings,
         batch=terrestrial_batch,
@@ -398,6 +421,7 @@ MODELS: dict[str, Model] = {
             "num_angles": OptionSpec("num_angles", "integer", 721, "body angles sampled before refining", minimum=3),
         },
         chunk_size=32,
+        point_seconds=_quasi_static_point_seconds,
         description="quasi-static tail torque required for righting (section II.C, Fig. 4)",
     ),
     "aerial": Model(
@@ -419,6 +443,7 @@ MODELS: dict[str, Model] = {
             ),
         },
         chunk_size=256,
+        point_seconds=_aerial_point_seconds,
         description="aerial righting with an inertial tail end mass (Fig. 6a)",
         option_paths={"aerial.end_mass": "end_mass", "aerial.end_mass_fraction": "end_mass_fraction"},
     ),

@@ -40,6 +40,9 @@ from tailright.sweep.tables import (
 )
 
 DEFAULT_MAX_POINTS = 1_000_000
+WORK_PER_WORKER_S = 2.0
+"""With ``jobs`` unset, a local sweep starts one worker per this much estimated work (up to the
+cores): a worker costs about 1 s to start (Python, numpy, numba and its cached solver)."""
 BACKENDS: tuple[str, ...] = ("loky", "dask")
 MANIFEST = "manifest.json"
 
@@ -63,6 +66,9 @@ class SweepReport:
     errors: int
     seconds: float
     already_complete: bool = False
+    workers: int | None = 1
+    """Local worker processes the run used (1: in-process; with ``jobs`` unset see
+    :func:`auto_jobs`); with Dask the ``jobs`` asked for (``None``: the whole cluster)."""
     compute_seconds: float = 0.0
     """Wall time from handing out the first chunk to writing the last one (starting the
     workers included); ``seconds`` adds the checks before it and the assembly after it."""
@@ -95,6 +101,17 @@ def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
     columns += [(name, kind) for name, kind in spec.model.outputs if name not in taken]
     columns += list(STATUS_COLUMNS)
     return columns
+
+
+def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
+    """Local workers for ``points`` points of ``spec`` when ``--jobs`` is not given.
+
+    All the cores for a big sweep; fewer, down to one (in-process), when the estimated work
+    (:meth:`~tailright.sweep.models.Model.work_seconds`) would not pay for starting them.
+    """
+    cores = cores or os.cpu_count() or 1
+    work = spec.model.work_seconds(spec.options, points)
+    return max(1, min(cores, int(work // WORK_PER_WORKER_S)))
 
 
 def run_chunk(resolver: Resolver, points: Sequence[tuple[int, str, dict[str, Any]]]) -> list[dict[str, Any]]:
@@ -278,6 +295,13 @@ def run_sweep(
     reused = sum(stop - start for c, start, stop in all_chunks if c in done)
     todo = [(c, start, stop) for c, start, stop in all_chunks if c not in done]
     schema = table_schema(column_types(spec))
+    workers: int | None = jobs  # dask: None is every worker of the cluster
+    if backend == "loky":
+        if jobs is None:
+            workers = auto_jobs(spec, spec.count - reused)
+        elif jobs == -1:
+            workers = os.cpu_count() or 1
+        workers = max(1, min(workers or 1, len(todo)))
     completed = reused
     if on_progress:
         on_progress(completed, spec.count)
@@ -285,7 +309,7 @@ def run_sweep(
     errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
     compute_started = time.perf_counter()
     try:
-        for chunk, rows in _execute(spec, todo, jobs=jobs, backend=backend, scheduler=scheduler):
+        for chunk, rows in _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler):
             table = rows_to_table(rows, schema)
             write_atomically(table, _part_path(parts, chunk))
             done.add(chunk)
@@ -321,7 +345,7 @@ def run_sweep(
         "options": spec.options,
         "solver_settings": spec.model.solver_settings(spec.options),
         "libraries": library_versions(),
-        "run": {"backend": backend, "jobs": jobs, "chunk_size": size, "scheduler": scheduler},
+        "run": {"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size, "scheduler": scheduler},
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
         "finished_at": _now(),
@@ -334,7 +358,7 @@ def run_sweep(
     shutil.rmtree(parts)
     return SweepReport(
         out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
-        compute_seconds=compute_seconds,
+        compute_seconds=compute_seconds, workers=workers,
     )
 
 
@@ -425,6 +449,7 @@ __all__ = [
     "DEFAULT_MAX_POINTS",
     "SweepInterrupted",
     "SweepReport",
+    "auto_jobs",
     "check_size",
     "column_types",
     "parts_dir",
