@@ -401,7 +401,6 @@ def _execute(
     from joblib import Parallel, delayed, parallel_config
 
     resolver = spec.resolver
-    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     n_jobs = jobs if jobs is not None else -1
     if backend == "loky":
         if n_jobs == -1:
@@ -415,6 +414,7 @@ def _execute(
         with parallel_config(backend="loky", n_jobs=n_jobs):
             yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
         return
+    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     client, cluster = _dask_client(scheduler, jobs)
     try:
         with parallel_config(backend="dask", n_jobs=n_jobs):
