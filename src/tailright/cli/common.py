@@ -21,7 +21,8 @@ import dataclasses
 import json
 import math
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -122,17 +123,54 @@ def print_json(data: Any) -> None:
     sys.stdout.flush()
 
 
+COMPILE_NOTICE = (
+    "[dim]compiling the fast terrestrial solver: the first run on a machine (or of a new tailright "
+    "version) takes about 15 s, later runs load it from numba's disk cache[/]"
+)
+COMPILE_NOTICE_AFTER_S = 3.0
+"""Once warm, the fast solver loads in about 0.5 s; slower than this means numba is compiling."""
+
+
+@contextmanager
+def compile_notice(after_s: float = COMPILE_NOTICE_AFTER_S, console: Console | None = None) -> Iterator[Any]:
+    """Say on stderr that the fast solver is being compiled if the block has not called ``done()``
+    within ``after_s`` seconds (or ended). Yields ``done``; the notice is printed at most once."""
+    import threading
+
+    target = console if console is not None else err_console
+    timer = threading.Timer(after_s, lambda: target.print(COMPILE_NOTICE))
+    timer.daemon = True
+    timer.start()
+    try:
+        yield timer.cancel
+    finally:
+        timer.cancel()
+
+
+def warm_fast_solver(robot: Any, surface: Any) -> None:
+    """Load the compiled terrestrial solver (compiling it on first use) before a command's real work,
+    with :func:`compile_notice` when that takes long."""
+    from tailright.physics.dynamics import Parameters
+    from tailright.physics.fast_api import warm_up
+
+    with compile_notice():
+        warm_up(Parameters.from_profiles(robot, surface))
+
+
 __all__ = [
+    "COMPILE_NOTICE",
     "SURFACE_NAMES",
     "JsonOpt",
     "ProfilesOpt",
     "RobotOpt",
     "SetOpt",
     "SurfaceOpt",
+    "compile_notice",
     "err_console",
     "jsonable",
     "out_console",
     "print_json",
     "report_error",
     "resolve_inputs",
+    "warm_fast_solver",
 ]

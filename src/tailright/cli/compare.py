@@ -60,7 +60,7 @@ def compare(
 ) -> None:
     """Print each surface's terrestrial time, each end mass's aerial time, and their differences."""
     from tailright.cli.aerial import aerial_row, parse_end_mass
-    from tailright.cli.common import print_json, resolve_inputs
+    from tailright.cli.common import print_json, resolve_inputs, warm_fast_solver
     from tailright.design.paper import paper_initial_slip
     from tailright.errors import TailrightInputError
     from tailright.sweep.models import MODELS
@@ -75,6 +75,8 @@ def compare(
         robot_profile, surface_profile = resolve_inputs(robot, name, sets, profiles)
         slip = paper_initial_slip(surface_profile.name) if paper_slip else 0.0
         options = MODELS["terrestrial"].resolve_options({"initial_slip": slip})
+        if not terrestrial and options["solver"] == "fast":
+            warm_fast_solver(robot_profile, surface_profile)
         row = terrestrial_model(robot_profile, surface_profile, options)
         terrestrial.append(
             {

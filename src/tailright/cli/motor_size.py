@@ -110,7 +110,7 @@ def motor_size(
     as_json: JsonOpt = False,
 ) -> None:
     """Rank motors for the robot's tail and show how a line's gear ratio trades torque for speed."""
-    from tailright.cli.common import err_console, print_json, resolve_inputs
+    from tailright.cli.common import err_console, print_json, resolve_inputs, warm_fast_solver
     from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
     from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
     from tailright.errors import TailrightInputError
@@ -162,6 +162,8 @@ def motor_size(
     )
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
+    if options.solver == "fast":
+        warm_fast_solver(robot_profile, surface_profiles[0])
     started = time.perf_counter()
     sizing = size_motors(
         robot_profile,

@@ -57,8 +57,8 @@ def reproduce(
     """Write the reproduction report."""
     import tempfile
 
-    from tailright.cli.common import err_console, out_console, print_json
-    from tailright.profiles.load import load_robot
+    from tailright.cli.common import err_console, out_console, print_json, warm_fast_solver
+    from tailright.profiles.load import load_robot, load_surface
     from tailright.report import load_tables, run_tables, write_report
 
     robot_profile = load_robot(robot, list(profiles) if profiles else None)
@@ -72,6 +72,7 @@ def reproduce(
         spec_dir = specs or _default_specs()
         with tempfile.TemporaryDirectory(prefix="tailright-reproduce-") as work:
             err_console.print(f"running the paper's sweeps from {spec_dir} ...")
+            warm_fast_solver(robot_profile, load_surface("wood"))
             data = run_tables(spec_dir, work)
             inputs = "the sweeps `sweeps/*.yaml` run in-process, and a reference-solver run of the wood maneuver."
             report = write_report(out, data, robot_profile, inputs=inputs, figures=figures)

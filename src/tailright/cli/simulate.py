@@ -104,7 +104,13 @@ def simulate(
         sample_step=step,
         solver=solver.value,
     )
-    result = simulate_righting(robot_profile, surface_profile, options)
+    if options.solver == "fast":
+        from tailright.cli.common import compile_notice
+
+        with compile_notice():
+            result = simulate_righting(robot_profile, surface_profile, options)
+    else:
+        result = simulate_righting(robot_profile, surface_profile, options)
     if out is not None and result.trajectory is not None:
         import pyarrow as pa
 

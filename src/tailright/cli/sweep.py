@@ -77,7 +77,9 @@ def sweep(
     as_json: JsonOpt = False,
 ) -> None:
     """Run a parameter sweep into a Parquet table."""
-    from tailright.cli.common import print_json
+    import contextlib
+
+    from tailright.cli.common import compile_notice, print_json
     from tailright.errors import TailrightInputError
     from tailright.sweep.run import SweepInterrupted, check_size, parts_dir, run_sweep
     from tailright.sweep.spec import load_spec
@@ -103,31 +105,40 @@ def sweep(
     check_size(loaded, max_points)
     progress, task = _progress(loaded.count)
     started = False
+    first: int | None = None
+    # a first chunk of the compiled solver slower than a few seconds means numba is compiling it
+    compiled = loaded.model.name == "terrestrial" and loaded.options.get("solver") == "fast" and backend == "loky"
+    notice = compile_notice() if compiled else contextlib.nullcontext(lambda: None)
 
     def on_progress(done: int, total: int) -> None:
-        nonlocal started
+        nonlocal started, first
         if not started:  # only once the checks have passed: an input error stays one line
             progress.start()
             started = True
+        if first is None:
+            first = done
+        elif done > first:
+            first_chunk_done()  # the first chunk is in: the solver is loaded, no compile notice
         progress.update(task, completed=done, total=total)
 
     try:
-        try:
-            report = run_sweep(
-                loaded,
-                target,
-                jobs=jobs,
-                backend=backend,
-                scheduler=scheduler,
-                resume=resume,
-                force=force,
-                max_points=max_points,
-                chunk_size=chunk_size,
-                on_progress=on_progress,
-            )
-        finally:
-            if started:
-                progress.stop()
+        with notice as first_chunk_done:
+            try:
+                report = run_sweep(
+                    loaded,
+                    target,
+                    jobs=jobs,
+                    backend=backend,
+                    scheduler=scheduler,
+                    resume=resume,
+                    force=force,
+                    max_points=max_points,
+                    chunk_size=chunk_size,
+                    on_progress=on_progress,
+                )
+            finally:
+                if started:
+                    progress.stop()
     except SweepInterrupted as exc:
         err_console.print(
             f"[yellow]interrupted[/]: {exc.done} of {exc.total} chunks are saved in {parts_dir(target)}; "
