@@ -121,19 +121,11 @@ def model_throughput(repeats: int, count: int) -> dict[str, float]:
     return {"aerial_evals_per_s": aerial, "quasi_static_evals_per_s": quasi}
 
 
-def _timed(cmd: list[str], *, env: dict[str, str] | None = None) -> tuple[float, int]:
-    """Wall time (s) and peak RSS (KiB) of the child process tree's largest process."""
+def _timed(cmd: list[str]) -> float:
+    """Wall time (s) of a command in a fresh process."""
     start = time.perf_counter()
-    before = _children_maxrss()
-    subprocess.run(cmd, check=True, capture_output=True, text=True, env=env, cwd=ROOT)
-    wall = time.perf_counter() - start
-    return wall, max(before, _children_maxrss())
-
-
-def _children_maxrss() -> int:
-    import resource
-
-    return resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
+    return time.perf_counter() - start
 
 
 def _write_spec(folder: Path, name: str, text: str) -> Path:
@@ -158,13 +150,36 @@ axes:
     )
 
 
-def _sweep(path: Path, table: Path, jobs: int) -> tuple[float, float]:
-    """End-to-end wall time of ``tailright sweep`` (a fresh process) and its own compute_seconds."""
-    cmd = [*TAILRIGHT, "sweep", str(path), "--out", str(table), "--jobs", str(jobs), "--force", "--json"]
+_WITH_RSS = (
+    "import resource, runpy, sys\n"
+    "sys.argv = ['tailright', *sys.argv[1:]]\n"
+    "try:\n    runpy.run_module('tailright', run_name='__main__')\n"
+    "except SystemExit as e:\n    code = e.code\nelse:\n    code = 0\n"
+    "own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+    "workers = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss\n"
+    "print('MAXRSS', own, workers, file=sys.stderr)\nsys.exit(code or 0)\n"
+)
+"""``python -c _WITH_RSS ARGS...`` runs ``tailright ARGS...`` and prints the peak RSS (KiB) of the
+process and of its largest child (the loky workers) as its last stderr line."""
+
+
+def _run_with_rss(args: list[str]) -> tuple[float, str, float, float]:
+    """``tailright args``: wall time (s), stdout, and the peak RSS (MiB) of the process and of its largest child."""
     start = time.perf_counter()
-    proc = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run([sys.executable, "-c", _WITH_RSS, *args], capture_output=True, text=True, check=True,
+                          cwd=ROOT)
     wall = time.perf_counter() - start
-    return wall, float(json.loads(proc.stdout)["compute_seconds"])
+    line = next(line for line in reversed(proc.stderr.splitlines()) if line.startswith("MAXRSS"))
+    own, child = (int(v) / 1024 for v in line.split()[1:])
+    return wall, proc.stdout, own, child
+
+
+def _sweep(path: Path, table: Path, jobs: int) -> tuple[float, float, float]:
+    """``tailright sweep`` in a fresh process: wall time, its own compute_seconds, peak RSS of its largest process."""
+    wall, stdout, own, child = _run_with_rss(
+        ["sweep", str(path), "--out", str(table), "--jobs", str(jobs), "--force", "--json"]
+    )
+    return wall, float(json.loads(stdout)["compute_seconds"]), max(own, child)
 
 
 def sweep_wall_times(folder: Path, side: int, large_mus: int, repeats: int) -> dict[str, float]:
@@ -190,20 +205,24 @@ def sweep_wall_times(folder: Path, side: int, large_mus: int, repeats: int) -> d
     }
     walls: dict[tuple[str, int], float] = {}
     computes: dict[tuple[str, int], float] = {}
+    rss: dict[tuple[str, int], float] = {}
     for label, (path, _) in grids.items():
-        runs: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
+        runs: dict[int, list[tuple[float, float, float]]] = {1: [], 2: []}
         for _ in range(1 if label == "large" else repeats):
             for jobs in (1, 2):
                 runs[jobs].append(_sweep(path, folder / f"{label}-{jobs}.parquet", jobs))
         for jobs, timings in runs.items():
-            walls[label, jobs] = statistics.median(wall for wall, _ in timings)
-            computes[label, jobs] = statistics.median(compute for _, compute in timings)
+            walls[label, jobs] = statistics.median(wall for wall, _, _ in timings)
+            computes[label, jobs] = statistics.median(compute for _, compute, _ in timings)
+            rss[label, jobs] = max(peak for _, _, peak in timings)
     n_big, n_small, n_large = (grids[k][1] for k in ("big", "small", "large"))
     out: dict[str, float] = {"grid_points": float(n_big)}
     out["grid_wall_s_jobs1"] = walls["big", 1]
     out["grid_wall_s_jobs2"] = walls["big", 2]
     out["grid_compute_s_jobs1"] = computes["big", 1]
     out["grid_compute_s_jobs2"] = computes["big", 2]
+    out["grid_peak_rss_MiB_jobs1"] = rss["big", 1]
+    out["grid_peak_rss_MiB_jobs2"] = rss["big", 2]
     out["parallel_efficiency_2_jobs"] = walls["big", 1] / (2 * walls["big", 2])
     marginal = {j: (walls["big", j] - walls["small", j]) / (n_big - n_small) for j in (1, 2)}
     for jobs in (1, 2):
@@ -213,6 +232,8 @@ def sweep_wall_times(folder: Path, side: int, large_mus: int, repeats: int) -> d
     out["large_grid_wall_s_jobs1"] = walls["large", 1]
     out["large_grid_wall_s_jobs2"] = walls["large", 2]
     out["large_parallel_efficiency_2_jobs"] = walls["large", 1] / (2 * walls["large", 2])
+    out["large_grid_peak_rss_MiB_jobs1"] = rss["large", 1]
+    out["large_grid_peak_rss_MiB_jobs2"] = rss["large", 2]
     return out
 
 
@@ -264,27 +285,15 @@ axes:
 """,
     )
     table = folder / "aerial.parquet"
-    code = (
-        "import resource, runpy, sys; sys.argv = ['tailright', 'sweep', sys.argv[1], '--out', sys.argv[2], "
-        "'--jobs', '1', '--force']\n"
-        "try:\n    runpy.run_module('tailright', run_name='__main__')\n"
-        "except SystemExit as e:\n    code = e.code\nelse:\n    code = 0\n"
-        "print('MAXRSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\nsys.exit(code or 0)\n"
-    )
-    start = time.perf_counter()
-    proc = subprocess.run(
-        [sys.executable, "-c", code, str(spec), str(table)], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    wall = time.perf_counter() - start
-    rss_kib = int(next(line.split()[1] for line in proc.stdout.splitlines() if line.startswith("MAXRSS")))
-    return {"stream_points": float(side * side), "stream_wall_s": wall, "stream_peak_rss_MiB": rss_kib / 1024}
+    wall, _, own, _ = _run_with_rss(["sweep", str(spec), "--out", str(table), "--jobs", "1", "--force"])
+    return {"stream_points": float(side * side), "stream_wall_s": wall, "stream_peak_rss_MiB": own}
 
 
 def startup_times(repeats: int) -> dict[str, float]:
     """``tailright --help`` and ``tailright simulate`` (each a fresh process)."""
-    helps = [_timed([*TAILRIGHT, "--help"])[0] for _ in range(repeats)]
-    sims = [_timed([*TAILRIGHT, "simulate", "--json"])[0] for _ in range(repeats)]
-    fast_sims = [_timed([*TAILRIGHT, "simulate", "--solver", "fast", "--json"])[0] for _ in range(repeats)]
+    helps = [_timed([*TAILRIGHT, "--help"]) for _ in range(repeats)]
+    sims = [_timed([*TAILRIGHT, "simulate", "--json"]) for _ in range(repeats)]
+    fast_sims = [_timed([*TAILRIGHT, "simulate", "--solver", "fast", "--json"]) for _ in range(repeats)]
     return {
         "help_s": statistics.median(helps),
         "simulate_s": statistics.median(sims),
