@@ -352,9 +352,7 @@ def run_sweep(
         "error_count": errors,
     }
     files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    rows, assembled_errors = assemble(files, out, table_schema(column_types(spec), metadata))
-    if assembled_errors != errors:  # pragma: no cover - a part changed under us
-        raise RuntimeError(f"{parts}: {assembled_errors} error rows in the parts, {errors} counted while running")
+    rows = assemble(files, out, table_schema(column_types(spec), metadata))
     shutil.rmtree(parts)
     return SweepReport(
         out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
@@ -401,23 +399,19 @@ def _execute(
     from joblib import Parallel, delayed, parallel_config
 
     resolver = spec.resolver
-    n_jobs = jobs if jobs is not None else -1
-    if backend == "loky":
-        if n_jobs == -1:
-            n_jobs = os.cpu_count() or 1
-        n_jobs = min(n_jobs, len(todo))
-        if n_jobs == 1:  # in-process: no worker start-up, same results
+    if backend == "loky":  # ``jobs``: the worker count run_sweep resolved (1 to the chunks to do)
+        if jobs == 1:  # in-process: no worker start-up, same results
             for c, start, stop in todo:
                 yield _task(resolver, c, _chunk_points(spec, start, stop))
             return
         local = (delayed(_loky_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
-        with parallel_config(backend="loky", n_jobs=n_jobs):
+        with parallel_config(backend="loky", n_jobs=jobs):
             yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
         return
     tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     client, cluster = _dask_client(scheduler, jobs)
     try:
-        with parallel_config(backend="dask", n_jobs=n_jobs):
+        with parallel_config(backend="dask", n_jobs=jobs if jobs is not None else -1):
             yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
     finally:
         client.close()

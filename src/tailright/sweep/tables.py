@@ -91,29 +91,27 @@ def write_atomically(table: Any, path: Path) -> None:
             tmp.unlink()
 
 
-def assemble(parts: Iterable[Path], path: Path, schema: Any) -> tuple[int, int]:
-    """Stream the part files into one table at ``path`` (atomically); returns ``(rows, errors)``.
+def assemble(parts: Iterable[Path], path: Path, schema: Any) -> int:
+    """Stream the part files into one table at ``path`` (atomically); returns the row count.
 
     Parts are read one at a time, so memory stays flat however many points the sweep has.
     """
-    import pyarrow.compute as pc
     import pyarrow.parquet as pq
 
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    rows = errors = 0
+    rows = 0
     try:
         with pq.ParquetWriter(tmp, schema) as writer:
             for part in parts:
                 table = pq.read_table(part).cast(schema)
                 rows += table.num_rows
-                errors += int(pc.sum(pc.equal(table["status"], "error")).as_py() or 0)
                 writer.write_table(table)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
-    return rows, errors
+    return rows
 
 
 # --------------------------------------------------------------------------------------
