@@ -150,11 +150,17 @@ def compile_notice(after_s: float = COMPILE_NOTICE_AFTER_S, console: Console | N
 def warm_fast_solver(robot: Any, surface: Any) -> None:
     """Load the compiled terrestrial solver (compiling it on first use) before a command's real work,
     with :func:`compile_notice` when that takes long."""
-    from tailright.physics.dynamics import Parameters
-    from tailright.physics.fast_api import warm_up
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
-    with compile_notice():
-        warm_up(Parameters.from_profiles(robot, surface))
+    with compile_notice():  # 1 ms of the maneuver: enough to load (or compile) the whole solver
+        simulate_righting(robot, surface, SimulationOptions(solver="fast", max_time=1e-3))
+
+
+def describe_workers(workers: int | None) -> str:
+    """How a sweep ran: ``in-process``, ``N workers`` or, with Dask and no ``--jobs``, every worker."""
+    if workers is None:
+        return "every Dask worker"
+    return "in-process" if workers == 1 else f"{workers} workers"
 
 
 __all__ = [
@@ -166,6 +172,7 @@ __all__ = [
     "SetOpt",
     "SurfaceOpt",
     "compile_notice",
+    "describe_workers",
     "err_console",
     "jsonable",
     "out_console",

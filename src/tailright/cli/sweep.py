@@ -79,7 +79,7 @@ def sweep(
     """Run a parameter sweep into a Parquet table."""
     import contextlib
 
-    from tailright.cli.common import compile_notice, print_json
+    from tailright.cli.common import compile_notice, describe_workers, print_json
     from tailright.errors import TailrightInputError
     from tailright.sweep.run import SweepInterrupted, check_size, parts_dir, run_sweep
     from tailright.sweep.spec import load_spec
@@ -167,14 +167,8 @@ def sweep(
     errors = f", [red]{report.errors:,} error rows[/]" if report.errors else ""
     out_console.print(
         f"wrote [bold]{report.out}[/]: {report.points:,} points{reused}{errors} in {report.seconds:.1f} s"
-        + (f" ({report.rate:.1f} points/s, {_workers(report.workers)})" if report.computed else "")
+        + (f" ({report.rate:.1f} points/s, {describe_workers(report.workers)})" if report.computed else "")
     )
-
-
-def _workers(workers: int | None) -> str:
-    if workers is None:
-        return "every Dask worker"
-    return "in-process" if workers == 1 else f"{workers} workers"
 
 
 def _summary(spec: Any, target: Path) -> dict[str, Any]:

@@ -102,9 +102,9 @@ def _ran_with(run: dict[str, Any]) -> str:
     if "workers" not in run:  # then an unset --jobs meant all cores
         return f"jobs {run.get('jobs') or 'all'}"
     jobs = "auto" if run.get("jobs") is None else run.get("jobs")
-    workers = run["workers"]
-    used = "every Dask worker" if workers is None else "in-process" if workers == 1 else f"{workers} workers"
-    return f"{used} (--jobs {jobs})"
+    from tailright.cli.common import describe_workers
+
+    return f"{describe_workers(run['workers'])} (--jobs {jobs})"
 
 
 def check(

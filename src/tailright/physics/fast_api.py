@@ -111,19 +111,6 @@ def simulate_fast(p: Parameters, options: SimulationOptions) -> RightingResult:
     return decode(p, options, result, events)
 
 
-def warm_up(p: Parameters) -> None:
-    """Load the compiled solver, or compile it on a machine's first use, by running 1 ms of a maneuver.
-
-    numba caches the machine code on disk (``cache=True``), so this costs ~0.5 s in a fresh
-    process and ~15 s the very first time; a caller can say so while it waits.
-    """
-    from tailright.physics.terrestrial import SimulationOptions
-
-    options = SimulationOptions(max_time=1e-3)
-    fast.simulate_core(parameter_vector(p), option_vector(options), np.empty(fast.N_RESULTS),
-                       np.zeros((options.max_switches + 4, 4)))
-
-
 def _nan_to_none(value: float) -> float | None:
     return None if math.isnan(value) else float(value)
 
