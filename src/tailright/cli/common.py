@@ -124,32 +124,46 @@ def print_json(data: Any) -> None:
 
 
 COMPILE_NOTICE = (
-    "[dim]compiling the fast terrestrial solver: the first run on a machine (or of a new tailright "
-    "version) takes about 15 s, later runs load it from numba's disk cache[/]"
+    "[dim]compiling the fast terrestrial solver: numba's disk cache of it is missing or out of date "
+    "(the first run on a machine, or of a new tailright version); this takes about 15 s, later runs "
+    "load it from the cache in under a second[/]"
 )
-COMPILE_NOTICE_AFTER_S = 3.0
-"""Once warm, the fast solver loads in about 0.5 s; slower than this means numba is compiling."""
+
+
+def compile_is_due(module: str | Path | None = None, functions: Sequence[str] | None = None) -> bool:
+    """Whether running the fast solver now makes numba compile it: its disk cache is missing or
+    stale (:func:`tailright.jit_cache.fast_solver_cache_is_warm`) and JIT is not disabled."""
+    import os
+
+    from tailright import jit_cache
+
+    if os.environ.get("NUMBA_DISABLE_JIT", "0").strip() not in ("", "0"):
+        return False
+    return not jit_cache.fast_solver_cache_is_warm(
+        jit_cache.FAST_SOLVER_MODULE if module is None else module,
+        jit_cache.FAST_SOLVER_ENTRY_POINTS if functions is None else functions,
+    )
 
 
 @contextmanager
-def compile_notice(after_s: float = COMPILE_NOTICE_AFTER_S, console: Console | None = None) -> Iterator[Any]:
-    """Say on stderr that the fast solver is being compiled if the block has not called ``done()``
-    within ``after_s`` seconds (or ended). Yields ``done``; the notice is printed at most once."""
-    import threading
+def compile_notice(
+    console: Console | None = None, *, module: str | Path | None = None, functions: Sequence[str] | None = None
+) -> Iterator[Any]:
+    """Around a block that runs the fast solver: say on stderr, before it starts, that numba is
+    compiling it when :func:`compile_is_due` (the disk cache is cold or stale), never otherwise.
 
-    target = console if console is not None else err_console
-    timer = threading.Timer(after_s, lambda: target.print(COMPILE_NOTICE))
-    timer.daemon = True
-    timer.start()
-    try:
-        yield timer.cancel
-    finally:
-        timer.cancel()
+    The decision reads the cache, not the clock: a busy machine loading a warm cache slowly gets no
+    notice, a quick machine compiling gets it. Yields a no-op ``done`` (kept for callers that mark
+    the end of the loading phase).
+    """
+    if compile_is_due(module, functions):
+        (console if console is not None else err_console).print(COMPILE_NOTICE)
+    yield lambda: None
 
 
 def warm_fast_solver(robot: Any, surface: Any) -> None:
     """Load the compiled terrestrial solver (compiling it on first use) before a command's real work,
-    with :func:`compile_notice` when that takes long."""
+    with :func:`compile_notice` when numba has to compile it."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
     with compile_notice():  # 1 ms of the maneuver: enough to load (or compile) the whole solver
@@ -171,6 +185,7 @@ __all__ = [
     "RobotOpt",
     "SetOpt",
     "SurfaceOpt",
+    "compile_is_due",
     "compile_notice",
     "describe_workers",
     "err_console",
