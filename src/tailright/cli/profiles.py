@@ -111,7 +111,12 @@ def _components(kind: str, profile: Any) -> dict[str, dict[str, str]]:
 
 
 def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
-    """List every profile by kind, user folders first, with its file and source."""
+    """List every profile by kind, user folders first, with its file and source.
+
+    A file that cannot be read is listed as broken, with the reason; it does not stop the
+    other profiles from loading.
+    """
+    from rich.markup import escape
     from rich.table import Table
 
     from tailright.profiles.load import list_profiles
@@ -128,6 +133,8 @@ def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
                     "file": str(e.path),
                     "source": e.source,
                     "description": e.description,
+                    "broken": e.broken,
+                    "error": e.error or None,
                 }
                 for e in entries
             ]
@@ -140,6 +147,10 @@ def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
         table.add_column(column, overflow="fold")
     for e in sorted(entries, key=lambda e: ("robot", "shell", "tail", "motor", "surface").index(e.kind)):
         origin = f"{e.origin} (shadowed)" if e.shadowed else e.origin
+        if e.broken:
+            reason = e.error.removeprefix(f"{_short(e.path)}: ")
+            table.add_row(e.kind, e.name, f"{origin}, [bold red]broken[/]", _short(e.path), f"[red]{escape(reason)}[/]")
+            continue
         table.add_row(e.kind, e.name, origin, _short(e.path), e.source)
     out_console.print(table)
 

@@ -38,8 +38,12 @@ MOTOR_FIELDS: dict[str, str | None] = {
 
 
 def catalog(profiles_dirs: Sequence[PathLike] | None = None, line: str | None = None) -> list[Motor]:
-    """Every catalog motor (user folders first, shadowed duplicates dropped), optionally of one ``line``."""
-    motors = [load_motor(e.name, profiles_dirs) for e in list_profiles(profiles_dirs, "motor") if not e.shadowed]
+    """Every catalog motor (user folders first, shadowed duplicates dropped), optionally of one ``line``.
+
+    A motor file that cannot be read is left out (``tailright profiles list`` shows it as broken).
+    """
+    entries = list_profiles(profiles_dirs, "motor")
+    motors = [load_motor(e.name, profiles_dirs) for e in entries if not e.shadowed and not e.broken]
     return [m for m in motors if line is None or m.line == line]
 
 

@@ -435,9 +435,27 @@ class ProfileEntry:
     description: str = ""
     shadowed: bool = False
     """True when a profile of the same kind and name earlier in the search path hides this one."""
+    error: str = ""
+    """Why the file cannot be read (one line, naming the file and key); ``""`` for a readable profile.
+
+    A broken file is listed under its file stem, and is an error only when that profile is
+    the one asked for (:func:`find_profile`); lookups of other names skip it."""
+
+    @property
+    def broken(self) -> bool:
+        """True when the file could not be read or indexed (see :attr:`error`)."""
+        return bool(self.error)
 
 
-def _entries_in_file(kind: str, path: Path, origin: str) -> Iterator[ProfileEntry]:
+def _entries_in_file(kind: str, path: Path, origin: str) -> list[ProfileEntry]:
+    """The profiles a file holds, or one broken entry (named by the file stem) when it cannot be read."""
+    try:
+        return list(_read_entries(kind, path, origin))
+    except ProfileError as exc:
+        return [ProfileEntry(kind, path.stem, path, origin, error=str(exc))]
+
+
+def _read_entries(kind: str, path: Path, origin: str) -> Iterator[ProfileEntry]:
     data = read_yaml(path)
     source = display_path(path)
     file_source = str(data.get("source", "") or "")
@@ -480,7 +498,8 @@ def list_profiles(profiles_dirs: Iterable[PathLike] | None = None, kind: str | N
     """Every profile of every kind (or of ``kind``) in search order, user folders first.
 
     A profile hidden by an earlier one of the same kind and name is listed with
-    ``shadowed=True``.
+    ``shadowed=True``. A file that cannot be read is listed once, under its file stem, with
+    its :attr:`~ProfileEntry.error`; it never stops the listing.
     """
     kinds = KINDS if kind is None else (kind,)
     entries: list[ProfileEntry] = []
@@ -499,18 +518,33 @@ def list_profiles(profiles_dirs: Iterable[PathLike] | None = None, kind: str | N
 
 
 def find_profile(kind: str, name: str, profiles_dirs: Iterable[PathLike] | None = None) -> ProfileEntry:
-    """The first profile of ``kind`` called ``name`` in the search path; an error lists the known ones."""
+    """The first profile of ``kind`` called ``name`` in the search path; an error lists the known ones.
+
+    A file that cannot be read is an error only when it is the one asked for (its stem is
+    ``name`` and nothing earlier in the search path is called so); otherwise it is left out
+    of the lookup and of the suggestions.
+    """
     entries = [e for e in list_profiles(profiles_dirs, kind) if not e.shadowed]
     for entry in entries:
         if entry.name == name:
-            return entry
-    known = [e.name for e in entries]
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f"did you mean {close[0]!r}? " if close else ""
+            return entry  # a broken one raises its own error when it is loaded
     raise ProfileError(
-        f"unknown {kind} profile {name!r}; {hint}known {kind}s: {', '.join(known) or '(none)'}",
+        _unknown_name_message(
+            f"{kind} profile", name, [e.name for e in entries if not e.broken], entries, f"known {kind}s"
+        ),
         key=f"--{kind}" if kind in ("robot", "surface") else kind,
     )
+
+
+def _unknown_name_message(
+    what: str, name: str, known: Sequence[str], entries: Sequence[ProfileEntry], known_label: str
+) -> str:
+    """``unknown tail profile 'x'; did you mean 'y'? known tails: ...``, naming unreadable files last."""
+    close = difflib.get_close_matches(name, known, n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    broken = [display_path(e.path) for e in entries if e.broken]
+    unreadable = f" (unreadable, see tailright profiles list: {', '.join(broken)})" if broken else ""
+    return f"unknown {what} {name!r}; {hint}{known_label}: {', '.join(known) or '(none)'}{unreadable}"
 
 
 # ------------------------------------------------------------------------------------
@@ -719,12 +753,10 @@ def load_any(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = 
     entries = [e for e in list_profiles(profiles_dirs) if not e.shadowed]
     for kind in ("robot", "surface", "motor", "shell", "tail"):
         for entry in entries:
-            if entry.kind == kind and entry.name == name:
+            if entry.kind == kind and entry.name == name:  # a broken one raises its own error here
                 return kind, _load_from_file(kind, entry.path, entry.name, profiles_dirs), entry.path
-    known = sorted({e.name for e in entries})
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f"did you mean {close[0]!r}? " if close else ""
-    raise ProfileError(f"unknown profile {name!r}; {hint}known profiles: {', '.join(known)}", key="NAME")
+    known = sorted({e.name for e in entries if not e.broken})
+    raise ProfileError(_unknown_name_message("profile", name, known, entries, "known profiles"), key="NAME")
 
 
 # ------------------------------------------------------------------------------------
