@@ -13,12 +13,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from tests.cli.helpers import assert_input_error
 
 from tailright.errors import ProfileError
 from tailright.profiles.catalog import catalog
 from tailright.profiles.load import find_profile, list_profiles, load_any, load_robot, load_tail
-
-from tests.cli.helpers import assert_input_error
 
 ROBOT = (
     "body: {mass: 76.7 g, inertia: 583 g*cm^2, width: 7.5 cm, height: 4.5 cm}\n"
