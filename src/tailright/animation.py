@@ -117,6 +117,11 @@ def shell_contact_point(outline: RobotOutline, x: float, y: float, theta: float)
     return float(points[k, 0]), float(points[k, 1])
 
 
+def tail_tip(outline: RobotOutline, x: float, y: float, tail_angle: float) -> tuple[float, float]:
+    """The tail tip in world cm: ``(x + l_t cos th_t, y + l_t sin th_t)`` (``tail_angle`` in rad)."""
+    return x + outline.tail_length * math.cos(tail_angle), y + outline.tail_length * math.sin(tail_angle)
+
+
 def animate(
     frame: Any,
     outline: RobotOutline,
@@ -216,7 +221,7 @@ def animate(
         body_line.set_data(body[:, 0], body[:, 1])
         for line, seg in zip(leg_lines, leg_segments(outline, x[k], y[k], tb[k]), strict=True):
             line.set_data([seg[0][0], seg[1][0]], [seg[0][1], seg[1][1]])
-        tip = (x[k] + outline.tail_length * math.cos(tt[k]), y[k] + outline.tail_length * math.sin(tt[k]))
+        tip = tail_tip(outline, x[k], y[k], tt[k])
         tail_line.set_data([x[k], tip[0]], [y[k], tip[1]])
         com_dot.set_data([x[k]], [y[k]])
         points = []
@@ -260,4 +265,5 @@ __all__ = [
     "frame_indices",
     "shell_contact_point",
     "shell_outline",
+    "tail_tip",
 ]

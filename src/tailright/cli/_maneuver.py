@@ -7,6 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
+from tailright.cli.common import SURFACE_NAMES
 from tailright.cli.simulate import Flight
 
 TrajectoryOpt = Annotated[
@@ -16,7 +17,30 @@ TrajectoryOpt = Annotated[
         "-t",
         metavar="FILE.parquet",
         help="A trajectory written by `tailright simulate --out`; without it the maneuver is simulated. "
-        "--robot/--set still give the geometry and weight used to draw it.",
+        "The robot is drawn as the file records it (its metadata: robot, surface and --set of the run); "
+        "--robot, --surface and --set given here override the file's, with a note.",
+    ),
+]
+ManeuverRobotOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--robot",
+        "-r",
+        metavar="NAME|PATH",
+        help="Robot profile: a name (velociroach) or a YAML file (./my-robot.yaml). "
+        "\\[default: the --trajectory file's robot, else velociroach]",
+        show_default=False,
+    ),
+]
+ManeuverSurfaceOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--surface",
+        "-s",
+        metavar="NAME|PATH",
+        help=f"Surface: {SURFACE_NAMES}, or a YAML file (./lab-floor.yaml). "
+        "\\[default: the --trajectory file's surface, else wood]",
+        show_default=False,
     ),
 ]
 FlightOpt = Annotated[
@@ -32,36 +56,38 @@ InitialSlipOpt = Annotated[
     ),
 ]
 
+DEFAULT_ROBOT = "velociroach"
+DEFAULT_SURFACE = "wood"
+
 
 def maneuver_frame(
     trajectory: Path | None,
-    robot: str,
-    surface: str,
+    robot: str | None,
+    surface: str | None,
     sets: list[str] | None,
     profiles: list[Path] | None,
     flight: Flight,
     initial_slip: str,
 ) -> tuple[Any, Any, Any, str]:
-    """``(frame, robot, surface, title)``: the trajectory DataFrame read from ``trajectory`` or simulated."""
+    """``(frame, robot, surface, title)``: the trajectory DataFrame read from ``trajectory`` or simulated.
+
+    The robot and surface that draw a trajectory file are the ones its metadata records
+    (:func:`trajectory_inputs`); without a file they come from ``robot``/``surface``/``sets``.
+    """
     from tailright.cli.common import resolve_inputs
-    from tailright.errors import TailrightInputError
 
-    robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
     if trajectory is not None:
-        import pandas as pd
+        from tailright.trajectories import read_trajectory
 
-        if not trajectory.is_file():
-            raise TailrightInputError("no such file", source=str(trajectory))
-        try:
-            frame = pd.read_parquet(trajectory)
-        except Exception as exc:  # pyarrow's errors
-            raise TailrightInputError(f"not a Parquet file: {exc}", source=str(trajectory)) from None
-        if "t_ms" not in frame.columns or "mode" not in frame.columns:
-            raise TailrightInputError(
-                "not a trajectory (written by `tailright simulate --out`)", source=str(trajectory)
-            )
-        return frame, robot_profile, surface_profile, f"{trajectory.name} ({robot_profile.name})"
+        frame, metadata = read_trajectory(trajectory)
+        robot_profile, surface_profile, title = trajectory_inputs(
+            trajectory, metadata, robot, surface, sets, profiles
+        )
+        return frame, robot_profile, surface_profile, title
 
+    robot_profile, surface_profile = resolve_inputs(
+        robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles
+    )
     from tailright.cli.simulate import parse_initial_slip
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
@@ -76,6 +102,68 @@ def maneuver_frame(
         f"μ_t {surface_profile.mu_tail:g}): {verdict}"
     )
     return result.trajectory.to_pandas(), robot_profile, surface_profile, title
+
+
+def trajectory_inputs(
+    path: Path,
+    metadata: dict[str, Any] | None,
+    robot: str | None = None,
+    surface: str | None = None,
+    sets: list[str] | None = None,
+    profiles: list[Path] | None = None,
+) -> tuple[Any, Any, str]:
+    """``(robot, surface, title)`` that draw the trajectory file at ``path``.
+
+    The rule: start from what the file's metadata records (the robot and surface after the run's
+    ``--set``); an explicit ``robot`` or ``surface`` replaces the file's, then ``sets`` apply on
+    top. Anything that changes the file's robot or surface gets a note on stderr (the motion is
+    still the file's). A file without metadata (written before trajectories carried it) is drawn
+    with ``robot``/``surface``/``sets`` or the defaults, with a note.
+    """
+    from tailright.cli.common import err_console, resolve_inputs
+    from tailright.profiles.load import apply_overrides, load_robot, load_surface
+    from tailright.trajectories import robot_from_metadata, surface_from_metadata
+
+    dirs = list(profiles) if profiles else None
+    if metadata is None:
+        err_console.print(
+            f"[yellow]note[/]: {path} records no robot (written before trajectories carried their "
+            f"provenance): drawn with --robot {robot or DEFAULT_ROBOT}"
+            + (f" and --set {' '.join(sets)}" if sets else "")
+            + "; simulate it again with --out to record it",
+            soft_wrap=True,
+            highlight=False,
+        )
+        robot_profile, surface_profile = resolve_inputs(
+            robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles
+        )
+        return robot_profile, surface_profile, f"{path.name} ({robot_profile.name})"
+
+    where = f"--trajectory {path}"
+    recorded_robot = robot_from_metadata(metadata, where)
+    recorded_surface = surface_from_metadata(metadata, where)
+    base_robot = load_robot(robot, dirs) if robot is not None else recorded_robot
+    base_surface = load_surface(surface, dirs) if surface is not None else recorded_surface
+    robot_profile, surface_profile = apply_overrides(base_robot, base_surface, sets)
+    changed = [f"--robot {robot}"] if robot is not None else []
+    changed += [f"--surface {surface}"] if surface is not None else []
+    changed += [f"--set {text}" for text in sets or []]
+    if changed and (robot_profile != recorded_robot or surface_profile != recorded_surface):
+        err_console.print(
+            f"[yellow]note[/]: drawing with {', '.join(changed)} instead of what {path.name} records "
+            "(its motion is unchanged: simulate again to see the motion of this robot)",
+            soft_wrap=True,
+            highlight=False,
+        )
+    result = metadata.get("result", {})
+    if result.get("righted"):
+        verdict = f": righted in {result['righting_time_ms']:.1f} ms"
+    elif result:
+        verdict = f": not righted: {result.get('reason')}"
+    else:
+        verdict = ""
+    title = f"{path.name}: {robot_profile.name} on {surface_profile.name}{verdict}"
+    return robot_profile, surface_profile, title
 
 
 def parse_size(text: str) -> tuple[float, float]:

@@ -7,14 +7,21 @@ from typing import Annotated
 
 import typer
 
-from tailright.cli._maneuver import Flight, FlightOpt, InitialSlipOpt, TrajectoryOpt
-from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt
+from tailright.cli._maneuver import (
+    Flight,
+    FlightOpt,
+    InitialSlipOpt,
+    ManeuverRobotOpt,
+    ManeuverSurfaceOpt,
+    TrajectoryOpt,
+)
+from tailright.cli.common import ProfilesOpt, SetOpt
 
 EPILOG = """Examples:
 
   tailright animate --surface wood --out wood.gif
 
-  tailright animate --trajectory traj.parquet --set tail.length=12cm --out traj.gif --fps 25 --frame-step 2ms
+  tailright animate --trajectory traj.parquet --out traj.gif --fps 25 --frame-step 2ms      (the robot the file records)
 
   tailright animate -s high-pile-carpet --initial-slip 12.5cm/s --out carpet.mp4      (needs ffmpeg)
 """
@@ -32,8 +39,8 @@ def register(app: typer.Typer) -> None:
 def animate(
     out: Annotated[Path, typer.Option("--out", "-o", metavar="FILE.gif|FILE.mp4", help="Animation to write.")],
     trajectory: TrajectoryOpt = None,
-    robot: RobotOpt = "velociroach",
-    surface: SurfaceOpt = "wood",
+    robot: ManeuverRobotOpt = None,
+    surface: ManeuverSurfaceOpt = None,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
     flight: FlightOpt = Flight.paper,
@@ -48,15 +55,14 @@ def animate(
     from tailright.animation import ANIMATION_SUFFIXES, RobotOutline
     from tailright.animation import animate as write_animation
     from tailright.cli._maneuver import maneuver_frame
-    from tailright.cli.common import err_console
+    from tailright.cli.common import err_console, parse_option_quantity
     from tailright.errors import TailrightInputError
     from tailright.plots import require_matplotlib
-    from tailright.units import parse_quantity
 
     if out.suffix.lower() not in ANIMATION_SUFFIXES:
         raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(out)!r}", source="--out")
     require_matplotlib()
-    step = parse_quantity(frame_step, "time", source="--frame-step")
+    step = parse_option_quantity(frame_step, "time", "--frame-step", unit="ms")
     if not step > 0:
         raise TailrightInputError("expected a positive time", source="--frame-step")
     frame, robot_profile, _surface, title = maneuver_frame(

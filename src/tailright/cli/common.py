@@ -93,7 +93,23 @@ def resolve_inputs(
     from tailright.profiles.load import apply_overrides, load_robot, load_surface
 
     dirs = list(profiles) if profiles else None
-    return apply_overrides(load_robot(robot, dirs), load_surface(surface, dirs), sets)
+    return apply_overrides(load_robot(robot, dirs), load_surface(surface, dirs), sets, dirs)
+
+
+def parse_option_quantity(text: str, dimension: str, option: str, *, unit: str) -> float:
+    """An option's quantity (``--max-time 3 s``) in SI. A bare number is refused with the option's
+    own documented ``unit`` as the suggestion (``--max-time 3`` -> ``e.g. '3 s'``, not ``'3 ms'``)."""
+    from tailright.errors import TailrightInputError
+    from tailright.units import DIMENSIONS, parse_quantity
+
+    stripped = text.strip()
+    try:
+        float(stripped)
+    except ValueError:
+        return parse_quantity(text, dimension, source=option)
+    human = DIMENSIONS[dimension][1]
+    raise TailrightInputError(f"expected a {human} with a unit, e.g. '{stripped} {unit}', got {stripped!r}",
+                              source=option)
 
 
 def jsonable(value: Any) -> Any:

@@ -7,8 +7,15 @@ from typing import Annotated, Any
 
 import typer
 
-from tailright.cli._maneuver import Flight, FlightOpt, InitialSlipOpt, TrajectoryOpt
-from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt
+from tailright.cli._maneuver import (
+    Flight,
+    FlightOpt,
+    InitialSlipOpt,
+    ManeuverRobotOpt,
+    ManeuverSurfaceOpt,
+    TrajectoryOpt,
+)
+from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt
 
 EPILOG = """Examples:
 
@@ -74,8 +81,8 @@ def _check_out(out: Path) -> None:
 def trajectory_cmd(
     out: OutOpt,
     trajectory: TrajectoryOpt = None,
-    robot: RobotOpt = "velociroach",
-    surface: SurfaceOpt = "wood",
+    robot: ManeuverRobotOpt = None,
+    surface: ManeuverSurfaceOpt = None,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
     flight: FlightOpt = Flight.paper,

@@ -17,6 +17,8 @@ EPILOG = """Examples:
   tailright simulate -s high-pile-carpet --initial-slip 12.5cm/s --json
 
   tailright simulate -s wood --flight ballistic --set tail.length=12cm --out traj.parquet
+
+  tailright simulate --set tail.length=15cm --out traj.parquet --force      (replace an existing file)
 """
 
 
@@ -68,34 +70,43 @@ def simulate(
             "--solver",
             help="reference: scipy DOP853 at rtol 1e-10 over the Python equations (one maneuver in ~0.1 s, no "
             "compilation). fast: the compiled twin used by sweeps (~0.5 ms once compiled; the first use on a "
-            "machine compiles for ~20 s). Both agree to 0.1 ms; trajectories (--out) always use reference.",
+            "machine compiles for ~15 s). Both agree to 0.1 ms. With --out the run uses reference (the fast "
+            "solver records no trajectory): a note says so and the file's metadata records it.",
         ),
     ] = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
     out: Annotated[
-        Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write the sampled trajectory here.")
+        Path | None,
+        typer.Option(
+            "--out",
+            metavar="FILE.parquet",
+            help="Write the sampled trajectory here, with its provenance (robot, surface, --set, options, "
+            "versions) in the file's metadata; animate and plot trajectory draw the robot from it.",
+        ),
     ] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing --out file.")] = False,
     sample_step: Annotated[
         str, typer.Option("--sample-step", metavar="TIME", help="Trajectory sample spacing.")
     ] = "0.5 ms",
     as_json: JsonOpt = False,
 ) -> None:
     """Simulate one righting maneuver and print a summary and the event sequence."""
-    from tailright.cli.common import print_json, resolve_inputs
+    from tailright.cli.common import parse_option_quantity, print_json, resolve_inputs
     from tailright.errors import TailrightInputError
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
-    from tailright.units import parse_quantity
 
     robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
     slip = parse_initial_slip(initial_slip)
-    limit = parse_quantity(max_time, "time", source="--max-time")
-    step = parse_quantity(sample_step, "time", source="--sample-step")
+    limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
+    step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
     if not limit > 0:
         raise TailrightInputError("expected a positive time", source="--max-time")
     if not step > 0:
         raise TailrightInputError("expected a positive time", source="--sample-step")
     if out is not None and out.suffix != ".parquet":
         raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    if out is not None and out.exists() and not force:
+        raise TailrightInputError("already exists; pass --force to overwrite it", source=f"--out {out}")
     options = SimulationOptions(
         flight=flight.value,
         initial_slip=slip,
@@ -104,22 +115,40 @@ def simulate(
         sample_step=step,
         solver=solver.value,
     )
-    if options.solver == "fast":
+    solver_used = "fast" if options.uses_fast_path else "reference"
+    if solver_used == "fast":
         from tailright.cli.common import compile_notice
 
         with compile_notice():
             result = simulate_righting(robot_profile, surface_profile, options)
     else:
+        if solver.value != solver_used:
+            err_console.print(
+                f"[yellow]note[/]: --out records a trajectory, which only the reference solver produces: "
+                f"this run (summary and file) uses --solver {solver_used}",
+                soft_wrap=True,
+            )
         result = simulate_righting(robot_profile, surface_profile, options)
-    if out is not None and result.trajectory is not None:
-        import pyarrow as pa
-
-        from tailright.sweep.tables import write_atomically
-
-        write_atomically(pa.Table.from_pandas(result.trajectory.to_pandas(), preserve_index=False), out)
     data = result.to_dict()
     data["robot"] = robot_profile.name
     data["surface"] = surface_profile.name
+    data["solver"] = solver_used
+    if out is not None and result.trajectory is not None:
+        from tailright.trajectories import trajectory_metadata, write_trajectory
+
+        metadata = trajectory_metadata(
+            robot_profile,
+            surface_profile,
+            options,
+            solver=solver_used,
+            requested_solver=solver.value,
+            robot_ref=robot,
+            surface_ref=surface,
+            overrides=sets,
+            profile_dirs=profiles,
+            result={k: data[k] for k in ("righted", "righting_time_ms", "reason")},
+        )
+        write_trajectory(result.trajectory.to_pandas(), out, metadata)
     if as_json:
         print_json(data)
     else:
@@ -130,9 +159,11 @@ def simulate(
 
 def parse_initial_slip(text: str) -> float:
     """``--initial-slip`` (``"12.5cm/s"``; a bare ``0`` is accepted) -> m/s."""
-    from tailright.units import parse_quantity
+    from tailright.cli.common import parse_option_quantity
 
-    return 0.0 if text.strip() in ("0", "0.0") else parse_quantity(text, "velocity", source="--initial-slip")
+    if text.strip() in ("0", "0.0"):
+        return 0.0
+    return parse_option_quantity(text, "velocity", "--initial-slip", unit="cm/s")
 
 
 def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:

@@ -66,6 +66,9 @@ def info(
     libs = ", ".join(f"{k} {v}" for k, v in meta.get("libraries", {}).items())
     run = meta.get("run", {})
     profiles = meta.get("profiles", {})
+    if meta.get("kind") == "trajectory":
+        _trajectory_info(summary, meta, parquet.metadata.num_rows, libs)
+        return
     for key, value in (
         ("rows", f"{parquet.metadata.num_rows:,} ({meta.get('error_count', 0)} error rows)"),
         ("model", f"{meta.get('model')} ({meta.get('model_version')})"),
@@ -91,6 +94,36 @@ def info(
     out_console.print(columns)
     out_console.print("[bold]Spec[/]")
     out_console.print(meta.get("spec_text", ""), markup=False, highlight=False)
+
+
+def _trajectory_info(summary: Any, meta: dict[str, Any], rows: int, libs: str) -> None:
+    """``table info`` of a trajectory file (``tailright simulate --out``)."""
+    profiles = meta.get("profiles", {})
+    robot = profiles.get("robot", {})
+    surface = profiles.get("surface", {})
+    result = meta.get("result", {})
+    options = {k: v for k, v in meta.get("options", {}).items() if not isinstance(v, dict)}
+    solver = meta.get("solver")
+    if meta.get("requested_solver") not in (None, solver):
+        solver = f"{solver} (--solver {meta.get('requested_solver')} asked; trajectories come from reference)"
+    verdict = (f"righted in {result.get('righting_time_ms'):.1f} ms" if result.get("righted")
+               else f"not righted: {result.get('reason')}")
+    for key, value in (
+        ("kind", f"trajectory, {rows:,} samples"),
+        ("robot", f"{profiles.get('robot_ref')} -> {robot.get('name')} "
+                  f"(tail length {robot.get('tail', {}).get('length', float('nan')) * 100:g} cm)"),
+        ("surface", f"{profiles.get('surface_ref')} -> {surface.get('name')} "
+                    f"(mu_body {surface.get('mu_body')}, mu_tail {surface.get('mu_tail')})"),
+        ("--set", " ".join(profiles.get("overrides", [])) or "none"),
+        ("result", verdict),
+        ("solver", str(solver)),
+        ("options", _compact(options)),
+        ("tailright", f"{meta.get('tailright_version')} (git {meta.get('git_commit') or 'unknown'})"),
+        ("libraries", libs),
+        ("written", str(meta.get("written_at"))),
+    ):
+        summary.add_row(key, value)
+    out_console.print(summary)
 
 
 def _compact(data: dict[str, Any]) -> str:
