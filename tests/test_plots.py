@@ -140,3 +140,31 @@ def test_mp4_without_ffmpeg_says_so(tmp_path: Path, wood_frame, paper_robot, mon
     monkeypatch.setattr(mpl_animation.writers, "is_available", lambda name: False)
     with pytest.raises(TailrightInputError, match="ffmpeg"):
         animate(wood_frame, RobotOutline.from_robot(paper_robot), tmp_path / "a.mp4")
+
+
+def _legend(ax) -> list[str]:
+    return [line.get_label() for line in ax.get_lines() if not line.get_label().startswith("_")]
+
+
+def test_fig6b_legend_gives_both_frictions_when_they_differ() -> None:
+    table = _table("fig6b")
+    assert "$\\mu$ = 0.5" in _legend(plots.fig6b_figure(table).axes[0]), "uniform mu: one coefficient"
+    split = table.assign(mu_tail=table["mu_body"] + 0.1)
+    labels = _legend(plots.fig6b_figure(split).axes[0])
+    assert "$\\mu_b$ = 0.3, $\\mu_t$ = 0.4" in labels, labels
+    only_body = table.drop(columns=["mu_tail"])  # mu_body swept, mu_tail fixed by the table's surface
+    labels = _legend(plots.fig6b_figure(only_body, mu_tail=0.5).axes[0])
+    assert "$\\mu_b$ = 0.1, $\\mu_t$ = 0.5" in labels and "$\\mu$ = 0.5" in labels, labels
+
+
+def test_heatmap_ticks_have_sensible_significant_digits() -> None:
+    assert plots.tick_labels([5.0, 6.111111111, 7.222222222, 15.0]) == ["5", "6.11", "7.22", "15"]
+    assert plots.tick_labels([1.0, 1.0001]) == ["1", "1.0001"], "more digits only where labels would collide"
+    assert plots.tick_labels(["wood", "tile"]) == ["wood", "tile"]
+    lengths = [5 + 10 * k / 9 for k in range(10)]  # linspace(5, 15, 10): 6.11111, 7.22222, ...
+    table = pd.DataFrame(
+        [{"tail_length_cm": x, "mu_body": mu, "righting_time_ms": 200 + x + mu} for x in lengths for mu in (0.1, 0.3)]
+    )
+    ax = plots.heatmap_figure(table, x="tail_length_cm", y="mu_body", z="righting_time_ms").axes[0]
+    ticks = [t.get_text() for t in ax.get_xticklabels()]
+    assert ticks[:3] == ["5", "6.11", "7.22"], ticks

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from numbers import Real
 from pathlib import Path
 from typing import Any
 
@@ -127,7 +128,7 @@ def _line_plot(
     *,
     x: str,
     y: str,
-    group: str,
+    group: str | Sequence[str],
     group_label: Any,
     title: str,
     size: tuple[float, float] | None,
@@ -135,11 +136,12 @@ def _line_plot(
     legend_title: str | None = None,
 ) -> tuple[Any, Any]:
     """One line per value of ``group``; points where ``ok_column`` is false drawn hollow (and excluded)."""
-    _require_columns(table, [x, y, group], title)
+    groups = [group] if isinstance(group, str) else list(group)
+    _require_columns(table, [x, y, *groups], title)
     figure, ax = _new_figure(size)
     rows = _ok_rows(table)
     hollow_drawn = False
-    for value, part in rows.groupby(group, sort=True):
+    for value, part in rows.groupby(group if isinstance(group, str) else groups, sort=True):
         part = part.sort_values(x)
         good = part if ok_column is None else part[part[ok_column].astype(bool)]
         (line,) = ax.plot(good[x], good[y], marker="o", linewidth=2, label=group_label(value))
@@ -227,16 +229,45 @@ def fig6a_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
     return figure
 
 
-def fig6b_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
-    """Fig. 6b: terrestrial righting time vs tail length, one line per mu; maneuvers that fail are marked."""
-    x, y, group = "tail_length_cm", "righting_time_ms", "mu_body"
-    _require_columns(table, [x, y, group], "Fig. 6b")
+def friction_label(mu_body: float | None, mu_tail: float | None) -> str:
+    """``μ = 0.5`` when body and tail friction are equal (the paper's uniform mu), else both:
+    ``μ_b = 0.4, μ_t = 0.5``; one of them alone when the other is unknown."""
+    if mu_body is not None and mu_tail is not None and math.isclose(mu_body, mu_tail, rel_tol=1e-12, abs_tol=1e-15):
+        return rf"$\mu$ = {mu_body:g}"
+    parts = [rf"$\mu_{name}$ = {mu:g}" for name, mu in (("b", mu_body), ("t", mu_tail)) if mu is not None]
+    return ", ".join(parts)
+
+
+def fig6b_figure(
+    table: Any,
+    *,
+    mu_body: float | None = None,
+    mu_tail: float | None = None,
+    size: tuple[float, float] | None = None,
+) -> Any:
+    """Fig. 6b: terrestrial righting time vs tail length, one line per friction; maneuvers that fail are marked.
+
+    One line per ``(mu_body, mu_tail)`` pair of the table; a coefficient that is not a column
+    (not swept) is the fixed ``mu_body``/``mu_tail`` given here (a sweep table's surface), so the
+    legend says ``μ_b = 0.4, μ_t = 0.5`` when they differ and ``μ = 0.5`` when they are equal.
+    """
+    x, y = "tail_length_cm", "righting_time_ms"
+    groups = [c for c in ("mu_body", "mu_tail") if c in table.columns]
+    if not groups:
+        _require_columns(table, [x, y, "mu_body"], "Fig. 6b")
+    _require_columns(table, [x, y, *groups], "Fig. 6b")
+    fixed = {"mu_body": mu_body, "mu_tail": mu_tail}
+
+    def label(value: Any) -> str:
+        swept = dict(zip(groups, value if isinstance(value, tuple) else (value,), strict=True))
+        return friction_label(swept.get("mu_body", fixed["mu_body"]), swept.get("mu_tail", fixed["mu_tail"]))
+
     figure, ax = _line_plot(
         table,
         x=x,
         y=y,
-        group=group,
-        group_label=lambda mu: rf"$\mu$ = {mu:g}",
+        group=groups,
+        group_label=label,
         title="Fig. 6b: terrestrial righting vs tail length",
         size=size,
     )
@@ -266,6 +297,20 @@ def fig6b_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
     return figure
 
 
+def tick_labels(values: Sequence[Any], digits: int = 3) -> list[str]:
+    """Labels of a heatmap's axis values: numbers to ``digits`` significant digits (``7.11`` for
+    7.111111), more only where fewer would make two labels equal; other values as text."""
+    values = list(values)
+    numbers = [v for v in values if isinstance(v, Real) and not isinstance(v, bool)]
+    if len(numbers) != len(values):
+        return [str(v) for v in values]
+    for precision in range(digits, 16):
+        labels = [f"{float(v):.{precision}g}" for v in values]
+        if len(set(labels)) == len(set(float(v) for v in values)):
+            return labels
+    return [repr(v) for v in values]
+
+
 def heatmap_figure(
     table: Any,
     *,
@@ -290,8 +335,8 @@ def heatmap_figure(
     figure, ax = _new_figure(size)
     values = grid.to_numpy(dtype=float)
     image = ax.imshow(np.ma.masked_invalid(values), origin="lower", aspect="auto", cmap="viridis")
-    ax.set_xticks(range(len(grid.columns)), [f"{v:g}" if isinstance(v, float) else str(v) for v in grid.columns])
-    ax.set_yticks(range(len(grid.index)), [f"{v:g}" if isinstance(v, float) else str(v) for v in grid.index])
+    ax.set_xticks(range(len(grid.columns)), tick_labels(grid.columns))
+    ax.set_yticks(range(len(grid.index)), tick_labels(grid.index))
     ax.set_xlabel(column_label(x))
     ax.set_ylabel(column_label(y))
     ax.set_title(title or f"{column_label(z)} over {column_label(x)} and {column_label(y)}")
@@ -413,9 +458,11 @@ __all__ = [
     "fig4b_figure",
     "fig6a_figure",
     "fig6b_figure",
+    "friction_label",
     "heatmap_figure",
     "mode_intervals",
     "require_matplotlib",
     "save_figure",
+    "tick_labels",
     "trajectory_figure",
 ]

@@ -28,6 +28,36 @@ EPILOG = """Examples:
   tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms --out map.png
 """
 
+
+def _examples(*lines: str) -> str:
+    """A subcommand's own epilog: each example on its own line."""
+    return "Examples:\n\n" + "\n\n".join(f"  {line}" for line in lines) + "\n"
+
+
+EXAMPLES = {
+    "trajectory": _examples(
+        "tailright plot trajectory --surface wood --out fig5.png",
+        "tailright plot trajectory --trajectory traj.parquet --out fig5.svg      (the robot the file records)",
+        "tailright plot trajectory -s polystyrene --set tail.length=12cm --out poly.png --size 10x8",
+    ),
+    "fig4a": _examples(
+        "tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png",
+        "tailright plot fig4a sweeps/fig4a.parquet --motor pololu-hp-6v-30 --out fig4a-hp.png",
+    ),
+    "fig4b": _examples("tailright plot fig4b sweeps/fig4b.parquet --out fig4b.png"),
+    "fig6a": _examples("tailright plot fig6a sweeps/fig6a.parquet --out fig6a.svg"),
+    "fig6b": _examples(
+        "tailright plot fig6b sweeps/fig6b.parquet --out fig6b.png",
+        "tailright plot fig6b my-mu-body-sweep.parquet --out mu.png      (mu_tail fixed: the legend gives both)",
+    ),
+    "heatmap": _examples(
+        "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
+        "--out map.png",
+        "tailright plot heatmap sweeps/fig4b.parquet --x shell_minor_radius_cm --y shell_offset_cm "
+        "--z required_torque_mNm --out fig4b-map.png --title 'torque over shell shape'",
+    ),
+}
+
 OutOpt = Annotated[Path, typer.Option("--out", "-o", metavar="FILE.png|FILE.svg", help="Image to write (by suffix).")]
 TableArg = Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A sweep table (tailright sweep).")]
 SizeOpt = Annotated[str, typer.Option("--size", metavar="WxH", help="Figure size in inches.")]
@@ -52,12 +82,13 @@ def _table(path: Path) -> Any:
 
     from tailright.errors import TailrightInputError
 
+    where = f"TABLE.parquet {path}"
     if not path.is_file():
-        raise TailrightInputError("no such file", source=str(path))
+        raise TailrightInputError("no such file", source=where)
     try:
         return pd.read_parquet(path)
     except Exception as exc:  # pyarrow's errors
-        raise TailrightInputError(f"not a Parquet file: {exc}", source=str(path)) from None
+        raise TailrightInputError(f"not a Parquet file: {exc}", source=where) from None
 
 
 def _save(figure: Any, out: Path, dpi: int) -> None:
@@ -77,7 +108,7 @@ def _check_out(out: Path) -> None:
     require_matplotlib()
 
 
-@app.command("trajectory", epilog=EPILOG)
+@app.command("trajectory", epilog=EXAMPLES["trajectory"])
 def trajectory_cmd(
     out: OutOpt,
     trajectory: TrajectoryOpt = None,
@@ -102,7 +133,7 @@ def trajectory_cmd(
     _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize), out, dpi)
 
 
-@app.command("fig4a", epilog=EPILOG)
+@app.command("fig4a", epilog=EXAMPLES["fig4a"])
 def fig4a_cmd(
     table: TableArg,
     out: OutOpt,
@@ -144,17 +175,44 @@ def _simple(name: str, doc: str, make: str) -> None:
         _save(getattr(plots, make)(_table(table), size=figsize), out, dpi)
 
     command.__doc__ = doc
-    app.command(name, epilog=EPILOG)(command)
+    app.command(name, epilog=EXAMPLES[name])(command)
 
 
 _simple("fig4b", "Fig. 4b: quasi-static required torque vs shell height radius r_h, one line per offset h_c.",
         "fig4b_figure")
 _simple("fig6a", "Fig. 6a: aerial righting time vs tail length, one line per tail end mass.", "fig6a_figure")
-_simple("fig6b", "Fig. 6b: terrestrial righting time vs tail length, one line per mu (failed maneuvers marked).",
-        "fig6b_figure")
 
 
-@app.command("heatmap", epilog=EPILOG)
+@app.command("fig6b", epilog=EXAMPLES["fig6b"])
+def fig6b_cmd(table: TableArg, out: OutOpt, size: SizeOpt = "8x5", dpi: DpiOpt = 100) -> None:
+    """Fig. 6b: terrestrial righting time vs tail length, one line per friction pair (failed maneuvers marked).
+
+    The legend gives mu_body and mu_tail when they differ (a coefficient that was not swept is the
+    table's surface, from its metadata), one mu when they are equal.
+    """
+    from tailright.cli._maneuver import parse_size
+    from tailright.plots import fig6b_figure
+
+    _check_out(out)
+    figsize = parse_size(size)
+    data = _table(table)
+    fixed = _table_surface(table)
+    _save(fig6b_figure(data, mu_body=fixed.get("mu_body"), mu_tail=fixed.get("mu_tail"), size=figsize), out, dpi)
+
+
+def _table_surface(path: Path) -> dict[str, Any]:
+    """The surface a sweep table's metadata records (empty for a table without tailright metadata)."""
+    import pyarrow.parquet as pq
+
+    from tailright.sweep.tables import METADATA_KEY, read_metadata
+
+    if METADATA_KEY not in (pq.read_schema(path).metadata or {}):
+        return {}
+    surface = read_metadata(path).get("profiles", {}).get("surface")
+    return surface if isinstance(surface, dict) else {}
+
+
+@app.command("heatmap", epilog=EXAMPLES["heatmap"])
 def heatmap_cmd(
     table: TableArg,
     out: OutOpt,
