@@ -182,7 +182,7 @@ def _show(
 
     kind, profile, path = load_any(name, profiles or None)
     if sets:
-        profile = _with_overrides(kind, profile, sets)
+        profile = _with_overrides(kind, profile, sets, profiles or None)
     rows = parameter_rows(kind, profile, {parse_override(text)[0] for text in sets or ()})
     info = {
         "kind": kind,
@@ -213,8 +213,8 @@ def _show(
         out_console.print(f"[bold]{part}[/bold]: {comp['name']} — {comp['source']}")
 
 
-def _with_overrides(kind: str, profile: Any, sets: list[str]) -> Any:
-    """Apply ``--set`` to a robot (``body/shell/tail/motor.*``) or a surface (``surface.*``)."""
+def _with_overrides(kind: str, profile: Any, sets: list[str], profiles: list[Path] | None = None) -> Any:
+    """Apply ``--set`` to a robot (``body/shell/tail/motor.*``, ``motor=NAME``) or a surface (``surface.*``)."""
     from tailright.errors import TailrightInputError
     from tailright.profiles.load import apply_overrides, load_robot, parse_override
     from tailright.profiles.schema import Surface
@@ -226,8 +226,8 @@ def _with_overrides(kind: str, profile: Any, sets: list[str]) -> Any:
         if (path.startswith("surface.")) != (kind == "surface"):
             raise TailrightInputError(f"this path does not belong to a {kind} profile", source="--set", key=path)
     if kind == "robot":
-        return apply_overrides(profile, Surface(name="-", mu_body=0.0, mu_tail=0.0), sets)[0]
-    return apply_overrides(load_robot("velociroach"), profile, sets)[1]
+        return apply_overrides(profile, Surface(name="-", mu_body=0.0, mu_tail=0.0), sets, profiles)[0]
+    return apply_overrides(load_robot("velociroach"), profile, sets, profiles)[1]
 
 
 def register(app: typer.Typer) -> None:

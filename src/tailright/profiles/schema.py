@@ -207,6 +207,7 @@ PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
     "motor.stall_torque": ("torque", "mN*m"),
     "motor.no_load_speed": ("angular_velocity", "rad/s"),
     "motor.voltage": ("voltage", "V"),
+    "motor.gear_ratio": (None, None),
     "surface.mu_body": (None, None),
     "surface.mu_tail": (None, None),
 }
@@ -249,13 +250,17 @@ def get_parameter(robot: Robot, surface: Surface, path: str) -> float:
     return float(getattr(obj, leaf))
 
 
-def with_parameters(robot: Robot, surface: Surface, values: dict[str, float]) -> tuple[Robot, Surface]:
+def with_parameters(
+    robot: Robot, surface: Surface, values: dict[str, float], *, check: bool = True
+) -> tuple[Robot, Surface]:
     """Return copies of ``robot`` and ``surface`` with SI ``values`` at parameter paths.
 
     Applied in the given order. ``motor.voltage`` re-evaluates the motor at that
     supply voltage (:meth:`Motor.at_voltage`), so it scales stall torque and
     no-load speed; setting ``motor.stall_torque`` after it overrides the scaled value.
-    The result is validated (:func:`validate`).
+    ``motor.gear_ratio`` puts the motor behind another gearbox of its line
+    (:meth:`Motor.with_gear_ratio`: torque x ratio, speed / ratio). The result is validated (:func:`validate`) unless ``check`` is false (a caller that
+    applies more changes validates once at the end).
     """
     for path, value in values.items():
         group, leaf = _split(path)
@@ -263,13 +268,56 @@ def with_parameters(robot: Robot, surface: Surface, values: dict[str, float]) ->
             surface = dataclasses.replace(surface, **{leaf: float(value)})
         elif path == "motor.voltage":
             robot = dataclasses.replace(robot, motor=robot.motor.at_voltage(float(value)))
+        elif path == "motor.gear_ratio":
+            robot = dataclasses.replace(robot, motor=robot.motor.with_gear_ratio(float(value)))
         else:
             part = dataclasses.replace(getattr(robot, group), **{leaf: float(value)})
             if group == "motor":
                 part = dataclasses.replace(part, published=tuple(p for p in part.published if p != leaf))
             robot = dataclasses.replace(robot, **{group: part})
-    validate(robot, surface)
+    if check:
+        validate(robot, surface)
     return robot, surface
+
+
+COMPONENTS: tuple[str, ...] = ("shell", "tail", "motor")
+"""The parts of a robot that can be swapped for another profile (``--set motor=pololu-hp-6v-30``)."""
+
+
+def motor_mass_change(robot: Robot, motor: Motor) -> float | None:
+    """How much ``robot``'s body mass changes when ``motor`` replaces its motor (kg), ``None`` if unknown.
+
+    A robot's ``body.mass`` (m_b) includes its own motor, whose mass is that motor profile's
+    ``mass``; so a swap adds ``motor.mass - robot.motor.mass``. Unknown when either mass is.
+    """
+    if robot.motor.mass is None or motor.mass is None:
+        return None
+    return motor.mass - robot.motor.mass
+
+
+def with_component(robot: Robot, kind: str, profile: Shell | Tail | Motor) -> Robot:
+    """``robot`` with its shell, tail or motor (``kind``, one of :data:`COMPONENTS`) replaced by ``profile``.
+
+    * **motor**: the body mass changes by the difference of the motor masses
+      (:func:`motor_mass_change`; unchanged when a mass is unknown). The motor sits at the
+      tail pivot, which the model places at the body C.o.M., so the body's roll inertia about
+      its C.o.M. is unchanged (the motors' own roll inertias, ~2 g cm^2 for a micro gearmotor
+      against J_b 583 g cm^2, are neglected). The stock motor gives a change of exactly zero.
+    * **tail**: the tail carries its own mass and inertia (m_t, J_t), which replace the old ones.
+    * **shell**: the shell's mass is part of ``body.mass`` and is not in the shell profile, so
+      the body is unchanged.
+
+    Not validated: call :func:`validate` on the result (a short tail may not reach the ground
+    around another shell).
+    """
+    if kind not in COMPONENTS:
+        raise ValueError(f"unknown robot component {kind!r}; components: {', '.join(COMPONENTS)}")
+    if kind != "motor":
+        return dataclasses.replace(robot, **{kind: profile})
+    assert isinstance(profile, Motor)
+    change = motor_mass_change(robot, profile)
+    body = robot.body if not change else dataclasses.replace(robot.body, mass=robot.body.mass + change)
+    return dataclasses.replace(robot, body=body, motor=profile)
 
 
 def _split(path: str) -> tuple[str, str]:
@@ -342,6 +390,7 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
 
 
 __all__ = [
+    "COMPONENTS",
     "GRAVITY",
     "PARAMETER_PATHS",
     "Body",
@@ -353,6 +402,8 @@ __all__ = [
     "column_name",
     "display_value",
     "get_parameter",
+    "motor_mass_change",
     "validate",
+    "with_component",
     "with_parameters",
 ]
