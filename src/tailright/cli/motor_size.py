@@ -64,7 +64,10 @@ def motor_size(
     surfaces: Annotated[
         list[str] | None,
         typer.Option(
-            "--surface", "-s", metavar="NAME|PATH", help="Surface to right on (repeatable) [default: Table II's seven]."
+            "--surface",
+            "-s",
+            metavar="NAME|PATH",
+            help="Surface to right on (repeatable) \\[default: Table II's seven].",
         ),
     ] = None,
     safety_factor: Annotated[
@@ -76,7 +79,7 @@ def motor_size(
     voltage: Annotated[
         str | None,
         typer.Option(
-            "--voltage", metavar="VOLTAGE", help="Drive every motor at this voltage [default: its catalog voltage]."
+            "--voltage", metavar="VOLTAGE", help="Drive every motor at this voltage \\[default: its catalog voltage]."
         ),
     ] = None,
     max_mass: Annotated[str | None, typer.Option("--max-mass", metavar="MASS", help="Heaviest motor allowed.")] = None,
@@ -96,7 +99,7 @@ def motor_size(
     ] = 40,
     line: Annotated[
         str | None,
-        typer.Option("--line", metavar="NAME", help="Motor line of the family [default: the robot's motor's line]."),
+        typer.Option("--line", metavar="NAME", help="Motor line of the family \\[default: the robot's motor's line]."),
     ] = None,
     paper_slip: PaperSlipOpt = False,
     flight: Annotated[

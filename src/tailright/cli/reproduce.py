@@ -45,7 +45,7 @@ def reproduce(
     ] = None,
     specs: Annotated[
         Path | None,
-        typer.Option("--specs", metavar="DIR", help="Sweep specs to run [default: the repository's sweeps/]."),
+        typer.Option("--specs", metavar="DIR", help="Sweep specs to run \\[default: the repository's sweeps/]."),
     ] = None,
     robot: Annotated[str, typer.Option("--robot", "-r", metavar="NAME|PATH", help="Robot profile (Table I).")] = (
         "velociroach"

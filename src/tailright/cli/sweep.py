@@ -35,7 +35,7 @@ def sweep(
     spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Sweep spec (model, robot, surface, axes).")],
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", metavar="TABLE.parquet", help="Output table [default: SPEC with .parquet]."),
+        typer.Option("--out", "-o", metavar="TABLE.parquet", help="Output table \\[default: SPEC with .parquet]."),
     ] = None,
     jobs: Annotated[
         int | None,
@@ -43,7 +43,7 @@ def sweep(
             "--jobs",
             "-j",
             metavar="N",
-            help="Parallel workers, -1 for all cores [default: all cores once the sweep has about 2 s of "
+            help="Parallel workers, -1 for all cores \\[default: all cores once the sweep has about 2 s of "
             "work per worker, fewer (down to in-process) for a small sweep].",
         ),
     ] = None,
@@ -68,7 +68,7 @@ def sweep(
     ] = 1_000_000,
     chunk_size: Annotated[
         int | None,
-        typer.Option("--chunk-size", metavar="N", help="Points per task and checkpoint [default: per model]."),
+        typer.Option("--chunk-size", metavar="N", help="Points per task and checkpoint \\[default: per model]."),
     ] = None,
     dry_run: Annotated[
         bool, typer.Option("--dry-run", help="Validate the spec and print the point count only.")
