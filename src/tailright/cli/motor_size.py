@@ -199,7 +199,13 @@ def _write_table(sizing: MotorSizing, path: Path) -> None:
 
     rows = sizing.rows()
     kinds = {bool: "bool", int: "int64", float: "float64", str: "string"}
-    types = {"rank": "int64", "gear_ratio": "float64", "mass_g": "float64", "stall_current_A": "float64"}
+    types = {
+        "rank": "int64",
+        "gear_ratio": "float64",
+        "mass_g": "float64",
+        "body_mass_change_g": "float64",
+        "stall_current_A": "float64",
+    }
     for row in rows:
         for key, value in row.items():
             if value is not None and key not in types:
@@ -221,6 +227,24 @@ def _ms(value: float | None) -> str:
     return "—" if value is None else f"{value:.1f}"
 
 
+def _grams(change: float | None, *, unit: bool = True) -> str:
+    """A body-mass change in grams with its sign (``+15 g``, ``0 g``); ``?`` when a motor mass is unknown."""
+    if change is None:
+        return "?"
+    text = "0" if change == 0 else f"{change * 1e3:+.3g}"
+    return f"{text} g" if unit else text
+
+
+def _mass_line(sizing: MotorSizing) -> str:
+    """The robot's body mass, the motor mass it includes, and what a swap does to it."""
+    body = "unknown" if sizing.body_mass is None else f"{sizing.body_mass * 1e3:.4g} g"
+    motor = "of unknown mass" if sizing.motor_mass is None else f"{sizing.motor_mass * 1e3:.3g} g"
+    return (
+        f"body mass m_b {body} with its own motor {sizing.motor} ({motor}); each candidate replaces it, "
+        "changing m_b by the difference of the motor masses (Δm_b; ? where a mass is unknown)"
+    )
+
+
 def _render(sizing: MotorSizing) -> None:
     from tailright.cli.common import out_console
     from tailright.design.motor_size import family_trend
@@ -230,6 +254,7 @@ def _render(sizing: MotorSizing) -> None:
         f"[bold]{sizing.robot}[/]: quasi-static required torque (mN·m) {reqs}; "
         f"safety factor {sizing.options.safety_factor:g}"
     )
+    out_console.print(_mass_line(sizing))
     table = _table(
         "Catalog motors (feasible: safety factor met first, then by worst-case righting time, then mass)",
         with_name=True,
@@ -248,7 +273,7 @@ def _render(sizing: MotorSizing) -> None:
     if sizing.family_line is None:
         return
     first = sizing.family[0].motor
-    mass = "" if first.mass is None else f", {first.mass * 1e3:g} g"
+    mass = "" if first.mass is None else f", {first.mass * 1e3:g} g (Δm_b {_grams(sizing.family[0].body_mass_change)})"
     family = _table(
         f"Gear-ratio family of {sizing.family_line} at {first.voltage:g} V{mass} (re-geared from {sizing.family_base})",
         with_name=False,
@@ -277,8 +302,22 @@ def _render(sizing: MotorSizing) -> None:
         out_console.print("[red]no ratio of the family is feasible[/]")
 
 
-_COLUMNS = ("#", "motor", "V", "ratio", "τs mN·m", "ω rad/s", "margin", "worst ms", "mean ms", "W", "g", "verdict")
-_NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g"}
+_COLUMNS = (
+    "#",
+    "motor",
+    "V",
+    "ratio",
+    "τs mN·m",
+    "ω rad/s",
+    "margin",
+    "worst ms",
+    "mean ms",
+    "W",
+    "g",
+    "Δm_b g",
+    "verdict",
+)
+_NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g", "Δm_b g"}
 """Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
 _WIDE = 130
 
@@ -286,7 +325,7 @@ _WIDE = 130
 def _shown(name: str, *, with_name: bool) -> bool:
     from tailright.cli.common import out_console
 
-    if name in ("motor", "V", "g") and not with_name:
+    if name in ("motor", "V", "g", "Δm_b g") and not with_name:
         return False
     return not (out_console.width < _WIDE and name in _NARROW_DROPS)
 
@@ -298,7 +337,8 @@ def _table(title: str, *, with_name: bool) -> Any:
     table = Table(
         title=title,
         title_justify="left",
-        caption="τs stall torque, ω no-load speed, W peak power, g mass; full reasons: --json or --out",
+        caption="τs stall torque, ω no-load speed, W peak power, g mass, Δm_b body-mass change; "
+        "full reasons: --json or --out",
         caption_justify="left",
         box=box.SIMPLE_HEAD,
         padding=(0, 1),
@@ -356,6 +396,7 @@ def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[
         "mean ms": _ms(None if mean is None else mean * 1e3),
         "W": f"{m.peak_power:.2f}",
         "g": "—" if m.mass is None else f"{m.mass * 1e3:g}",
+        "Δm_b g": _grams(e.body_mass_change, unit=False),
         "verdict": _verdict(e, sizing),
     }
     return [cells[name] for name in _COLUMNS if _shown(name, with_name=with_name)]

@@ -8,7 +8,8 @@ catalog and renders the result.
 For every candidate motor
 -------------------------
 * **Torque margin** (section II.C, Fig. 4): the quasi-static torque the motor must hold at
-  stall is computed once per surface (it does not depend on the motor); the motor's
+  stall is computed once per surface (it depends on the motor only through its mass, and is
+  computed again for a candidate that changes the body mass); the motor's
   requirement is the largest over the surfaces, and ``margin = stall torque / required
   torque``. The design target is ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`,
   1.5: the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and
@@ -19,6 +20,9 @@ For every candidate motor
   the surfaces are reported only when the motor rights the robot on every one of them.
 * **Peak mechanical power** ``tau_s omega_nl / 4`` (the paper's 0.57 W), the mass and the
   stall current where the catalog knows them.
+* **Body mass**: the candidate replaces the robot's own motor, whose mass the body mass
+  includes, so the body mass changes by the difference of the motor masses
+  (``body_mass_change``; zero for the stock motor and between catalog motors, all 10 g).
 * **Feasible** when the motor can hold the quasi-static requirement at all (``margin >= 1``),
   the robot rights on every surface, and the optional limits hold (``max_mass``,
   ``max_stall_current``). A feasible motor whose margin is below the safety factor is kept,
@@ -49,7 +53,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from tailright.profiles.schema import Motor, Robot, Surface
+from tailright.profiles.schema import Motor, Robot, Surface, motor_mass_change, with_component
 
 SAFETY_FACTOR = 1.5
 """Default factor on the quasi-static required torque that a motor's stall torque must reach."""
@@ -126,6 +130,9 @@ class MotorEvaluation:
     feasible: bool
     reason: str
     rank: int | None = None
+    body_mass_change: float | None = 0.0
+    """How much the robot's body mass changes with this motor in place of its own (kg; ``None``:
+    unknown because a motor mass is unknown). See :func:`~tailright.profiles.schema.with_component`."""
 
     @property
     def margin(self) -> float:
@@ -210,6 +217,7 @@ class MotorEvaluation:
             "righted_surfaces": sum(run.righted for run in self.runs),
             "peak_power_W": motor.peak_power,
             "mass_g": None if motor.mass is None else motor.mass * 1e3,
+            "body_mass_change_g": None if self.body_mass_change is None else self.body_mass_change * 1e3,
             "stall_current_A": motor.stall_current,
         }
         if surface_columns:
@@ -230,6 +238,12 @@ class MotorSizing:
     family_line: str | None
     family_base: str | None
     options: SizingOptions
+    body_mass: float | None = None
+    """The robot's body mass m_b with its own motor (kg)."""
+    motor: str = ""
+    """The robot's own motor, whose mass ``body_mass`` includes."""
+    motor_mass: float | None = None
+    """That motor's mass (kg; ``None``: unknown)."""
 
     @property
     def best(self) -> MotorEvaluation | None:
@@ -255,6 +269,9 @@ class MotorSizing:
         best, family_best = self.best, self.family_best
         return {
             "robot": self.robot,
+            "body_mass_g": None if self.body_mass is None else self.body_mass * 1e3,
+            "robot_motor": self.motor,
+            "robot_motor_mass_g": None if self.motor_mass is None else self.motor_mass * 1e3,
             "safety_factor": self.options.safety_factor,
             "limits": {
                 "max_mass_g": None if self.options.max_mass is None else self.options.max_mass * 1e3,
@@ -343,10 +360,18 @@ def evaluate_motor(
     options: SizingOptions,
     group: str = "catalog",
 ) -> MotorEvaluation:
-    """Judge one motor on ``robot`` over ``surfaces`` (``requirements`` from :func:`surface_requirements`)."""
+    """Judge one motor on ``robot`` over ``surfaces`` (``requirements`` from :func:`surface_requirements`).
+
+    The motor replaces the robot's own (:func:`~tailright.profiles.schema.with_component`): the body
+    mass changes by the difference of the motor masses, and when it does the quasi-static
+    requirements are computed again for the heavier or lighter robot.
+    """
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
-    candidate = dataclasses.replace(robot, motor=motor)
+    candidate = with_component(robot, "motor", motor)
+    mass_change = motor_mass_change(robot, motor)
+    if candidate.body != robot.body:
+        requirements = surface_requirements(candidate, surfaces)
     runs = []
     for surface in surfaces:
         slip = float(options.initial_slip.get(surface.name, 0.0))
@@ -373,6 +398,7 @@ def evaluate_motor(
         runs=tuple(runs),
         feasible=False,
         reason="",
+        body_mass_change=mass_change,
     )
     reasons = _infeasibility(evaluation, requirements, options)
     return dataclasses.replace(evaluation, feasible=not reasons, reason="; ".join(reasons))
@@ -462,6 +488,9 @@ def size_motors(
         family_line=family_line if family else None,
         family_base=family_base_name if family else None,
         options=options,
+        body_mass=robot.body.mass,
+        motor=robot.motor.name,
+        motor_mass=robot.motor.mass,
     )
 
 
