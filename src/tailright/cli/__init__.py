@@ -23,7 +23,7 @@ without a traceback.
 from __future__ import annotations
 
 import importlib
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -71,6 +71,31 @@ def _root(
 ) -> None:
     """Size and evaluate a ground-contact tail for self-righting legged robots."""
 
+
+def _hide_flag_types() -> None:
+    """Show no type placeholder beside an on/off flag (``--json``, ``--help``) in the rich help.
+
+    typer >= 0.2x prints ``<bool>`` there, as if the flag took a value (``--json <bool>``); a flag
+    takes none. Options with values keep their metavar or type.
+    """
+    try:
+        from typer.core import TyperOption
+    except ImportError:  # pragma: no cover - a typer without it prints no placeholder
+        return
+    original = getattr(TyperOption, "display_type_rich", None)
+    if original is None or getattr(original, "_tailright_hides_flags", False):
+        return
+
+    def display_type_rich(self: Any, ctx: Any) -> str | None:
+        if getattr(self, "is_flag", False) and self.metavar is None:
+            return None
+        return original(self, ctx)
+
+    display_type_rich._tailright_hides_flags = True  # type: ignore[attr-defined]
+    TyperOption.display_type_rich = display_type_rich  # type: ignore[method-assign]
+
+
+_hide_flag_types()
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"{__name__}.{_name}").register(app)

@@ -93,7 +93,25 @@ def resolve_inputs(
     from tailright.profiles.load import apply_overrides, load_robot, load_surface
 
     dirs = list(profiles) if profiles else None
-    return apply_overrides(load_robot(robot, dirs), load_surface(surface, dirs), sets, dirs)
+    with from_option("--robot", robot):
+        robot_profile = load_robot(robot, dirs)
+    with from_option("--surface", surface):
+        surface_profile = load_surface(surface, dirs)
+    return apply_overrides(robot_profile, surface_profile, sets, dirs)
+
+
+@contextmanager
+def from_option(option: str, value: str | Path) -> Iterator[None]:
+    """Name the option (or argument) a missing file came from: ``--robot nope.yaml: no such file``
+    instead of ``nope.yaml: no such file``. Other errors pass unchanged (they name their file and key)."""
+    from tailright.errors import TailrightInputError
+
+    try:
+        yield
+    except TailrightInputError as exc:
+        if exc.message != "no such file" or exc.key or not exc.source or Path(exc.source).name != Path(value).name:
+            raise
+        raise type(exc)(exc.message, source=f"{option} {exc.source}") from None
 
 
 def parse_option_quantity(text: str, dimension: str, option: str, *, unit: str) -> float:
@@ -205,6 +223,7 @@ __all__ = [
     "compile_notice",
     "describe_workers",
     "err_console",
+    "from_option",
     "jsonable",
     "out_console",
     "print_json",

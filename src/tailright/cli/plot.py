@@ -139,7 +139,9 @@ def fig4a_cmd(
     out: OutOpt,
     motor: Annotated[
         str | None,
-        typer.Option("--motor", metavar="NAME|PATH", help="Motor whose stall torque is drawn [default: the robot's]."),
+        typer.Option(
+            "--motor", metavar="NAME|PATH", help="Motor whose stall torque is drawn \\[default: the robot's]."
+        ),
     ] = None,
     robot: RobotOpt = "velociroach",
     sets: SetOpt = None,
@@ -149,7 +151,7 @@ def fig4a_cmd(
 ) -> None:
     """Fig. 4a: quasi-static required torque vs tail length, one line per mu, the motor's stall torque as a line."""
     from tailright.cli._maneuver import parse_size
-    from tailright.cli.common import resolve_inputs
+    from tailright.cli.common import from_option, resolve_inputs
     from tailright.plots import fig4a_figure
     from tailright.profiles.load import load_motor
 
@@ -157,7 +159,8 @@ def fig4a_cmd(
     figsize = parse_size(size)
     data = _table(table)
     if motor is not None:
-        chosen = load_motor(motor, list(profiles) if profiles else None)
+        with from_option("--motor", motor):
+            chosen = load_motor(motor, list(profiles) if profiles else None)
     else:
         chosen = resolve_inputs(robot, "wood", sets, profiles)[0].motor
     figure = fig4a_figure(data, stall_torque_mNm=chosen.stall_torque * 1e3, motor_label=f"{chosen.name} stall torque",

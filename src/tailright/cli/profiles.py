@@ -230,22 +230,29 @@ def _with_overrides(kind: str, profile: Any, sets: list[str], profiles: list[Pat
     return apply_overrides(load_robot("velociroach"), profile, sets, profiles)[1]
 
 
+def _examples(*lines: str) -> str:
+    """An epilog with each example on its own line (typer's rich help joins lines that no blank line parts)."""
+    return "Examples:\n\n" + "\n\n".join(f"  [bold]{line}[/bold]" for line in lines) + "\n"
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``profiles`` command group to ``app``."""
     group = typer.Typer(
         help="Hardware profiles: robots, shells, tails, motors and surfaces.",
         no_args_is_help=True,
-        epilog="Example: [bold]tailright profiles show velociroach[/bold]",
+        epilog=_examples("tailright profiles list", "tailright profiles show velociroach"),
     )
     group.command(
         "list",
-        epilog="Examples: [bold]tailright profiles list[/bold]   "
-        "[bold]tailright profiles list --profiles ./my-profiles --json[/bold]",
+        epilog=_examples("tailright profiles list", "tailright profiles list --profiles ./my-profiles --json"),
     )(_list)
     group.command(
         "show",
-        epilog="Examples: [bold]tailright profiles show velociroach[/bold]   "
-        "[bold]tailright profiles show wood --json[/bold]   [bold]tailright profiles show ./my-robot.yaml[/bold]   "
-        "[bold]tailright profiles show velociroach --set tail.length=12cm[/bold]",
+        epilog=_examples(
+            "tailright profiles show velociroach",
+            "tailright profiles show wood --json",
+            "tailright profiles show ./my-robot.yaml",
+            "tailright profiles show velociroach --set tail.length=12cm",
+        ),
     )(_show)
     app.add_typer(group, name="profiles")

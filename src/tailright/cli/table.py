@@ -25,9 +25,19 @@ Default tolerances (|fresh - ref| <= abs + rel |ref|): *_ms abs 1e-3; *_J abs 1e
 floats abs 1e-6, rel 1e-6; text, booleans and integers exactly.
 """
 
+GROUP_EPILOG = """Examples:
+
+  tailright table info sweeps/fig6b.parquet
+
+  tailright table info traj.parquet      (a trajectory from simulate --out: its robot, --set and solver)
+
+  tailright table check build/tables sweeps --tol righting_time_ms=0.5
+"""
+
 table_app = typer.Typer(
     name="table",
-    help="Inspect and compare sweep tables (Parquet written by `tailright sweep`).",
+    help="Inspect and compare sweep tables (Parquet written by `tailright sweep`) and trajectory files.",
+    epilog=GROUP_EPILOG,
     no_args_is_help=True,
     rich_markup_mode="rich",
 )
@@ -43,17 +53,23 @@ def register(app: typer.Typer) -> None:
 
 
 def info(
-    file: Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A table written by tailright sweep.")],
+    file: Annotated[
+        Path,
+        typer.Argument(
+            metavar="TABLE.parquet", help="A table written by tailright sweep, or a trajectory by simulate --out."
+        ),
+    ],
     as_json: JsonOpt = False,
 ) -> None:
     """Print a table's provenance metadata and columns."""
     import pyarrow.parquet as pq
     from rich.table import Table
 
-    from tailright.cli.common import print_json
+    from tailright.cli.common import from_option, print_json
     from tailright.sweep.tables import read_metadata
 
-    meta = read_metadata(file)
+    with from_option("TABLE.parquet", file):
+        meta = read_metadata(file)
     parquet = pq.ParquetFile(file)
     schema = parquet.schema_arrow
     if as_json:
@@ -158,6 +174,9 @@ def check(
     from tailright.sweep.tables import compare_tables, parse_tolerance, table_pairs
 
     tolerances = dict(parse_tolerance(t) for t in tol or [])
+    for name, path in (("FRESH", fresh), ("REFERENCE", reference)):
+        if not path.exists():
+            raise TailrightInputError("no such file or folder", source=f"{name} {path}")
     results = []
     for new, ref in table_pairs(fresh, reference):
         if not new.exists():
