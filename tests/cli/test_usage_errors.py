@@ -57,6 +57,7 @@ def test_help_and_version_still_exit_zero() -> None:
         (("plot", "fig4a", str(SWEEPS / "fig4a.parquet"), "--motor", "nope.yaml", "--out", "a.png"),
          ("--motor nope.yaml: no such file",)),
         (("table", "info", "nope.parquet"), ("TABLE.parquet nope.parquet: no such file",)),
+        (("sweep", "nope.yaml"), ("SPEC.yaml nope.yaml: no such file",)),
         (("table", "check", "nope.parquet", "nope2.parquet"), ("FRESH nope.parquet: no such file",)),
     ],
 )

@@ -79,12 +79,13 @@ def sweep(
     """Run a parameter sweep into a Parquet table."""
     import contextlib
 
-    from tailright.cli.common import compile_notice, describe_workers, print_json
+    from tailright.cli.common import compile_notice, describe_workers, from_option, print_json
     from tailright.errors import TailrightInputError
     from tailright.sweep.run import SweepInterrupted, check_size, parts_dir, run_sweep
     from tailright.sweep.spec import load_spec
 
-    loaded = load_spec(spec, profiles_dirs=profiles)
+    with from_option("SPEC.yaml", spec):  # a missing spec names the argument
+        loaded = load_spec(spec, profiles_dirs=profiles)
     if jobs is not None and jobs < 1 and jobs != -1:
         raise TailrightInputError(f"expected a positive number of jobs (or -1 for all cores), got {jobs}",
                                   source="--jobs")
