@@ -87,16 +87,7 @@ def parts_dir(out: Path) -> Path:
 def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
     """The table's ``(column, type)`` list: ids, swept inputs, model outputs, status."""
     columns: list[tuple[str, str]] = list(ID_COLUMNS)
-    for axis in spec.axis_paths:
-        if axis.kind == "surface":
-            kind = "string"
-        elif axis.option is not None:
-            kind = {"quantity": "float64", "number": "float64", "integer": "int64", "bool": "bool"}.get(
-                axis.option.kind, "string"
-            )
-        else:
-            kind = "float64"
-        columns.append((axis.column, kind))
+    columns += [(axis.column, axis.column_type) for axis in spec.axis_paths]
     taken = {name for name, _ in columns}
     columns += [(name, kind) for name, kind in spec.model.outputs if name not in taken]
     columns += list(STATUS_COLUMNS)
@@ -340,6 +331,7 @@ def run_sweep(
             "robot": _asdict(spec.robot),
             "surface": _asdict(spec.surface),
             "surfaces": {name: _asdict(s) for name, s in spec.surfaces.items()},
+            **({"components": spec.components_dict()} if spec.components else {}),
             "profile_dirs": spec.profiles_dirs,
         },
         "options": spec.options,

@@ -21,6 +21,11 @@ written, the first axis varying slowest. Axis paths are
   ``surface.mu_body``, ...), values with units as in ``--set``;
 * ``surface``: surface profile names or paths (``[wood, tile]``), applied before the
   parameter paths, so ``surface.mu_tail`` can still override the chosen surface;
+* ``robot``: robot profile names or paths, replacing the spec's ``robot`` (first of all);
+* ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot
+  (:func:`tailright.profiles.schema.with_component`: a motor swap changes the body mass by the
+  motor-mass difference), after the ``robot`` axis and before the parameter paths, so
+  ``motor.voltage`` or ``motor.gear_ratio`` apply to the swapped motor;
 * ``options.<name>``: a model option (``options.initial_slip``, ``options.flight``);
 * sweep-only paths of a model (:attr:`tailright.sweep.models.Model.option_paths`):
   ``aerial.end_mass`` (a mass) and ``aerial.end_mass_fraction`` (of the robot's total mass).
@@ -28,6 +33,9 @@ written, the first axis varying slowest. Axis paths are
 For larger spaces, ``sampling: {method: sobol | lhs, n: 4096, seed: 1, bounds: {PATH: {low:
 5 cm, high: 15 cm}}}`` draws ``n`` points (scipy.stats.qmc, scrambled and seeded); it is
 combined with any ``axes`` as one more group (the product of the grid and the sample).
+
+``set:`` takes the same parts as ``--set``: parameter paths, and ``motor``/``tail``/``shell``
+profiles (swapped into the spec's robot, and into every robot of a ``robot`` axis).
 
 Errors are one line naming the spec file and the key (``fig6b.yaml: axes.zip: ...``).
 Nothing is materialised: the point count is the product of the group sizes, and
@@ -48,7 +56,15 @@ from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.schema import PARAMETER_PATHS, Robot, Surface, column_name, with_parameters
+from tailright.profiles.schema import (
+    COMPONENTS,
+    PARAMETER_PATHS,
+    Robot,
+    Surface,
+    column_name,
+    with_component,
+    with_parameters,
+)
 from tailright.sweep.models import Model, OptionSpec, get_model, set_option
 
 TOP_KEYS: tuple[str, ...] = (
@@ -57,6 +73,8 @@ TOP_KEYS: tuple[str, ...] = (
 SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
 DEFAULT_ROBOT = "velociroach"
 DEFAULT_SURFACE = "wood"
+PROFILE_AXES: tuple[str, ...] = ("robot", "surface", *COMPONENTS)
+"""Axes whose values are profile names or paths; the table column is the axis name (``motor``)."""
 
 
 # --------------------------------------------------------------------------------------
@@ -69,16 +87,32 @@ class AxisPath:
 
     path: str
     kind: str
-    """``parameter`` (a profile value), ``surface`` (a surface profile) or ``option`` (a model option)."""
+    """``parameter`` (a profile value), ``option`` (a model option), or a profile axis
+    (:data:`PROFILE_AXES`: ``surface``, ``robot``, ``motor``, ``tail``, ``shell``), named by its kind."""
     column: str
     dimension: str | None = None
     factor: float = 1.0
     option: OptionSpec | None = None
 
     @property
+    def profile(self) -> bool:
+        """Whether the values are profile names or paths (:data:`PROFILE_AXES`)."""
+        return self.kind in PROFILE_AXES
+
+    @property
+    def column_type(self) -> str:
+        """The table column's type (:func:`tailright.sweep.tables.arrow_type` names)."""
+        if self.profile:
+            return "string"
+        if self.option is not None:
+            kinds = {"quantity": "float64", "number": "float64", "integer": "int64", "bool": "bool"}
+            return kinds.get(self.option.kind, "string")
+        return "float64"
+
+    @property
     def numeric(self) -> bool:
         """Whether the values are numbers (rangeable, sampleable)."""
-        if self.kind == "surface":
+        if self.profile:
             return False
         if self.option is not None:
             return self.option.kind in ("quantity", "number", "integer")
@@ -88,9 +122,11 @@ class AxisPath:
         """One spec value -> SI float (or name)."""
         if self.option is not None:
             return self.option.parse(value, source=source, key=key)
-        if self.kind == "surface":
+        if self.profile:
             if not isinstance(value, str) or not value.strip():
-                raise TailrightInputError(f"expected a surface name or path, got {value!r}", source=source, key=key)
+                raise TailrightInputError(
+                    f"expected a {self.kind} profile name or path, got {value!r}", source=source, key=key
+                )
             return value.strip()
         if self.dimension is None:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -117,8 +153,8 @@ class AxisPath:
 
 def axis_path(path: str, model: Model, *, source: str | None = None, key: str | None = None) -> AxisPath:
     """What ``path`` means for ``model``; an unknown path is an input error with a suggestion."""
-    if path == "surface":
-        return AxisPath("surface", "surface", "surface")
+    if path in PROFILE_AXES:
+        return AxisPath(path, path, path)
     if path in PARAMETER_PATHS:
         dimension, unit = PARAMETER_PATHS[path]
         factor = 1.0
@@ -142,7 +178,7 @@ def axis_path(path: str, model: Model, *, source: str | None = None, key: str | 
     if option_name is not None:
         option = model.options[option_name]
         return AxisPath(path, "option", option.column, option.dimension, option.factor, option)
-    known = ["surface", *PARAMETER_PATHS, *model.option_paths, *(f"options.{o}" for o in model.options)]
+    known = [*PROFILE_AXES, *PARAMETER_PATHS, *model.option_paths, *(f"options.{o}" for o in model.options)]
     close = difflib.get_close_matches(path, known, n=1)
     hint = f" (did you mean {close[0]!r}?)" if close else ""
     others = [m for m in _models_with_path(path) if m != model.name]
@@ -251,9 +287,12 @@ class Resolver:
     axis_paths: tuple[AxisPath, ...]
     fixed: Mapping[str, float] = field(default_factory=dict)
     """The spec's ``set:`` values (SI), applied before the swept parameters."""
+    components: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    """The profiles of the ``robot``, ``motor``, ``tail`` and ``shell`` axes: kind -> value -> profile."""
 
     def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
-        """The profiles and options of a point: surface, then parameter paths, then options.
+        """The profiles and options of a point: robot, then motor/tail/shell, then surface,
+        then parameter paths, then options.
 
         Raises :class:`~tailright.errors.ProfileError` when the point's parameters are not
         physical (a too-short tail); the sweep records that point as an error row.
@@ -261,11 +300,21 @@ class Resolver:
         from tailright.sweep.models import MODELS
 
         model = MODELS[self.model_name]
+        robot = self.robot
+        if "robot" in values:
+            robot = self.components["robot"][values["robot"]]
+        swapped = False
+        for kind in COMPONENTS:
+            if kind in values:
+                robot = with_component(robot, kind, self.components[kind][values[kind]])
+                swapped = True
         surface = self.surface
         parameters: dict[str, float] = dict(self.fixed)
         options = dict(self.options)
         for path in self.axis_paths:
             value = values[path.path]
+            if path.kind in ("robot", *COMPONENTS):
+                continue
             if path.kind == "surface":
                 surface = self.surfaces[value]
             elif path.kind == "parameter":
@@ -273,8 +322,7 @@ class Resolver:
             else:
                 assert path.option is not None
                 options = set_option(model, options, path.option.name, value)
-        robot = self.robot
-        if parameters:
+        if parameters or swapped:  # a swapped tail or shell may not fit: validated like a parameter
             robot, surface = with_parameters(robot, surface, parameters)
         return robot, surface, options
 
@@ -298,6 +346,9 @@ class SweepSpec:
     """Surfaces named by a ``surface`` axis, loaded and validated up front."""
     fixed: dict[str, float] = field(default_factory=dict)
     """The ``set:`` block: parameter paths held at one value (SI), applied to every point."""
+    components: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """Profiles named by ``robot``, ``motor``, ``tail`` and ``shell`` axes (kind -> value -> profile),
+    loaded and validated up front; the robots already carry the ``set:`` block's parts."""
 
     @property
     def count(self) -> int:
@@ -339,7 +390,7 @@ class SweepSpec:
     def resolver(self) -> Resolver:
         """What a worker needs to turn a point's values into profiles and options (small, picklable)."""
         return Resolver(self.model.name, self.robot, self.surface, self.surfaces, self.options,
-                        tuple(self.axis_paths), dict(self.fixed))
+                        tuple(self.axis_paths), dict(self.fixed), self.components)
 
     def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
         """The profiles and options of a point (see :meth:`Resolver.resolve`)."""
@@ -355,15 +406,18 @@ class SweepSpec:
             if p.kind == "option":
                 assert p.option is not None
                 options = set_option(self.model, options, p.option.name, values[p.path])
-        text = "|".join(
-            (
-                self._prefix,
-                surface_json,
-                _canonical_json(sets),
-                _canonical_json(options),
-            )
-        )
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        parts = [self._prefix, surface_json, _canonical_json(sets), _canonical_json(options)]
+        swapped = [[kind, self._component_json(kind, values[kind])] for kind in self.components if kind in values]
+        if swapped:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
+            parts.append(_canonical_json(swapped))
+        return hashlib.sha256("|".join(parts).encode()).hexdigest()[:16]
+
+    @cached_property
+    def _component_jsons(self) -> dict[tuple[str, str], Any]:
+        return {(kind, name): asdict(p) for kind, table in self.components.items() for name, p in table.items()}
+
+    def _component_json(self, kind: str, name: str) -> Any:
+        return self._component_jsons[(kind, name)]
 
     @cached_property
     def _prefix(self) -> str:
@@ -409,11 +463,16 @@ class SweepSpec:
             "robot": asdict(self.robot),
             "surface": asdict(self.surface),
             "surfaces": {name: asdict(s) for name, s in self.surfaces.items()},
+            **({"components": self.components_dict()} if self.components else {}),
             "set": self.fixed,
             "options": self.options,
             "groups": groups,
             "count": self.count,
         }
+
+    def components_dict(self) -> dict[str, dict[str, Any]]:
+        """The profiles of the robot/motor/tail/shell axes as plain data (kind -> value -> fields)."""
+        return {kind: {name: asdict(p) for name, p in table.items()} for kind, table in self.components.items()}
 
     def fingerprint(self) -> str:
         """Hash of :meth:`canonical`: checkpoints of a different sweep are never resumed."""
@@ -449,7 +508,8 @@ def parse_spec(
 ) -> SweepSpec:
     """Validate a spec mapping (see the module docstring)."""
     from tailright.errors import ProfileError
-    from tailright.profiles.load import is_path_reference, load_robot, load_surface
+    from tailright.profiles.load import is_path_reference, load_profile_of_kind
+    from tailright.profiles.schema import validate
 
     if not isinstance(data, Mapping):
         raise TailrightInputError("expected a mapping of keys at the top level", source=source)
@@ -489,7 +549,7 @@ def parse_spec(
             raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source,
                                       key=key)
         try:
-            return (load_robot if kind == "robot" else load_surface)(ref(value), dirs or None)
+            return load_profile_of_kind(kind, ref(value), dirs or None)
         except ProfileError as exc:
             if exc.source is None or exc.source == "--profiles":
                 raise TailrightInputError(exc.message, source=source, key=key) from None
@@ -505,17 +565,30 @@ def parse_spec(
         raise TailrightInputError(f"expected a mapping of parameter paths to values, got {raw_set!r}",
                                   source=source, key="set")
     fixed: dict[str, float] = {}
+    fixed_parts: dict[str, Any] = {}
     for path, value in raw_set.items():
+        if str(path) in COMPONENTS:
+            fixed_parts[str(path)] = load(str(path), value, f"set.{path}")
+            continue
         if str(path) not in PARAMETER_PATHS:
-            close = difflib.get_close_matches(str(path), PARAMETER_PATHS, n=1)
+            known = [*COMPONENTS, *PARAMETER_PATHS]
+            close = difflib.get_close_matches(str(path), known, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else "; set takes parameter paths (options go in options:)"
             raise TailrightInputError(f"unknown parameter path{hint}", source=source, key=f"set.{path}")
         fixed[str(path)] = axis_path(str(path), model).parse(value, source=source, key=f"set.{path}")
-    if fixed:
+
+    def with_set(base: Robot, key: str) -> Robot:
+        """``base`` with the ``set:`` block's parts swapped in, checked with its parameter paths."""
+        for kind, part in fixed_parts.items():
+            base = with_component(base, kind, part)
         try:
-            with_parameters(robot, surface, fixed)
+            validate(with_parameters(base, surface, fixed, check=False)[0], surface)
         except ProfileError as exc:
-            raise TailrightInputError(exc.message, source=source, key=f"set.{exc.key}") from None
+            where = f"set.{exc.key}" if key == "robot" else f"{key}: set.{exc.key}"
+            raise TailrightInputError(exc.message, source=source, key=where) from None
+        return base
+
+    robot = with_set(robot, "robot")
 
     raw_options = data.get("options") or {}
     if not isinstance(raw_options, Mapping):
@@ -535,7 +608,7 @@ def parse_spec(
     options = model.resolve_options(given)
 
     groups: list[Group] = []
-    seen: dict[str, str] = {path: f"set.{path}" for path in fixed}
+    seen: dict[str, str] = {path: f"set.{path}" for path in [*fixed, *fixed_parts]}
     raw_axes = data.get("axes") or {}
     if not isinstance(raw_axes, Mapping):
         raise TailrightInputError("expected a mapping of parameter paths to values", source=source, key="axes")
@@ -551,13 +624,19 @@ def parse_spec(
         groups.append(_sampling_group(data["sampling"], model, source, seen))
 
     surfaces: dict[str, Surface] = {}
+    components: dict[str, dict[str, Any]] = {}
     for group in groups:
         for i, axis in enumerate(group.paths):
-            if axis.kind == "surface":
-                for j in range(len(group.values[i])):
-                    name = group.values[i][j]
-                    if name not in surfaces:
-                        surfaces[name] = load("surface", name, f"axes.surface[{j}]")
+            if not axis.profile:
+                continue
+            table: dict[str, Any] = surfaces if axis.kind == "surface" else components.setdefault(axis.kind, {})
+            for j in range(len(group.values[i])):
+                name = group.values[i][j]
+                if name not in table:
+                    key = f"axes.{axis.kind}[{j}]"
+                    table[name] = load(axis.kind, name, key)
+                    if axis.kind == "robot":
+                        table[name] = with_set(table[name], key)
 
     if model.name == "aerial" and options.get("end_mass") is None and options.get("end_mass_fraction") is None:
         if not any(p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
@@ -583,6 +662,7 @@ def parse_spec(
         description=str(description),
         surfaces=surfaces,
         fixed=fixed,
+        components=components,
     )
 
 
