@@ -144,7 +144,7 @@ def trajectory_inputs(
     recorded_surface = surface_from_metadata(metadata, where)
     base_robot = load_robot(robot, dirs) if robot is not None else recorded_robot
     base_surface = load_surface(surface, dirs) if surface is not None else recorded_surface
-    robot_profile, surface_profile = apply_overrides(base_robot, base_surface, sets)
+    robot_profile, surface_profile = apply_overrides(base_robot, base_surface, sets, dirs)
     changed = [f"--robot {robot}"] if robot is not None else []
     changed += [f"--surface {surface}"] if surface is not None else []
     changed += [f"--set {text}" for text in sets or []]

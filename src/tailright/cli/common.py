@@ -59,7 +59,8 @@ SetOpt = Annotated[
         "--set",
         metavar="PATH=VALUE",
         help="Override a parameter, unit inside the value (repeatable): "
-        "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8",
+        "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8; "
+        "or swap a part for a profile name or file: --set motor=pololu-hp-6v-30 (also tail=, shell=).",
     ),
 ]
 ProfilesOpt = Annotated[
