@@ -259,8 +259,9 @@ def with_parameters(
     supply voltage (:meth:`Motor.at_voltage`), so it scales stall torque and
     no-load speed; setting ``motor.stall_torque`` after it overrides the scaled value.
     ``motor.gear_ratio`` puts the motor behind another gearbox of its line
-    (:meth:`Motor.with_gear_ratio`: torque x ratio, speed / ratio). The result is validated (:func:`validate`) unless ``check`` is false (a caller that
-    applies more changes validates once at the end).
+    (:meth:`Motor.with_gear_ratio`: torque x ratio, speed / ratio). The result is
+    validated (:func:`validate`) unless ``check`` is false (a caller that applies more
+    changes validates once at the end).
     """
     for path, value in values.items():
         group, leaf = _split(path)
