@@ -68,7 +68,15 @@ from tailright.profiles.schema import (
 from tailright.sweep.models import Model, OptionSpec, get_model, set_option
 
 TOP_KEYS: tuple[str, ...] = (
-    "model", "robot", "surface", "profiles", "description", "set", "options", "axes", "sampling"
+    "model",
+    "robot",
+    "surface",
+    "profiles",
+    "description",
+    "set",
+    "options",
+    "axes",
+    "sampling",
 )
 SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
 DEFAULT_ROBOT = "velociroach"
@@ -237,9 +245,7 @@ class Group:
         if not self.method:
             return tuple(v[index] for v in self.values)
         unit = self._unit_sample[index]
-        return tuple(
-            float(lo + (hi - lo) * u) for lo, hi, u in zip(self.lows, self.highs, unit.tolist(), strict=True)
-        )
+        return tuple(float(lo + (hi - lo) * u) for lo, hi, u in zip(self.lows, self.highs, unit.tolist(), strict=True))
 
     @cached_property
     def _unit_sample(self) -> Any:
@@ -389,8 +395,16 @@ class SweepSpec:
     @cached_property
     def resolver(self) -> Resolver:
         """What a worker needs to turn a point's values into profiles and options (small, picklable)."""
-        return Resolver(self.model.name, self.robot, self.surface, self.surfaces, self.options,
-                        tuple(self.axis_paths), dict(self.fixed), self.components)
+        return Resolver(
+            self.model.name,
+            self.robot,
+            self.surface,
+            self.surfaces,
+            self.options,
+            tuple(self.axis_paths),
+            dict(self.fixed),
+            self.components,
+        )
 
     def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
         """The profiles and options of a point (see :meth:`Resolver.resolve`)."""
@@ -494,8 +508,9 @@ def load_spec(path: str | Path, *, profiles_dirs: Sequence[str | Path] | None = 
     spec_path = Path(path)
     data = read_yaml(spec_path)  # safe YAML, duplicate keys refused, one-line errors
     text = spec_path.read_text(encoding="utf-8")
-    return parse_spec(data, source=display_path(spec_path), text=text, base_dir=spec_path.parent,
-                      profiles_dirs=profiles_dirs)
+    return parse_spec(
+        data, source=display_path(spec_path), text=text, base_dir=spec_path.parent, profiles_dirs=profiles_dirs
+    )
 
 
 def parse_spec(
@@ -519,8 +534,9 @@ def parse_spec(
             hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
             raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
     if "model" not in data:
-        raise TailrightInputError("missing key: which model to run (terrestrial, quasi-static or aerial)",
-                                  source=source, key="model")
+        raise TailrightInputError(
+            "missing key: which model to run (terrestrial, quasi-static or aerial)", source=source, key="model"
+        )
     model = get_model(str(data["model"]), source=source)
     base = base_dir or Path.cwd()
 
@@ -529,8 +545,9 @@ def parse_spec(
     if isinstance(raw_dirs, str):
         raw_dirs = [raw_dirs]
     if not isinstance(raw_dirs, list) or not all(isinstance(d, str) for d in raw_dirs):
-        raise TailrightInputError(f"expected a list of profile folders, got {raw_dirs!r}", source=source,
-                                  key="profiles")
+        raise TailrightInputError(
+            f"expected a list of profile folders, got {raw_dirs!r}", source=source, key="profiles"
+        )
     for d in raw_dirs:
         folder = Path(d).expanduser()
         folder = folder if folder.is_absolute() else base / folder
@@ -546,8 +563,7 @@ def parse_spec(
 
     def load(kind: str, value: Any, key: str) -> Any:
         if not isinstance(value, str) or not value.strip():
-            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source,
-                                      key=key)
+            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source, key=key)
         try:
             return load_profile_of_kind(kind, ref(value), dirs or None)
         except ProfileError as exc:
@@ -562,8 +578,9 @@ def parse_spec(
 
     raw_set = data.get("set") or {}
     if not isinstance(raw_set, Mapping):
-        raise TailrightInputError(f"expected a mapping of parameter paths to values, got {raw_set!r}",
-                                  source=source, key="set")
+        raise TailrightInputError(
+            f"expected a mapping of parameter paths to values, got {raw_set!r}", source=source, key="set"
+        )
     fixed: dict[str, float] = {}
     fixed_parts: dict[str, Any] = {}
     for path, value in raw_set.items():
@@ -592,8 +609,9 @@ def parse_spec(
 
     raw_options = data.get("options") or {}
     if not isinstance(raw_options, Mapping):
-        raise TailrightInputError(f"expected a mapping of model options, got {raw_options!r}", source=source,
-                                  key="options")
+        raise TailrightInputError(
+            f"expected a mapping of model options, got {raw_options!r}", source=source, key="options"
+        )
     given: dict[str, Any] = {}
     for name, value in raw_options.items():
         if name not in model.options:
@@ -639,8 +657,11 @@ def parse_spec(
                         table[name] = with_set(table[name], key)
 
     if model.name == "aerial" and options.get("end_mass") is None and options.get("end_mass_fraction") is None:
-        if not any(p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
-                   for g in groups for p in g.paths):
+        if not any(
+            p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
+            for g in groups
+            for p in g.paths
+        ):
             raise TailrightInputError(
                 "the aerial model needs a tail end mass: sweep aerial.end_mass or aerial.end_mass_fraction, "
                 "or set options.end_mass / options.end_mass_fraction",
@@ -680,18 +701,19 @@ def _values(axis: AxisPath, value: Any, source: str, key: str) -> Values:
             if k not in allowed:
                 close = difflib.get_close_matches(str(k), allowed, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TailrightInputError(f"unknown range key{hint}; a range is {{from, to, num}}", source=source,
-                                          key=f"{key}.{k}")
+                raise TailrightInputError(
+                    f"unknown range key{hint}; a range is {{from, to, num}}", source=source, key=f"{key}.{k}"
+                )
         for k in allowed:
             if k not in value:
-                raise TailrightInputError("missing range key; a range is {from, to, num}", source=source,
-                                          key=f"{key}.{k}")
+                raise TailrightInputError(
+                    "missing range key; a range is {from, to, num}", source=source, key=f"{key}.{k}"
+                )
         if not axis.numeric:
             raise TailrightInputError(f"{axis.path!r} takes a list of values, not a range", source=source, key=key)
         num = value["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise TailrightInputError(f"expected a positive whole number, got {num!r}", source=source,
-                                      key=f"{key}.num")
+            raise TailrightInputError(f"expected a positive whole number, got {num!r}", source=source, key=f"{key}.num")
         start = axis.parse(value["from"], source=source, key=f"{key}.from")
         stop = axis.parse(value["to"], source=source, key=f"{key}.to")
         if num == 1 and start != stop:
@@ -706,8 +728,9 @@ def _values(axis: AxisPath, value: Any, source: str, key: str) -> Values:
 def _zip_group(name: str, value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
     key = f"axes.{name}"
     if not isinstance(value, Mapping) or not value:
-        raise TailrightInputError("expected a mapping of parameter paths to lists of equal length", source=source,
-                                  key=key)
+        raise TailrightInputError(
+            "expected a mapping of parameter paths to lists of equal length", source=source, key=key
+        )
     paths, values = [], []
     for path, raw in value.items():
         axis = axis_path(str(path), model, source=source, key=f"{key}.{path}")
@@ -736,19 +759,22 @@ def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str])
             raise TailrightInputError("missing sampling key", source=source, key=f"{key}.{k}")
     method = value["method"]
     if method not in SAMPLING_METHODS:
-        raise TailrightInputError(f"expected one of {', '.join(SAMPLING_METHODS)}, got {method!r}", source=source,
-                                  key=f"{key}.method")
+        raise TailrightInputError(
+            f"expected one of {', '.join(SAMPLING_METHODS)}, got {method!r}", source=source, key=f"{key}.method"
+        )
     n = value["n"]
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise TailrightInputError(f"expected a positive whole number, got {n!r}", source=source, key=f"{key}.n")
     seed = value.get("seed")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
-        raise TailrightInputError(f"expected a non-negative whole number, got {seed!r}", source=source,
-                                  key=f"{key}.seed")
+        raise TailrightInputError(
+            f"expected a non-negative whole number, got {seed!r}", source=source, key=f"{key}.seed"
+        )
     bounds = value["bounds"]
     if not isinstance(bounds, Mapping) or not bounds:
-        raise TailrightInputError("expected a mapping of parameter paths to {low, high}", source=source,
-                                  key=f"{key}.bounds")
+        raise TailrightInputError(
+            "expected a mapping of parameter paths to {low, high}", source=source, key=f"{key}.bounds"
+        )
     paths, lows, highs = [], [], []
     for path, bound in bounds.items():
         bkey = f"{key}.bounds.{path}"
@@ -761,8 +787,9 @@ def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str])
         low = axis.parse(bound["low"], source=source, key=f"{bkey}.low")
         high = axis.parse(bound["high"], source=source, key=f"{bkey}.high")
         if not high > low:
-            raise TailrightInputError(f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})",
-                                      source=source, key=bkey)
+            raise TailrightInputError(
+                f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})", source=source, key=bkey
+            )
         paths.append(axis)
         lows.append(float(low))
         highs.append(float(high))
