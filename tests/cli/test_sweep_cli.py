@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -147,6 +148,80 @@ def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path)
     assert not parts.exists()
 
 
+def test_counts_of_one_are_singular(tmp_path: Path) -> None:
+    (tmp_path / "one.yaml").write_text("model: quasi-static\naxes:\n  tail.length: [3 cm]\n")  # 3 cm: an error row
+    dry = run_cli("sweep", "one.yaml", "--dry-run", cwd=tmp_path)
+    assert dry.returncode == 0 and "1 point of the quasi-static model" in dry.stdout, dry.stdout
+    ran = run_cli("sweep", "one.yaml", "--out", "t.parquet", cwd=tmp_path)
+    assert ran.returncode == 0, ran.stderr
+    assert "wrote t.parquet: 1 point, 1 error row in" in ran.stdout, ran.stdout
+    again = run_cli("sweep", "one.yaml", "--out", "t.parquet", "--resume", cwd=tmp_path)
+    assert "is already complete (1 point)" in again.stdout, again.stdout
+    info = run_cli("table", "info", "t.parquet", cwd=tmp_path)
+    assert "1 (1 error row)" in info.stdout, info.stdout
+    same = run_cli("table", "check", "t.parquet", "t.parquet", cwd=tmp_path)
+    assert "(1 row) matches" in same.stdout, same.stdout
+
+
+def test_progress_bar_rate_is_the_json_points_per_second(tmp_path: Path) -> None:
+    (tmp_path / "s.yaml").write_text(KILL_SPEC)  # 600 quasi-static points, in-process
+    result = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "1", "--chunk-size", "50", "--json",
+                     cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    [bar_rate] = re.findall(r"([\d,]+\.\d) pts/s", result.stderr.splitlines()[-1])
+    bar = float(bar_rate.replace(",", ""))
+    assert report["points_per_second"] == pytest.approx(report["computed"] / report["compute_seconds"], rel=2e-3)
+    assert bar == pytest.approx(report["points_per_second"], rel=0.01, abs=0.1), (
+        f"bar {bar} pts/s, --json {report['points_per_second']}: one definition, one number"
+    )
+
+
+SIGINT_SPEC = """
+model: terrestrial
+options: {solver: reference}
+axes:
+  tail.length: {from: 7 cm, to: 15 cm, num: 10}
+  zip:
+    surface.mu_body: [0.2, 0.4, 0.6, 0.8]
+    surface.mu_tail: [0.2, 0.4, 0.6, 0.8]
+"""
+"""40 points of the reference solver (about 0.1 s each): chunks of one, seconds of work on two workers."""
+
+
+@pytest.mark.slow
+def test_ctrl_c_is_one_line_with_the_resume_command_and_no_joblib_warning(tmp_path: Path) -> None:
+    (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
+    env = {**os.environ, "COLUMNS": "300"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
+    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    parts = tmp_path / "t.parquet.parts"
+    try:
+        deadline = time.monotonic() + 120
+        while not list(parts.glob("chunk-*.parquet")):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "no checkpoint after 120 s"
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group, workers too
+        _, stderr = proc.communicate(timeout=60)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    saved = len(list(parts.glob("chunk-*.parquet")))
+    assert proc.returncode == 130, stderr
+    assert "Warning" not in stderr and "Traceback" not in stderr, stderr
+    assert stderr.count("\n") == 1, f"expected one stderr line:\n{stderr}"
+    assert stderr.startswith(f"interrupted: {saved} of 40 chunks saved in t.parquet.parts; to finish: "), stderr
+    assert stderr.rstrip().endswith("tailright sweep s.yaml --out t.parquet --jobs 2 --chunk-size 1 --resume"), stderr
+    assert 1 <= saved < 40 and not (tmp_path / "t.parquet").exists()
+    resumed = run_cli(*args, "--resume", cwd=tmp_path)
+    assert resumed.returncode == 0 and f"{saved} from checkpoints" in resumed.stdout, resumed.stderr
+
+
 def test_table_info_and_check(tmp_path: Path) -> None:
     spec = tmp_path / "s.yaml"
     spec.write_text("model: quasi-static\naxes:\n  tail.length: [7 cm, 9 cm, 11 cm]\n")
@@ -156,8 +231,9 @@ def test_table_info_and_check(tmp_path: Path) -> None:
     assert info.returncode == 0, info.stderr
     for fragment in ("quasi-static (quasi-static-1)", "s.yaml", "required_torque_mNm", "tail.length: [7 cm"):
         assert fragment in info.stdout, fragment
+    assert "(0 error rows)" in info.stdout and "in-process (--jobs 1)" in info.stdout, info.stdout
     same = run_cli("table", "check", "a.parquet", "b.parquet", cwd=tmp_path)
-    assert same.returncode == 0 and "same" in same.stdout, same.stdout
+    assert same.returncode == 0 and "same" in same.stdout and "(3 rows)" in same.stdout, same.stdout
 
     table = pq.read_table(tmp_path / "b.parquet")
     torque = table.column("required_torque_mNm").to_pylist()
@@ -166,7 +242,9 @@ def test_table_info_and_check(tmp_path: Path) -> None:
     pq.write_table(changed.replace_schema_metadata(table.schema.metadata), tmp_path / "b.parquet")
     differs = run_cli("table", "check", "a.parquet", "b.parquet", cwd=tmp_path)
     assert differs.returncode == 1, differs.stdout
-    assert "1 differing cells" in differs.stdout and "tail_length_cm=9.0" in differs.stdout, differs.stdout
+    assert "1 of 1 table differs" in differs.stderr, differs.stderr
+    assert "1 differing cell" in differs.stdout and "differing cells" not in differs.stdout, differs.stdout
+    assert "tail_length_cm=9.0" in differs.stdout, differs.stdout
     loose = run_cli("table", "check", "a.parquet", "b.parquet", "--tol", "required_torque_mNm=0.1", cwd=tmp_path)
     assert loose.returncode == 0, loose.stdout
     # another spec: the rows that have no counterpart are counted, and the note says why
@@ -178,7 +256,7 @@ def test_table_info_and_check(tmp_path: Path) -> None:
     assert (result["missing_rows"], result["extra_rows"]) == (1, 1), "9 cm only in a, 10 cm only in c"
     assert any("different specs" in note for note in result["notes"]), result["notes"]
     text = run_cli("table", "check", "c.parquet", "a.parquet", cwd=tmp_path).stdout
-    for fragment in ("1 rows only in the reference", "1 rows only in the fresh table", "no such point", "note"):
+    for fragment in ("1 row only in the reference", "1 row only in the fresh table", "no such point", "note"):
         assert fragment in text, text
     not_a_table = run_cli("table", "info", "s.yaml", cwd=tmp_path)
     assert_input_error(not_a_table, "s.yaml", "not a Parquet file")

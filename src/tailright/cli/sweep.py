@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 
 from tailright.cli.common import JsonOpt, ProfilesOpt, err_console, out_console
 
@@ -19,6 +21,20 @@ EPILOG = """Examples:
 
   tailright sweep sweeps/fig4a.yaml --dry-run                          (count the points, run nothing)
 """
+EPILOG += (
+    "\nExit status: 0 done; 2 bad input (one error line); 75 the Dask cluster was lost (its scheduler, or "
+    "every worker for --worker-timeout); 130 interrupted (Ctrl-C). After 75 or 130 the finished chunks are "
+    "kept and the one stderr line gives the --resume command that continues.\n\n"
+    "Rate: the progress bar's pts/s and --json's points_per_second are one number, the points computed in "
+    "this run over the wall time of its compute phase (compute_seconds: first chunk handed out to last "
+    "chunk written, worker start-up included; the checks before and the table assembly after left out).\n"
+)
+
+EXIT_CLUSTER_LOST = 75
+"""Exit status when the Dask scheduler, or every worker, is lost mid-sweep (sysexits' EX_TEMPFAIL:
+try again later; ``--resume`` continues from the checkpoints)."""
+EXIT_INTERRUPTED = 130
+"""Exit status on Ctrl-C (128 + SIGINT, as shells report it)."""
 
 
 def register(app: typer.Typer) -> None:
@@ -48,7 +64,13 @@ def sweep(
         ),
     ] = None,
     backend: Annotated[
-        str, typer.Option("--backend", metavar="loky|dask", help="joblib backend: loky (local processes) or dask.")
+        str,
+        typer.Option(
+            "--backend",
+            metavar="loky|dask",
+            help="loky: local worker processes (joblib); dask: every chunk on a Dask cluster (dask.distributed). "
+            "With dask, --jobs is the most chunks on the cluster at once \\[default: two per worker thread].",
+        ),
     ] = "loky",
     scheduler: Annotated[
         str | None,
@@ -58,6 +80,15 @@ def sweep(
             help="Dask scheduler address (with --backend dask; without it a local cluster of --jobs workers).",
         ),
     ] = None,
+    worker_timeout: Annotated[
+        float,
+        typer.Option(
+            "--worker-timeout",
+            metavar="SECONDS",
+            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker "
+            "this long.",
+        ),
+    ] = 60.0,
     resume: Annotated[
         bool,
         typer.Option("--resume", help="Complete an interrupted sweep from its checkpoints (TABLE.parquet.parts/)."),
@@ -79,9 +110,9 @@ def sweep(
     """Run a parameter sweep into a Parquet table."""
     import contextlib
 
-    from tailright.cli.common import compile_notice, describe_workers, from_option, print_json
+    from tailright.cli.common import compile_notice, from_option, print_json, report_error
     from tailright.errors import TailrightInputError
-    from tailright.sweep.run import SweepInterrupted, check_size, parts_dir, run_sweep
+    from tailright.sweep.run import SweepClusterLost, SweepInterrupted, check_size, parts_dir, run_sweep
     from tailright.sweep.spec import load_spec
 
     with from_option("SPEC.yaml", spec):  # a missing spec names the argument
@@ -98,14 +129,19 @@ def sweep(
         else:
             sizes = " x ".join(str(n) for n in summary["group_sizes"]) or "1"
             out_console.print(
-                f"{summary['points']:,} points of the {summary['model']} model ({sizes}); would write {target}",
+                f"{counted(summary['points'], 'point')} of the {summary['model']} model ({sizes}); "
+                f"would write {target}",
                 soft_wrap=True,
             )
         return
 
     check_size(loaded, max_points)
     progress, task = _progress(loaded.count)
-    started = False
+    resume_command = _resume_command(
+        spec, target, jobs=jobs, backend=backend, scheduler=scheduler, worker_timeout=worker_timeout,
+        max_points=max_points, chunk_size=chunk_size, profiles=profiles, as_json=as_json,
+    )
+    started = stopped_early = False
     first: int | None = None
     # a first chunk of the compiled solver slower than a few seconds means numba is compiling it
     compiled = loaded.model.name == "terrestrial" and loaded.options.get("solver") == "fast" and backend == "loky"
@@ -116,11 +152,16 @@ def sweep(
         if not started:  # only once the checks have passed: an input error stays one line
             progress.start()
             started = True
-        if first is None:
+        if first is None:  # called right before the compute phase starts: the rate counts from here
             first = done
-        elif done > first:
+            progress.update(task, completed=done, total=total, compute_started=time.perf_counter(),
+                            first=done, rate=None)
+            return
+        if done > first:
             first_chunk_done()  # the first chunk is in: the solver is loaded, no compile notice
-        progress.update(task, completed=done, total=total)
+        fields = progress.tasks[task].fields
+        elapsed = time.perf_counter() - fields["compute_started"]
+        progress.update(task, completed=done, total=total, rate=(done - first) / elapsed if elapsed > 0 else None)
 
     try:
         with notice as first_chunk_done:
@@ -136,16 +177,25 @@ def sweep(
                     max_points=max_points,
                     chunk_size=chunk_size,
                     on_progress=on_progress,
+                    worker_timeout=worker_timeout,
                 )
+            except BaseException:
+                stopped_early = True  # said in one line below: no half-drawn bar above it
+                raise
             finally:
                 if started:
-                    progress.stop()
+                    _stop(progress, erase=stopped_early)
     except SweepInterrupted as exc:
         err_console.print(
-            f"[yellow]interrupted[/]: {exc.done} of {exc.total} chunks are saved in {parts_dir(target)}; "
-            f"run the same command with [bold]--resume[/] to finish"
+            f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+            f"to finish: [bold]{escape(resume_command)}[/]",
+            soft_wrap=True, highlight=False,
         )
-        raise typer.Exit(130) from None
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    except SweepClusterLost as exc:
+        report_error(f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+                     f"to continue: {resume_command}")
+        raise typer.Exit(EXIT_CLUSTER_LOST) from None
     data = {
         "table": str(report.out),
         "points": report.points,
@@ -158,18 +208,73 @@ def sweep(
         "points_per_second": round(report.rate, 2) if report.computed else None,
         "already_complete": report.already_complete,
     }
+    if backend == "dask":
+        data["dask_workers"] = list(report.dask_workers)
     if as_json:
         print_json(data)
         return
     if report.already_complete:
-        out_console.print(f"{report.out} is already complete ({report.points:,} points); nothing to do")
+        out_console.print(f"{report.out} is already complete ({counted(report.points, 'point')}); nothing to do")
         return
     reused = f", {report.reused:,} from checkpoints" if report.reused else ""
-    errors = f", [red]{report.errors:,} error rows[/]" if report.errors else ""
+    errors = f", [red]{counted(report.errors, 'error row')}[/]" if report.errors else ""
     out_console.print(
-        f"wrote [bold]{report.out}[/]: {report.points:,} points{reused}{errors} in {report.seconds:.1f} s"
-        + (f" ({report.rate:.1f} points/s, {describe_workers(report.workers)})" if report.computed else "")
+        f"wrote [bold]{report.out}[/]: {counted(report.points, 'point')}{reused}{errors} in {report.seconds:.1f} s"
+        + (f" ({report.rate:.1f} points/s, {_ran_on(report)})" if report.computed else "")
     )
+
+
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """``1 point``, ``2 points``, ``1,000 points``: a count and its noun, singular for one."""
+    return f"{n:,} {noun if n == 1 else (plural or noun + 's')}"
+
+
+def _ran_on(report: Any) -> str:
+    """Where the points were computed: the Dask workers that did it, else the local workers."""
+    from tailright.cli.common import describe_workers
+
+    if report.dask_workers:
+        return counted(len(report.dask_workers), "Dask worker")
+    return describe_workers(report.workers)
+
+
+def _resume_command(
+    spec: Path, target: Path, *, jobs: int | None, backend: str, scheduler: str | None, worker_timeout: float,
+    max_points: int, chunk_size: int | None, profiles: list[Path] | None, as_json: bool,
+) -> str:
+    """The command that continues this sweep from its checkpoints: the same options, ``--resume``, no ``--force``."""
+    import shlex
+
+    words = ["tailright", "sweep", str(spec), "--out", str(target)]
+    if jobs is not None:
+        words += ["--jobs", str(jobs)]
+    if backend != "loky":
+        words += ["--backend", backend]
+    if scheduler is not None:
+        words += ["--scheduler", scheduler]
+    if worker_timeout != 60.0:
+        words += ["--worker-timeout", f"{worker_timeout:g}"]
+    if max_points != 1_000_000:
+        words += ["--max-points", str(max_points)]
+    if chunk_size is not None:
+        words += ["--chunk-size", str(chunk_size)]
+    for folder in profiles or []:
+        words += ["--profiles", str(folder)]
+    if as_json:
+        words.append("--json")
+    return shlex.join([*words, "--resume"])
+
+
+def _stop(progress: Any, *, erase: bool) -> None:
+    """Stop the bar; with ``erase``, leave nothing of it (a terminal's line is cleared, a log gets no last frame)."""
+    if not erase:
+        progress.stop()
+    elif progress.console.is_terminal:
+        progress.live.transient = True
+        progress.stop()
+    else:
+        with progress.console.capture():  # (rich's transient stop still writes a newline to a file)
+            progress.stop()
 
 
 def _summary(spec: Any, target: Path) -> dict[str, Any]:
@@ -192,16 +297,26 @@ def _progress(total: int) -> tuple[Any, Any]:
         ProgressColumn,
         TextColumn,
         TimeElapsedColumn,
-        TimeRemainingColumn,
     )
     from rich.text import Text
 
     class RateColumn(ProgressColumn):
-        """Points per second."""
+        """Points computed in this run per second of its compute phase, as of the last finished chunk
+        (:attr:`tailright.sweep.run.SweepReport.rate`, ``--json``'s ``points_per_second``)."""
 
         def render(self, task: Any) -> Text:
-            speed = task.finished_speed or task.speed
-            return Text("" if speed is None else f"{speed:,.1f} pts/s", style="cyan")
+            rate = task.fields.get("rate")
+            return Text("" if rate is None else f"{rate:,.1f} pts/s", style="cyan")
+
+    class RemainingColumn(ProgressColumn):
+        """Time left at that rate."""
+
+        def render(self, task: Any) -> Text:
+            rate = task.fields.get("rate")
+            if not rate or task.total is None:
+                return Text("-:--:--", style="progress.remaining")
+            left = int(max(0.0, task.total - task.completed) / rate)
+            return Text(f"{left // 3600}:{left // 60 % 60:02d}:{left % 60:02d}", style="progress.remaining")
 
     progress = Progress(
         TextColumn("sweep"),
@@ -210,9 +325,9 @@ def _progress(total: int) -> tuple[Any, Any]:
         RateColumn(),
         TimeElapsedColumn(),
         TextColumn("ETA"),
-        TimeRemainingColumn(),
+        RemainingColumn(),
         console=err_console,
         transient=False,
     )
-    task = progress.add_task("sweep", total=total)
+    task = progress.add_task("sweep", total=total, rate=None)
     return progress, task

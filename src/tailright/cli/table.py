@@ -8,6 +8,7 @@ from typing import Annotated, Any
 import typer
 
 from tailright.cli.common import JsonOpt, out_console
+from tailright.cli.sweep import counted
 
 INFO_EPILOG = """Example:
 
@@ -86,7 +87,7 @@ def info(
         _trajectory_info(summary, meta, parquet.metadata.num_rows, libs)
         return
     for key, value in (
-        ("rows", f"{parquet.metadata.num_rows:,} ({meta.get('error_count', 0)} error rows)"),
+        ("rows", f"{parquet.metadata.num_rows:,} ({counted(meta.get('error_count', 0), 'error row')})"),
         ("model", f"{meta.get('model')} ({meta.get('model_version')})"),
         ("spec", f"{meta.get('spec_file')} (fingerprint {meta.get('spec_fingerprint')})"),
         ("axes", " x ".join("+".join(g) for g in meta.get("axes", []))),
@@ -153,6 +154,8 @@ def _ran_with(run: dict[str, Any]) -> str:
     jobs = "auto" if run.get("jobs") is None else run.get("jobs")
     from tailright.cli.common import describe_workers
 
+    if run.get("dask_workers"):  # the Dask workers that computed this run's chunks
+        return f"{counted(len(run['dask_workers']), 'Dask worker')} (--jobs {jobs})"
     return f"{describe_workers(run['workers'])} (--jobs {jobs})"
 
 
@@ -193,14 +196,14 @@ def check(
     else:
         for r in results:
             if r.ok:
-                out_console.print(f"[green]same[/]  {r.fresh} ({r.rows} rows) matches {r.reference}")
+                out_console.print(f"[green]same[/]  {r.fresh} ({counted(r.rows, 'row')}) matches {r.reference}")
                 continue
             cells = len(r.differences) - r.missing_rows - r.extra_rows
-            counts = [f"{cells} differing cells"] if cells else []
+            counts = [f"{counted(cells, 'differing cell')}"] if cells else []
             if r.missing_rows:
-                counts.append(f"{r.missing_rows} rows only in the reference")
+                counts.append(f"{counted(r.missing_rows, 'row')} only in the reference")
             if r.extra_rows:
-                counts.append(f"{r.extra_rows} rows only in the fresh table")
+                counts.append(f"{counted(r.extra_rows, 'row')} only in the fresh table")
             what = ([", ".join(counts)] if counts else []) + r.problems
             out_console.print(f"[red]differs[/] {r.fresh} vs {r.reference}: {'; '.join(what)}")
             for note in r.notes:
@@ -221,5 +224,6 @@ def check(
                 if len(r.differences) > max_rows:
                     out_console.print(f"... and {len(r.differences) - max_rows} more")
     if failed:
-        err_console.print(f"[red]{len(failed)} of {len(results)} tables differ[/]")
+        differ = "table differs" if len(failed) == 1 else "tables differ"
+        err_console.print(f"[red]{len(failed)} of {len(results)} {differ}[/]")
         raise typer.Exit(1)

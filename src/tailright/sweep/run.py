@@ -1,4 +1,4 @@
-"""Run a sweep: chunks of points through joblib (loky or dask), checkpointed, resumable.
+"""Run a sweep: chunks of points in local processes (joblib/loky) or on a Dask cluster, checkpointed, resumable.
 
 * The points are cut into chunks of a fixed size (the model's
   :attr:`~tailright.sweep.models.Model.chunk_size` unless given). Chunk boundaries never
@@ -9,16 +9,25 @@
   skips the chunks already there and refuses parts made by a different spec.
 * Workers only compute and return rows; the parent process builds the tables and writes
   every file, so a dask cluster needs no shared filesystem.
+* ``backend="dask"`` drives dask.distributed directly (``Client.submit`` of one pure task per
+  chunk, ``as_completed``), never joblib's Dask backend, which runs the tasks in the calling
+  process when the cluster has a single thread. Every chunk runs on a worker of the cluster.
+  Losing the scheduler, or every worker for ``worker_timeout`` seconds, raises
+  :class:`SweepClusterLost` with the checkpoints kept.
 * When every chunk is there, the parts are streamed into the output (temporary file + rename)
   and the parts folder is removed.
 """
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 import json
+import logging
 import os
 import shutil
 import time
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -45,14 +54,42 @@ WORK_PER_WORKER_S = 2.0
 cores): a worker costs about 1 s to start (Python, numpy, numba and its cached solver)."""
 BACKENDS: tuple[str, ...] = ("loky", "dask")
 MANIFEST = "manifest.json"
+DEFAULT_WORKER_TIMEOUT = 60.0
+"""Seconds a Dask sweep waits while the cluster has no worker before it gives up."""
+TASK_RETRIES = 2
+"""``retries=`` of each chunk's Dask task: reruns of a task that *raised* on a worker (a point's
+own error is an error row, so this is a worker-side failure such as a MemoryError). A worker
+that dies mid-task is a different matter: the scheduler reruns the task elsewhere by itself,
+up to ``distributed.scheduler.allowed-failures`` (3) deaths, then fails it with KilledWorker."""
+_POLL_S = 0.05
+_HEALTH_S = 1.0
 
 
-class SweepInterrupted(Exception):
+class SweepStopped(Exception):
+    """The sweep stopped before the end with ``done`` of ``total`` chunks saved in ``parts``."""
+
+    def __init__(self, done: int, total: int, parts: Path, message: str):
+        self.done, self.total, self.parts = done, total, parts
+        super().__init__(message)
+
+
+class SweepInterrupted(SweepStopped):
     """The sweep stopped (Ctrl-C) with ``done`` of ``total`` chunks saved in ``parts``."""
 
     def __init__(self, done: int, total: int, parts: Path):
-        self.done, self.total, self.parts = done, total, parts
-        super().__init__(f"interrupted with {done} of {total} chunks saved in {parts}")
+        super().__init__(done, total, parts, f"interrupted with {done} of {total} chunks saved in {parts}")
+
+
+class SweepClusterLost(SweepStopped):
+    """The Dask cluster went away (``reason``: the scheduler, or every worker) mid-sweep."""
+
+    def __init__(self, reason: str, done: int, total: int, parts: Path):
+        self.reason = reason
+        super().__init__(done, total, parts, f"{reason}; {done} of {total} chunks saved in {parts}")
+
+
+class _ClusterGone(Exception):
+    """Raised inside :func:`_execute_dask`; :func:`run_sweep` adds the checkpoint counts."""
 
 
 @dataclass(frozen=True)
@@ -68,15 +105,24 @@ class SweepReport:
     already_complete: bool = False
     workers: int | None = 1
     """Local worker processes the run used (1: in-process; with ``jobs`` unset see
-    :func:`auto_jobs`); with Dask the ``jobs`` asked for (``None``: the whole cluster)."""
+    :func:`auto_jobs`); with Dask the ``jobs`` asked for, the most chunks on the cluster at
+    once (``None``: two per thread of the cluster)."""
     compute_seconds: float = 0.0
     """Wall time from handing out the first chunk to writing the last one (starting the
     workers included); ``seconds`` adds the checks before it and the assembly after it."""
+    dask_workers: tuple[dict[str, Any], ...] = ()
+    """With Dask: each worker that computed chunks in this run (``address``, ``host``, ``pid``,
+    ``chunks``)."""
 
     @property
     def rate(self) -> float:
-        """Points computed per second of wall time in this run."""
-        return self.computed / self.seconds if self.seconds > 0 else float("inf")
+        """Points computed in this run per second of its compute phase (:attr:`compute_seconds`).
+
+        The one definition of a sweep's rate: the progress bar shows the same number (points
+        done since the run started computing, over the time since then) and ``--json`` reports
+        it as ``points_per_second``. The checks before and the assembly after are left out.
+        """
+        return self.computed / self.compute_seconds if self.compute_seconds > 0 else float("inf")
 
 
 def parts_dir(out: Path) -> Path:
@@ -178,6 +224,18 @@ def _loky_task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict
     return result
 
 
+def _dask_task(
+    resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]
+) -> tuple[int, list, dict[str, Any]]:
+    """:func:`_task` on a Dask worker, with where it ran (worker address, host, pid) for the metadata."""
+    import socket
+
+    from distributed import get_worker
+
+    chunk, rows = _task(resolver, chunk, points)
+    return chunk, rows, {"address": get_worker().address, "host": socket.gethostname(), "pid": os.getpid()}
+
+
 def _chunk_points(spec: SweepSpec, start: int, stop: int) -> list[tuple[int, str, dict[str, Any]]]:
     return [(p.index, p.point_id, p.values) for p in spec.points(start, stop)]
 
@@ -218,11 +276,15 @@ def run_sweep(
     max_points: int = DEFAULT_MAX_POINTS,
     chunk_size: int | None = None,
     on_progress: Callable[[int, int], None] | None = None,
+    worker_timeout: float = DEFAULT_WORKER_TIMEOUT,
 ) -> SweepReport:
     """Run ``spec`` into the Parquet table ``out``.
 
-    ``on_progress(done_points, total_points)`` is called as chunks finish (and once at the
-    start with the points already checkpointed). Raises :class:`SweepInterrupted` on Ctrl-C.
+    ``on_progress(done_points, total_points)`` is called as chunks finish (and once, right
+    before the compute phase starts, with the points already checkpointed). Raises
+    :class:`SweepInterrupted` on Ctrl-C and :class:`SweepClusterLost` when the Dask scheduler
+    is lost or the cluster has had no worker for ``worker_timeout`` seconds; both keep the
+    checkpoints.
     """
     started = time.perf_counter()
     check_size(spec, max_points)
@@ -235,6 +297,9 @@ def run_sweep(
     size = chunk_size or spec.model.chunk_size
     if size < 1:
         raise TailrightInputError(f"expected a positive chunk size, got {size}", source="--chunk-size")
+    if not worker_timeout > 0:
+        raise TailrightInputError(f"expected a positive number of seconds, got {worker_timeout}",
+                                  source="--worker-timeout")
     parts = parts_dir(out)
     fingerprint = spec.fingerprint()
 
@@ -294,23 +359,39 @@ def run_sweep(
             workers = os.cpu_count() or 1
         workers = max(1, min(workers or 1, len(todo)))
     completed = reused
+    errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
+    computed_by: dict[str, dict[str, Any]] = {}
+    key_prefix = f"tailright-{spec.model.name}-{fingerprint}-{size}"
     if on_progress:
         on_progress(completed, spec.count)
-
-    errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
-    compute_started = time.perf_counter()
+    compute_started = last_written = time.perf_counter()
+    results = _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler, key_prefix=key_prefix,
+                       worker_timeout=worker_timeout)
     try:
-        for chunk, rows in _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler):
-            table = rows_to_table(rows, schema)
-            write_atomically(table, _part_path(parts, chunk))
-            done.add(chunk)
-            completed += table.num_rows
-            errors += _error_count(table)
-            if on_progress:
-                on_progress(completed, spec.count)
+        with _quiet_cancellation(), _quiet_distributed(backend == "dask") as logs:
+            try:
+                for chunk, rows, where in results:
+                    table = rows_to_table(rows, schema)
+                    write_atomically(table, _part_path(parts, chunk))
+                    done.add(chunk)
+                    completed += table.num_rows
+                    errors += _error_count(table)
+                    if where is not None:
+                        computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
+                    if on_progress:
+                        on_progress(completed, spec.count)
+                    last_written = time.perf_counter()
+            except _ClusterGone:
+                logs.drop()  # distributed's own account of the loss: said in one line instead
+                raise
+            finally:
+                results.close()  # stop the workers (loky) or cancel the futures (Dask) here, quietly
     except KeyboardInterrupt:
         raise SweepInterrupted(len(done), len(all_chunks), parts) from None
-    compute_seconds = time.perf_counter() - compute_started
+    except _ClusterGone as exc:
+        raise SweepClusterLost(str(exc), len(done), len(all_chunks), parts) from None
+    compute_seconds = last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
+    dask_workers = tuple(computed_by[a] for a in sorted(computed_by))
 
     metadata = {
         "tailright_version": _version(),
@@ -337,7 +418,8 @@ def run_sweep(
         "options": spec.options,
         "solver_settings": spec.model.solver_settings(spec.options),
         "libraries": library_versions(),
-        "run": {"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size, "scheduler": scheduler},
+        "run": {"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size, "scheduler": scheduler,
+                **({"dask_workers": list(dask_workers)} if backend == "dask" else {})},
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
         "finished_at": _now(),
@@ -348,7 +430,7 @@ def run_sweep(
     shutil.rmtree(parts)
     return SweepReport(
         out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
-        compute_seconds=compute_seconds, workers=workers,
+        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
     )
 
 
@@ -384,31 +466,193 @@ def _execute(
     jobs: int | None,
     backend: str,
     scheduler: str | None,
-) -> Iterator[tuple[int, list[dict[str, Any]]]]:
-    """Yield ``(chunk, rows)`` as chunks finish (any order)."""
+    key_prefix: str,
+    worker_timeout: float,
+) -> Iterator[tuple[int, list[dict[str, Any]], dict[str, Any] | None]]:
+    """Yield ``(chunk, rows, where)`` as chunks finish (any order); ``where`` is the Dask worker, else ``None``.
+
+    Close the generator to stop early: it stops the loky workers or cancels the Dask futures.
+    """
     if not todo:
+        return
+    if backend == "dask":
+        yield from _execute_dask(spec, todo, jobs=jobs, scheduler=scheduler, key_prefix=key_prefix,
+                                 worker_timeout=worker_timeout)
+        return
+    resolver = spec.resolver
+    if jobs == 1:  # ``jobs``: the worker count run_sweep resolved; 1 is in-process (no start-up, same results)
+        for c, start, stop in todo:
+            yield (*_task(resolver, c, _chunk_points(spec, start, stop)), None)
         return
     from joblib import Parallel, delayed, parallel_config
 
+    local = (delayed(_loky_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
+    with parallel_config(backend="loky", n_jobs=jobs):
+        outputs = Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
+        with contextlib.closing(outputs):
+            for chunk, rows in outputs:
+                yield chunk, rows, None
+
+
+def _execute_dask(
+    spec: SweepSpec,
+    todo: list[tuple[int, int, int]],
+    *,
+    jobs: int | None,
+    scheduler: str | None,
+    key_prefix: str,
+    worker_timeout: float,
+) -> Iterator[tuple[int, list[dict[str, Any]], dict[str, Any]]]:
+    """The chunks as Dask futures, at most ``jobs`` (unset: two per thread of the cluster) at a time.
+
+    One ``Client.submit`` per chunk of the pure task :func:`_dask_task` (key: the sweep's
+    fingerprint, chunk size and chunk number), collected with ``as_completed``; more are
+    submitted as they finish, so neither the client nor the scheduler holds a million-point
+    sweep's points at once. Every second the loop checks the cluster: the client's connection
+    (when it drops, distributed cancels every future with ``scheduler-connection-lost``) and
+    the worker count. Raises :class:`_ClusterGone` when the scheduler is lost, when the cluster
+    has had no worker for ``worker_timeout`` seconds, or when a chunk fails on the workers.
+    """
+    from concurrent.futures import CancelledError  # (what distributed raises; not asyncio's)
+
+    from distributed import KilledWorker, as_completed
+
     resolver = spec.resolver
-    if backend == "loky":  # ``jobs``: the worker count run_sweep resolved (1 to the chunks to do)
-        if jobs == 1:  # in-process: no worker start-up, same results
-            for c, start, stop in todo:
-                yield _task(resolver, c, _chunk_points(spec, start, stop))
-            return
-        local = (delayed(_loky_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
-        with parallel_config(backend="loky", n_jobs=jobs):
-            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
-        return
-    tasks = (delayed(_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
     client, cluster = _dask_client(scheduler, jobs)
+    where = scheduler or "of the local cluster"
+    lost = f"lost the Dask scheduler {where}"
+    waiting = iter(todo)
+    running: dict[Any, int] = {}
+    finished = as_completed(loop=client.loop, with_results=True, raise_errors=False)
+
+    def submit(room: int) -> None:
+        for c, start, stop in itertools.islice(waiting, max(room, 0)):
+            future = client.submit(_dask_task, resolver, c, _chunk_points(spec, start, stop),
+                                   key=f"{key_prefix}-{c:06d}", retries=TASK_RETRIES)
+            running[future] = c
+            finished.add(future)
+
+    def cluster_threads() -> tuple[int, int]:
+        """``(workers, threads)`` of the cluster now."""
+        if client.status != "running":
+            raise _ClusterGone(lost)
+        try:
+            info = client.scheduler_info(n_workers=0)
+        except (OSError, CancelledError):  # (the builtin TimeoutError is an OSError)
+            raise _ClusterGone(lost) from None
+        return int(info.get("n_workers", 0)), int(info.get("total_threads", 0))
+
     try:
-        with parallel_config(backend="dask", n_jobs=jobs if jobs is not None else -1):
-            yield from Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(tasks)
+        workers, threads = cluster_threads()
+        had_workers = workers > 0
+        room = jobs or 2 * max(1, threads)
+        submit(room)
+        next_check = time.monotonic() + _HEALTH_S
+        workerless_since = None if had_workers else time.monotonic()
+        while running:
+            batch = finished.next_batch(block=False)
+            if not batch:
+                time.sleep(_POLL_S)
+                now = time.monotonic()
+                if now < next_check:
+                    continue
+                next_check = now + _HEALTH_S
+                workers, threads = cluster_threads()
+                if workers:
+                    had_workers, workerless_since = True, None
+                    room = jobs or 2 * threads
+                    submit(room - len(running))
+                elif workerless_since is None:
+                    workerless_since = now
+                elif now - workerless_since > worker_timeout:
+                    what = "lost its last worker" if had_workers else "has had no worker"
+                    raise _ClusterGone(f"the Dask cluster {where} {what} (none for {worker_timeout:g} s)")
+                continue
+            for future, result in batch:
+                chunk = running.pop(future)
+                if future.status == "finished":
+                    yield result
+                    continue
+                if future.status == "cancelled" or isinstance(result, CancelledError):
+                    reason = getattr(result, "reason", "scheduler-connection-lost")
+                    raise _ClusterGone(lost if reason == "scheduler-connection-lost"
+                                       else f"chunk {chunk} was cancelled on the Dask cluster ({reason})")
+                error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
+                if isinstance(error, KilledWorker):
+                    raise _ClusterGone(f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
+                                       "(each died while running it; see the workers' logs)")
+                raise _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): "
+                                   f"{_message(error)}")
+            submit(room - len(running))
     finally:
-        client.close()
+        if running and client.status == "running":
+            with contextlib.suppress(Exception):
+                client.cancel(list(running), force=True)
+        running.clear()
+        with contextlib.suppress(Exception):
+            client.close(timeout=5)
         if cluster is not None:
-            cluster.close()
+            with contextlib.suppress(Exception):
+                cluster.close(timeout=10)
+
+
+class _HeldErrors(logging.Handler):
+    """Holds distributed's ERROR records while a sweep runs; drops the rest."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.ERROR)
+        self.records: list[logging.LogRecord] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.records.append(record)
+
+    def drop(self) -> None:
+        self.records.clear()
+
+
+@contextlib.contextmanager
+def _quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
+    """Silence distributed's log for the duration of a Dask sweep; keep its real errors.
+
+    distributed logs connection changes (``Connection to ... has been closed``, reconnects,
+    a client closing) at INFO and WARNING, which on a lost scheduler become dozens of lines
+    around the one that matters. While the sweep runs, the handlers of the ``distributed``
+    loggers are replaced by one that holds ERROR records and drops the rest; at the end the
+    held errors are logged as usual, unless the sweep stopped because the cluster was lost
+    (:meth:`_HeldErrors.drop`: the one-line message says that).
+    """
+    held = _HeldErrors()
+    if enabled:
+        with contextlib.suppress(ImportError):  # (no dask extra: _dask_client says so)
+            import distributed  # noqa: F401  (configures its loggers)
+    loggers = [
+        logger for name, logger in list(logging.root.manager.loggerDict.items())
+        if enabled and (name == "distributed" or name.startswith("distributed."))
+        and isinstance(logger, logging.Logger) and logger.handlers
+    ]
+    saved = [(logger, logger.handlers[:]) for logger in loggers]
+    for logger, _ in saved:
+        logger.handlers = [held]
+    try:
+        yield held
+    finally:
+        for logger, handlers in saved:
+            logger.handlers = handlers
+        for record in held.records:
+            logging.getLogger(record.name).handle(record)
+
+
+@contextlib.contextmanager
+def _quiet_cancellation() -> Iterator[None]:
+    """No joblib warning that stopping early (Ctrl-C) cancelled or discarded tasks: the
+    one-line message says what was saved. Other warnings pass."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings(
+            "ignore",
+            message=r"\d+ tasks (have been successfully executed|which were still being processed)",
+            category=UserWarning,
+        )
+        yield
 
 
 def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
@@ -433,8 +677,10 @@ def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
 __all__ = [
     "BACKENDS",
     "DEFAULT_MAX_POINTS",
+    "SweepClusterLost",
     "SweepInterrupted",
     "SweepReport",
+    "SweepStopped",
     "auto_jobs",
     "check_size",
     "column_types",
