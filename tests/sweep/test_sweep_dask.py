@@ -204,3 +204,23 @@ def test_distributed_log_is_quiet_during_a_sweep_and_its_errors_are_kept() -> No
         assert parent.handlers[-1] is collect, "the handlers are restored"
     finally:
         parent.removeHandler(collect)
+
+
+@pytest.mark.slow
+def test_an_unreachable_scheduler_is_an_input_error_that_leaves_nothing_behind(tmp_path: Path) -> None:
+    import socket
+
+    import yaml
+
+    from tailright.errors import TailrightInputError
+    from tailright.sweep.run import run_sweep
+    from tailright.sweep.spec import parse_spec
+
+    with socket.socket() as probe:  # a port nobody listens on
+        probe.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{probe.getsockname()[1]}"
+    spec = parse_spec(yaml.safe_load(QUICK), source="s.yaml", text=QUICK)
+    out = tmp_path / "t.parquet"
+    with pytest.raises(TailrightInputError, match="cannot reach the dask scheduler"):
+        run_sweep(spec, out, backend="dask", scheduler=address)
+    assert not out.exists() and not (tmp_path / "t.parquet.parts").exists(), "a later run would need --resume"

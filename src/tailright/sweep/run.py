@@ -343,6 +343,7 @@ def run_sweep(
                 )
         manifest["started_at"] = old.get("started_at", manifest["started_at"])
         manifest["resumed_at"] = [*old.get("resumed_at", []), _now()]
+    new_parts = not parts.exists()
     parts.mkdir(parents=True, exist_ok=True)
     _write_json_atomically(manifest, parts / MANIFEST)
 
@@ -390,6 +391,10 @@ def run_sweep(
         raise SweepInterrupted(len(done), len(all_chunks), parts) from None
     except _ClusterGone as exc:
         raise SweepClusterLost(str(exc), len(done), len(all_chunks), parts) from None
+    except TailrightInputError:  # (an unreachable --scheduler): leave no "interrupted run" behind
+        if new_parts and not any(parts.glob("chunk-*.parquet")):
+            shutil.rmtree(parts)
+        raise
     compute_seconds = last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
     dask_workers = tuple(computed_by[a] for a in sorted(computed_by))
 
