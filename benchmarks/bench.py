@@ -52,18 +52,17 @@ def fig6b_cases() -> list[tuple[Any, Any]]:
 
 def terrestrial_throughput(repeats: int, copies: int) -> dict[str, float]:
     """Simulations per second on one core (warm process), compiled batch and through the Python API."""
-    from tailright.physics import fast
-    from tailright.physics.dynamics import Parameters
-    from tailright.physics.fast_api import option_vector, parameter_vector
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics import hybrid
+    from tailright.physics.layout import Parameters, parameter_vector
+    from tailright.physics.terrestrial import SimulationOptions, option_vector, simulate_righting
 
     cases = fig6b_cases()
     options = SimulationOptions()
     prms = np.array([parameter_vector(Parameters.from_profiles(r, s)) for r, s in cases])
     batch = np.repeat(prms, copies, axis=0)
     opt = option_vector(options)
-    fast.simulate_batch(batch[:2], opt)  # compile / load the cache
-    core = _median_rate(lambda: fast.simulate_batch(batch, opt), len(batch), repeats)
+    hybrid.simulate_batch(batch[:2], opt)  # compile / load the cache
+    core = _median_rate(lambda: hybrid.simulate_batch(batch, opt), len(batch), repeats)
 
     def api() -> None:
         for robot, surface in cases * max(1, copies // 4):

@@ -39,11 +39,11 @@ def test_a_quick_block_or_an_early_done_gets_none() -> None:
 def test_warm_up_loads_the_solver_in_a_fresh_process() -> None:
     code = (
         "from tailright.cli.common import warm_fast_solver\n"
-        "from tailright.physics import fast\n"
+        "from tailright.physics import hybrid\n"
         "from tailright.profiles.load import load_robot, load_surface\n"
-        "before = len(fast.simulate_core.signatures)\n"
+        "before = len(hybrid.simulate_core.signatures)\n"
         "warm_fast_solver(load_robot('velociroach'), load_surface('wood'))\n"
-        "print(before, len(fast.simulate_core.signatures))\n"
+        "print(before, len(hybrid.simulate_core.signatures))\n"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr

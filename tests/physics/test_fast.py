@@ -1,4 +1,4 @@
-"""The compiled solver against the reference path: same equations, same verdicts, same events."""
+"""The two integrators over the same compiled physics: same verdicts, same events, same times."""
 
 from __future__ import annotations
 
@@ -10,11 +10,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tailright.physics import fast
-from tailright.physics.dynamics import Parameters, solve_mode
-from tailright.physics.fast_api import option_vector, parameter_vector
-from tailright.physics.modes import ALL_MODES
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics import hybrid, kernels
+from tailright.physics.layout import REASONS, Parameters, parameter_vector
+from tailright.physics.terrestrial import SimulationOptions, option_vector, simulate_righting
 from tailright.profiles.schema import Robot, Surface
 
 from .test_terrestrial import robots_and_surfaces
@@ -67,39 +65,12 @@ def test_batch_equals_single_runs(paper_robot: Robot) -> None:
     cases = _grid_cases(paper_robot)[:10]
     options = SimulationOptions()
     prms = np.array([parameter_vector(Parameters.from_profiles(r, s)) for r, s, _ in cases])
-    batch = fast.simulate_batch(prms, option_vector(options))
+    batch = hybrid.simulate_batch(prms, option_vector(options))
     for k, (robot, ground, _) in enumerate(cases):
         single = simulate_righting(robot, ground, options)
         if single.righted:
-            assert batch[k, fast.R_TIME] == single.righting_time  # bit-identical
-        assert fast.REASONS[int(batch[k, fast.R_REASON])] == single.reason
-
-
-@settings(max_examples=60, deadline=None)
-@given(
-    case=robots_and_surfaces(),
-    mode_index=st.integers(0, len(ALL_MODES) - 1),
-    state=st.lists(st.floats(-3, 3), min_size=8, max_size=8),
-    edge=st.booleans(),
-)
-def test_compiled_mode_equations_equal_the_reference(case, mode_index, state, edge) -> None:
-    robot, ground = case
-    p = Parameters.from_profiles(robot, ground)
-    mode = ALL_MODES[mode_index]
-    z = np.zeros(11)
-    z[0] = state[0] * 0.01
-    z[1] = 0.05 + state[1] * 0.01
-    z[2] = state[2]
-    z[3] = state[3]
-    z[4:8] = state[4:8]
-    ref = solve_mode(p, mode, z, edge)
-    out = np.empty(9)
-    ok = fast.solve_mode(parameter_vector(p), mode.body, mode.tail, z, edge, out)
-    assert ok == ref.ok
-    if ok:
-        np.testing.assert_allclose(out[:4], ref.qdd, rtol=1e-9, atol=1e-9)
-        np.testing.assert_allclose(out[4:8], [*ref.body_force, *ref.tail_force], rtol=1e-9, atol=1e-12)
-        assert out[8] == ref.torque
+            assert batch[k, kernels.R_RIGHTING_TIME] == single.righting_time  # bit-identical
+        assert REASONS[int(batch[k, kernels.R_REASON])] == single.reason
 
 
 @settings(

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tailright.physics.dynamics import Parameters, kinematics
+from tailright.physics import kernels
+from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.modes import SLIDE_NEG, SLIDE_POS
 from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
@@ -242,25 +243,30 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
     assert traj is not None
     p = Parameters.from_profiles(robot, ground)
     weight = p.weight
+    prm = parameter_vector(p)
+    table = np.empty((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
+    kernels.contact_table(prm, table)
+    kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
     for k in range(len(traj.time)):
         if traj.phase[k] != "contact" or traj.mode[k].startswith("flight"):
             continue
-        z = np.array(
-            [
-                traj.x[k],
-                traj.y[k],
-                traj.body_angle[k],
-                traj.tail_angle[k],
-                traj.x_rate[k],
-                traj.y_rate[k],
-                traj.body_rate[k],
-                traj.tail_rate[k],
-            ]
+        z = np.zeros(kernels.N_STATE)
+        z[:8] = (
+            traj.x[k],
+            traj.y[k],
+            traj.body_angle[k],
+            traj.tail_angle[k],
+            traj.x_rate[k],
+            traj.y_rate[k],
+            traj.body_rate[k],
+            traj.tail_rate[k],
         )
-        kin = kinematics(p, z, traj.body_angle[k] > math.pi / 2)
+        kernels.contact_kinematics(prm, table, z, traj.body_angle[k] > math.pi / 2, kin)
+        body_slip = kernels.slip_velocity(kin, kernels.CONTACT_BODY, z)
+        tail_slip = kernels.slip_velocity(kin, kernels.CONTACT_TAIL, z)
         for contact, fn, ft, mu, slip in (
-            ("shell", traj.body_force_normal[k], traj.body_force_tangential[k], ground.mu_body, kin.body_slip),
-            ("tail", traj.tail_force_normal[k], traj.tail_force_tangential[k], ground.mu_tail, kin.tail_slip),
+            ("shell", traj.body_force_normal[k], traj.body_force_tangential[k], ground.mu_body, body_slip),
+            ("tail", traj.tail_force_normal[k], traj.tail_force_tangential[k], ground.mu_tail, tail_slip),
         ):
             state = _contact_state(traj.mode[k], contact)
             if state == "off":

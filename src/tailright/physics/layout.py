@@ -1,0 +1,408 @@
+"""The one declaration of every flat layout the compiled physics core uses.
+
+The compiled kernels (:mod:`tailright.physics.kernels`, :mod:`~tailright.physics.integrate`,
+:mod:`~tailright.physics.hybrid`) work on flat float arrays, as MuJoCo's ``mjModel``/``mjData``
+do. What each slot of those arrays means is declared here, once:
+
+* :class:`Parameters` -- the model's parameters; its field order *is* the parameter vector;
+* :data:`OPTIONS` -- the solver option vector;
+* :data:`RESULTS` -- the result vector of one maneuver;
+* :data:`CONTACTS` -- the contacts (a geometry kind and a friction coefficient each), and from
+  them the contact-state, force and event-slot layouts;
+* :data:`REASONS` and :data:`LABELS` -- the codes of failure reasons and of the special
+  "before"/"after" entries of the event log.
+
+Packing (:func:`parameter_vector`), decoding (:mod:`tailright.physics.terrestrial`), JSON keys
+and table columns all follow from these tuples. numba freezes module globals when it compiles
+and its on-disk cache only watches the file a function is defined in, so the integer constants
+are *generated into* :mod:`tailright.physics.kernels` as literals (``python -m
+tailright.physics.layout`` rewrites the block), and each compiled module that calls into
+another carries the digest of the sources it depends on, so editing a kernel invalidates the
+cache of its callers too. ``tests/physics/test_layout.py`` fails when a block is stale.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from tailright.profiles.schema import GRAVITY
+
+if TYPE_CHECKING:
+    from tailright.profiles.schema import Robot, Surface
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """The model's parameters as SI floats (Table I symbols, spelled out); field order = vector order."""
+
+    body_mass: float
+    body_inertia: float
+    tail_mass: float
+    tail_inertia: float
+    tail_length: float
+    tail_com_distance: float
+    major_radius: float
+    minor_radius: float
+    shell_offset: float
+    stall_torque: float
+    no_load_speed: float
+    mu_body: float
+    mu_tail: float
+    gravity: float = GRAVITY
+    slope: float = 0.0
+    """Ground slope alpha (rad): gravity in the ground frame is g (sin alpha, -cos alpha)."""
+    pivot_x: float = 0.0
+    """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
+    pivot_y: float = 0.0
+    """Tail pivot, body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m)."""
+
+    @classmethod
+    def from_profiles(cls, robot: Robot, surface: Surface) -> Parameters:
+        """Collect the parameters of a robot on a surface."""
+        return cls(
+            body_mass=robot.body.mass,
+            body_inertia=robot.body.inertia,
+            tail_mass=robot.tail.mass,
+            tail_inertia=robot.tail.inertia,
+            tail_length=robot.tail.length,
+            tail_com_distance=robot.tail.com_distance,
+            major_radius=robot.shell.major_radius,
+            minor_radius=robot.shell.minor_radius,
+            shell_offset=robot.shell.offset,
+            stall_torque=robot.motor.stall_torque,
+            no_load_speed=robot.motor.no_load_speed,
+            mu_body=surface.mu_body,
+            mu_tail=surface.mu_tail,
+        )
+
+    @property
+    def total_mass(self) -> float:
+        """m = m_b + m_t."""
+        return self.body_mass + self.tail_mass
+
+    @property
+    def weight(self) -> float:
+        """m g, the unit of reported contact forces."""
+        return self.total_mass * self.gravity
+
+
+PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Parameters))
+"""The parameter vector, in order."""
+
+OPTIONS: tuple[str, ...] = (
+    "flight",  # 0 paper, 1 ballistic (FLIGHT_MODELS order)
+    "initial_slip",
+    "rtol",
+    "atol",
+    "max_step",
+    "max_time",
+    "max_switches",
+    "tol_force",
+    "tol_velocity",
+    "tol_gap",
+    "tol_acceleration",
+    "tol_lookahead",
+)
+"""The option vector, in order (``tol_*``: the zero thresholds of :class:`Tolerances`)."""
+
+FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic")
+
+RESULTS: tuple[str, ...] = (
+    "righted",
+    "righting_time",
+    "reason",
+    "contact_end_time",
+    "shell_liftoff_time",
+    "body_angle_at_contact_end",
+    "body_normal_peak",
+    "body_normal_peak_time",
+    "body_tangential_min",
+    "body_tangential_max",
+    "tail_normal_min",
+    "tail_normal_max",
+    "tail_tangential_min",
+    "tail_tangential_max",
+    "motor_work",
+    "friction_work",
+    "energy_change",
+    "switches",
+    "final_time",
+    "n_events",
+    "consistent_mask",
+    "steps",
+)
+"""The result vector of one maneuver, in order (SI; forces in weights; NaN = none)."""
+
+REASONS: tuple[str | None, ...] = (
+    None,
+    "stalled",
+    "timeout",
+    "inconsistent_contact",
+    "ambiguous_contact",
+    "too_many_switches",
+    "shell_touchdown",
+    "tail_touchdown",
+    "lifted_without_rotation",
+    "impact",
+    "integration_failed",
+)
+"""Reason codes (index = code); 0 is no failure."""
+
+LABELS: tuple[str, ...] = (
+    "righted",
+    "impact",
+    "inconsistent_contact",
+    "ambiguous_contact",
+    "shell_touchdown",
+    "tail_touchdown",
+    "rest",
+    "flight (constant rates)",
+)
+"""Special entries of the event log's before/after columns; label i has code -(i + 1) (modes are >= 0)."""
+
+CONTACT_KINDS: tuple[str, ...] = ("shell", "body_point", "tail_point")
+"""Contact geometries: the shell's support function, a point fixed in the body, a point fixed in the tail."""
+
+CONTACTS: tuple[tuple[str, str, str], ...] = (
+    ("body", "shell", "mu_body"),
+    ("tail", "tail_point", "mu_tail"),
+)
+"""(name, geometry kind, friction coefficient) of every contact, in order. The name prefixes its
+event causes (``body_normal``, ``tail_cone_pos``); the geometry data of each row is built from
+the parameters by :func:`tailright.physics.kernels.contact_table`."""
+
+CONTACT_STATES: tuple[tuple[str, int], ...] = (("stick", 0), ("slide_pos", 1), ("slide_neg", -1), ("off", 2))
+"""Contact states and their codes, in the order the mode selection enumerates them."""
+
+EVENT_SLOTS_PER_CONTACT = 3
+"""Per contact: 0 normal force / touchdown / separation, 1 cone (+) / slip stops, 2 cone (-)."""
+
+GLOBAL_EVENTS: tuple[str, ...] = ("body_90", "righted", "motor_kink")
+"""Events after the contact slots: shell edge reached (90 deg), body at 180 deg, motor torque-speed kink."""
+
+CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b")
+"""A contact table row: geometry kind, friction coefficient, two geometry numbers (a body-frame
+offset for a body point; the distance along the tail for a tail point)."""
+
+KINEMATICS: tuple[str, ...] = (
+    "pos_t",
+    "pos_n",
+    "jac_t0",
+    "jac_t1",
+    "jac_t2",
+    "jac_t3",
+    "jac_n0",
+    "jac_n1",
+    "jac_n2",
+    "jac_n3",
+    "bias_t",
+    "bias_n",
+)
+"""Per contact at a state: contact point position (tangential E1, normal E2 = the gap), the
+rows of its Jacobian (velocity = J q_dot), and J_dot q_dot (acceleration = J q_ddot + bias)."""
+
+
+HYBRID: tuple[str, ...] = (
+    "time",
+    "edge",
+    "cause",
+    "cause_state",
+    "before",
+    "reason",
+    "switches",
+    "righting_time",
+    "contact_end_time",
+    "angle_at_contact_end",
+    "rate_at_contact_end",
+    "shell_liftoff_time",
+    "n_events",
+    "kink_sign",
+    "step",
+    "steps",
+    "consistent_mask",
+)
+"""The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
+force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver."""
+
+STATS: tuple[str, ...] = (
+    "body_normal_peak",
+    "body_normal_peak_time",
+    "body_tangential_min",
+    "body_tangential_max",
+    "tail_normal_min",
+    "tail_normal_max",
+    "tail_tangential_min",
+    "tail_tangential_max",
+    "tail_sampled",
+)
+"""Force statistics folded over the samples of a maneuver (forces in weights)."""
+
+EVENT_LOG: tuple[str, ...] = ("time", "cause", "cause_state", "before", "after")
+"""A row of the event log: time, cause (event slot, -1 start), the state the cause's contact had in the
+mode it ended, the mode (code) or label before, and after."""
+
+
+def _constant(prefix: str, name: str) -> str:
+    return prefix + re.sub(r"[^A-Za-z0-9]+", "_", name).upper().strip("_")
+
+
+def generated_constants() -> str:
+    """The literal constants of :mod:`tailright.physics.kernels` (the generated block's body)."""
+    lines: list[str] = []
+
+    def block(title: str, prefix: str, names: tuple[str, ...], count: str) -> None:
+        lines.append(f"# {title}")
+        for i, name in enumerate(names):
+            lines.append(f"{_constant(prefix, name)} = {i}")
+        lines.append(f"{count} = {len(names)}")
+
+    block("parameter vector (layout.Parameters)", "P_", PARAMETERS, "N_PARAMETERS")
+    block("option vector (layout.OPTIONS)", "O_", OPTIONS, "N_OPTIONS")
+    block("result vector (layout.RESULTS)", "R_", RESULTS, "N_RESULTS")
+    lines.append("# reason codes (layout.REASONS)")
+    for i, reason in enumerate(REASONS):
+        lines.append(f"{_constant('REASON_', reason or 'none')} = {i}")
+    lines.append("# special event-log labels (layout.LABELS)")
+    for i, label in enumerate(LABELS):
+        lines.append(f"{_constant('LABEL_', label.split(' ')[0])} = {-(i + 1)}")
+    lines.append("# contact states (layout.CONTACT_STATES)")
+    for name, code in CONTACT_STATES:
+        lines.append(f"{name.upper()} = {code}")
+    lines.append("# contact geometry kinds (layout.CONTACT_KINDS)")
+    for i, kind in enumerate(CONTACT_KINDS):
+        lines.append(f"{_constant('KIND_', kind)} = {i}")
+    block("contact table row (layout.CONTACT_ROW)", "C_", CONTACT_ROW, "N_CONTACT_ROW")
+    block("contact kinematics row (layout.KINEMATICS)", "KIN_", KINEMATICS, "N_KINEMATICS")
+    block("hybrid supervisor state (layout.HYBRID)", "H_", HYBRID, "N_HYBRID")
+    block("force statistics (layout.STATS)", "ST_", STATS, "N_STATS")
+    block("event log row (layout.EVENT_LOG)", "E_", EVENT_LOG, "N_EVENT_LOG")
+    lines.append("# contacts (layout.CONTACTS)")
+    for i, (name, _, _) in enumerate(CONTACTS):
+        lines.append(f"{_constant('CONTACT_', name)} = {i}")
+    lines.append(f"N_CONTACTS = {len(CONTACTS)}")
+    lines.append("# state: q (4), q_dot (4), motor work, friction work per contact")
+    lines.append("N_Q = 4")
+    lines.append(f"N_STATE = {8 + 1 + len(CONTACTS)}")
+    lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque")
+    lines.append(f"N_SOLUTION = {4 + 2 * len(CONTACTS) + 1}")
+    lines.append(f"S_TORQUE = {4 + 2 * len(CONTACTS)}")
+    lines.append(f"N_UNKNOWNS = {4 + 2 * len(CONTACTS)}")
+    lines.append("# event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)")
+    lines.append(f"EVENT_SLOTS_PER_CONTACT = {EVENT_SLOTS_PER_CONTACT}")
+    n_contact_slots = EVENT_SLOTS_PER_CONTACT * len(CONTACTS)
+    for i, name in enumerate(GLOBAL_EVENTS):
+        lines.append(f"{_constant('EV_', name)} = {n_contact_slots + i}")
+    lines.append(f"N_EVENTS = {n_contact_slots + len(GLOBAL_EVENTS)}")
+    lines.append(f"N_MODES = {len(CONTACT_STATES) ** len(CONTACTS)}")
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------------------ packing
+
+
+def parameter_vector(p: Parameters) -> np.ndarray:
+    """The flat parameter vector of the kernels (order of :data:`PARAMETERS`)."""
+    return np.array([getattr(p, name) for name in PARAMETERS], dtype=np.float64)
+
+
+def parameter_matrix(parameters: list[Parameters]) -> np.ndarray:
+    """Parameter vectors of many runs as rows (the batch path's input)."""
+    return np.array([[getattr(p, name) for name in PARAMETERS] for p in parameters], dtype=np.float64)
+
+
+def mode_code(states: tuple[int, ...]) -> int:
+    """Code of a mode (one state per contact): mixed radix 4, first contact most significant."""
+    code = 0
+    for state in states:
+        code = 4 * code + state + 1
+    return code
+
+
+def mode_states(code: int) -> tuple[int, ...]:
+    """Inverse of :func:`mode_code`."""
+    states = []
+    for _ in CONTACTS:
+        states.append(code % 4 - 1)
+        code //= 4
+    return tuple(reversed(states))
+
+
+def event_slot_name(slot: int, state: int) -> str:
+    """Cause name of event ``slot`` ending a mode in which its contact had ``state``."""
+    n_contact_slots = EVENT_SLOTS_PER_CONTACT * len(CONTACTS)
+    if slot >= n_contact_slots:
+        return GLOBAL_EVENTS[slot - n_contact_slots]
+    contact = CONTACTS[slot // EVENT_SLOTS_PER_CONTACT][0]
+    local = slot % EVENT_SLOTS_PER_CONTACT
+    off, stick = 2, 0
+    if local == 0:
+        return f"{contact}_touchdown" if state == off else f"{contact}_normal"
+    if local == 1:
+        return f"{contact}_cone_pos" if state == stick else f"{contact}_slip_stop"
+    return f"{contact}_cone_neg"
+
+
+# ------------------------------------------------------------------------------ generated blocks
+
+_PHYSICS = Path(__file__).resolve().parent
+BEGIN = "# --- BEGIN GENERATED by tailright.physics.layout (python -m tailright.physics.layout); do not edit"
+END = "# --- END GENERATED"
+
+DEPENDENCIES: dict[str, tuple[str, ...]] = {
+    "kernels.py": (),
+    "integrate.py": ("kernels.py",),
+    "hybrid.py": ("kernels.py", "integrate.py"),
+}
+"""Compiled modules and the compiled modules they call (numba's cache only watches a function's own file)."""
+
+
+def _digest(files: tuple[str, ...]) -> str:
+    sha = hashlib.sha256()
+    for name in files:
+        sha.update((_PHYSICS / name).read_bytes())
+    return sha.hexdigest()[:16]
+
+
+def expected_block(module: str) -> str:
+    """The generated block ``module`` must contain (kernels: the constants; callers: a digest)."""
+    if module == "kernels.py":
+        body = generated_constants()
+    else:
+        deps = DEPENDENCIES[module]
+        body = (
+            f"# digest of {', '.join(deps)}: a change there changes this file, so numba recompiles it\n"
+            f'DEPENDENCY_DIGEST = "{_digest(deps)}"\n'
+        )
+    return f"{BEGIN}\n{body}{END}\n"
+
+
+def current_block(module: str) -> str:
+    """The generated block as it stands in ``module``."""
+    text = (_PHYSICS / module).read_text()
+    start, end = text.index(BEGIN), text.index(END)
+    return text[start : end + len(END)] + "\n"
+
+
+def write_blocks() -> list[str]:
+    """Rewrite every stale generated block, in dependency order; returns the modules changed."""
+    changed = []
+    for module in DEPENDENCIES:
+        path = _PHYSICS / module
+        text = path.read_text()
+        start, end = text.index(BEGIN), text.index(END) + len(END) + 1
+        new = text[:start] + expected_block(module) + text[end:]
+        if new != text:
+            path.write_text(new)
+            changed.append(module)
+    return changed
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print("rewrote:", ", ".join(write_blocks()) or "nothing (all blocks current)")

@@ -1,0 +1,237 @@
+"""The reference integrator: scipy ``solve_ivp`` driving the same compiled physics.
+
+"Reference" means the integrator only: the right-hand side, the mode selection, the event
+functions and the supervisor's decisions are the compiled kernels of
+:mod:`tailright.physics.kernels` and :mod:`tailright.physics.hybrid`, called from Python. The
+loop is :func:`tailright.physics.hybrid.simulate_core`'s, with each continuous phase handed to
+``solve_ivp`` (``SimulationOptions.method``, DOP853 by default, rtol 1e-10, dense output, every
+event function terminal and oriented positive at the segment start). A new mode's own
+conditions start on their boundary; scipy cannot be told to bracket the first crossing after
+they became positive, so each segment starts with a 1 us step instead (the compiled integrator
+brackets by sampling its first step). Force statistics are sampled where the compiled
+integrator samples them: at the segment start and at every accepted step's midpoint and end.
+
+It also records trajectories: the dense output sampled every ``sample_step``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from tailright.physics import hybrid, kernels, layout
+from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT
+from tailright.physics.layout import Parameters, parameter_vector
+from tailright.physics.results import RightingResult, Trajectory
+from tailright.physics.terrestrial import SimulationOptions, decode, event_log_rows, label, option_vector
+
+FIRST_STEP = 1e-6
+"""First step of every segment (s)."""
+
+
+class _Evaluator:
+    """The compiled right-hand side and event values of one mode, cached for the last state
+    (solve_ivp evaluates every event function at the points it evaluates the right-hand side)."""
+
+    def __init__(self, prm: np.ndarray, opt: np.ndarray, table: np.ndarray, modes: np.ndarray, edge: bool, kink: float):
+        self.args = (prm, table, modes)
+        self.edge, self.opt, self.kink = edge, opt, kink
+        self.kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
+        self.sol = np.empty(kernels.N_SOLUTION)
+        self.a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
+        self.b = np.empty(kernels.N_UNKNOWNS)
+        self.kinds = np.empty(kernels.EVENT_SLOTS_PER_CONTACT * kernels.N_CONTACTS, dtype=np.int64)
+        self._key: bytes | None = None
+        self.dz = np.empty(kernels.N_STATE)
+        self.g = np.empty(kernels.N_EVENTS)
+
+    def _update(self, z: np.ndarray) -> None:
+        key = z.tobytes()
+        if key != self._key:
+            prm, table, modes = self.args
+            kernels.evaluate_with_events(
+                prm, table, modes, np.ascontiguousarray(z), self.edge, self.opt, self.kink,
+                self.kin, self.sol, self.a, self.b, self.dz, self.g, self.kinds,
+            )  # fmt: skip
+            self._key = key
+
+    def rhs(self, _t: float, z: np.ndarray) -> np.ndarray:
+        self._update(z)
+        return self.dz.copy()
+
+    def events(self, z: np.ndarray) -> np.ndarray:
+        self._update(z)
+        return self.g
+
+    def solution(self, z: np.ndarray) -> np.ndarray:
+        self._update(z)
+        return self.sol.copy()
+
+
+@dataclass
+class _Segment:
+    t0: float
+    t1: float
+    modes: np.ndarray
+    evaluator: _Evaluator
+    dense: Callable[[float], np.ndarray]
+
+
+def _event_functions(evaluator: _Evaluator, z0: np.ndarray) -> list[Callable[[float, np.ndarray], float]]:
+    shift = np.minimum(evaluator.events(z0), 0.0).copy()
+    fns = []
+    for i in range(kernels.N_EVENTS):
+
+        def event(_t: float, y: np.ndarray, _i: int = i) -> float:
+            return float(evaluator.events(y)[_i] - shift[_i])
+
+        event.terminal = True  # type: ignore[attr-defined]
+        event.direction = -1  # type: ignore[attr-defined]
+        fns.append(event)
+    return fns
+
+
+def _segment(
+    prm: np.ndarray,
+    opt: np.ndarray,
+    table: np.ndarray,
+    z: np.ndarray,
+    hs: np.ndarray,
+    modes: np.ndarray,
+    stats: np.ndarray,
+    options: SimulationOptions,
+) -> tuple[int, int, float, _Segment | None]:
+    """One continuous phase with ``solve_ivp``; ``z`` is updated in place. (status, fired, t, segment)."""
+    from scipy.integrate import solve_ivp  # the fast path never needs scipy.integrate
+
+    t0 = float(hs[kernels.H_TIME])
+    edge = bool(hs[kernels.H_EDGE] != 0.0)
+    evaluator = _Evaluator(prm, opt, table, modes.copy(), edge, float(hs[kernels.H_KINK_SIGN]))
+    weight = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY]
+    contact_phase = bool(np.any(modes != kernels.OFF))
+    seg_modes = evaluator.args[2]
+    kernels.sample_forces(stats, t0, evaluator.solution(z), seg_modes, weight, contact_phase)
+    sol = solve_ivp(
+        evaluator.rhs,
+        (t0, options.max_time),
+        z.copy(),
+        method=options.method,
+        rtol=options.effective_rtol,
+        atol=options.effective_atol,
+        max_step=options.max_step,
+        first_step=min(FIRST_STEP, options.max_step),
+        events=_event_functions(evaluator, z),
+        dense_output=True,
+    )
+    if sol.status == -1:
+        return STATUS_FAILED, -1, t0, None
+    fired_events = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
+    if fired_events:
+        t_end, fired = min(fired_events)
+        z[:] = sol.y_events[fired][0]
+        status = STATUS_EVENT
+    else:
+        t_end, fired = float(sol.t[-1]), -1
+        z[:] = sol.y[:, -1]
+        status = STATUS_TIMEOUT
+    times = [t for t in sol.t if t < t_end] + [t_end]
+    for ta, tb in itertools.pairwise(times):
+        for tk in (0.5 * (ta + tb), tb):
+            zk = z if tk == t_end else sol.sol(tk)
+            kernels.sample_forces(stats, tk, evaluator.solution(zk), seg_modes, weight, contact_phase)
+    return status, fired, float(t_end), _Segment(t0, float(t_end), seg_modes, evaluator, sol.sol)
+
+
+def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingResult:
+    """One maneuver: the hybrid supervisor's loop with scipy's integrator."""
+    prm = parameter_vector(p)
+    opt = option_vector(options)
+    table = np.empty((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
+    z = np.empty(kernels.N_STATE)
+    hs = np.empty(kernels.N_HYBRID)
+    stats = np.empty(kernels.N_STATS)
+    modes = np.zeros(kernels.N_CONTACTS, dtype=np.int64)
+    events = np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
+    segments: list[_Segment] = []
+    hybrid.start(prm, opt, table, z, hs, stats)
+    while hybrid.select(prm, opt, table, z, hs, modes, events) == hybrid.CONTINUE:
+        z_start = z.copy()
+        status, fired, t, segment = _segment(prm, opt, table, z, hs, modes, stats, options)
+        if segment is not None:
+            segments.append(segment)
+        else:
+            z[:] = z_start
+        if hybrid.after_segment(z, hs, modes, events, status, fired, t) == hybrid.END:
+            break
+    result = np.empty(kernels.N_RESULTS)
+    hybrid.finish(prm, opt, z, hs, modes, events, stats, result)
+    decoded = decode(options, result, events)
+    if not options.trajectory:
+        return decoded
+    return dataclasses.replace(decoded, trajectory=_trajectory(options, segments, z, decoded))
+
+
+def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
+    n = max(2, math.ceil((t1 - t0) / step) + 1)
+    return np.linspace(t0, t1, n)
+
+
+def _trajectory(
+    options: SimulationOptions, segments: list[_Segment], z_end: np.ndarray, result: RightingResult
+) -> Trajectory:
+    times: list[float] = []
+    states: list[np.ndarray] = []
+    sols: list[np.ndarray] = []
+    modes: list[str] = []
+    phases: list[str] = []
+    for seg in segments:
+        if seg.t1 <= seg.t0:
+            continue
+        mode_label = label(layout.mode_code(tuple(int(m) for m in seg.modes)))
+        phase = "contact" if np.any(seg.modes != kernels.OFF) else "flight"
+        for tk in _sample_times(seg.t0, seg.t1, options.sample_step):
+            zk = seg.dense(tk)
+            times.append(float(tk))
+            states.append(zk)
+            sols.append(seg.evaluator.solution(zk))
+            modes.append(mode_label)
+            phases.append(phase)
+    contact_end = result.contact_end_time
+    if options.flight == "paper" and contact_end is not None and result.righting_time is not None:
+        # the paper's kinematic flight: constant angular velocities from the end of the contact phase
+        for tk in _sample_times(contact_end, result.righting_time, options.sample_step)[1:]:
+            zk = z_end.copy()
+            dt = tk - contact_end
+            zk[2] += zk[6] * dt
+            zk[3] += zk[7] * dt
+            times.append(float(tk))
+            states.append(zk)
+            sols.append(np.zeros(kernels.N_SOLUTION))
+            modes.append("flight (constant rates)")
+            phases.append("flight")
+    arr = np.array(states) if states else np.zeros((0, kernels.N_STATE))
+    sol_arr = np.array(sols) if sols else np.zeros((0, kernels.N_SOLUTION))
+    body, tail = 4 + 2 * kernels.CONTACT_BODY, 4 + 2 * kernels.CONTACT_TAIL
+    return Trajectory(
+        time=np.array(times),
+        x=arr[:, 0],
+        y=arr[:, 1],
+        body_angle=arr[:, 2],
+        tail_angle=arr[:, 3],
+        x_rate=arr[:, 4],
+        y_rate=arr[:, 5],
+        body_rate=arr[:, 6],
+        tail_rate=arr[:, 7],
+        body_force_tangential=sol_arr[:, body],
+        body_force_normal=sol_arr[:, body + 1],
+        tail_force_tangential=sol_arr[:, tail],
+        tail_force_normal=sol_arr[:, tail + 1],
+        motor_torque=sol_arr[:, kernels.S_TORQUE],
+        mode=modes,
+        phase=phases,
+    )
