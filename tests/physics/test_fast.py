@@ -113,3 +113,21 @@ def test_marginal_slip_reversal_does_not_chatter() -> None:
     b = simulate_righting(robot, ground, dataclasses.replace(REFERENCE, max_time=1.0))
     assert a.reason == b.reason == "tail_touchdown"
     assert [e.cause for e in a.events] == [e.cause for e in b.events]
+
+
+def test_sweep_batch_rows_equal_single_runs(paper_robot: Robot) -> None:
+    """The sweeps' compiled batch path builds the same rows as one simulate_righting per point."""
+    import json
+
+    from tailright.sweep.models import MODELS, _terrestrial_row
+
+    model = MODELS["terrestrial"]
+    for flight in ("paper", "ballistic"):
+        options = model.resolve_options({"flight": flight})
+        cases = _grid_cases(paper_robot)
+        points = [(robot, ground, options) for robot, ground, _ in cases]
+        batch = model.evaluate_batch(points)
+        for (robot, ground, _), row in zip(cases, batch, strict=True):
+            single = _terrestrial_row(simulate_righting(robot, ground, SimulationOptions(flight=flight)))
+            assert json.loads(row.pop("events")) == json.loads(single.pop("events"))
+            assert row == single

@@ -785,8 +785,9 @@ def select_mode(
 ) -> tuple[int, int]:
     """Enumerate the admissible modes at a switch; the unique consistent one goes into ``chosen``.
 
-    Returns ``(problem, consistent-mode bit mask)`` (bit = the mode's layout.mode_code): problem 0 one consistent mode, 1 none
-    admissible (an impact), 2 none consistent (Painleve-type inconsistency), 3 several (ambiguous).
+    Returns ``(problem, consistent-mode bit mask)`` (bit = the mode's layout.mode_code): problem 0
+    one consistent mode, 1 none admissible (an impact), 2 none consistent (Painleve-type
+    inconsistency), 3 several (ambiguous).
     Modes are enumerated in layout.CONTACT_STATES order, first contact most significant; a contact
     clearly in the air only takes ``off``.
     """

@@ -183,6 +183,24 @@ def simulate_fast(p: Parameters, options: SimulationOptions) -> RightingResult:
     return decode(options, result, events)
 
 
+def simulate_many(parameters: list[Parameters], options: SimulationOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Many maneuvers with the compiled integrator in one call (the sweeps' batch path).
+
+    Returns the result vectors (n, layout.RESULTS) and the event logs (n, rows, layout.EVENT_LOG);
+    row k is bit-identical to :func:`simulate_fast` on ``parameters[k]``.
+    """
+    from tailright.physics import hybrid
+
+    if not options.uses_fast_path:
+        raise ValueError("simulate_many runs the compiled integrator: solver='fast' without a trajectory")
+    for p in parameters:
+        check_parameters(p)
+    results = np.empty((len(parameters), len(layout.RESULTS)))
+    events = np.zeros((len(parameters), event_log_rows(options), len(layout.EVENT_LOG)))
+    hybrid.simulate_batch_with_events(layout.parameter_matrix(parameters), option_vector(options), results, events)
+    return results, events
+
+
 # ------------------------------------------------------------------------------ decoding
 
 _R = {name: i for i, name in enumerate(layout.RESULTS)}
@@ -222,12 +240,12 @@ def decode_events(events: np.ndarray, n_events: int) -> list[Event]:
     ]
 
 
-def _detail(reason: str | None, options: SimulationOptions, result: np.ndarray, event_list: list[Event]) -> str:
+def detail_text(reason: str | None, options: SimulationOptions, consistent_mask: int, last_mode: str) -> str:
+    """The one-line explanation of a failure ``reason`` (``last_mode``: the last mode entered)."""
     if reason in ("ambiguous_contact", "inconsistent_contact"):
-        return "consistent modes: " + consistent_labels(int(result[_R["consistent_mask"]]))
+        return "consistent modes: " + consistent_labels(consistent_mask)
     if reason == "stalled":
-        last = next((e.after for e in reversed(event_list) if e.after != "righted"), "?")
-        return f"the motor cannot move the robot in mode '{last}'"
+        return f"the motor cannot move the robot in mode '{last_mode}'"
     if reason == "timeout":
         return f"not righted within {options.max_time:g} s"
     if reason == "too_many_switches":
@@ -241,6 +259,23 @@ def _detail(reason: str | None, options: SimulationOptions, result: np.ndarray, 
     return ""
 
 
+def integrated_modes(events: np.ndarray, n_events: int, reason: str | None) -> list[tuple[int, ...]]:
+    """The modes that were integrated: every mode entered and followed by another event (or by the
+    time limit or an integrator failure), as contact-state tuples."""
+    after = events[:n_events, _E["after"]].astype(int).tolist()
+    open_end = reason in ("timeout", "integration_failed")
+    return [layout.mode_states(code) for k, code in enumerate(after) if code >= 0 and (k + 1 < n_events or open_end)]
+
+
+def last_mode_label(events: np.ndarray, n_events: int) -> str:
+    """The label of the last entry of the log's after column that is not ``righted``."""
+    righted = -(layout.LABELS.index("righted") + 1)
+    for code in events[:n_events, _E["after"]].astype(int)[::-1].tolist():
+        if code != righted:
+            return label(code)
+    return "?"
+
+
 def _nan_to_none(value: float) -> float | None:
     return None if math.isnan(value) else float(value)
 
@@ -250,14 +285,7 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
     n_events = int(result[_R["n_events"]])
     reason = layout.REASONS[int(result[_R["reason"]])]
     event_list = decode_events(events, n_events)
-    # modes that were integrated: every selected mode followed by another event (or by the time limit)
-    after = events[:n_events, _E["after"]].astype(int)
-    integrated = [
-        Mode(*layout.mode_states(int(code)))
-        for k, code in enumerate(after)
-        if code >= 0 and (k + 1 < n_events or reason in ("timeout", "integration_failed"))
-    ]
-    body_dirs, tail_dirs = slip_directions(integrated)
+    body_dirs, tail_dirs = slip_directions(Mode(*m) for m in integrated_modes(events, n_events, reason))
     righted = bool(result[_R["righted"]])
     return RightingResult(
         righted=righted,
@@ -281,7 +309,7 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         tail_slip_directions=tail_dirs,
         switches=int(result[_R["switches"]]),
         final_time=float(result[_R["final_time"]]),
-        detail=_detail(reason, options, result, event_list),
+        detail=detail_text(reason, options, int(result[_R["consistent_mask"]]), last_mode_label(events, n_events)),
         trajectory=None,
     )
 
@@ -293,6 +321,7 @@ __all__ = [
     "Tolerances",
     "decode",
     "option_vector",
+    "simulate_many",
     "simulate_parameters",
     "simulate_righting",
 ]

@@ -232,18 +232,127 @@ def _terrestrial_row(result: Any) -> Row:
 
 
 def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
-    """Many terrestrial points: the same rows as :func:`terrestrial`, with the per-point
-    Python overhead (options objects, imports) paid once per distinct option set."""
+    """Many terrestrial points: the same rows as :func:`terrestrial`.
+
+    Points whose options select the compiled integrator run through its batch path
+    (:func:`tailright.physics.terrestrial.simulate_many`: one compiled call per distinct option
+    set, rows built straight from the result vectors and event logs); the others one by one.
+    """
+    from tailright.physics.layout import Parameters
     from tailright.physics.terrestrial import simulate_righting
 
-    cache: dict[tuple[tuple[str, Any], ...], Any] = {}
+    groups: dict[tuple[tuple[str, Any], ...], list[int]] = {}
+    for k, (_, _, options) in enumerate(points):
+        groups.setdefault(tuple(sorted(options.items())), []).append(k)
+    rows: list[Row | None] = [None] * len(points)
+    for indices in groups.values():
+        simulation = _simulation_options(points[indices[0]][2])
+        if simulation.uses_fast_path:
+            parameters = [Parameters.from_profiles(points[k][0], points[k][1]) for k in indices]
+            for k, row in zip(indices, _compiled_rows(parameters, simulation), strict=True):
+                rows[k] = row
+        else:
+            for k in indices:
+                rows[k] = _terrestrial_row(simulate_righting(points[k][0], points[k][1], simulation))
+    return [row for row in rows if row is not None]
+
+
+def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
+    """Table rows (:func:`_terrestrial_row`'s) from one compiled batch, without per-point result objects."""
+    import numpy as np
+
+    from tailright.physics import layout
+    from tailright.physics import terrestrial as tr
+    from tailright.physics.modes import Mode, slip_directions
+
+    results, logs = tr.simulate_many(parameters, simulation)
+    col = {name: i for i, name in enumerate(layout.RESULTS)}
+    ev = {name: i for i, name in enumerate(layout.EVENT_LOG)}
+
+    def column(name: str, scale: float = 1.0) -> list[Any]:
+        values = results[:, col[name]] * scale
+        return [None if not math.isfinite(v) else v for v in values.tolist()]
+
+    righted = (results[:, col["righted"]] != 0).tolist()
+    righting_ms = column("righting_time", 1e3)
+    reasons = [layout.REASONS[int(code)] for code in results[:, col["reason"]].tolist()]
+    contact_end = column("contact_end_time", 1e3)
+    liftoff = column("shell_liftoff_time", 1e3)
+    angle = [None if math.isnan(v) else math.degrees(v) for v in results[:, col["body_angle_at_contact_end"]].tolist()]
+    plain = {
+        key: results[:, col[name]].tolist()
+        for key, name in (
+            ("body_normal_peak", "body_normal_peak"),
+            ("body_tangential_min", "body_tangential_min"),
+            ("body_tangential_max", "body_tangential_max"),
+            ("tail_normal_min", "tail_normal_min"),
+            ("tail_normal_max", "tail_normal_max"),
+            ("tail_tangential_min", "tail_tangential_min"),
+            ("tail_tangential_max", "tail_tangential_max"),
+            ("motor_work_J", "motor_work"),
+            ("friction_work_J", "friction_work"),
+            ("energy_change_J", "energy_change"),
+        )
+    }
+    peak_ms = (results[:, col["body_normal_peak_time"]] * 1e3).tolist()
+    final_ms = (results[:, col["final_time"]] * 1e3).tolist()
+    switches = results[:, col["switches"]].astype(np.int64).tolist()
+    n_events = results[:, col["n_events"]].astype(np.int64).tolist()
+    masks = results[:, col["consistent_mask"]].astype(np.int64).tolist()
+
+    entry_cache: dict[tuple[int, int, int, int], str] = {}
+    slip_cache: dict[tuple[tuple[int, ...], ...], tuple[str, str]] = {}
+
+    def entry(cause: int, state: int, before: int, after: int) -> str:
+        key = (cause, state, before, after)
+        text = entry_cache.get(key)
+        if text is None:
+            names = {"cause": tr.cause_name(cause, state), "before": tr.label(before), "after": tr.label(after)}
+            text = entry_cache[key] = json.dumps(names, separators=(",", ":"))[1:]
+        return text
+
     rows: list[Row] = []
-    for robot, surface, options in points:
-        key = tuple(sorted(options.items()))
-        simulation = cache.get(key)
-        if simulation is None:
-            simulation = cache[key] = _simulation_options(options)
-        rows.append(_terrestrial_row(simulate_righting(robot, surface, simulation)))
+    for k in range(len(parameters)):
+        reason = reasons[k]
+        log = logs[k, : n_events[k]]
+        codes = log[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).tolist()
+        times = (log[:, ev["time"]] * 1e3).tolist()
+        events = "[" + ",".join(f'{{"t_ms":{t!r},' + entry(*c) for t, c in zip(times, codes, strict=True)) + "]"
+        modes = tuple(tr.integrated_modes(log, n_events[k], reason))
+        slips = slip_cache.get(modes)
+        if slips is None:
+            body, tail = slip_directions(Mode(*m) for m in modes)
+            slips = slip_cache[modes] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail))
+        ok = righted[k]
+        detail = tr.detail_text(reason, simulation, masks[k], tr.last_mode_label(log, n_events[k]))
+        motor, friction, change = plain["motor_work_J"][k], plain["friction_work_J"][k], plain["energy_change_J"][k]
+        row: Row = {
+            "righted": ok,
+            "righting_time_ms": righting_ms[k] if ok else None,
+            "reason": None if ok else (reason or "unknown"),
+            "detail": detail or None,
+            "flight_model": simulation.flight,
+            "contact_end_ms": contact_end[k],
+            "shell_liftoff_ms": liftoff[k],
+            "body_angle_at_contact_end_deg": angle[k],
+            "body_normal_peak": plain["body_normal_peak"][k],
+            "body_normal_peak_ms": peak_ms[k],
+        }
+        for key in ("body_tangential_min", "body_tangential_max", "tail_normal_min", "tail_normal_max",
+                    "tail_tangential_min", "tail_tangential_max"):  # fmt: skip
+            row[key] = plain[key][k]
+        row.update(
+            motor_work_J=motor,
+            friction_work_J=friction,
+            energy_change_J=change,
+            energy_residual_J=motor - friction - change,
+            body_slip_directions=slips[0],
+            tail_slip_directions=slips[1],
+            switches=switches[k],
+            final_time_ms=final_ms[k],
+            events=events,
+        )
+        rows.append(row)
     return rows
 
 

@@ -1,0 +1,207 @@
+"""The compiled kernels against a Lagrangian derived independently with sympy.
+
+T and V of body + tail are written in the generalised coordinates (x, y, theta_b, theta_t) from
+the positions of the two C.o.M.s alone; the mass matrix, the gravity/centripetal/motor terms and
+each contact point's Jacobian and Jacobian rate follow by symbolic differentiation. Random
+states and parameters (slope and tail-pivot offset included) are compared with the kernels.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from tailright.physics import kernels
+from tailright.physics.layout import PARAMETERS
+
+x, y, tb, tt, xd, yd, wb, wt = sp.symbols("x y theta_b theta_t xd yd wb wt", real=True)
+mb, jb, mt, jt, lt, lg, rw, rh, hc, g, alpha, px, py, tau = sp.symbols(
+    "m_b J_b m_t J_t l_t l_G r_w r_h h_c g alpha p_x p_y tau", real=True
+)
+Q = sp.Matrix([x, y, tb, tt])
+QD = sp.Matrix([xd, yd, wb, wt])
+
+
+def _rot(angle: sp.Expr, vx: sp.Expr, vy: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([sp.cos(angle) * vx - sp.sin(angle) * vy, sp.sin(angle) * vx + sp.cos(angle) * vy])
+
+
+def _velocity(p: sp.Matrix) -> sp.Matrix:
+    return p.jacobian(Q) * QD
+
+
+BODY_COM = sp.Matrix([x, y])
+PIVOT = BODY_COM + _rot(tb, px, py)
+TAIL_COM = PIVOT + lg * sp.Matrix([sp.cos(tt), sp.sin(tt)])
+TAIL_TIP = PIVOT + lt * sp.Matrix([sp.cos(tt), sp.sin(tt)])
+GRAVITY = g * sp.Matrix([sp.sin(alpha), -sp.cos(alpha)])
+
+T = (
+    sp.Rational(1, 2) * mb * (_velocity(BODY_COM).T * _velocity(BODY_COM))[0]
+    + sp.Rational(1, 2) * mt * (_velocity(TAIL_COM).T * _velocity(TAIL_COM))[0]
+    + sp.Rational(1, 2) * jb * wb**2
+    + sp.Rational(1, 2) * jt * wt**2
+)
+V = -(GRAVITY.T * (mb * BODY_COM + mt * TAIL_COM))[0]
+MASS = sp.hessian(T, QD)
+# Lagrange: M q_ddot = dT/dq - (dM/dt) q_dot - dV/dq + (0, 0, -tau, tau)
+M_DOT_QD = sp.Matrix([sum(sp.diff(MASS[i, j], Q[k]) * QD[k] * QD[j] for j in range(4) for k in range(4)) for i in range(4)])
+FORCES = (
+    sp.Matrix([sp.diff(T, q) for q in Q]) - M_DOT_QD - sp.Matrix([sp.diff(V, q) for q in Q])
+    + sp.Matrix([0, 0, -tau, tau])
+)
+ARGS = (x, y, tb, tt, xd, yd, wb, wt, mb, jb, mt, jt, lt, lg, rw, rh, hc, g, alpha, px, py, tau)
+
+
+def _point_rows(p: sp.Matrix) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    jac = p.jacobian(Q)
+    bias = (jac * QD).jacobian(Q) * QD
+    return p, jac, bias
+
+
+lam_mass = sp.lambdify(ARGS, MASS, "numpy")
+lam_forces = sp.lambdify(ARGS, FORCES, "numpy")
+lam_energy = sp.lambdify(ARGS, T + V, "numpy")
+lam_tip = sp.lambdify(ARGS, _point_rows(TAIL_TIP), "numpy")
+a_leg, b_leg = sp.symbols("a b", real=True)
+lam_leg = sp.lambdify((*ARGS, a_leg, b_leg), _point_rows(BODY_COM + _rot(tb, a_leg, b_leg)), "numpy")
+SUPPORT = hc * sp.cos(tb) + sp.sqrt(rw**2 * sp.sin(tb) ** 2 + rh**2 * sp.cos(tb) ** 2)
+lam_support = sp.lambdify(ARGS, (SUPPORT, sp.diff(SUPPORT, tb), sp.diff(SUPPORT, tb, 2)), "numpy")
+
+
+def _random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, tuple[float, ...], float]:
+    values = {
+        "body_mass": rng.uniform(0.04, 0.15),
+        "body_inertia": rng.uniform(3e-5, 1.5e-4),
+        "tail_mass": rng.uniform(2e-4, 3e-3),
+        "tail_inertia": rng.uniform(1e-6, 2e-5),
+        "tail_length": rng.uniform(0.05, 0.15),
+        "tail_com_distance": rng.uniform(0.0, 0.08),
+        "major_radius": rng.uniform(0.03, 0.08),
+        "minor_radius": rng.uniform(0.01, 0.03),
+        "shell_offset": rng.uniform(-0.005, 0.01),
+        "stall_torque": rng.uniform(0.005, 0.06),
+        "no_load_speed": rng.uniform(30, 150),
+        "mu_body": rng.uniform(0.05, 1.2),
+        "mu_tail": rng.uniform(0.05, 1.2),
+        "gravity": 9.81,
+        "slope": rng.uniform(-0.4, 0.4),
+        "pivot_x": rng.uniform(-0.02, 0.02),
+        "pivot_y": rng.uniform(-0.01, 0.01),
+    }
+    prm = np.array([values[name] for name in PARAMETERS])
+    z = np.zeros(kernels.N_STATE)
+    z[:4] = rng.uniform(-0.05, 0.05), rng.uniform(0.0, 0.05), rng.uniform(-3, 3), rng.uniform(-3, 3)
+    z[4:8] = rng.uniform(-5, 5, 4)
+    torque = rng.uniform(-0.05, 0.05)
+    symbolic = (
+        *z[:8],
+        *(values[k] for k in ("body_mass", "body_inertia", "tail_mass", "tail_inertia", "tail_length")),
+        *(values[k] for k in ("tail_com_distance", "major_radius", "minor_radius", "shell_offset", "gravity")),
+        values["slope"],
+        values["pivot_x"],
+        values["pivot_y"],
+        torque,
+    )
+    return prm, z, symbolic, torque
+
+
+CASES = [_random_case(np.random.default_rng(seed)) for seed in range(40)]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"seed{k}" for k in range(len(CASES))])
+def test_mass_matrix_and_forces_match_the_lagrangian(case) -> None:
+    prm, z, symbolic, torque = case
+    a = np.zeros((4, 4))
+    b = np.zeros(4)
+    kernels.mass_matrix(prm, z, a)
+    kernels.generalized_forces(prm, z, torque, b)
+    np.testing.assert_allclose(a, np.array(lam_mass(*symbolic), dtype=float), rtol=1e-12, atol=1e-16)
+    np.testing.assert_allclose(b, np.array(lam_forces(*symbolic), dtype=float).ravel(), rtol=1e-10, atol=1e-13)
+    energy = float(lam_energy(*symbolic))
+    assert kernels.mechanical_energy(prm, z) == pytest.approx(energy, rel=1e-12, abs=1e-15)
+
+
+def _kinematics_row(pos: np.ndarray, jac: np.ndarray, bias: np.ndarray) -> np.ndarray:
+    return np.array([pos[0], pos[1], *jac[0], *jac[1], bias[0], bias[1]], dtype=float)
+
+
+@pytest.mark.parametrize("case", CASES[:20], ids=[f"seed{k}" for k in range(20)])
+def test_contact_points_match_symbolic_jacobians(case) -> None:
+    prm, z, symbolic, _ = case
+    row = np.zeros(kernels.N_KINEMATICS)
+    kernels.tail_point(prm, z, prm[kernels.P_TAIL_LENGTH], row)
+    pos, jac, bias = (np.array(m, dtype=float) for m in lam_tip(*symbolic))
+    np.testing.assert_allclose(row, _kinematics_row(pos.ravel(), jac, bias.ravel()), rtol=1e-12, atol=1e-14)
+    leg = (-0.0375, 0.0225)  # a leg tip of Table I's robot
+    kernels.body_point(prm, z, *leg, row)
+    pos, jac, bias = (np.array(m, dtype=float) for m in lam_leg(*symbolic, *leg))
+    np.testing.assert_allclose(row, _kinematics_row(pos.ravel(), jac, bias.ravel()), rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("case", CASES[:20], ids=[f"seed{k}" for k in range(20)])
+def test_shell_support_matches_the_ellipse_and_its_edge(case) -> None:
+    prm, z, symbolic, _ = case
+    body_angle = float(np.clip(z[2], -1.5, 1.5))
+    z = z.copy()
+    z[2] = body_angle
+    symbolic = (*symbolic[:2], body_angle, *symbolic[3:])
+    # the support height is the depth of the shell's lowest point below the C.o.M. (brute force)
+    phi = np.linspace(np.pi, 2 * np.pi, 200001)
+    rw_, rh_, hc_ = prm[kernels.P_MAJOR_RADIUS], prm[kernels.P_MINOR_RADIUS], prm[kernels.P_SHELL_OFFSET]
+    ex, ey = rw_ * np.cos(phi), -hc_ + rh_ * np.sin(phi)  # lower half-ellipse, body frame
+    depth = -(np.sin(body_angle) * ex + np.cos(body_angle) * ey).min()
+    h, dh, d2h = kernels.support(prm, body_angle, False)
+    assert h == pytest.approx(depth, abs=1e-9)
+    np.testing.assert_allclose((h, dh, d2h), np.array(lam_support(*symbolic), dtype=float), rtol=1e-10, atol=1e-13)
+    row = np.zeros(kernels.N_KINEMATICS)
+    kernels.shell_point(prm, z, False, row)
+    expected = [z[0] - dh, z[1] - h, 1.0, 0.0, h, 0.0, 0.0, 1.0, -dh, 0.0, dh * z[6] ** 2, -d2h * z[6] ** 2]
+    np.testing.assert_allclose(row, expected, rtol=1e-12, atol=1e-15)
+    # past 90 deg the shell pivots on its edge: exactly the body point (-r_w, -h_c)
+    edge_row = np.zeros(kernels.N_KINEMATICS)
+    point_row = np.zeros(kernels.N_KINEMATICS)
+    kernels.shell_point(prm, z, True, edge_row)
+    kernels.body_point(prm, z, -rw_, -hc_, point_row)
+    np.testing.assert_allclose(edge_row, point_row, rtol=1e-12, atol=1e-15)
+
+
+def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
+    """For every mode at random states: M q_ddot = Q + sum J^T F, and J q_ddot + J_dot q_dot = 0 where active."""
+    rng = np.random.default_rng(3)
+    opt_states = (kernels.STICK, kernels.SLIDE_POS, kernels.SLIDE_NEG, kernels.OFF)
+    for _ in range(30):
+        prm, z, symbolic, _ = _random_case(rng)
+        table = np.zeros((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
+        kernels.contact_table(prm, table)
+        kin = np.zeros((kernels.N_CONTACTS, kernels.N_KINEMATICS))
+        kernels.contact_kinematics(prm, table, z, False, kin)
+        for body_state in opt_states:
+            for tail_state in opt_states:
+                modes = np.array([body_state, tail_state], dtype=np.int64)
+                sol = np.zeros(kernels.N_SOLUTION)
+                ok = kernels.solve_mode(
+                    prm, table, modes, z, kin, sol, np.zeros((8, 8)), np.zeros(8)
+                )
+                if not ok:
+                    continue
+                torque = sol[kernels.S_TORQUE]
+                mass = np.array(lam_mass(*symbolic[:-1], torque), dtype=float)
+                forces = np.array(lam_forces(*symbolic[:-1], torque), dtype=float).ravel()
+                contact = np.zeros(4)
+                for c in range(kernels.N_CONTACTS):
+                    ft, fn = sol[4 + 2 * c], sol[5 + 2 * c]
+                    jt_row = kin[c, kernels.KIN_JAC_T0 : kernels.KIN_JAC_T3 + 1]
+                    jn_row = kin[c, kernels.KIN_JAC_N0 : kernels.KIN_JAC_N3 + 1]
+                    contact += ft * jt_row + fn * jn_row
+                    if modes[c] != kernels.OFF:
+                        gap_acc = jn_row @ sol[:4] + kin[c, kernels.KIN_BIAS_N]
+                        assert abs(gap_acc) < 1e-8 * (1 + np.abs(sol[:4]).max())
+                    if modes[c] == kernels.STICK:
+                        slip_acc = jt_row @ sol[:4] + kin[c, kernels.KIN_BIAS_T]
+                        assert abs(slip_acc) < 1e-8 * (1 + np.abs(sol[:4]).max())
+                    elif modes[c] != kernels.OFF:
+                        sigma = 1.0 if modes[c] > 0 else -1.0
+                        assert ft == pytest.approx(-table[c, kernels.C_MU] * sigma * fn, rel=1e-12, abs=1e-15)
+                np.testing.assert_allclose(mass @ sol[:4], forces + contact, rtol=1e-8, atol=1e-10)

@@ -1,0 +1,47 @@
+"""The one declaration of the flat layouts, and the constants generated from it into the kernels."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from tailright.physics import kernels, layout
+
+
+@pytest.mark.parametrize("module", list(layout.DEPENDENCIES))
+def test_generated_blocks_are_current(module: str) -> None:
+    """numba freezes globals and caches per file: the kernels' constants and the callers' dependency
+    digests must be regenerated (``python -m tailright.physics.layout``) after a change."""
+    assert layout.current_block(module) == layout.expected_block(module), (
+        f"{module}: stale generated block; run `python -m tailright.physics.layout`"
+    )
+
+
+def test_kernel_constants_follow_the_declarations() -> None:
+    for i, name in enumerate(layout.PARAMETERS):
+        assert getattr(kernels, "P_" + name.upper()) == i
+    for i, name in enumerate(layout.OPTIONS):
+        assert getattr(kernels, "O_" + name.upper()) == i
+    for i, name in enumerate(layout.RESULTS):
+        assert getattr(kernels, "R_" + name.upper()) == i
+    for i, reason in enumerate(layout.REASONS):
+        assert getattr(kernels, "REASON_" + (reason or "none").upper()) == i
+    assert kernels.N_STATE == 9 + len(layout.CONTACTS)
+    assert kernels.N_EVENTS == layout.EVENT_SLOTS_PER_CONTACT * len(layout.CONTACTS) + len(layout.GLOBAL_EVENTS)
+    assert [f.name for f in dataclasses.fields(layout.Parameters)] == list(layout.PARAMETERS)
+
+
+def test_mode_codes_round_trip() -> None:
+    states = [code for _, code in layout.CONTACT_STATES]
+    for body in states:
+        for tail in states:
+            assert layout.mode_states(layout.mode_code((body, tail))) == (body, tail)
+
+
+def test_event_slot_names() -> None:
+    assert layout.event_slot_name(0, kernels.OFF) == "body_touchdown"
+    assert layout.event_slot_name(0, kernels.STICK) == "body_normal"
+    assert layout.event_slot_name(4, kernels.STICK) == "tail_cone_pos"
+    assert layout.event_slot_name(4, kernels.SLIDE_NEG) == "tail_slip_stop"
+    assert layout.event_slot_name(kernels.EV_RIGHTED, -1) == "righted"
