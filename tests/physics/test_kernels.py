@@ -46,7 +46,9 @@ T = (
 V = -(GRAVITY.T * (mb * BODY_COM + mt * TAIL_COM))[0]
 MASS = sp.hessian(T, QD)
 # Lagrange: M q_ddot = dT/dq - (dM/dt) q_dot - dV/dq + (0, 0, -tau, tau)
-M_DOT_QD = sp.Matrix([sum(sp.diff(MASS[i, j], Q[k]) * QD[k] * QD[j] for j in range(4) for k in range(4)) for i in range(4)])
+M_DOT_QD = sp.Matrix(
+    [sum(sp.diff(MASS[i, j], Q[k]) * QD[k] * QD[j] for j in range(4) for k in range(4)) for i in range(4)]
+)
 FORCES = (
     sp.Matrix([sp.diff(T, q) for q in Q]) - M_DOT_QD - sp.Matrix([sp.diff(V, q) for q in Q])
     + sp.Matrix([0, 0, -tau, tau])
