@@ -317,14 +317,19 @@ def body_point(prm: np.ndarray, z: np.ndarray, a: float, b: float, row: np.ndarr
 
 
 @njit(cache=True)
-def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray) -> None:
-    """A point on the tail ``distance`` from the pivot: pivot + distance (cos theta_t, sin theta_t)."""
-    cb = math.cos(z[2])
-    sb = math.sin(z[2])
-    rpx = cb * prm[P_PIVOT_X] - sb * prm[P_PIVOT_Y]
-    rpy = sb * prm[P_PIVOT_X] + cb * prm[P_PIVOT_Y]
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
+def pivot_offset(prm: np.ndarray, body_angle: float) -> tuple[float, float]:
+    """The tail pivot relative to the body C.o.M. in the ground frame, R(theta_b) (pivot_x, pivot_y)."""
+    if prm[P_PIVOT_X] == 0.0 and prm[P_PIVOT_Y] == 0.0:
+        return 0.0, 0.0  # the paper's pivot: no trigonometry in the hot path
+    cb = math.cos(body_angle)
+    sb = math.sin(body_angle)
+    return cb * prm[P_PIVOT_X] - sb * prm[P_PIVOT_Y], sb * prm[P_PIVOT_X] + cb * prm[P_PIVOT_Y]
+
+
+@njit(cache=True)
+def _tail_point(
+    z: np.ndarray, distance: float, ct: float, st: float, rpx: float, rpy: float, row: np.ndarray
+) -> None:
     wb2 = z[6] * z[6]
     wt = z[7]
     _point_row(
@@ -341,6 +346,13 @@ def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray)
 
 
 @njit(cache=True)
+def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray) -> None:
+    """A point on the tail ``distance`` from the pivot: pivot + distance (cos theta_t, sin theta_t)."""
+    rpx, rpy = pivot_offset(prm, z[2])
+    _tail_point(z, distance, math.cos(z[3]), math.sin(z[3]), rpx, rpy, row)
+
+
+@njit(cache=True)
 def shell_point(prm: np.ndarray, z: np.ndarray, edge: bool, row: np.ndarray) -> None:
     """The shell's ground contact, from its support function (eqs. 1-5).
 
@@ -354,16 +366,32 @@ def shell_point(prm: np.ndarray, z: np.ndarray, edge: bool, row: np.ndarray) -> 
 
 
 @njit(cache=True)
-def contact_kinematics(prm: np.ndarray, table: np.ndarray, z: np.ndarray, edge: bool, kin: np.ndarray) -> None:
-    """Position, Jacobian and Jacobian rate of every contact point (rows of ``kin``, layout.KINEMATICS)."""
+def _contact_kinematics(
+    prm: np.ndarray,
+    table: np.ndarray,
+    z: np.ndarray,
+    edge: bool,
+    ct: float,
+    st: float,
+    rpx: float,
+    rpy: float,
+    kin: np.ndarray,
+) -> None:
     for c in range(N_CONTACTS):
         kind = table[c, C_KIND]
         if kind == KIND_SHELL:
             shell_point(prm, z, edge, kin[c])
         elif kind == KIND_TAIL_POINT:
-            tail_point(prm, z, table[c, C_A], kin[c])
+            _tail_point(z, table[c, C_A], ct, st, rpx, rpy, kin[c])
         else:
             body_point(prm, z, table[c, C_A], table[c, C_B], kin[c])
+
+
+@njit(cache=True)
+def contact_kinematics(prm: np.ndarray, table: np.ndarray, z: np.ndarray, edge: bool, kin: np.ndarray) -> None:
+    """Position, Jacobian and Jacobian rate of every contact point (rows of ``kin``, layout.KINEMATICS)."""
+    rpx, rpy = pivot_offset(prm, z[2])
+    _contact_kinematics(prm, table, z, edge, math.cos(z[3]), math.sin(z[3]), rpx, rpy, kin)
 
 
 @njit(cache=True)
@@ -414,21 +442,10 @@ def slip_acceleration(kin: np.ndarray, c: int, sol: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def mass_matrix(prm: np.ndarray, z: np.ndarray, a: np.ndarray) -> None:
-    """M(q) into ``a[:4, :4]``: m_b and J_b at the body C.o.M., m_t and J_t at the tail C.o.M.
-
-    ``M = m_b J_Gb^T J_Gb + m_t J_Gt^T J_Gt + diag(0, 0, J_b, J_t)`` with the tail C.o.M. at
-    pivot + l_G,t (cos theta_t, sin theta_t); eliminating the pivot force gives eqs. (10)-(12), (18).
-    """
+def _mass_matrix(prm: np.ndarray, ct: float, st: float, rpx: float, rpy: float, a: np.ndarray) -> None:
     mt = prm[P_TAIL_MASS]
     lg = prm[P_TAIL_COM_DISTANCE]
     m = prm[P_BODY_MASS] + mt
-    cb = math.cos(z[2])
-    sb = math.sin(z[2])
-    rpx = cb * prm[P_PIVOT_X] - sb * prm[P_PIVOT_Y]
-    rpy = sb * prm[P_PIVOT_X] + cb * prm[P_PIVOT_Y]
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
     a[0, 0] = m
     a[0, 1] = 0.0
     a[0, 2] = -mt * rpy
@@ -445,29 +462,49 @@ def mass_matrix(prm: np.ndarray, z: np.ndarray, a: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def generalized_forces(prm: np.ndarray, z: np.ndarray, torque: float, b: np.ndarray) -> None:
-    """Q(q, q_dot) into ``b[:4]``: gravity, the centripetal terms -m_t J_Gt^T J_dot_Gt q_dot, the motor.
+def mass_matrix(prm: np.ndarray, z: np.ndarray, a: np.ndarray) -> None:
+    """M(q) into ``a[:4, :4]``: m_b and J_b at the body C.o.M., m_t and J_t at the tail C.o.M.
 
-    The motor torque ``tau`` acts on the tail and ``-tau`` on the body (eq. 19).
+    ``M = m_b J_Gb^T J_Gb + m_t J_Gt^T J_Gt + diag(0, 0, J_b, J_t)`` with the tail C.o.M. at
+    pivot + l_G,t (cos theta_t, sin theta_t); eliminating the pivot force gives eqs. (10)-(12), (18).
     """
+    rpx, rpy = pivot_offset(prm, z[2])
+    _mass_matrix(prm, math.cos(z[3]), math.sin(z[3]), rpx, rpy, a)
+
+
+@njit(cache=True)
+def gravity_components(prm: np.ndarray) -> tuple[float, float]:
+    """(cos alpha, sin alpha) of the slope: gravity in the ground frame is g (sin alpha, -cos alpha)."""
+    if prm[P_SLOPE] == 0.0:
+        return 1.0, 0.0
+    return math.cos(prm[P_SLOPE]), math.sin(prm[P_SLOPE])
+
+
+@njit(cache=True)
+def _generalized_forces(
+    prm: np.ndarray, z: np.ndarray, torque: float, ct: float, st: float, rpx: float, rpy: float, b: np.ndarray
+) -> None:
     mt = prm[P_TAIL_MASS]
     lg = prm[P_TAIL_COM_DISTANCE]
     g = prm[P_GRAVITY]
     m = prm[P_BODY_MASS] + mt
-    ga = math.cos(prm[P_SLOPE])
-    gs = math.sin(prm[P_SLOPE])
-    cb = math.cos(z[2])
-    sb = math.sin(z[2])
-    rpx = cb * prm[P_PIVOT_X] - sb * prm[P_PIVOT_Y]
-    rpy = sb * prm[P_PIVOT_X] + cb * prm[P_PIVOT_Y]
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
+    ga, gs = gravity_components(prm)
     wb2 = z[6] * z[6]
     wt = z[7]
     b[0] = mt * lg * ct * wt * wt + mt * rpx * wb2 + m * g * gs
     b[1] = -m * g * ga + mt * lg * st * wt * wt + mt * rpy * wb2
     b[2] = -torque + mt * lg * wt * wt * (rpx * st - rpy * ct) - mt * g * (rpy * gs + rpx * ga)
     b[3] = torque - mt * g * lg * (ct * ga + st * gs) + mt * lg * wb2 * (rpy * ct - rpx * st)
+
+
+@njit(cache=True)
+def generalized_forces(prm: np.ndarray, z: np.ndarray, torque: float, b: np.ndarray) -> None:
+    """Q(q, q_dot) into ``b[:4]``: gravity, the centripetal terms -m_t J_Gt^T J_dot_Gt q_dot, the motor.
+
+    The motor torque ``tau`` acts on the tail and ``-tau`` on the body (eq. 19).
+    """
+    rpx, rpy = pivot_offset(prm, z[2])
+    _generalized_forces(prm, z, torque, math.cos(z[3]), math.sin(z[3]), rpx, rpy, b)
 
 
 @njit(cache=True)
@@ -570,8 +607,11 @@ def solve_mode(
             a[i, j] = 0.0
         b[i] = 0.0
     torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
-    mass_matrix(prm, z, a)
-    generalized_forces(prm, z, torque, b)
+    rpx, rpy = pivot_offset(prm, z[2])
+    ct = math.cos(z[3])
+    st = math.sin(z[3])
+    _mass_matrix(prm, ct, st, rpx, rpy, a)
+    _generalized_forces(prm, z, torque, ct, st, rpx, rpy, b)
     n = N_Q
     for c in range(N_CONTACTS):
         state = modes[c]
