@@ -207,7 +207,7 @@ COND_SEPARATION, COND_TOUCHDOWN = 6, 7
 # ---------------------------------------------------------------------------- shell geometry and motor
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def support(prm: np.ndarray, body_angle: float, edge: bool) -> tuple[float, float, float]:
     """Support height h of the body C.o.M. over the ground with the shell touching it, h' and h'' (eqs. 1-4).
 
@@ -234,7 +234,7 @@ def support(prm: np.ndarray, body_angle: float, edge: bool) -> tuple[float, floa
     return hc * c + root, -hc * s + d1, -hc * c + d2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def motor_torque(relative_speed: float, stall_torque: float, no_load_speed: float) -> float:
     """Torque on the tail (N m) at relative speed ``theta_t_dot - theta_b_dot``, eq. (19).
 
@@ -286,7 +286,7 @@ def contact_table(prm: np.ndarray, table: np.ndarray) -> None:
     table[CONTACT_TAIL, C_B] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _point_row(
     row: np.ndarray, px: float, py: float, j2t: float, j3t: float, j2n: float, j3n: float, bt: float, bn: float
 ) -> None:
@@ -305,7 +305,7 @@ def _point_row(
     row[KIN_BIAS_N] = bn
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def body_point(prm: np.ndarray, z: np.ndarray, a: float, b: float, row: np.ndarray) -> None:
     """A point fixed in the body at body-frame offset (a, b): r = R(theta_b) (a, b) from the C.o.M."""
     c = math.cos(z[2])
@@ -316,7 +316,7 @@ def body_point(prm: np.ndarray, z: np.ndarray, a: float, b: float, row: np.ndarr
     _point_row(row, z[0] + rx, z[1] + ry, -ry, 0.0, rx, 0.0, -rx * wb2, -ry * wb2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pivot_offset(prm: np.ndarray, body_angle: float) -> tuple[float, float]:
     """The tail pivot relative to the body C.o.M. in the ground frame, R(theta_b) (pivot_x, pivot_y)."""
     if prm[P_PIVOT_X] == 0.0 and prm[P_PIVOT_Y] == 0.0:
@@ -326,7 +326,7 @@ def pivot_offset(prm: np.ndarray, body_angle: float) -> tuple[float, float]:
     return cb * prm[P_PIVOT_X] - sb * prm[P_PIVOT_Y], sb * prm[P_PIVOT_X] + cb * prm[P_PIVOT_Y]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _tail_point(
     z: np.ndarray, distance: float, ct: float, st: float, rpx: float, rpy: float, row: np.ndarray
 ) -> None:
@@ -352,7 +352,7 @@ def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray)
     _tail_point(z, distance, math.cos(z[3]), math.sin(z[3]), rpx, rpy, row)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def shell_point(prm: np.ndarray, z: np.ndarray, edge: bool, row: np.ndarray) -> None:
     """The shell's ground contact, from its support function (eqs. 1-5).
 
@@ -365,7 +365,7 @@ def shell_point(prm: np.ndarray, z: np.ndarray, edge: bool, row: np.ndarray) -> 
     _point_row(row, z[0] - dh, z[1] - h, h, 0.0, -dh, 0.0, dh * wb * wb, -d2h * wb * wb)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _contact_kinematics(
     prm: np.ndarray,
     table: np.ndarray,
@@ -394,7 +394,7 @@ def contact_kinematics(prm: np.ndarray, table: np.ndarray, z: np.ndarray, edge: 
     _contact_kinematics(prm, table, z, edge, math.cos(z[3]), math.sin(z[3]), rpx, rpy, kin)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dot_t(kin: np.ndarray, c: int, v: np.ndarray, offset: int) -> float:
     return (
         kin[c, KIN_JAC_T0] * v[offset]
@@ -404,7 +404,7 @@ def _dot_t(kin: np.ndarray, c: int, v: np.ndarray, offset: int) -> float:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dot_n(kin: np.ndarray, c: int, v: np.ndarray, offset: int) -> float:
     return (
         kin[c, KIN_JAC_N0] * v[offset]
@@ -441,7 +441,7 @@ def slip_acceleration(kin: np.ndarray, c: int, sol: np.ndarray) -> float:
 # ---------------------------------------------------------------------------- balance laws
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mass_matrix(prm: np.ndarray, ct: float, st: float, rpx: float, rpy: float, a: np.ndarray) -> None:
     mt = prm[P_TAIL_MASS]
     lg = prm[P_TAIL_COM_DISTANCE]
@@ -472,7 +472,7 @@ def mass_matrix(prm: np.ndarray, z: np.ndarray, a: np.ndarray) -> None:
     _mass_matrix(prm, math.cos(z[3]), math.sin(z[3]), rpx, rpy, a)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_components(prm: np.ndarray) -> tuple[float, float]:
     """(cos alpha, sin alpha) of the slope: gravity in the ground frame is g (sin alpha, -cos alpha)."""
     if prm[P_SLOPE] == 0.0:
@@ -480,7 +480,7 @@ def gravity_components(prm: np.ndarray) -> tuple[float, float]:
     return math.cos(prm[P_SLOPE]), math.sin(prm[P_SLOPE])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _generalized_forces(
     prm: np.ndarray, z: np.ndarray, torque: float, ct: float, st: float, rpx: float, rpy: float, b: np.ndarray
 ) -> None:
@@ -573,7 +573,7 @@ def _gauss_solve(a: np.ndarray, b: np.ndarray, n: int) -> bool:
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _add_row(a: np.ndarray, b: np.ndarray, n: int, kin: np.ndarray, c: int, normal: bool, friction: float) -> None:
     """Constraint ``n``: row J (normal or tangential) with rhs -J_dot q_dot; force direction
     J^T (normal: J_n^T + friction J_t^T, the sliding contact's Coulomb force, eq. 20)."""
@@ -586,8 +586,8 @@ def _add_row(a: np.ndarray, b: np.ndarray, n: int, kin: np.ndarray, c: int, norm
     b[n] = -kin[c, KIN_BIAS_N] if normal else -kin[c, KIN_BIAS_T]
 
 
-@njit(cache=True)
-def solve_mode(
+@njit(cache=True, inline="always")
+def _solve_mode(
     prm: np.ndarray,
     table: np.ndarray,
     modes: np.ndarray,
@@ -596,6 +596,10 @@ def solve_mode(
     sol: np.ndarray,
     a: np.ndarray,
     b: np.ndarray,
+    ct: float,
+    st: float,
+    rpx: float,
+    rpy: float,
 ) -> bool:
     """Accelerations and contact forces of a mode at ``z`` (``kin`` from :func:`contact_kinematics`).
 
@@ -607,9 +611,6 @@ def solve_mode(
             a[i, j] = 0.0
         b[i] = 0.0
     torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
-    rpx, rpy = pivot_offset(prm, z[2])
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
     _mass_matrix(prm, ct, st, rpx, rpy, a)
     _generalized_forces(prm, z, torque, ct, st, rpx, rpy, b)
     n = N_Q
@@ -649,6 +650,26 @@ def solve_mode(
 
 
 @njit(cache=True)
+def solve_mode(
+    prm: np.ndarray,
+    table: np.ndarray,
+    modes: np.ndarray,
+    z: np.ndarray,
+    kin: np.ndarray,
+    sol: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+) -> bool:
+    """Accelerations and contact forces of a mode at ``z`` (``kin`` from :func:`contact_kinematics`).
+
+    ``sol`` = (q_ddot, then (F.E1, F.E2) per contact, then the motor torque); ``a`` (N_UNKNOWNS^2)
+    and ``b`` (N_UNKNOWNS) are work space. False when the mode's linear system is singular.
+    """
+    rpx, rpy = pivot_offset(prm, z[2])
+    return _solve_mode(prm, table, modes, z, kin, sol, a, b, math.cos(z[3]), math.sin(z[3]), rpx, rpy)
+
+
+@njit(cache=True)
 def state_derivative(z: np.ndarray, kin: np.ndarray, sol: np.ndarray, dz: np.ndarray) -> None:
     """dz/dt: velocities, accelerations, motor power, and the friction power dissipated at each contact."""
     for i in range(4):
@@ -673,8 +694,11 @@ def evaluate(
     dz: np.ndarray,
 ) -> bool:
     """The right-hand side of a mode: kinematics, mode solution and dz/dt at ``z``."""
-    contact_kinematics(prm, table, z, edge, kin)
-    ok = solve_mode(prm, table, modes, z, kin, sol, a, b)
+    rpx, rpy = pivot_offset(prm, z[2])
+    ct = math.cos(z[3])
+    st = math.sin(z[3])
+    _contact_kinematics(prm, table, z, edge, ct, st, rpx, rpy, kin)
+    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy)
     state_derivative(z, kin, sol, dz)
     return ok
 
