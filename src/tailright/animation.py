@@ -1,6 +1,6 @@
 """Animate a righting maneuver in the roll plane: ground, shell, body, tail, contact forces, clock, mode.
 
-Conventions of :mod:`tailright.physics.dynamics`: world E1 right, E2 up, ground at y = 0;
+Conventions of :mod:`tailright.physics.kernels`: world E1 right, E2 up, ground at y = 0;
 the body angle runs CCW from inverted (0) to righted (pi); the body frame is
 ``e1 = (-cos th_b, -sin th_b)``, ``e2 = (sin th_b, -cos th_b)``, and a shell point
 ``(r_w cos phi, r_h sin phi)``, phi in [0, pi], sits at ``C.o.M. + x e1 + (y + h_c) e2``.

@@ -8,8 +8,8 @@ Each of the two contacts (the shell and the tail tip) is in one of four states:
 * ``OFF`` -- off the ground.
 
 A :class:`Mode` is the pair. The choice of mode at a switch lives in
-:mod:`tailright.physics.switching`; the equations of each mode in
-:mod:`tailright.physics.dynamics`.
+:func:`tailright.physics.kernels.select_mode`; the equations of each mode in
+:func:`tailright.physics.kernels.solve_mode`.
 """
 
 from __future__ import annotations
