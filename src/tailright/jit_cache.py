@@ -28,11 +28,15 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-FAST_SOLVER_MODULE = Path(__file__).resolve().parent / "physics" / "fast.py"
+FAST_SOLVER_MODULE = Path(__file__).resolve().parent / "physics" / "hybrid.py"
 """Source file of the compiled terrestrial solver."""
 
 FAST_SOLVER_ENTRY_POINTS: tuple[str, ...] = ("simulate_core",)
-"""The compiled functions the CLI calls from Python (their cached code includes their callees)."""
+"""The compiled function ``simulate``/``motor-size``/``compare`` call from Python (its cached code
+includes its callees)."""
+
+SWEEP_ENTRY_POINTS: tuple[str, ...] = ("simulate_batch_with_events",)
+"""The compiled batch a sweep's workers call (compiled separately from :data:`FAST_SOLVER_ENTRY_POINTS`)."""
 
 
 def fast_solver_cache_is_warm(
@@ -171,6 +175,7 @@ class _InertUnpickler(pickle.Unpickler):
 __all__ = [
     "FAST_SOLVER_ENTRY_POINTS",
     "FAST_SOLVER_MODULE",
+    "SWEEP_ENTRY_POINTS",
     "cache_folders",
     "cached_functions",
     "fast_solver_cache_is_warm",

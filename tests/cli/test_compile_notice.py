@@ -107,21 +107,22 @@ def test_the_notice_follows_the_cache_not_the_clock(kernel: Path, monkeypatch: p
 
 
 def test_the_shipped_solver_module_declares_its_entry_point() -> None:
-    from tailright.jit_cache import FAST_SOLVER_ENTRY_POINTS, FAST_SOLVER_MODULE
+    from tailright.jit_cache import FAST_SOLVER_ENTRY_POINTS, FAST_SOLVER_MODULE, SWEEP_ENTRY_POINTS
 
     declared = cached_functions(FAST_SOLVER_MODULE.read_text())
-    assert set(FAST_SOLVER_ENTRY_POINTS) <= set(declared), (FAST_SOLVER_ENTRY_POINTS, sorted(declared))
+    for entry_points in (FAST_SOLVER_ENTRY_POINTS, SWEEP_ENTRY_POINTS):
+        assert set(entry_points) <= set(declared), (entry_points, sorted(declared))
 
 
 def test_warm_up_loads_the_solver_in_a_fresh_process() -> None:
     code = (
         "from tailright.cli.common import warm_fast_solver\n"
-        "from tailright.physics import fast\n"
+        "from tailright.physics import hybrid\n"
         "from tailright.jit_cache import fast_solver_cache_is_warm\n"
         "from tailright.profiles.load import load_robot, load_surface\n"
-        "before = len(fast.simulate_core.signatures)\n"
+        "before = len(hybrid.simulate_core.signatures)\n"
         "warm_fast_solver(load_robot('velociroach'), load_surface('wood'))\n"
-        "print(before, len(fast.simulate_core.signatures), fast_solver_cache_is_warm())\n"
+        "print(before, len(hybrid.simulate_core.signatures), fast_solver_cache_is_warm())\n"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr

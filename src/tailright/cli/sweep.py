@@ -112,6 +112,7 @@ def sweep(
 
     from tailright.cli.common import compile_notice, from_option, print_json, report_error
     from tailright.errors import TailrightInputError
+    from tailright.jit_cache import SWEEP_ENTRY_POINTS
     from tailright.sweep.run import SweepClusterLost, SweepInterrupted, check_size, parts_dir, run_sweep
     from tailright.sweep.spec import load_spec
 
@@ -143,9 +144,9 @@ def sweep(
     )
     started = stopped_early = False
     first: int | None = None
-    # a first chunk of the compiled solver slower than a few seconds means numba is compiling it
+    # local workers run the compiled batch: say so when numba's disk cache for it is cold or stale
     compiled = loaded.model.name == "terrestrial" and loaded.options.get("solver") == "fast" and backend == "loky"
-    notice = compile_notice() if compiled else contextlib.nullcontext(lambda: None)
+    notice = compile_notice(functions=SWEEP_ENTRY_POINTS) if compiled else contextlib.nullcontext(lambda: None)
 
     def on_progress(done: int, total: int) -> None:
         nonlocal started, first
