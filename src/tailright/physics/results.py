@@ -102,12 +102,27 @@ class RightingResult:
     switches: int
     final_time: float
     detail: str = ""
+    outcome: str | None = None
+    """``--flight physical`` only: ``righted``, ``not_righted`` or ``timeout`` (issue 11's outcome rule);
+    ``None`` under the paper's and the ballistic flight rules, which end at 180 deg or earlier."""
+    decided_time: float | None = None
+    """When the outcome was decided (s): energy below both barriers, or at rest."""
+    settle_time: float | None = None
+    """When a righted robot came to rest on its legs/tail (s); ``None`` if not at rest when the run ended."""
+    lock_time: float | None = None
+    """When the tail finished its swing and locked to the body (s)."""
+    impacts: int = 0
+    """Number of impacts (contacts closing with an approaching velocity); the lock is not counted."""
+    impact_loss: float = 0.0
+    """Kinetic energy lost in impacts (J)."""
+    lock_loss: float = 0.0
+    """Kinetic energy lost when the tail locked to the body (J)."""
     trajectory: Trajectory | None = field(default=None, repr=False, compare=False)
 
     @property
     def energy_residual(self) -> float:
-        """motor work - friction work - change in mechanical energy (J); ~0 for a correct solution."""
-        return self.motor_work - self.friction_work - self.energy_change
+        """motor work - friction work - impact and lock losses - change in mechanical energy (J); ~0."""
+        return self.motor_work - self.friction_work - self.impact_loss - self.lock_loss - self.energy_change
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``tailright simulate --json``."""

@@ -46,6 +46,22 @@ class Body:
     inertia: float
     width: float
     height: float
+    leg_span: float | None = None
+    """Distance between the two leg tips (m); the tips are the body points (-leg_span/2, leg_height)
+    and (+leg_span/2, leg_height). ``None``: the overall width ``width`` (Table I: 7.5 cm)."""
+    leg_height: float | None = None
+    """Height of the leg tips above the body C.o.M. on the side away from the shell (m).
+    ``None``: half the overall height ``height`` (Table I: 4.5 cm / 2 = 2.25 cm)."""
+
+    @property
+    def leg_tip_span(self) -> float:
+        """The leg span in use (``leg_span``, else ``width``)."""
+        return self.width if self.leg_span is None else self.leg_span
+
+    @property
+    def leg_tip_height(self) -> float:
+        """The leg height in use (``leg_height``, else ``height / 2``)."""
+        return 0.5 * self.height if self.leg_height is None else self.leg_height
 
 
 @dataclass(frozen=True)
@@ -67,6 +83,10 @@ class Tail:
     inertia: float
     length: float
     com_distance: float
+    pivot_x: float = 0.0
+    """Tail pivot: body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m); 0 in the paper."""
+    pivot_y: float = 0.0
+    """Tail pivot: body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m); 0 in the paper."""
     name: str = ""
     source: str = ""
 
@@ -184,6 +204,9 @@ class Surface:
     name: str
     mu_body: float
     mu_tail: float
+    slope: float = 0.0
+    """Ground slope alpha (rad): gravity in the ground frame is g (sin alpha, -cos alpha); alpha > 0 means
+    the ground rises toward -E1, the side the robot tips over while righting (it rights uphill)."""
     description: str = ""
     source: str = ""
 
