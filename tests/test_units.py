@@ -156,8 +156,9 @@ def test_arithmetic_on_numbers_is_always_refused(a: str, b: str, op: str, unit: 
         f"{a}{op}{b}{unit}",  # 12.5.3cm-like
         f"({a}{op}{b}) {unit}",
     ][layout]
-    if layout == 1 and op.strip() in ("^", "**"):
-        text = f"{a}{unit}{op}{b}.5"  # cm^3 is a unit power; cm^3.5 is not
+    if layout in (1, 2) and op.strip() in ("^", "**"):
+        # cm^3 (and cm^3 cm) is a unit power, not arithmetic on numbers; cm^3.5 is
+        text = f"{a}{unit}{op}{b}.5" if layout == 1 else f"{a} {unit}{op}{b}.5 {unit}"
     assert split_quantity(text) is None, text
     with pytest.raises(TailrightInputError, match=GRAMMAR_ERROR):
         parse_quantity(text, "length")
