@@ -266,6 +266,41 @@ def _optional_quantity(data: dict[str, Any], key: str, dimension: str, ctx: _Ctx
     return None if data.get(key) is None else _quantity(data, key, dimension, ctx)
 
 
+def _optional_offset(data: dict[str, Any], key: str, ctx: _Ctx) -> float:
+    """An optional length of any sign (a pivot offset), 0 when absent."""
+    return 0.0 if data.get(key) is None else _quantity(data, key, "length", ctx, positive=False)
+
+
+def _is_bare_number(value: Any) -> bool:
+    from tailright.units import split_quantity
+
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float)):
+        return True
+    parts = split_quantity(value) if isinstance(value, str) else None
+    return parts is not None and parts[1] == ""
+
+
+def parse_parameter_quantity(path: str, value: Any, *, source: str | None = None, key: str | None = None) -> float:
+    """The SI value of a dimensional parameter path (``--set``, a sweep's ``set:`` and axes, a profile key).
+
+    The unit goes inside the value. An angle needs its unit too (``surface.slope=10deg``): a bare
+    number would be radians, and nobody means 10 rad by a slope of 10.
+    """
+    from tailright.units import EXAMPLE_UNITS, parse_quantity
+
+    dimension, _ = PARAMETER_PATHS[path]
+    assert dimension is not None, f"{path} is dimensionless"
+    if dimension == "angle" and _is_bare_number(value):
+        raise ProfileError(
+            f"expected an angle with a unit, e.g. '{value} {EXAMPLE_UNITS['angle']}', got the bare number {value!r}",
+            source=source,
+            key=key or path,
+        )
+    return parse_quantity(value, dimension, source=source, key=key or path)
+
+
 def _number(data: dict[str, Any], key: str, ctx: _Ctx, *, minimum: float = 0.0, strict: bool = False) -> float:
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -292,8 +327,8 @@ def _text(data: dict[str, Any], key: str, ctx: _Ctx, default: str = "") -> str:
 # Builders: mapping -> dataclass
 
 _SHELL_KEYS = (("major_radius", "minor_radius"), ("offset", "name", "source", "description"))
-_TAIL_KEYS = (("mass", "inertia", "length", "com_distance"), ("name", "source", "description"))
-_BODY_KEYS = (("mass", "inertia", "width", "height"), ("source",))
+_TAIL_KEYS = (("mass", "inertia", "length", "com_distance"), ("pivot_x", "pivot_y", "name", "source", "description"))
+_BODY_KEYS = (("mass", "inertia", "width", "height"), ("leg_span", "leg_height", "source"))
 _ROBOT_KEYS = (("body", "shell", "tail", "motor"), ("name", "source", "description"))
 _MOTOR_FIELDS = (
     ("stall_torque", "no_load_speed", "voltage"),
@@ -312,7 +347,7 @@ _MOTOR_FIELDS = (
     ),
 )
 _MOTOR_REF_KEYS = (("profile",), ("name", "voltage", "gear_ratio", "gearbox_efficiency"))
-_SURFACE_KEYS = (("mu_body", "mu_tail"), ("name", "description", "source", "measurement"))
+_SURFACE_KEYS = (("mu_body", "mu_tail"), ("slope", "name", "description", "source", "measurement"))
 
 
 def build_shell(data: Any, ctx: _Ctx, default_name: str = "") -> Shell:
@@ -335,6 +370,8 @@ def build_tail(data: Any, ctx: _Ctx, default_name: str = "") -> Tail:
         inertia=_quantity(data, "inertia", "inertia", ctx),
         length=_quantity(data, "length", "length", ctx),
         com_distance=_quantity(data, "com_distance", "length", ctx, positive=False),
+        pivot_x=_optional_offset(data, "pivot_x", ctx),
+        pivot_y=_optional_offset(data, "pivot_y", ctx),
         name=_text(data, "name", ctx, default_name),
         source=_text(data, "source", ctx),
     )
@@ -354,13 +391,16 @@ def build_tail(data: Any, ctx: _Ctx, default_name: str = "") -> Tail:
 
 
 def build_body(data: Any, ctx: _Ctx) -> Body:
-    """A :class:`Body` from a mapping (``mass``, ``inertia``, ``width``, ``height``)."""
+    """A :class:`Body` from a mapping (``mass``, ``inertia``, ``width``, ``height``; optional
+    ``leg_span``, default ``width``, and ``leg_height``, default ``height / 2``)."""
     data = _check_keys(data, *_BODY_KEYS, ctx, "body")
     return Body(
         mass=_quantity(data, "mass", "mass", ctx),
         inertia=_quantity(data, "inertia", "inertia", ctx),
         width=_quantity(data, "width", "length", ctx),
         height=_quantity(data, "height", "length", ctx),
+        leg_span=_optional_quantity(data, "leg_span", "length", ctx),
+        leg_height=_optional_quantity(data, "leg_height", "length", ctx),
     )
 
 
@@ -404,16 +444,27 @@ def _efficiency(data: dict[str, Any], ctx: _Ctx) -> float:
 
 
 def build_surface(data: Any, ctx: _Ctx, default_name: str = "") -> Surface:
-    """A :class:`Surface` from a mapping (``mu_body``, ``mu_tail``: non-negative numbers)."""
+    """A :class:`Surface` from a mapping (``mu_body``, ``mu_tail``: non-negative numbers; optional
+    ``slope``, an angle with its unit, default 0)."""
     data = _check_keys(data, *_SURFACE_KEYS, ctx, "surface")
     source = _text(data, "source", ctx)
     measurement = _text(data, "measurement", ctx)
     if measurement:
         source = f"{source}; {measurement}" if source else measurement
+    slope = 0.0
+    if data.get("slope") is not None:
+        slope = parse_parameter_quantity("surface.slope", data["slope"], source=ctx.source, key=ctx.key("slope"))
+        if not (math.isfinite(slope) and abs(slope) < 0.5 * math.pi):
+            raise ProfileError(
+                f"expected a slope between -90 deg and 90 deg, got {data['slope']!r}",
+                source=ctx.source,
+                key=ctx.key("slope"),
+            )
     return Surface(
         name=_text(data, "name", ctx, default_name),
         mu_body=_number(data, "mu_body", ctx),
         mu_tail=_number(data, "mu_tail", ctx),
+        slope=slope,
         description=_text(data, "description", ctx),
         source=source,
     )
@@ -596,7 +647,10 @@ def _pick_from_collection(
                     key="surfaces",
                 )
             name = names[0]
-        item = dict(items[name]) if isinstance(items[name], dict) else items[name]
+        defaults = data.get("defaults") or {}
+        if not isinstance(defaults, dict):
+            raise ProfileError("expected a mapping of default surface fields", source=ctx.source, key="defaults")
+        item = {**defaults, **items[name]} if isinstance(items[name], dict) else items[name]
         if isinstance(item, dict):
             item.setdefault("source", file_source)
             if data.get("measurement") and "measurement" not in item:
@@ -771,10 +825,9 @@ def parse_override(text: str) -> tuple[str, float | str]:
     The unit goes inside the value (spaces optional); ``surface.mu_*`` take plain numbers.
     A robot component (``motor``, ``tail``, ``shell``: :data:`~tailright.profiles.schema.COMPONENTS`)
     takes a profile name or path, returned as text: ``"motor=pololu-hp-6v-30"`` ->
-    ``("motor", "pololu-hp-6v-30")`` (loaded by :func:`apply_overrides`).
+    ``("motor", "pololu-hp-6v-30")`` (loaded by :func:`apply_overrides`). An angle needs its unit
+    (``surface.slope=10deg``, :func:`parse_parameter_quantity`).
     """
-    from tailright.units import parse_quantity
-
     if "=" not in text:
         raise TailrightInputError(f"expected PATH=VALUE (e.g. tail.length=12cm), got {text!r}", source="--set")
     path, value = (part.strip() for part in text.split("=", 1))
@@ -798,7 +851,7 @@ def parse_override(text: str) -> tuple[str, float | str]:
         if not math.isfinite(number):
             raise TailrightInputError(f"expected a finite number, got {value!r}", source="--set", key=path)
         return path, number
-    return path, parse_quantity(value, dimension, source="--set", key=path)
+    return path, parse_parameter_quantity(path, value, source="--set", key=path)
 
 
 def load_component(
@@ -870,6 +923,7 @@ __all__ = [
     "load_surface",
     "load_tail",
     "parse_override",
+    "parse_parameter_quantity",
     "read_yaml",
     "search_dirs",
     "shipped_configs_dir",

@@ -21,6 +21,15 @@ field                  paper       meaning
 ``Surface.mu_tail``    mu_t        tail-tip-ground Coulomb friction
 =====================  ==========  =====================================
 
+Beyond Table I (issue 11's physical maneuver; each default is the paper's robot):
+
+=========================  ==========================================================
+``Body.leg_span``          distance between the two leg tips (default: ``width``, 7.5 cm)
+``Body.leg_height``        leg-tip height above the body C.o.M. (default: ``height / 2``, 2.25 cm)
+``Tail.pivot_x/pivot_y``   tail pivot offset from the body C.o.M., body frame (default 0, 0)
+``Surface.slope``          ground slope alpha (default 0; alpha > 0: the robot rights uphill)
+=========================  ==========================================================
+
 Physics code only ever sees these classes; :mod:`tailright.profiles.load` builds
 them from YAML and is the only place that knows about files and units.
 """
@@ -29,13 +38,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from tailright.errors import ProfileError
 
 GRAVITY = 9.81
 """Gravitational acceleration used by the paper (m/s^2)."""
+
+_LATER = {"omitted_at_default": True}
+"""Field metadata of the fields added after the paper's tables were made (legs, pivot, slope):
+:func:`profile_data` leaves them out at their default, so a sweep point's id (a hash of its
+profiles) is the same as before they existed."""
 
 
 @dataclass(frozen=True)
@@ -46,10 +60,10 @@ class Body:
     inertia: float
     width: float
     height: float
-    leg_span: float | None = None
+    leg_span: float | None = field(default=None, metadata=_LATER)
     """Distance between the two leg tips (m); the tips are the body points (-leg_span/2, leg_height)
     and (+leg_span/2, leg_height). ``None``: the overall width ``width`` (Table I: 7.5 cm)."""
-    leg_height: float | None = None
+    leg_height: float | None = field(default=None, metadata=_LATER)
     """Height of the leg tips above the body C.o.M. on the side away from the shell (m).
     ``None``: half the overall height ``height`` (Table I: 4.5 cm / 2 = 2.25 cm)."""
 
@@ -83,9 +97,9 @@ class Tail:
     inertia: float
     length: float
     com_distance: float
-    pivot_x: float = 0.0
+    pivot_x: float = field(default=0.0, metadata=_LATER)
     """Tail pivot: body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m); 0 in the paper."""
-    pivot_y: float = 0.0
+    pivot_y: float = field(default=0.0, metadata=_LATER)
     """Tail pivot: body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m); 0 in the paper."""
     name: str = ""
     source: str = ""
@@ -204,7 +218,7 @@ class Surface:
     name: str
     mu_body: float
     mu_tail: float
-    slope: float = 0.0
+    slope: float = field(default=0.0, metadata=_LATER)
     """Ground slope alpha (rad): gravity in the ground frame is g (sin alpha, -cos alpha); alpha > 0 means
     the ground rises toward -E1, the side the robot tips over while righting (it rights uphill)."""
     description: str = ""
@@ -220,6 +234,8 @@ PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
     "body.inertia": ("inertia", "g*cm^2"),
     "body.width": ("length", "cm"),
     "body.height": ("length", "cm"),
+    "body.leg_span": ("length", "cm"),
+    "body.leg_height": ("length", "cm"),
     "shell.major_radius": ("length", "cm"),
     "shell.minor_radius": ("length", "cm"),
     "shell.offset": ("length", "cm"),
@@ -227,12 +243,15 @@ PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
     "tail.inertia": ("inertia", "g*cm^2"),
     "tail.length": ("length", "cm"),
     "tail.com_distance": ("length", "cm"),
+    "tail.pivot_x": ("length", "cm"),
+    "tail.pivot_y": ("length", "cm"),
     "motor.stall_torque": ("torque", "mN*m"),
     "motor.no_load_speed": ("angular_velocity", "rad/s"),
     "motor.voltage": ("voltage", "V"),
     "motor.gear_ratio": (None, None),
     "surface.mu_body": (None, None),
     "surface.mu_tail": (None, None),
+    "surface.slope": ("angle", "deg"),
 }
 
 # Column-name suffix for each display unit (``tail_length_cm``, ``stall_torque_mNm``).
@@ -243,11 +262,20 @@ UNIT_SUFFIX: dict[str, str] = {
     "mN*m": "mNm",
     "rad/s": "rad_s",
     "V": "V",
+    "deg": "deg",
 }
 
 
 # SI -> display-unit factors, so error messages need no unit registry.
-_DISPLAY_FACTOR: dict[str, float] = {"g": 1e3, "g*cm^2": 1e7, "cm": 1e2, "mN*m": 1e3, "rad/s": 1.0, "V": 1.0}
+_DISPLAY_FACTOR: dict[str, float] = {
+    "g": 1e3,
+    "g*cm^2": 1e7,
+    "cm": 1e2,
+    "mN*m": 1e3,
+    "rad/s": 1.0,
+    "V": 1.0,
+    "deg": 180.0 / math.pi,
+}
 
 
 def display_value(path: str, si_value: float) -> str:
@@ -267,10 +295,32 @@ def column_name(path: str) -> str:
 
 
 def get_parameter(robot: Robot, surface: Surface, path: str) -> float:
-    """Read the SI value at a parameter path."""
+    """Read the SI value at a parameter path (the value in use: ``body.leg_span`` defaults to the width)."""
     group, leaf = _split(path)
     obj: Any = surface if group == "surface" else getattr(robot, group)
-    return float(getattr(obj, leaf))
+    return float(getattr(obj, _IN_USE.get(path, leaf)))
+
+
+_IN_USE: dict[str, str] = {"body.leg_span": "leg_tip_span", "body.leg_height": "leg_tip_height"}
+"""Parameter paths whose field may be ``None`` (a default), and the property that gives the value in use."""
+
+
+def profile_data(profile: Any) -> Any:
+    """A profile (or a robot, with its parts) as plain data, like :func:`dataclasses.asdict`.
+
+    The fields added after the paper's tables (:data:`_LATER`: legs, pivot, slope) are left out
+    while they hold their default, so the data (and the sweep point ids hashed from it) of a
+    profile that does not use them is what it was before they existed.
+    """
+    if not dataclasses.is_dataclass(profile):
+        return profile
+    data: dict[str, Any] = {}
+    for f in dataclasses.fields(profile):
+        value = getattr(profile, f.name)
+        if f.metadata.get("omitted_at_default") and value == f.default:
+            continue
+        data[f.name] = profile_data(value)  # the other values are floats, text, None and tuples of text
+    return data
 
 
 def with_parameters(
@@ -397,13 +447,29 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
             source=source,
             key="tail.com_distance",
         )
+    for key, value in (("body.leg_span", robot.body.leg_span), ("body.leg_height", robot.body.leg_height)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ProfileError(f"expected a positive length, got {display_value(key, value)}", source=source, key=key)
+    for key, value in (("tail.pivot_x", robot.tail.pivot_x), ("tail.pivot_y", robot.tail.pivot_y)):
+        if not math.isfinite(value):
+            raise ProfileError(f"expected a finite length, got {value!r} m", source=source, key=key)
     reach = robot.shell.minor_radius + robot.shell.offset
-    if robot.tail.length <= reach:
+    pivot_y = robot.tail.pivot_y
+    if robot.tail.length <= reach + pivot_y:
+        if pivot_y == 0:
+            raise ProfileError(
+                f"the tail ({robot.tail.length * 100:g} cm) is too short to reach the ground from the inverted "
+                f"pose: it must be longer than r_h + h_c = {reach * 100:g} cm",
+                source=source,
+                key="tail.length",
+            )
+        # name the key that put the ground out of reach: the pivot when the tail reaches from the C.o.M.
         raise ProfileError(
-            f"the tail ({robot.tail.length * 100:g} cm) is too short to reach the ground from the inverted pose: "
-            f"it must be longer than r_h + h_c = {reach * 100:g} cm",
+            f"the tail ({robot.tail.length * 100:g} cm) cannot reach the ground from the inverted pose with its "
+            f"pivot at pivot_y = {pivot_y * 100:g} cm: it must be longer than r_h + h_c + pivot_y = "
+            f"{(reach + pivot_y) * 100:g} cm",
             source=source,
-            key="tail.length",
+            key="tail.pivot_y" if robot.tail.length > reach else "tail.length",
         )
     if surface is not None:
         for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
@@ -411,6 +477,12 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
                 raise ProfileError(
                     f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key
                 )
+        if not (math.isfinite(surface.slope) and abs(surface.slope) < 0.5 * math.pi):
+            raise ProfileError(
+                f"expected a slope between -90 deg and 90 deg, got {display_value('surface.slope', surface.slope)}",
+                source=source,
+                key="surface.slope",
+            )
 
 
 __all__ = [
@@ -427,6 +499,7 @@ __all__ = [
     "display_value",
     "get_parameter",
     "motor_mass_change",
+    "profile_data",
     "validate",
     "with_component",
     "with_parameters",

@@ -50,7 +50,7 @@ import itertools
 import json
 import math
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -62,6 +62,7 @@ from tailright.profiles.schema import (
     Robot,
     Surface,
     column_name,
+    profile_data,
     with_component,
     with_parameters,
 )
@@ -143,9 +144,9 @@ class AxisPath:
                 )
             number = float(value)
         else:
-            from tailright.units import parse_quantity
+            from tailright.profiles.load import parse_parameter_quantity
 
-            number = parse_quantity(value, self.dimension, source=source, key=key)
+            number = parse_parameter_quantity(self.path, value, source=source, key=key)
         if not math.isfinite(number):
             raise TailrightInputError(f"expected a finite value, got {value!r}", source=source, key=key)
         return number
@@ -428,19 +429,21 @@ class SweepSpec:
 
     @cached_property
     def _component_jsons(self) -> dict[tuple[str, str], Any]:
-        return {(kind, name): asdict(p) for kind, table in self.components.items() for name, p in table.items()}
+        return {(kind, name): profile_data(p) for kind, table in self.components.items() for name, p in table.items()}
 
     def _component_json(self, kind: str, name: str) -> Any:
         return self._component_jsons[(kind, name)]
 
     @cached_property
     def _prefix(self) -> str:
-        return _canonical_json({"model": self.model.name, "version": self.model.version, "robot": asdict(self.robot)})
+        return _canonical_json(
+            {"model": self.model.name, "version": self.model.version, "robot": profile_data(self.robot)}
+        )
 
     @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
-        table = {None: _canonical_json(asdict(self.surface))}
-        table.update({name: _canonical_json(asdict(s)) for name, s in self.surfaces.items()})
+        table = {None: _canonical_json(profile_data(self.surface))}
+        table.update({name: _canonical_json(profile_data(s)) for name, s in self.surfaces.items()})
         return table
 
     def _surface_json(self, name: str | None) -> str:
@@ -474,9 +477,9 @@ class SweepSpec:
         return {
             "model": self.model.name,
             "model_version": self.model.version,
-            "robot": asdict(self.robot),
-            "surface": asdict(self.surface),
-            "surfaces": {name: asdict(s) for name, s in self.surfaces.items()},
+            "robot": profile_data(self.robot),
+            "surface": profile_data(self.surface),
+            "surfaces": {name: profile_data(s) for name, s in self.surfaces.items()},
             **({"components": self.components_dict()} if self.components else {}),
             "set": self.fixed,
             "options": self.options,
@@ -486,7 +489,7 @@ class SweepSpec:
 
     def components_dict(self) -> dict[str, dict[str, Any]]:
         """The profiles of the robot/motor/tail/shell axes as plain data (kind -> value -> fields)."""
-        return {kind: {name: asdict(p) for name, p in table.items()} for kind, table in self.components.items()}
+        return {kind: {name: profile_data(p) for name, p in table.items()} for kind, table in self.components.items()}
 
     def fingerprint(self) -> str:
         """Hash of :meth:`canonical`: checkpoints of a different sweep are never resumed."""
