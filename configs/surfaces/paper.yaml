@@ -12,6 +12,11 @@
 # of 12.5 cm/s because from rest the tail stuck with non-physical contact forces.
 source: Casarez & Fearing, Table II
 measurement: inclined-plane static friction, mu_body with the polycarbonate shell, mu_tail with the polyurethane C-leg
+# Every test of the paper is on level ground: slope 0 (also the default). A surface's slope
+# (alpha > 0: the ground rises on the side the robot tips over, it rights uphill) goes in its
+# own entry or here, e.g. `slope: 10 deg`.
+defaults:
+  slope: 0 deg
 surfaces:
   wood:
     mu_body: 0.4

@@ -60,6 +60,8 @@ SetOpt = Annotated[
         metavar="PATH=VALUE",
         help="Override a parameter, unit inside the value (repeatable): "
         "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8; "
+        "geometry and terrain: body.leg_span, body.leg_height, tail.pivot_x, tail.pivot_y (lengths), "
+        "surface.slope=10deg (an angle, with its unit); "
         "or swap a part for a profile name or file: --set motor=pololu-hp-6v-30 (also tail=, shell=).",
     ),
 ]

@@ -17,6 +17,8 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
         ("inertia", "J_b", "inertia", "g*cm^2"),
         ("width", "w", "length", "cm"),
         ("height", "h", "length", "cm"),
+        ("leg_span", "", "length", "cm"),
+        ("leg_height", "", "length", "cm"),
     ],
     "shell": [
         ("major_radius", "r_w", "length", "cm"),
@@ -28,6 +30,8 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
         ("inertia", "J_t", "inertia", "g*cm^2"),
         ("length", "l_t", "length", "cm"),
         ("com_distance", "l_G,t", "length", "cm"),
+        ("pivot_x", "", "length", "cm"),
+        ("pivot_y", "", "length", "cm"),
     ],
     "motor": [
         ("stall_torque", "tau_s", "torque", "mN*m"),
@@ -43,7 +47,14 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
     "surface": [
         ("mu_body", "mu_b", None, None),
         ("mu_tail", "mu_t", None, None),
+        ("slope", "alpha", "angle", "deg"),
     ],
+}
+
+# fields that may be None (a default): the property giving the value in use, and the note saying so
+_DEFAULTED: dict[str, tuple[str, str]] = {
+    "body.leg_span": ("leg_tip_span", "default: w"),
+    "body.leg_height": ("leg_tip_height", "default: h / 2"),
 }
 
 
@@ -63,9 +74,12 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
         origin = provenance(obj) if part == "motor" else {}
         for field, symbol, dimension, unit in _ROWS[part]:
             si = getattr(obj, field)
+            note = "derived" if field == "peak_power" else origin.get(field, "")
+            if si is None and f"{part}.{field}" in _DEFAULTED:
+                in_use, note = _DEFAULTED[f"{part}.{field}"]
+                si = getattr(obj, in_use)
             si_unit = DIMENSIONS[dimension][0] if dimension else None
             value = None if si is None else (si if unit is None else convert(si, unit))
-            note = "derived" if field == "peak_power" else origin.get(field, "")
             if f"{part}.{field}" in overridden:
                 note = "--set"
             rows.append(
