@@ -8,6 +8,8 @@ states and parameters (slope and tail-pivot offset included) are compared with t
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -91,6 +93,8 @@ def _random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, tupl
         "slope": rng.uniform(-0.4, 0.4),
         "pivot_x": rng.uniform(-0.02, 0.02),
         "pivot_y": rng.uniform(-0.01, 0.01),
+        "leg_span": rng.uniform(0.04, 0.1),
+        "leg_height": rng.uniform(0.01, 0.03),
     }
     prm = np.array([values[name] for name in PARAMETERS])
     z = np.zeros(kernels.N_STATE)
@@ -154,19 +158,48 @@ def test_shell_support_matches_the_ellipse_and_its_edge(case) -> None:
     rw_, rh_, hc_ = prm[kernels.P_MAJOR_RADIUS], prm[kernels.P_MINOR_RADIUS], prm[kernels.P_SHELL_OFFSET]
     ex, ey = rw_ * np.cos(phi), -hc_ + rh_ * np.sin(phi)  # lower half-ellipse, body frame
     depth = -(np.sin(body_angle) * ex + np.cos(body_angle) * ey).min()
-    h, dh, d2h = kernels.support(prm, body_angle, False)
+    h, dh, d2h = kernels.support(prm, body_angle, 0)
     assert h == pytest.approx(depth, abs=1e-9)
     np.testing.assert_allclose((h, dh, d2h), np.array(lam_support(*symbolic), dtype=float), rtol=1e-10, atol=1e-13)
     row = np.zeros(kernels.N_KINEMATICS)
-    kernels.shell_point(prm, z, False, row)
+    kernels.shell_point(prm, z, 0, row)
     expected = [z[0] - dh, z[1] - h, 1.0, 0.0, h, 0.0, 0.0, 1.0, -dh, 0.0, dh * z[6] ** 2, -d2h * z[6] ** 2]
     np.testing.assert_allclose(row, expected, rtol=1e-12, atol=1e-15)
-    # past 90 deg the shell pivots on its edge: exactly the body point (-r_w, -h_c)
-    edge_row = np.zeros(kernels.N_KINEMATICS)
-    point_row = np.zeros(kernels.N_KINEMATICS)
-    kernels.shell_point(prm, z, True, edge_row)
-    kernels.body_point(prm, z, -rw_, -hc_, point_row)
-    np.testing.assert_allclose(edge_row, point_row, rtol=1e-12, atol=1e-15)
+    # past 90 deg the shell pivots on its edge: exactly the body point (-r_w, -h_c); past 180 deg on
+    # the other edge, the body point (+r_w, -h_c)
+    for region, edge_x in ((1, -rw_), (2, rw_)):
+        edge_row = np.zeros(kernels.N_KINEMATICS)
+        point_row = np.zeros(kernels.N_KINEMATICS)
+        kernels.shell_point(prm, z, region, edge_row)
+        kernels.body_point(prm, z, edge_x, -hc_, point_row)
+        np.testing.assert_allclose(edge_row, point_row, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("body_angle", np.linspace(-7.0, 7.0, 57))
+def test_shell_region_gives_the_lowest_point_at_any_body_angle(body_angle: float) -> None:
+    """A physical run can fall back below 0 or over-rotate past 270 deg: in the region chosen for any
+    body angle, the support height is the depth of the half-ellipse shell's lowest point (brute force)."""
+    prm = CASES[0][0].copy()
+    rw_, rh_, hc_ = prm[kernels.P_MAJOR_RADIUS], prm[kernels.P_MINOR_RADIUS], prm[kernels.P_SHELL_OFFSET]
+    phi = np.linspace(np.pi, 2 * np.pi, 200001)
+    ex, ey = rw_ * np.cos(phi), -hc_ + rh_ * np.sin(phi)
+    depth = -(np.sin(body_angle) * ex + np.cos(body_angle) * ey).min()
+    for rate in (-1.0, 0.0, 1.0):
+        region, lo, hi = kernels.region_of(body_angle, rate, True)
+        assert lo <= body_angle + 1e-8 and body_angle - 1e-8 <= hi and hi - lo <= np.pi + 1e-12
+        h, _, _ = kernels.support(prm, body_angle, region)
+        assert h == pytest.approx(depth, abs=1e-9), (np.degrees(body_angle), region)
+
+
+def test_shell_region_bounds_follow_the_body_rate_on_a_bound() -> None:
+    assert kernels.region_of(np.pi / 2, 1.0, True)[0] == 1
+    assert kernels.region_of(np.pi / 2, -1.0, True)[0] == 0
+    assert kernels.region_of(np.pi, 1.0, True)[0] == 2
+    assert kernels.region_of(np.pi, -1.0, True)[0] == 1
+    assert kernels.region_of(1.5 * np.pi, 1.0, True)[0] == 0
+    # the paper's and the ballistic flight: two regions, the edge unbounded above (they end at 180 deg)
+    assert kernels.region_of(2.0, 1.0, False) == (1, np.pi / 2, np.inf)
+    assert kernels.region_of(0.3, 1.0, False) == (0, -np.inf, np.pi / 2)
 
 
 def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
@@ -176,16 +209,17 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
     for _ in range(30):
         prm, z, symbolic, _ = _random_case(rng)
         table = np.zeros((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
-        kernels.contact_table(prm, table)
+        kernels.contact_table(prm, True, table)
         kin = np.zeros((kernels.N_CONTACTS, kernels.N_KINEMATICS))
-        kernels.contact_kinematics(prm, table, z, False, kin)
-        for body_state in opt_states:
-            for tail_state in opt_states:
-                modes = np.array([body_state, tail_state], dtype=np.int64)
+        kernels.contact_kinematics(prm, table, z, 0, kin)
+        n = kernels.N_UNKNOWNS
+        for states in itertools.product(opt_states, repeat=kernels.N_CONTACTS):
+            if sum(2 if s == kernels.STICK else 0 if s == kernels.OFF else 1 for s in states) > 3:
+                continue  # more constraints than the coordinates can take with the lock
+            modes = np.array(states, dtype=np.int64)
+            for locked in (False, True):
                 sol = np.zeros(kernels.N_SOLUTION)
-                ok = kernels.solve_mode(
-                    prm, table, modes, z, kin, sol, np.zeros((8, 8)), np.zeros(8)
-                )
+                ok = kernels.solve_mode(prm, table, modes, z, kin, sol, np.zeros((n, n)), np.zeros(n), locked)
                 if not ok:
                     continue
                 torque = sol[kernels.S_TORQUE]
@@ -206,4 +240,9 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
                     elif modes[c] != kernels.OFF:
                         sigma = 1.0 if modes[c] > 0 else -1.0
                         assert ft == pytest.approx(-table[c, kernels.C_MU] * sigma * fn, rel=1e-12, abs=1e-15)
+                if locked:  # no motor; an internal torque keeps theta_t_ddot = theta_b_ddot
+                    assert torque == 0.0
+                    assert sol[3] == pytest.approx(sol[2], rel=1e-9, abs=1e-9)
+                    internal = (mass @ sol[:4] - forces - contact)[3]
+                    contact += internal * np.array([0.0, 0.0, -1.0, 1.0])
                 np.testing.assert_allclose(mass @ sol[:4], forces + contact, rtol=1e-8, atol=1e-10)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import pytest
 
@@ -34,9 +35,15 @@ def test_kernel_constants_follow_the_declarations() -> None:
 
 def test_mode_codes_round_trip() -> None:
     states = [code for _, code in layout.CONTACT_STATES]
-    for body in states:
-        for tail in states:
-            assert layout.mode_states(layout.mode_code((body, tail))) == (body, tail)
+    for mode in itertools.product(states, repeat=len(layout.CONTACTS)):
+        assert layout.mode_states(layout.mode_code(mode)) == mode
+    assert len(layout.CONTACTS) == 4 and kernels.N_MODES == 4**4  # shell, tail tip, two leg tips
+
+
+def test_leg_contacts_are_body_points_with_the_tail_friction() -> None:
+    assert layout.CONTACTS[2:] == (("leg_minus", "body_point", "mu_tail"), ("leg_plus", "body_point", "mu_tail"))
+    assert layout.event_slot_name(3 * 2, kernels.OFF) == "leg_minus_touchdown"
+    assert layout.event_slot_name(kernels.EV_SWING_END, -1) == "swing_end"
 
 
 def test_event_slot_names() -> None:

@@ -219,7 +219,7 @@ def _contact_state(label: str, contact: str) -> str:
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(case=robots_and_surfaces(), flight=st.sampled_from(["paper", "ballistic"]))
+@given(case=robots_and_surfaces(), flight=st.sampled_from(["paper", "ballistic", "physical"]))
 def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: str) -> None:
     robot, ground = case
     options = SimulationOptions(flight=flight, max_time=1.0, trajectory=True, sample_step=1e-3)
@@ -234,8 +234,13 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
         "ambiguous_contact",
         "inconsistent_contact",
         "too_many_switches",
+        "over_rotated",
+        "fell_back",
+        "inconsistent_impact",
     }
-    # energy balance: motor work - friction dissipation = change of kinetic + potential energy
+    assert (result.outcome is not None) == (flight == "physical")
+    # energy balance: motor work - friction dissipation - impact and lock losses = change of kinetic +
+    # potential energy
     scale = max(result.motor_work, 1e-4)
     assert abs(result.energy_residual) <= 1e-6 * scale, f"energy residual {result.energy_residual:.3g} J"
     assert result.friction_work >= -1e-12, "friction never adds energy"
@@ -245,7 +250,7 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
     weight = p.weight
     prm = parameter_vector(p)
     table = np.empty((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
-    kernels.contact_table(prm, table)
+    kernels.contact_table(prm, flight == "physical", table)
     kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
     for k in range(len(traj.time)):
         if traj.phase[k] != "contact" or traj.mode[k].startswith("flight"):
@@ -261,7 +266,8 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
             traj.body_rate[k],
             traj.tail_rate[k],
         )
-        kernels.contact_kinematics(prm, table, z, traj.body_angle[k] > math.pi / 2, kin)
+        region = int(kernels.region_of(traj.body_angle[k], traj.body_rate[k], flight == "physical")[0])
+        kernels.contact_kinematics(prm, table, z, region, kin)
         body_slip = kernels.slip_velocity(kin, kernels.CONTACT_BODY, z)
         tail_slip = kernels.slip_velocity(kin, kernels.CONTACT_TAIL, z)
         for contact, fn, ft, mu, slip in (

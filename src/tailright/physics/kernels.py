@@ -51,7 +51,9 @@ P_GRAVITY = 13
 P_SLOPE = 14
 P_PIVOT_X = 15
 P_PIVOT_Y = 16
-N_PARAMETERS = 17
+P_LEG_SPAN = 17
+P_LEG_HEIGHT = 18
+N_PARAMETERS = 19
 # option vector (layout.OPTIONS)
 O_FLIGHT = 0
 O_INITIAL_SLIP = 1
@@ -65,7 +67,17 @@ O_TOL_VELOCITY = 8
 O_TOL_GAP = 9
 O_TOL_ACCELERATION = 10
 O_TOL_LOOKAHEAD = 11
-N_OPTIONS = 12
+O_SWING_ANGLE = 12
+N_OPTIONS = 13
+# flight models (layout.FLIGHT_MODELS)
+FLIGHT_PAPER = 0
+FLIGHT_BALLISTIC = 1
+FLIGHT_PHYSICAL = 2
+# outcome codes (layout.OUTCOMES)
+OUTCOME_NONE = 0
+OUTCOME_RIGHTED = 1
+OUTCOME_NOT_RIGHTED = 2
+OUTCOME_TIMEOUT = 3
 # result vector (layout.RESULTS)
 R_RIGHTED = 0
 R_RIGHTING_TIME = 1
@@ -89,7 +101,14 @@ R_FINAL_TIME = 18
 R_N_EVENTS = 19
 R_CONSISTENT_MASK = 20
 R_STEPS = 21
-N_RESULTS = 22
+R_OUTCOME = 22
+R_DECIDED_TIME = 23
+R_SETTLE_TIME = 24
+R_LOCK_TIME = 25
+R_IMPACTS = 26
+R_IMPACT_LOSS = 27
+R_LOCK_LOSS = 28
+N_RESULTS = 29
 # reason codes (layout.REASONS)
 REASON_NONE = 0
 REASON_STALLED = 1
@@ -102,6 +121,9 @@ REASON_TAIL_TOUCHDOWN = 7
 REASON_LIFTED_WITHOUT_ROTATION = 8
 REASON_IMPACT = 9
 REASON_INTEGRATION_FAILED = 10
+REASON_OVER_ROTATED = 11
+REASON_FELL_BACK = 12
+REASON_INCONSISTENT_IMPACT = 13
 # special event-log labels (layout.LABELS)
 LABEL_RIGHTED = -1
 LABEL_IMPACT = -2
@@ -111,6 +133,9 @@ LABEL_SHELL_TOUCHDOWN = -5
 LABEL_TAIL_TOUCHDOWN = -6
 LABEL_REST = -7
 LABEL_FLIGHT = -8
+LABEL_LOCK = -9
+LABEL_DECIDED = -10
+LABEL_SETTLED = -11
 # contact states (layout.CONTACT_STATES)
 STICK = 0
 SLIDE_POS = 1
@@ -120,6 +145,7 @@ OFF = 2
 KIND_SHELL = 0
 KIND_BODY_POINT = 1
 KIND_TAIL_POINT = 2
+KIND_DISABLED = 3
 # contact table row (layout.CONTACT_ROW)
 C_KIND = 0
 C_MU = 1
@@ -158,7 +184,24 @@ H_KINK_SIGN = 13
 H_STEP = 14
 H_STEPS = 15
 H_CONSISTENT_MASK = 16
-N_HYBRID = 17
+H_REGION_LO = 17
+H_REGION_HI = 18
+H_LOCKED = 19
+H_SWING_TARGET = 20
+H_LOCK_TIME = 21
+H_LOCK_LOSS = 22
+H_IMPACTS = 23
+H_IMPACT_LOSS = 24
+H_NEAR_ANGLE = 25
+H_FAR_ANGLE = 26
+H_NEAR_BARRIER = 27
+H_FAR_BARRIER = 28
+H_PASSED_FAR = 29
+H_DECISION = 30
+H_DECIDED_TIME = 31
+H_SETTLE_TIME = 32
+H_RIGHTING_OPEN = 33
+N_HYBRID = 34
 # force statistics (layout.STATS)
 ST_BODY_NORMAL_PEAK = 0
 ST_BODY_NORMAL_PEAK_TIME = 1
@@ -180,24 +223,33 @@ N_EVENT_LOG = 5
 # contacts (layout.CONTACTS)
 CONTACT_BODY = 0
 CONTACT_TAIL = 1
-N_CONTACTS = 2
+CONTACT_LEG_MINUS = 2
+CONTACT_LEG_PLUS = 3
+N_CONTACTS = 4
 # state: q (4), q_dot (4), motor work, friction work per contact
 N_Q = 4
-N_STATE = 11
+N_STATE = 13
 # mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque
-N_SOLUTION = 9
-S_TORQUE = 8
-N_UNKNOWNS = 8
+N_SOLUTION = 13
+S_TORQUE = 12
+# unknowns of a mode: q_ddot, two per contact, the lock's internal torque
+N_UNKNOWNS = 13
 # event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)
 EVENT_SLOTS_PER_CONTACT = 3
-EV_BODY_90 = 6
-EV_RIGHTED = 7
-EV_MOTOR_KINK = 8
-N_EVENTS = 9
-N_MODES = 16
+EV_BODY_90 = 12
+EV_RIGHTED = 13
+EV_MOTOR_KINK = 14
+EV_SWING_END = 15
+EV_DECIDED = 16
+EV_FAR_BALANCE = 17
+N_EVENTS = 18
+N_MODES = 256
 # --- END GENERATED
 
 HALF_PI = 0.5 * math.pi
+TWO_PI = 2.0 * math.pi
+MASK_CONTACTS = 2
+"""The consistent-mode mask of :func:`select_mode` codes the first two contacts (shell, tail)."""
 
 # kinds of mode-condition slots (the look-ahead compares like with like)
 COND_NONE, COND_NORMAL, COND_CONE_POS, COND_CONE_NEG, COND_SLIP_START, COND_SLIP_STOP = 0, 1, 2, 3, 4, 5
@@ -208,23 +260,29 @@ COND_SEPARATION, COND_TOUCHDOWN = 6, 7
 
 
 @njit(cache=True, inline="always")
-def support(prm: np.ndarray, body_angle: float, edge: bool) -> tuple[float, float, float]:
-    """Support height h of the body C.o.M. over the ground with the shell touching it, h' and h'' (eqs. 1-4).
+def support(prm: np.ndarray, body_angle: float, region: int) -> tuple[float, float, float]:
+    """Support height h of the body C.o.M. over the shell's lowest point, h' and h'' (eqs. 1-4).
 
-    Shell rolling on the ellipse (its support function, eq. 3 at the tangency point)::
+    ``region`` 0, the arc (theta_b in (-90, 90) deg mod 360): the shell rolls on the ellipse (its
+    support function, eq. 3 at the tangency point)::
 
-        h = h_c cos(theta_b) + sqrt(r_w^2 sin^2(theta_b) + r_h^2 cos^2(theta_b)),
+        h = h_c cos(theta_b) + sqrt(r_w^2 sin^2(theta_b) + r_h^2 cos^2(theta_b));
 
-    and with ``edge`` (past 90 deg) the pivot on the shell edge ``(-r_w, -h_c)`` of the body frame:
-    ``h = r_w sin(theta_b) + h_c cos(theta_b)``. The caller chooses the branch per segment, so the
-    curvature jump at exactly 90 deg is never evaluated on the wrong side.
+    region 1 (90-180 deg), the shell edge ``(-r_w, -h_c)`` of the body frame, the paper's pivot past
+    90 deg: ``h = r_w sin(theta_b) + h_c cos(theta_b)``; region 2 (180-270 deg), the other edge
+    ``(+r_w, -h_c)``: ``h = -r_w sin(theta_b) + h_c cos(theta_b)``. In each region that point is the
+    lowest of the half-ellipse shell. The supervisor chooses the region per segment (an event where it
+    changes, :func:`region_of`), so no curvature jump is evaluated on the wrong side.
     """
     c = math.cos(body_angle)
     s = math.sin(body_angle)
     hc = prm[P_SHELL_OFFSET]
-    if edge:
+    if region == 1:
         r = prm[P_MAJOR_RADIUS]
         return r * s + hc * c, r * c - hc * s, -r * s - hc * c
+    if region == 2:
+        r = prm[P_MAJOR_RADIUS]
+        return -r * s + hc * c, -r * c - hc * s, r * s - hc * c
     rw2 = prm[P_MAJOR_RADIUS] * prm[P_MAJOR_RADIUS]
     rh2 = prm[P_MINOR_RADIUS] * prm[P_MINOR_RADIUS]
     root = math.sqrt(rw2 * s * s + rh2 * c * c)
@@ -264,7 +322,7 @@ def initial_state(prm: np.ndarray, initial_slip: float, z: np.ndarray) -> None:
     """t = 0: inverted on the shell, at rest but for the horizontal ``initial_slip``, tail tip down (eq. 6)."""
     for i in range(N_STATE):
         z[i] = 0.0
-    h, _, _ = support(prm, 0.0, False)
+    h, _, _ = support(prm, 0.0, 0)
     z[1] = h
     z[3] = initial_tail_angle(prm)
     z[4] = initial_slip
@@ -274,8 +332,14 @@ def initial_state(prm: np.ndarray, initial_slip: float, z: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def contact_table(prm: np.ndarray, table: np.ndarray) -> None:
-    """The contacts as data (layout.CONTACTS): geometry kind, friction coefficient, geometry numbers."""
+def contact_table(prm: np.ndarray, legs: bool, table: np.ndarray) -> None:
+    """The contacts as data (layout.CONTACTS): geometry kind, friction coefficient, geometry numbers.
+
+    The leg tips are the body points ``(-leg_span/2, leg_height)`` and ``(+leg_span/2, leg_height)``
+    with ``mu_tail`` (the paper measured it on the polyurethane C-legs); without ``legs`` (the paper's
+    and the ballistic flight, which end at 180 deg before a leg can touch) their rows are disabled,
+    so every loop skips them.
+    """
     table[CONTACT_BODY, C_KIND] = KIND_SHELL
     table[CONTACT_BODY, C_MU] = prm[P_MU_BODY]
     table[CONTACT_BODY, C_A] = 0.0
@@ -284,6 +348,11 @@ def contact_table(prm: np.ndarray, table: np.ndarray) -> None:
     table[CONTACT_TAIL, C_MU] = prm[P_MU_TAIL]
     table[CONTACT_TAIL, C_A] = prm[P_TAIL_LENGTH]  # the tip: l_t along the tail
     table[CONTACT_TAIL, C_B] = 0.0
+    for c, side in ((CONTACT_LEG_MINUS, -0.5), (CONTACT_LEG_PLUS, 0.5)):
+        table[c, C_KIND] = KIND_BODY_POINT if legs else KIND_DISABLED
+        table[c, C_MU] = prm[P_MU_TAIL]
+        table[c, C_A] = side * prm[P_LEG_SPAN]
+        table[c, C_B] = prm[P_LEG_HEIGHT]
 
 
 @njit(cache=True, inline="always")
@@ -353,14 +422,14 @@ def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray)
 
 
 @njit(cache=True, inline="always")
-def shell_point(prm: np.ndarray, z: np.ndarray, edge: bool, row: np.ndarray) -> None:
+def shell_point(prm: np.ndarray, z: np.ndarray, region: int, row: np.ndarray) -> None:
     """The shell's ground contact, from its support function (eqs. 1-5).
 
     The contact point is ``(-h', -h)`` from the body C.o.M. (envelope theorem), so the gap is
     ``y - h``, the slip velocity ``x_dot + h theta_b_dot`` (rolling without slip, eq. 5, when zero)
     and the rates of both follow from h' and h''.
     """
-    h, dh, d2h = support(prm, z[2], edge)
+    h, dh, d2h = support(prm, z[2], region)
     wb = z[6]
     _point_row(row, z[0] - dh, z[1] - h, h, 0.0, -dh, 0.0, dh * wb * wb, -d2h * wb * wb)
 
@@ -370,7 +439,7 @@ def _contact_kinematics(
     prm: np.ndarray,
     table: np.ndarray,
     z: np.ndarray,
-    edge: bool,
+    region: int,
     ct: float,
     st: float,
     rpx: float,
@@ -380,18 +449,19 @@ def _contact_kinematics(
     for c in range(N_CONTACTS):
         kind = table[c, C_KIND]
         if kind == KIND_SHELL:
-            shell_point(prm, z, edge, kin[c])
+            shell_point(prm, z, region, kin[c])
         elif kind == KIND_TAIL_POINT:
             _tail_point(z, table[c, C_A], ct, st, rpx, rpy, kin[c])
-        else:
+        elif kind == KIND_BODY_POINT:
             body_point(prm, z, table[c, C_A], table[c, C_B], kin[c])
 
 
 @njit(cache=True)
-def contact_kinematics(prm: np.ndarray, table: np.ndarray, z: np.ndarray, edge: bool, kin: np.ndarray) -> None:
-    """Position, Jacobian and Jacobian rate of every contact point (rows of ``kin``, layout.KINEMATICS)."""
+def contact_kinematics(prm: np.ndarray, table: np.ndarray, z: np.ndarray, region: int, kin: np.ndarray) -> None:
+    """Position, Jacobian and Jacobian rate of every contact point (rows of ``kin``, layout.KINEMATICS);
+    a disabled contact's row is left as it was (every reader skips it)."""
     rpx, rpy = pivot_offset(prm, z[2])
-    _contact_kinematics(prm, table, z, edge, math.cos(z[3]), math.sin(z[3]), rpx, rpy, kin)
+    _contact_kinematics(prm, table, z, region, math.cos(z[3]), math.sin(z[3]), rpx, rpy, kin)
 
 
 @njit(cache=True, inline="always")
@@ -600,17 +670,27 @@ def _solve_mode(
     st: float,
     rpx: float,
     rpy: float,
+    locked: bool,
 ) -> bool:
     """Accelerations and contact forces of a mode at ``z`` (``kin`` from :func:`contact_kinematics`).
 
     ``sol`` = (q_ddot, then (F.E1, F.E2) per contact, then the motor torque); ``a`` (N_UNKNOWNS^2)
     and ``b`` (N_UNKNOWNS) are work space. False when the mode's linear system is singular.
+    ``locked``: the tail is locked to the body (the physical maneuver after its swing): no motor
+    torque, and the bilateral row ``theta_t_ddot - theta_b_ddot = 0`` with its internal torque.
     """
-    for i in range(N_UNKNOWNS):
-        for j in range(N_UNKNOWNS):
+    n_total = N_Q + (1 if locked else 0)
+    for c in range(N_CONTACTS):
+        state = modes[c]
+        if state == STICK:
+            n_total += 2
+        elif state != OFF:
+            n_total += 1
+    for i in range(n_total):
+        for j in range(n_total):
             a[i, j] = 0.0
         b[i] = 0.0
-    torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
+    torque = 0.0 if locked else motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
     _mass_matrix(prm, ct, st, rpx, rpy, a)
     _generalized_forces(prm, z, torque, ct, st, rpx, rpy, b)
     n = N_Q
@@ -623,6 +703,12 @@ def _solve_mode(
         elif state != OFF:
             _add_row(a, b, n, kin, c, True, -table[c, C_MU] * (1.0 if state > 0 else -1.0))
             n += 1
+    if locked:  # the lock: row (0, 0, -1, 1), its torque acts -1 on the body, +1 on the tail
+        a[2, n] = 1.0
+        a[3, n] = -1.0
+        a[n, 2] = -1.0
+        a[n, 3] = 1.0
+        n += 1
     ok = _gauss_solve(a, b, n)
     for i in range(N_Q):
         sol[i] = b[i]
@@ -659,25 +745,27 @@ def solve_mode(
     sol: np.ndarray,
     a: np.ndarray,
     b: np.ndarray,
+    locked: bool = False,
 ) -> bool:
     """Accelerations and contact forces of a mode at ``z`` (``kin`` from :func:`contact_kinematics`).
 
     ``sol`` = (q_ddot, then (F.E1, F.E2) per contact, then the motor torque); ``a`` (N_UNKNOWNS^2)
     and ``b`` (N_UNKNOWNS) are work space. False when the mode's linear system is singular.
+    ``locked``: the tail locked to the body (no motor, a bilateral row).
     """
     rpx, rpy = pivot_offset(prm, z[2])
-    return _solve_mode(prm, table, modes, z, kin, sol, a, b, math.cos(z[3]), math.sin(z[3]), rpx, rpy)
+    return _solve_mode(prm, table, modes, z, kin, sol, a, b, math.cos(z[3]), math.sin(z[3]), rpx, rpy, locked)
 
 
 @njit(cache=True)
-def state_derivative(z: np.ndarray, kin: np.ndarray, sol: np.ndarray, dz: np.ndarray) -> None:
+def state_derivative(modes: np.ndarray, z: np.ndarray, kin: np.ndarray, sol: np.ndarray, dz: np.ndarray) -> None:
     """dz/dt: velocities, accelerations, motor power, and the friction power dissipated at each contact."""
     for i in range(4):
         dz[i] = z[4 + i]
         dz[4 + i] = sol[i]
     dz[8] = sol[S_TORQUE] * (z[7] - z[6])
     for c in range(N_CONTACTS):
-        dz[9 + c] = -sol[4 + 2 * c] * slip_velocity(kin, c, z)
+        dz[9 + c] = -sol[4 + 2 * c] * slip_velocity(kin, c, z) if modes[c] != OFF else 0.0
 
 
 @njit(cache=True)
@@ -686,20 +774,23 @@ def evaluate(
     table: np.ndarray,
     modes: np.ndarray,
     z: np.ndarray,
-    edge: bool,
+    hs: np.ndarray,
     kin: np.ndarray,
     sol: np.ndarray,
     a: np.ndarray,
     b: np.ndarray,
     dz: np.ndarray,
 ) -> bool:
-    """The right-hand side of a mode: kinematics, mode solution and dz/dt at ``z``."""
+    """The right-hand side of a mode: kinematics, mode solution and dz/dt at ``z``.
+
+    ``hs`` is the supervisor's state (layout.HYBRID): the segment's shell region and the tail lock.
+    """
     rpx, rpy = pivot_offset(prm, z[2])
     ct = math.cos(z[3])
     st = math.sin(z[3])
-    _contact_kinematics(prm, table, z, edge, ct, st, rpx, rpy, kin)
-    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy)
-    state_derivative(z, kin, sol, dz)
+    _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
+    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
+    state_derivative(modes, z, kin, sol, dz)
     return ok
 
 
@@ -741,6 +832,8 @@ def conditions(
         values[k] = 1.0
         kinds[k] = COND_NONE
     for c in range(N_CONTACTS):
+        if table[c, C_KIND] == KIND_DISABLED:
+            continue
         state = modes[c]
         mu = table[c, C_MU]
         base = EVENT_SLOTS_PER_CONTACT * c
@@ -795,7 +888,7 @@ def _threshold(kind: int, opt: np.ndarray) -> float:
 
 @njit(cache=True)
 def consistency(
-    prm: np.ndarray, table: np.ndarray, modes: np.ndarray, z: np.ndarray, edge: bool, opt: np.ndarray
+    prm: np.ndarray, table: np.ndarray, modes: np.ndarray, z: np.ndarray, hs: np.ndarray, opt: np.ndarray
 ) -> int:
     """Whether a mode is consistent at ``z``: 1 yes, 0 no, -1 not even admissible.
 
@@ -808,7 +901,7 @@ def consistency(
     a = np.empty((N_UNKNOWNS, N_UNKNOWNS))
     b = np.empty(N_UNKNOWNS)
     dz = np.empty(N_STATE)
-    if not evaluate(prm, table, modes, z, edge, kin, sol, a, b, dz):
+    if not evaluate(prm, table, modes, z, hs, kin, sol, a, b, dz):
         return 0
     n_slots = EVENT_SLOTS_PER_CONTACT * N_CONTACTS
     values = np.empty(n_slots)
@@ -829,7 +922,7 @@ def consistency(
     ahead = z + opt[O_TOL_LOOKAHEAD] * dz
     kin2 = np.empty((N_CONTACTS, N_KINEMATICS))
     sol2 = np.empty(N_SOLUTION)
-    if not evaluate(prm, table, modes, ahead, edge, kin2, sol2, a, b, dz):
+    if not evaluate(prm, table, modes, ahead, hs, kin2, sol2, a, b, dz):
         return 0
     values2 = np.empty(n_slots)
     kinds2 = np.empty(n_slots, dtype=np.int64)
@@ -845,23 +938,24 @@ def consistency(
 
 @njit(cache=True)
 def select_mode(
-    prm: np.ndarray, table: np.ndarray, z: np.ndarray, edge: bool, opt: np.ndarray, chosen: np.ndarray
+    prm: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, opt: np.ndarray, chosen: np.ndarray
 ) -> tuple[int, int]:
     """Enumerate the admissible modes at a switch; the unique consistent one goes into ``chosen``.
 
-    Returns ``(problem, consistent-mode bit mask)`` (bit = the mode's layout.mode_code): problem 0
-    one consistent mode, 1 none admissible (an impact), 2 none consistent (Painleve-type
-    inconsistency), 3 several (ambiguous).
+    Returns ``(problem, consistent-mode bit mask)``: problem 0 one consistent mode, 1 none admissible
+    (an impact), 2 none consistent (Painleve-type inconsistency), 3 several (ambiguous). The mask's bit
+    is the code of the mode's shell and tail states (layout.mode_code of the first two contacts; the
+    legs' states are not in it, so it fits 16 bits).
     Modes are enumerated in layout.CONTACT_STATES order, first contact most significant; a contact
-    clearly in the air only takes ``off``.
+    clearly in the air (or disabled) only takes ``off``.
     """
     states = (STICK, SLIDE_POS, SLIDE_NEG, OFF)
     modes = np.empty(N_CONTACTS, dtype=np.int64)
     kin = np.empty((N_CONTACTS, N_KINEMATICS))
-    contact_kinematics(prm, table, z, edge, kin)
+    contact_kinematics(prm, table, z, int(hs[H_EDGE]), kin)
     airborne = np.empty(N_CONTACTS, dtype=np.bool_)
     for c in range(N_CONTACTS):
-        airborne[c] = kin[c, KIN_POS_N] > opt[O_TOL_GAP]
+        airborne[c] = table[c, C_KIND] == KIND_DISABLED or kin[c, KIN_POS_N] > opt[O_TOL_GAP]
     count = 0
     admissible = 0
     mask = 0
@@ -875,7 +969,7 @@ def select_mode(
                 skip = True
         if skip:
             continue
-        verdict = consistency(prm, table, modes, z, edge, opt)
+        verdict = consistency(prm, table, modes, z, hs, opt)
         if verdict < 0:
             continue
         admissible += 1
@@ -884,6 +978,7 @@ def select_mode(
             bit = 0
             for c in range(N_CONTACTS):
                 chosen[c] = modes[c]
+            for c in range(MASK_CONTACTS):
                 bit = 4 * bit + modes[c] + 1
             mask |= 1 << bit
     if admissible == 0:
@@ -912,18 +1007,32 @@ def event_values(
     z: np.ndarray,
     kin: np.ndarray,
     sol: np.ndarray,
-    edge: bool,
+    hs: np.ndarray,
     opt: np.ndarray,
-    kink_sign: float,
     out: np.ndarray,
     kinds: np.ndarray,
 ) -> None:
-    """A segment's event functions (layout event slots), unshifted: the mode's conditions, the body at
-    90 deg (the shell edge) and at 180 deg (righted), the motor kink. ``kinds`` is work space."""
+    """A segment's event functions (layout event slots), unshifted, each positive inside the segment.
+
+    The mode's conditions; the body angle leaving the shell region's bounds ``[region_lo, region_hi]``;
+    the body at 180 deg (righted, until it was first reached); the motor kink (eq. 19; none once the
+    tail is locked); and in the physical maneuver the tail's swing completed (``theta_t - theta_b``
+    down to ``swing_target``), then, locked, the energy below both barriers and the body past the far
+    balance angle. An event that does not apply is the constant 1. ``kinds`` is work space.
+    """
     conditions(prm, table, modes, z, kin, sol, opt, False, out, kinds)
-    out[EV_BODY_90] = (z[2] - HALF_PI) if edge else (HALF_PI - z[2])
-    out[EV_RIGHTED] = math.pi - z[2]
-    out[EV_MOTOR_KINK] = kink_sign * (z[7] - z[6])
+    out[EV_BODY_90] = min(z[2] - hs[H_REGION_LO], hs[H_REGION_HI] - z[2])
+    out[EV_RIGHTED] = math.pi - z[2] if hs[H_RIGHTING_OPEN] != 0.0 else 1.0
+    locked = hs[H_LOCKED] != 0.0
+    out[EV_MOTOR_KINK] = 1.0 if locked else hs[H_KINK_SIGN] * (z[7] - z[6])
+    target = hs[H_SWING_TARGET]
+    out[EV_SWING_END] = (z[3] - z[2]) - target if (not locked and math.isfinite(target)) else 1.0
+    if locked and hs[H_DECISION] == 0.0:
+        scale = (prm[P_BODY_MASS] + prm[P_TAIL_MASS]) * prm[P_GRAVITY] * prm[P_TAIL_LENGTH]
+        out[EV_DECIDED] = (mechanical_energy(prm, z) - min(hs[H_NEAR_BARRIER], hs[H_FAR_BARRIER])) / scale
+    else:
+        out[EV_DECIDED] = 1.0
+    out[EV_FAR_BALANCE] = hs[H_FAR_ANGLE] - z[2] if (locked and hs[H_PASSED_FAR] == 0.0) else 1.0
 
 
 @njit(cache=True)
@@ -932,9 +1041,8 @@ def evaluate_with_events(
     table: np.ndarray,
     modes: np.ndarray,
     z: np.ndarray,
-    edge: bool,
+    hs: np.ndarray,
     opt: np.ndarray,
-    kink_sign: float,
     kin: np.ndarray,
     sol: np.ndarray,
     a: np.ndarray,
@@ -944,17 +1052,47 @@ def evaluate_with_events(
     kinds: np.ndarray,
 ) -> bool:
     """:func:`evaluate` and :func:`event_values` at one state (what an integrator needs per point)."""
-    ok = evaluate(prm, table, modes, z, edge, kin, sol, a, b, dz)
-    event_values(prm, table, modes, z, kin, sol, edge, opt, kink_sign, g, kinds)
+    ok = evaluate(prm, table, modes, z, hs, kin, sol, a, b, dz)
+    event_values(prm, table, modes, z, kin, sol, hs, opt, g, kinds)
     return ok
 
 
 @njit(cache=True)
 def edge_region(body_angle: float, body_rate: float) -> bool:
-    """Whether a segment starting at this body angle lies past 90 deg (shell edge pivot)."""
+    """Whether a segment starting at this body angle lies past 90 deg (shell edge pivot; the paper's
+    and the ballistic flight, which end at 180 deg)."""
     if abs(body_angle - HALF_PI) < 1e-12:
         return body_rate > 0.0
     return body_angle > HALF_PI
+
+
+@njit(cache=True)
+def region_of(body_angle: float, body_rate: float, full_turn: bool) -> tuple[int, float, float]:
+    """The shell region of a segment starting at this body angle, and its body-angle bounds.
+
+    Without ``full_turn`` (the paper's and the ballistic flight): the arc below 90 deg, the edge
+    ``(-r_w, -h_c)`` above, unbounded on the far side. With it (the physical maneuver): the arc on
+    ``(-90, 90)`` deg, the edge ``(-r_w, -h_c)`` on ``(90, 180)``, the edge ``(+r_w, -h_c)`` on
+    ``(180, 270)``, mod 360 -- in each the lowest point of the half-ellipse shell. On a bound the
+    body rate says which side the segment lies on.
+    """
+    if not full_turn:
+        if edge_region(body_angle, body_rate):
+            return 1, HALF_PI, np.inf
+        return 0, -np.inf, HALF_PI
+    probe = body_angle
+    if body_rate > 0.0:
+        probe += 1e-9
+    elif body_rate < 0.0:
+        probe -= 1e-9
+    k = math.floor((probe + HALF_PI) / TWO_PI)
+    base = TWO_PI * k
+    r = probe + HALF_PI - base  # in [0, 2 pi)
+    if r < math.pi:
+        return 0, base - HALF_PI, base + HALF_PI
+    if r < 1.5 * math.pi:
+        return 1, base + HALF_PI, base + math.pi
+    return 2, base + math.pi, base + 1.5 * math.pi
 
 
 @njit(cache=True)

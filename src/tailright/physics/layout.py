@@ -62,6 +62,11 @@ class Parameters:
     """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
     pivot_y: float = 0.0
     """Tail pivot, body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m)."""
+    leg_span: float = 0.075
+    """Distance between the leg tips, body points (-leg_span/2, leg_height) and (+leg_span/2, leg_height)
+    (m; default Table I's overall width)."""
+    leg_height: float = 0.0225
+    """Leg-tip height above the body C.o.M. in the body frame (m; default half Table I's height)."""
 
     @classmethod
     def from_profiles(cls, robot: Robot, surface: Surface) -> Parameters:
@@ -80,6 +85,11 @@ class Parameters:
             no_load_speed=robot.motor.no_load_speed,
             mu_body=surface.mu_body,
             mu_tail=surface.mu_tail,
+            slope=surface.slope,
+            pivot_x=robot.tail.pivot_x,
+            pivot_y=robot.tail.pivot_y,
+            leg_span=robot.body.leg_tip_span,
+            leg_height=robot.body.leg_tip_height,
         )
 
     @property
@@ -97,7 +107,7 @@ PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Parameter
 """The parameter vector, in order."""
 
 OPTIONS: tuple[str, ...] = (
-    "flight",  # 0 paper, 1 ballistic (FLIGHT_MODELS order)
+    "flight",  # 0 paper, 1 ballistic, 2 physical (FLIGHT_MODELS order)
     "initial_slip",
     "rtol",
     "atol",
@@ -109,10 +119,17 @@ OPTIONS: tuple[str, ...] = (
     "tol_gap",
     "tol_acceleration",
     "tol_lookahead",
+    "swing_angle",
 )
 """The option vector, in order (``tol_*``: the zero thresholds of :class:`Tolerances`)."""
 
-FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic")
+FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic", "physical")
+"""``paper``: the contact phase ends when the shell lifts, then constant rates to 180 deg (the paper's
+numbers); ``ballistic``: every contact followed until lost, then free flight, ending at 180 deg or at
+the first touchdown; ``physical``: the whole maneuver -- impacts, the tail lock, landing, the outcome."""
+
+OUTCOMES: tuple[str | None, ...] = (None, "righted", "not_righted", "timeout")
+"""Outcome codes of the physical maneuver (index = code); 0 under the paper's and the ballistic flight."""
 
 RESULTS: tuple[str, ...] = (
     "righted",
@@ -137,6 +154,13 @@ RESULTS: tuple[str, ...] = (
     "n_events",
     "consistent_mask",
     "steps",
+    "outcome",
+    "decided_time",
+    "settle_time",
+    "lock_time",
+    "impacts",
+    "impact_loss",
+    "lock_loss",
 )
 """The result vector of one maneuver, in order (SI; forces in weights; NaN = none)."""
 
@@ -152,6 +176,9 @@ REASONS: tuple[str | None, ...] = (
     "lifted_without_rotation",
     "impact",
     "integration_failed",
+    "over_rotated",
+    "fell_back",
+    "inconsistent_impact",
 )
 """Reason codes (index = code); 0 is no failure."""
 
@@ -164,15 +191,22 @@ LABELS: tuple[str, ...] = (
     "tail_touchdown",
     "rest",
     "flight (constant rates)",
+    "lock",
+    "decided",
+    "settled",
 )
 """Special entries of the event log's before/after columns; label i has code -(i + 1) (modes are >= 0)."""
 
-CONTACT_KINDS: tuple[str, ...] = ("shell", "body_point", "tail_point")
-"""Contact geometries: the shell's support function, a point fixed in the body, a point fixed in the tail."""
+CONTACT_KINDS: tuple[str, ...] = ("shell", "body_point", "tail_point", "disabled")
+"""Contact geometries: the shell's support function, a point fixed in the body, a point fixed in the tail;
+``disabled``: a row every loop skips (the legs under the paper's and the ballistic flight, which end at
+180 deg, before a leg can touch)."""
 
 CONTACTS: tuple[tuple[str, str, str], ...] = (
     ("body", "shell", "mu_body"),
     ("tail", "tail_point", "mu_tail"),
+    ("leg_minus", "body_point", "mu_tail"),
+    ("leg_plus", "body_point", "mu_tail"),
 )
 """(name, geometry kind, friction coefficient) of every contact, in order. The name prefixes its
 event causes (``body_normal``, ``tail_cone_pos``); the geometry data of each row is built from
@@ -184,8 +218,11 @@ CONTACT_STATES: tuple[tuple[str, int], ...] = (("stick", 0), ("slide_pos", 1), (
 EVENT_SLOTS_PER_CONTACT = 3
 """Per contact: 0 normal force / touchdown / separation, 1 cone (+) / slip stops, 2 cone (-)."""
 
-GLOBAL_EVENTS: tuple[str, ...] = ("body_90", "righted", "motor_kink")
-"""Events after the contact slots: shell edge reached (90 deg), body at 180 deg, motor torque-speed kink."""
+GLOBAL_EVENTS: tuple[str, ...] = ("body_90", "righted", "motor_kink", "swing_end", "decided", "far_balance")
+"""Events after the contact slots: the shell's lowest point changes (arc <-> edge at 90 deg; in the
+physical maneuver also edge <-> edge at 180 deg and edge <-> arc at 270 deg), body at 180 deg, motor
+torque-speed kink, the tail's swing completed (the lock), the energy below both barriers (the outcome
+decided), the body past the far balance angle (over-rotation)."""
 
 CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b")
 """A contact table row: geometry kind, friction coefficient, two geometry numbers (a body-frame
@@ -227,9 +264,31 @@ HYBRID: tuple[str, ...] = (
     "step",
     "steps",
     "consistent_mask",
+    "region_lo",
+    "region_hi",
+    "locked",
+    "swing_target",
+    "lock_time",
+    "lock_loss",
+    "impacts",
+    "impact_loss",
+    "near_angle",
+    "far_angle",
+    "near_barrier",
+    "far_barrier",
+    "passed_far",
+    "decision",
+    "decided_time",
+    "settle_time",
+    "righting_open",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
-force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver."""
+force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
+``edge`` is the shell region of the segment (0 the arc, 1 the edge (-r_w, -h_c), 2 the edge (+r_w, -h_c))
+and ``region_lo``/``region_hi`` its body-angle bounds; ``locked``, ``swing_target``, the balance angles
+and barriers (computed at the lock), ``passed_far`` and ``decision`` (outcome.decide's code) are the
+physical maneuver's. The kernels read the segment's fields (region, kink sign, lock, event targets)
+from this array."""
 
 STATS: tuple[str, ...] = (
     "body_normal_peak",
@@ -265,6 +324,12 @@ def generated_constants() -> str:
 
     block("parameter vector (layout.Parameters)", "P_", PARAMETERS, "N_PARAMETERS")
     block("option vector (layout.OPTIONS)", "O_", OPTIONS, "N_OPTIONS")
+    lines.append("# flight models (layout.FLIGHT_MODELS)")
+    for i, name in enumerate(FLIGHT_MODELS):
+        lines.append(f"{_constant('FLIGHT_', name)} = {i}")
+    lines.append("# outcome codes (layout.OUTCOMES)")
+    for i, name in enumerate(OUTCOMES):
+        lines.append(f"{_constant('OUTCOME_', name or 'none')} = {i}")
     block("result vector (layout.RESULTS)", "R_", RESULTS, "N_RESULTS")
     lines.append("# reason codes (layout.REASONS)")
     for i, reason in enumerate(REASONS):
@@ -293,7 +358,8 @@ def generated_constants() -> str:
     lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque")
     lines.append(f"N_SOLUTION = {4 + 2 * len(CONTACTS) + 1}")
     lines.append(f"S_TORQUE = {4 + 2 * len(CONTACTS)}")
-    lines.append(f"N_UNKNOWNS = {4 + 2 * len(CONTACTS)}")
+    lines.append("# unknowns of a mode: q_ddot, two per contact, the lock's internal torque")
+    lines.append(f"N_UNKNOWNS = {4 + 2 * len(CONTACTS) + 1}")
     lines.append("# event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)")
     lines.append(f"EVENT_SLOTS_PER_CONTACT = {EVENT_SLOTS_PER_CONTACT}")
     n_contact_slots = EVENT_SLOTS_PER_CONTACT * len(CONTACTS)
@@ -358,7 +424,7 @@ END = "# --- END GENERATED"
 DEPENDENCIES: dict[str, tuple[str, ...]] = {
     "kernels.py": (),
     "integrate.py": ("kernels.py",),
-    "hybrid.py": ("kernels.py", "integrate.py"),
+    "hybrid.py": ("kernels.py", "integrate.py", "impact.py", "outcome.py"),
 }
 """Compiled modules and the compiled modules they call (numba's cache only watches a function's own file)."""
 

@@ -1,6 +1,7 @@
 """Contact modes of the hybrid system.
 
-Each of the two contacts (the shell and the tail tip) is in one of four states:
+Each contact (the shell, the tail tip and, in the physical maneuver, the two leg tips) is in one
+of four states:
 
 * ``STICK`` -- on the ground without slip (for the shell: rolling without slip, eq. 5);
 * ``SLIDE_POS`` / ``SLIDE_NEG`` -- on the ground, slipping in +E1 / -E1 with
@@ -30,15 +31,23 @@ _TAIL_NAMES = {STICK: "stick", SLIDE_POS: "slip+", SLIDE_NEG: "slip-", OFF: "off
 
 @dataclass(frozen=True)
 class Mode:
-    """Contact state of the shell (``body``) and of the tail tip (``tail``)."""
+    """Contact state of the shell (``body``), of the tail tip (``tail``) and of the two leg tips
+    (``leg_minus`` at body point (-leg_span/2, leg_height), ``leg_plus`` at (+leg_span/2, leg_height);
+    off the ground unless the physical maneuver lands on them)."""
 
     body: int
     tail: int
+    leg_minus: int = OFF
+    leg_plus: int = OFF
 
     @property
     def label(self) -> str:
-        """Readable label, e.g. ``shell slip+ / tail slip-``."""
-        return f"shell {_BODY_NAMES[self.body]} / tail {_TAIL_NAMES[self.tail]}"
+        """Readable label, e.g. ``shell slip+ / tail slip-``; legs appear when one is on the ground
+        (``shell off / tail stick / leg- stick``)."""
+        text = f"shell {_BODY_NAMES[self.body]} / tail {_TAIL_NAMES[self.tail]}"
+        if self.leg_minus != OFF or self.leg_plus != OFF:
+            text += f" / leg- {_TAIL_NAMES[self.leg_minus]} / leg+ {_TAIL_NAMES[self.leg_plus]}"
+        return text
 
     @property
     def locked(self) -> bool:

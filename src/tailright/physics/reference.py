@@ -38,9 +38,9 @@ class _Evaluator:
     """The compiled right-hand side and event values of one mode, cached for the last state
     (solve_ivp evaluates every event function at the points it evaluates the right-hand side)."""
 
-    def __init__(self, prm: np.ndarray, opt: np.ndarray, table: np.ndarray, modes: np.ndarray, edge: bool, kink: float):
+    def __init__(self, prm: np.ndarray, opt: np.ndarray, table: np.ndarray, modes: np.ndarray, hs: np.ndarray):
         self.args = (prm, table, modes)
-        self.edge, self.opt, self.kink = edge, opt, kink
+        self.hs, self.opt = hs, opt
         self.kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
         self.sol = np.empty(kernels.N_SOLUTION)
         self.a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
@@ -55,7 +55,7 @@ class _Evaluator:
         if key != self._key:
             prm, table, modes = self.args
             kernels.evaluate_with_events(
-                prm, table, modes, np.ascontiguousarray(z), self.edge, self.opt, self.kink,
+                prm, table, modes, np.ascontiguousarray(z), self.hs, self.opt,
                 self.kin, self.sol, self.a, self.b, self.dz, self.g, self.kinds,
             )  # fmt: skip
             self._key = key
@@ -110,8 +110,7 @@ def _segment(
     from scipy.integrate import solve_ivp  # the fast path never needs scipy.integrate
 
     t0 = float(hs[kernels.H_TIME])
-    edge = bool(hs[kernels.H_EDGE] != 0.0)
-    evaluator = _Evaluator(prm, opt, table, modes.copy(), edge, float(hs[kernels.H_KINK_SIGN]))
+    evaluator = _Evaluator(prm, opt, table, modes.copy(), hs.copy())
     weight = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY]
     contact_phase = bool(np.any(modes != kernels.OFF))
     seg_modes = evaluator.args[2]
@@ -166,7 +165,7 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
             segments.append(segment)
         else:
             z[:] = z_start
-        if hybrid.after_segment(z, hs, modes, events, status, fired, t) == hybrid.END:
+        if hybrid.after_segment(prm, opt, table, z, hs, modes, events, status, fired, t) == hybrid.END:
             break
     result = np.empty(kernels.N_RESULTS)
     hybrid.finish(prm, opt, z, hs, modes, events, stats, result)

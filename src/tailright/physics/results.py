@@ -130,9 +130,10 @@ class RightingResult:
         def ms(value: float | None) -> float | None:
             return None if value is None or not math.isfinite(value) else value * 1e3
 
-        return {
+        physical = self.outcome is not None
+        data: dict[str, Any] = {
             "righted": self.righted,
-            "righting_time_ms": ms(self.righting_time) if self.righted else None,
+            "righting_time_ms": ms(self.righting_time) if (self.righted or physical) else None,
             "reason": None if self.righted else self.reason,
             "detail": self.detail or None,
             "flight_model": self.flight_model,
@@ -159,3 +160,14 @@ class RightingResult:
             "final_time_ms": self.final_time * 1e3,
             "events": [e.to_dict() for e in self.events],
         }
+        if physical:  # the physical maneuver's outputs; the paper's and ballistic JSON keep their keys
+            data.update(
+                outcome=self.outcome,
+                decided_time_ms=ms(self.decided_time),
+                settle_time_ms=ms(self.settle_time),
+                lock_time_ms=ms(self.lock_time),
+                impacts=self.impacts,
+                impact_loss_J=self.impact_loss,
+                lock_loss_J=self.lock_loss,
+            )
+        return data

@@ -23,8 +23,17 @@ Flight models (``SimulationOptions.flight``):
 ``ballistic``
     Each contact is followed until it is lost on its own (the tail may keep pushing, pole-vault
     fashion, after the shell lifts); once both are off the robot flies ballistically. A
-    touchdown before 180 deg ends the run (``shell_touchdown``/``tail_touchdown``): there is no
-    impact model yet.
+    touchdown before 180 deg ends the run (``shell_touchdown``/``tail_touchdown``), and so does
+    180 deg. Kept as it was (its numbers are in tests and examples); the physical maneuver is the
+    same model carried on through impacts, the lock and the landing.
+``physical``
+    The whole maneuver (issue 11): the motor (eq. 19) drives the tail until it has swung
+    ``swing_angle`` relative to the body, then the tail locks (a bilateral plastic impact) and robot
+    and tail move as one body; lift-off, flight, touchdowns (plastic impacts with Coulomb friction,
+    :mod:`tailright.physics.impact`), landing on the legs and rocking are integrated, and the
+    outcome is decided by :mod:`tailright.physics.outcome`'s rule: ``righted`` (then followed until
+    at rest: ``settle_time``), ``not_righted`` (``over_rotated``, ``fell_back``, ``stalled``, ...)
+    or ``timeout``. ``righting_time`` is still the first time the body reaches 180 deg.
 """
 
 from __future__ import annotations
@@ -70,7 +79,8 @@ class SimulationOptions:
     ``initial_slip`` is the initial horizontal velocity of the body C.o.M. (m/s, positive = +E1;
     the paper used 0.125 m/s on its high-friction surfaces). ``max_time`` bounds the simulated
     time; ``max_switches`` bounds the number of mode switches (no chattering). ``sample_step`` is
-    the spacing of the trajectory samples.
+    the spacing of the trajectory samples. ``swing_angle`` (rad, physical maneuver only) is how far
+    the tail swings relative to the body before it locks (the experiments' open-loop 180 deg).
     """
 
     flight: str = "paper"
@@ -85,6 +95,7 @@ class SimulationOptions:
     trajectory: bool = False
     tolerances: Tolerances = Tolerances()
     method: str = "DOP853"
+    swing_angle: float = math.pi
 
     def __post_init__(self) -> None:
         if self.flight not in FLIGHT_MODELS:
@@ -93,6 +104,8 @@ class SimulationOptions:
             raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
         if self.method not in REFERENCE_METHODS:
             raise ValueError(f"method must be one of {REFERENCE_METHODS} (scipy solve_ivp), got {self.method!r}")
+        if not (math.isfinite(self.swing_angle) and self.swing_angle > 0.0):
+            raise ValueError(f"swing_angle must be a positive angle (rad), got {self.swing_angle!r}")
         if self.uses_fast_path and self.method != "DOP853":
             raise ValueError(
                 f"method={self.method!r} selects a scipy integrator: use solver='reference' "
@@ -130,6 +143,7 @@ _OPTION_VALUES = {
     "tol_gap": lambda o: o.tolerances.gap,
     "tol_acceleration": lambda o: o.tolerances.acceleration,
     "tol_lookahead": lambda o: o.tolerances.lookahead,
+    "swing_angle": lambda o: o.swing_angle,
 }
 
 
@@ -139,8 +153,10 @@ def option_vector(options: SimulationOptions) -> np.ndarray:
 
 
 def event_log_rows(options: SimulationOptions) -> int:
-    """Rows of an event log: one per switch, plus the start, the end and the paper's flight."""
-    return options.max_switches + 4
+    """Rows of an event log (:func:`tailright.physics.hybrid.log_rows`)."""
+    from tailright.physics import hybrid
+
+    return int(hybrid.log_rows(option_vector(options)))
 
 
 def check_parameters(p: Parameters) -> None:
@@ -220,9 +236,9 @@ def cause_name(slot: int, state: int) -> str:
 
 
 def consistent_labels(mask: int) -> str:
-    """The modes of a consistent-mode bit mask (bit = mode code), as text."""
+    """The modes of a consistent-mode bit mask (bit = the code of the shell and tail states), as text."""
     states = [code for _, code in layout.CONTACT_STATES]
-    modes = itertools.product(states, repeat=len(layout.CONTACTS))  # the mode selection's order
+    modes = itertools.product(states, repeat=2)  # the mode selection's order (shell, tail)
     labels = [Mode(*mode).label for mode in modes if mask >> layout.mode_code(mode) & 1]
     return ", ".join(labels) or "none"
 
@@ -256,6 +272,12 @@ def detail_text(reason: str | None, options: SimulationOptions, consistent_mask:
         return "the shell left the ground without forward body rotation; try --flight ballistic"
     if reason == "integration_failed":
         return "step size underflow"
+    if reason == "over_rotated":
+        return "the robot rolled on past its legs over the far shell edge"
+    if reason == "fell_back":
+        return "the robot fell back onto its shell"
+    if reason == "inconsistent_impact":
+        return "no impulses satisfy the plastic impact law with Coulomb friction"
     return ""
 
 
@@ -287,9 +309,11 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
     event_list = decode_events(events, n_events)
     body_dirs, tail_dirs = slip_directions(Mode(*m) for m in integrated_modes(events, n_events, reason))
     righted = bool(result[_R["righted"]])
+    physical = options.flight == "physical"
+    righting_time = _nan_to_none(result[_R["righting_time"]])
     return RightingResult(
         righted=righted,
-        righting_time=float(result[_R["righting_time"]]) if righted else None,
+        righting_time=righting_time if (righted or physical) else None,
         reason=None if righted else (reason or "unknown"),
         flight_model=options.flight,
         events=event_list,
@@ -311,6 +335,13 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         final_time=float(result[_R["final_time"]]),
         detail=detail_text(reason, options, int(result[_R["consistent_mask"]]), last_mode_label(events, n_events)),
         trajectory=None,
+        outcome=layout.OUTCOMES[int(result[_R["outcome"]])],
+        decided_time=_nan_to_none(result[_R["decided_time"]]),
+        settle_time=_nan_to_none(result[_R["settle_time"]]),
+        lock_time=_nan_to_none(result[_R["lock_time"]]),
+        impacts=int(result[_R["impacts"]]),
+        impact_loss=float(result[_R["impact_loss"]]),
+        lock_loss=float(result[_R["lock_loss"]]),
     )
 
 
