@@ -77,6 +77,9 @@ FIRST_STEP = 1e-4
 
 STATUS_EVENT, STATUS_TIMEOUT, STATUS_FAILED = 0, 1, 2
 
+TIE_TIME = 1e-9
+"""Events located within this time (s) of the earliest are taken as simultaneous (lowest slot first)."""
+
 
 @njit(cache=True)
 def _dense(z_old: np.ndarray, h: float, q: np.ndarray, theta: float, out: np.ndarray, n: int) -> None:
@@ -141,6 +144,7 @@ def integrate_segment(
     g_new = np.empty(N_EVENTS)
     g_tmp = np.empty(N_EVENTS)
     shift = np.empty(N_EVENTS)
+    roots = np.empty(N_EVENTS)
     kinds = np.empty(EVENT_SLOTS_PER_CONTACT * N_CONTACTS, dtype=np.int64)
     for i in range(N_STATE):
         zs[i] = z[i]
@@ -201,6 +205,7 @@ def integrate_segment(
         earliest = 2.0
         fired = -1
         for i in range(N_EVENTS):
+            roots[i] = 2.0
             gn = g_new[i] - shift[i]
             if not (g_old[i] >= 0.0 and gn <= 0.0):
                 continue
@@ -226,6 +231,23 @@ def integrate_segment(
                         break
                     a_lo = th
                     f_lo = fk
+                if a_lo == 0.0 and f_lo <= 0.0:
+                    # not positive at the first sample either: halve towards the start until it is
+                    # (a contact that separates and is driven straight back, within 1/8 of a step)
+                    th = a_hi
+                    for _ in range(40):
+                        th *= 0.5
+                        _dense(z, h, q, th, z_root, n_active)
+                        evaluate_with_events(
+                            prm, table, modes, z_root, hs, opt, kin, sol_mid, a, b, dz_ws, g_tmp, kinds
+                        )
+                        fk = g_tmp[i] - shift[i]
+                        if fk > 0.0:
+                            a_lo = th
+                            f_lo = fk
+                            break
+                        a_hi = th
+                        f_hi = fk
             side = 0
             th = 1.0
             for _ in range(60):  # Illinois
@@ -254,10 +276,18 @@ def integrate_segment(
                 if (a_hi - a_lo) * h < 1e-14:
                     break
             th = a_hi
+            roots[i] = th
             if th < earliest:
                 earliest = th
                 fired = i
         if fired >= 0:
+            # events within TIE_TIME of the earliest are simultaneous: the lowest slot is the cause
+            # (both integrators break ties so, e.g. two slips stopping together as the robot comes to rest)
+            for i in range(fired):
+                if (roots[i] - earliest) * h <= TIE_TIME:
+                    fired = i
+                    earliest = roots[i]
+                    break
             t_fire = t + earliest * h
             _dense(z, h, q, earliest, z_root, n_active)
             _dense(z, h, q, 0.5 * earliest, zs, n_active)

@@ -21,17 +21,20 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from tailright.physics import hybrid, kernels, layout
-from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT
+from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT, TIE_TIME
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.results import RightingResult, Trajectory
 from tailright.physics.terrestrial import SimulationOptions, decode, event_log_rows, label, option_vector
 
 FIRST_STEP = 1e-6
 """First step of every segment (s)."""
+MIN_FIRST_STEP = 1e-13
+"""Smallest first step tried when an event that starts on its boundary fires at the start (s)."""
 
 
 class _Evaluator:
@@ -107,6 +110,7 @@ def _segment(
     options: SimulationOptions,
 ) -> tuple[int, int, float, _Segment | None]:
     """One continuous phase with ``solve_ivp``; ``z`` is updated in place. (status, fired, t, segment)."""
+    z_start = z.copy()
     from scipy.integrate import solve_ivp  # the fast path never needs scipy.integrate
 
     t0 = float(hs[kernels.H_TIME])
@@ -115,25 +119,43 @@ def _segment(
     contact_phase = bool(np.any(modes != kernels.OFF))
     seg_modes = evaluator.args[2]
     kernels.sample_forces(stats, t0, evaluator.solution(z), seg_modes, weight, contact_phase)
-    sol = solve_ivp(
-        evaluator.rhs,
-        (t0, options.max_time),
-        z.copy(),
-        method=options.method,
-        rtol=options.effective_rtol,
-        atol=options.effective_atol,
-        max_step=options.max_step,
-        first_step=min(FIRST_STEP, options.max_step),
-        events=_event_functions(evaluator, z),
-        dense_output=True,
-    )
-    if sol.status == -1:
-        return STATUS_FAILED, -1, t0, None
-    fired_events = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
+    first_step = min(FIRST_STEP, options.max_step)
+    start_values = evaluator.events(z) - np.minimum(evaluator.events(z), 0.0)
+    while True:
+        sol = solve_ivp(
+            evaluator.rhs,
+            (t0, options.max_time),
+            z.copy(),
+            method=options.method,
+            rtol=options.effective_rtol,
+            atol=options.effective_atol,
+            max_step=options.max_step,
+            first_step=first_step,
+            events=_event_functions(evaluator, z),
+            dense_output=True,
+        )
+        if sol.status == -1:
+            return STATUS_FAILED, -1, t0, None
+        fired_events = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
+        # an event that started on its boundary and is found at the start itself (scipy sees the sign
+        # change 0 -> negative over the first step): the crossing after it was positive lies inside
+        # that first step (a contact leaving and driven straight back), so retry with a smaller one
+        if not fired_events or first_step <= MIN_FIRST_STEP:
+            break
+        t_first, i_first = min(fired_events)
+        if t_first > t0 or start_values[i_first] > 1e-9:
+            break
+        first_step *= 1e-2
     if fired_events:
         t_end, fired = min(fired_events)
+        # simultaneous events (within TIE_TIME of the earliest): the lowest slot, as the compiled integrator
+        t_end, fired = min(((te, i) for te, i in fired_events if te - t_end <= TIE_TIME), key=lambda e: e[1])
         z[:] = sol.y_events[fired][0]
         status = STATUS_EVENT
+        missed = _double_crossing(evaluator, z_start, sol, t_end)
+        if missed is not None:
+            t_end, fired = missed
+            z[:] = sol.sol(t_end)
     else:
         t_end, fired = float(sol.t[-1]), -1
         z[:] = sol.y[:, -1]
@@ -144,6 +166,41 @@ def _segment(
             zk = z if tk == t_end else sol.sol(tk)
             kernels.sample_forces(stats, tk, evaluator.solution(zk), seg_modes, weight, contact_phase)
     return status, fired, float(t_end), _Segment(t0, float(t_end), seg_modes, evaluator, sol.sol)
+
+
+WITNESS_SAMPLES = 8
+"""Dense-output samples per accepted step at which every event function is checked (scipy sees an
+event only as a sign change between step ends, so one that dips below zero and comes back within a
+step -- a slip that reverses and recovers -- would be missed: the known solve_ivp trap)."""
+
+
+def _double_crossing(
+    evaluator: _Evaluator, z_start: np.ndarray, sol: Any, t_end: float
+) -> tuple[float, int] | None:
+    """The first event crossing before ``t_end`` that scipy missed inside a step, or None."""
+    from scipy.optimize import brentq
+
+    shift = np.minimum(evaluator.events(z_start), 0.0).copy()
+    times = [t for t in sol.t if t < t_end] + [t_end]
+    previous_t = times[0]
+    previous = evaluator.events(sol.sol(previous_t)) - shift
+    for ta, tb in itertools.pairwise(times):
+        for tk in np.linspace(ta, tb, WITNESS_SAMPLES + 2)[1:-1]:
+            values = evaluator.events(sol.sol(tk)) - shift
+            crossed = [i for i in range(kernels.N_EVENTS) if previous[i] > 0.0 and values[i] < 0.0]
+            if crossed:
+                roots = []
+                for i in crossed:
+                    root = brentq(
+                        lambda t, _i=i: float(evaluator.events(sol.sol(t))[_i] - shift[_i]), previous_t, tk,
+                        xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                    )  # fmt: skip
+                    roots.append((root, i))
+                first = min(roots)[0]
+                return min(((t, i) for t, i in roots if t - first <= TIE_TIME), key=lambda e: e[1])
+            previous_t, previous = tk, values
+        previous_t, previous = tb, evaluator.events(sol.sol(tb)) - shift
+    return None
 
 
 def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingResult:
