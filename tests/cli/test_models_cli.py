@@ -69,7 +69,7 @@ def test_aerial_bad_end_mass_is_one_line_and_exit_2(bad: str) -> None:
 
 
 def test_compare_wood_against_fig_6_numbers() -> None:
-    data = run_json("compare", "--robot", "velociroach")
+    data = run_json("compare", "--robot", "velociroach", "--flight", "paper")  # the paper's rule: Fig. 6 numbers
     (wood,) = data["terrestrial"]
     assert wood["surface"] == "wood" and abs(wood["righting_time_ms"] - 235) <= 2, "Table II wood 235 ms"
     light, heavy = data["aerial"]
@@ -79,7 +79,10 @@ def test_compare_wood_against_fig_6_numbers() -> None:
 
 
 def test_compare_surfaces_end_masses_and_paper_slip() -> None:
-    data = run_json("compare", "-s", "wood", "-s", "high-pile-carpet", "--end-masses", "2.6%,5%,2g", "--paper-slip")
+    data = run_json(
+        "compare", "-s", "wood", "-s", "high-pile-carpet", "--end-masses", "2.6%,5%,2g", "--paper-slip",
+        "--flight", "paper",
+    )  # fmt: skip
     assert [t["surface"] for t in data["terrestrial"]] == ["wood", "high-pile-carpet"]
     assert [t["initial_slip_cm_s"] for t in data["terrestrial"]] == [0.0, 12.5]
     assert abs(data["terrestrial"][1]["righting_time_ms"] - 229) <= 2, "Table II high-pile carpet* 229 ms"

@@ -24,7 +24,19 @@ def run(*args: str) -> subprocess.CompletedProcess[str]:
 @pytest.fixture(scope="module")
 def full(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
     out = tmp_path_factory.mktemp("motor-size") / "motors.parquet"
-    proc = run("motor-size", "--robot", "velociroach", "--gear-ratios", "5:300", "--out", str(out), "--json")
+    # the paper's rule, whose ranking these tests pin down (the physical default: test_physical_cli.py)
+    proc = run(
+        "motor-size",
+        "--robot",
+        "velociroach",
+        "--flight",
+        "paper",
+        "--gear-ratios",
+        "5:300",
+        "--out",
+        str(out),
+        "--json",
+    )
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout), out
 
@@ -105,7 +117,7 @@ def test_voltage_safety_factor_surfaces_and_limits() -> None:
 
 
 def test_paper_motor_feasible_at_safety_factor_1_4_and_its_rank() -> None:
-    proc = run("motor-size", "--safety-factor", "1.4", "--json")
+    proc = run("motor-size", "--safety-factor", "1.4", "--flight", "paper", "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
     paper = next(r for r in data["motors"] if r["motor"] == "pololu-hp-30")

@@ -28,6 +28,9 @@ from tailright.profiles.schema import Motor
 LOW_FRICTION = ("wood", "polystyrene", "tile", "low-pile-carpet", "high-pile-carpet")
 """Table II surfaces with mu <= 1: the range of the paper's quasi-static check (Fig. 4a)."""
 
+PAPER = SizingOptions(flight="paper")
+"""The paper's flight rule (the maneuver ends at 180 deg): the paper's ranking, which these tests pin down."""
+
 
 @pytest.fixture(scope="module")
 def robot():
@@ -46,7 +49,8 @@ def motors():
 
 @pytest.fixture(scope="module")
 def sizing(robot, surfaces, motors):
-    return size_motors(robot, surfaces, list(motors.values()))
+    """The catalog judged with the paper's rule."""
+    return size_motors(robot, surfaces, list(motors.values()), PAPER)
 
 
 def by_name(evaluations, name: str) -> MotorEvaluation:
@@ -55,7 +59,7 @@ def by_name(evaluations, name: str) -> MotorEvaluation:
 
 def test_paper_motor_is_feasible_over_the_papers_friction_range(robot, motors) -> None:
     low = [load_surface(name) for name in LOW_FRICTION]
-    result = size_motors(robot, low, [motors["pololu-hp-30"]])
+    result = size_motors(robot, low, [motors["pololu-hp-30"]], PAPER)
     paper = result.catalog[0]
     assert paper.feasible, f"section II.C: 29.5 mN·m suffices for mu <= 1 at 9 cm; got {paper.reason}"
     assert paper.rank == 1
@@ -80,7 +84,7 @@ def test_paper_motor_is_feasible_but_below_the_default_safety_factor_on_rocks(si
 def test_paper_motor_is_feasible_on_all_seven_at_safety_factor_1_4_and_ranks_behind_its_6v_twin(
     robot, surfaces, motors
 ) -> None:
-    result = size_motors(robot, surfaces, list(motors.values()), SizingOptions(safety_factor=1.4))
+    result = size_motors(robot, surfaces, list(motors.values()), SizingOptions(safety_factor=1.4, flight="paper"))
     paper = by_name(result.catalog, "pololu-hp-30")
     assert paper.feasible, paper.reason
     assert result.best.motor.name == "pololu-hp-6v-30", "the same 30:1 gearmotor at 6 V has 1.6x torque and speed"
@@ -139,12 +143,12 @@ def test_too_strong_motor_lifts_the_shell_off(sizing) -> None:
 def test_limits_are_respected(robot, motors) -> None:
     wood = [load_surface("wood")]
     chosen = [motors[n] for n in ("pololu-hp-30", "pololu-hp-6v-30", "pololu-lp-6v-50")]
-    current = size_motors(robot, wood, chosen, SizingOptions(max_stall_current=1.0))
+    current = size_motors(robot, wood, chosen, SizingOptions(max_stall_current=1.0, flight="paper"))
     assert "stall current unknown (limit 1 A)" in by_name(current.catalog, "pololu-hp-30").reason
     assert "stall current 1.5 A > 1 A" in by_name(current.catalog, "pololu-hp-6v-30").reason
     assert by_name(current.catalog, "pololu-lp-6v-50").feasible  # 0.36 A
     assert [e.motor.name for e in current.catalog if e.feasible] == ["pololu-lp-6v-50"]
-    heavy = size_motors(robot, wood, chosen, SizingOptions(max_mass=0.005))
+    heavy = size_motors(robot, wood, chosen, SizingOptions(max_mass=0.005, flight="paper"))
     assert not any(e.feasible for e in heavy.catalog)
     assert all("mass 10 g > 5 g" in e.reason for e in heavy.catalog)
 
@@ -163,7 +167,9 @@ def _family(robot, surfaces, voltage: float, points: int = 30):
     base = family_base(line, robot.motor.gear_ratio)
     assert base.name == "pololu-hp-6v-30"
     family = gear_ratio_family(base.at_voltage(voltage), log_spaced_ratios(5, 300, points))
-    return size_motors(robot, surfaces, [], family=family, family_line=robot.motor.line, family_base_name=base.name)
+    return size_motors(
+        robot, surfaces, [], PAPER, family=family, family_line=robot.motor.line, family_base_name=base.name
+    )
 
 
 def test_gear_ratio_family_too_little_torque_stalls_too_little_speed_is_slow(robot) -> None:

@@ -7,6 +7,8 @@ from typing import Annotated
 import typer
 
 from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.simulate import Flight
+from tailright.design.motor_size import DEFAULT_FLIGHT
 
 EPILOG = """Examples:
 
@@ -15,6 +17,8 @@ EPILOG = """Examples:
   tailright compare -s wood -s tile --end-masses 2.6%,5%,10.3% --json
 
   tailright compare -s high-pile-carpet --paper-slip --set tail.length=12cm
+
+  tailright compare --flight paper      (the paper's rule: the maneuver ends at 180 deg)
 """
 
 PaperSlipOpt = Annotated[
@@ -25,6 +29,8 @@ PaperSlipOpt = Annotated[
     ),
 ]
 """``--paper-slip``, shared with ``motor-size``."""
+
+_DEFAULT_FLIGHT = Flight(DEFAULT_FLIGHT)
 
 PAPER_NOTE = "paper (section IV): on wood (235 ms) terrestrial righting is 12 to 89 ms slower than aerial at 2.6-10.3 %"
 
@@ -54,6 +60,14 @@ def compare(
         ),
     ] = "2.6%,10.3%",
     paper_slip: PaperSlipOpt = False,
+    flight: Annotated[
+        Flight,
+        typer.Option(
+            "--flight",
+            help="Terrestrial flight rule. physical: the whole maneuver, the time counts only if its outcome is "
+            "righted. paper: the paper's rule, ending at 180 deg. ballistic: see tailright simulate --help.",
+        ),
+    ] = _DEFAULT_FLIGHT,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
     as_json: JsonOpt = False,
@@ -74,17 +88,25 @@ def compare(
     for name in surfaces or ["wood"]:
         robot_profile, surface_profile = resolve_inputs(robot, name, sets, profiles)
         slip = paper_initial_slip(surface_profile.name) if paper_slip else 0.0
-        options = MODELS["terrestrial"].resolve_options({"initial_slip": slip})
+        options = MODELS["terrestrial"].resolve_options({"initial_slip": slip, "flight": flight.value})
         if not terrestrial and options["solver"] == "fast":
             warm_fast_solver(robot_profile, surface_profile)
         row = terrestrial_model(robot_profile, surface_profile, options)
+        outcome = row.get("outcome")  # the physical maneuver's; None under the paper's and the ballistic rule
+        righted = row["righted"] if outcome is None else outcome == "righted"
         terrestrial.append(
             {
                 "surface": surface_profile.name,
                 "mu_body": surface_profile.mu_body,
                 "mu_tail": surface_profile.mu_tail,
                 "initial_slip_cm_s": slip * 100.0,
-                **{k: row[k] for k in ("righted", "righting_time_ms", "reason", "contact_end_ms")},
+                "flight_model": flight.value,
+                "righted": righted,
+                "outcome": outcome,
+                "righting_time_ms": row["righting_time_ms"] if righted else None,
+                "reason": None if righted else row["reason"],
+                "contact_end_ms": row["contact_end_ms"],
+                "decided_time_ms": row.get("decided_time_ms"),
             }
         )
     assert robot_profile is not None
@@ -137,8 +159,10 @@ def _render(data: dict) -> None:
 
     from tailright.cli.common import out_console
 
+    flight = data["terrestrial"][0]["flight_model"] if data["terrestrial"] else "physical"
     table = Table(
-        title=f"{data['robot']}: terrestrial vs aerial righting at tail length {data['tail_length_cm']:g} cm",
+        title=f"{data['robot']}: terrestrial ({flight} flight) vs aerial righting at tail length "
+        f"{data['tail_length_cm']:g} cm",
         title_justify="left",
         caption=PAPER_NOTE,
         caption_justify="left",

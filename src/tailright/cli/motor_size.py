@@ -10,13 +10,19 @@ import typer
 
 from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt
 from tailright.cli.compare import PaperSlipOpt
+from tailright.cli.simulate import Flight
+from tailright.design.motor_size import DEFAULT_FLIGHT
 
 if TYPE_CHECKING:
     from tailright.design.motor_size import MotorEvaluation, MotorSizing
 
+_DEFAULT_FLIGHT = Flight(DEFAULT_FLIGHT)
+
 EPILOG = """Examples:
 
   tailright motor-size --robot velociroach
+
+  tailright motor-size --flight paper      (the paper's rule: the maneuver ends at 180 deg)
 
   tailright motor-size --gear-ratios 5:300 --voltage 3.7V --out motors.parquet
 
@@ -30,7 +36,8 @@ def register(app: typer.Typer) -> None:
         "motor-size",
         epilog=EPILOG,
         help="Evaluate every catalog motor (and optionally a continuous gear-ratio family) for the robot's tail: "
-        "quasi-static torque margin, terrestrial righting time on each surface, power, mass; rank the feasible ones.",
+        "quasi-static torque margin, the outcome and righting time of the physical maneuver on each surface "
+        "(over-rotation is a failure), power, mass; rank the feasible ones.",
     )(motor_size)
 
 
@@ -103,8 +110,14 @@ def motor_size(
     ] = None,
     paper_slip: PaperSlipOpt = False,
     flight: Annotated[
-        str, typer.Option("--flight", metavar="paper|ballistic", help="Flight model after the shell lifts.")
-    ] = "paper",
+        Flight,
+        typer.Option(
+            "--flight",
+            help="physical: the whole maneuver (impacts, the tail lock, landing; a motor is judged by its outcome). "
+            "paper: the paper's rule, which ends at 180 deg (reproduces the paper's ranking). "
+            "ballistic: see tailright simulate --help.",
+        ),
+    ] = _DEFAULT_FLIGHT,
     out: Annotated[
         Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write every evaluated motor as a table.")
     ] = None,
@@ -119,8 +132,6 @@ def motor_size(
     from tailright.errors import TailrightInputError
     from tailright.profiles.catalog import catalog, gear_ratio_family, motor_line
 
-    if flight not in ("paper", "ballistic"):
-        raise TailrightInputError(f"expected paper or ballistic, got {flight!r}", source="--flight")
     if out is not None and out.suffix != ".parquet":
         raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
     for item in sets or []:
@@ -161,7 +172,7 @@ def motor_size(
         max_mass=_positive(max_mass, "mass", "--max-mass"),
         max_stall_current=_positive(max_stall_current, "current", "--max-stall-current"),
         initial_slip=dict(PAPER_INITIAL_SLIP) if paper_slip else {},
-        flight=flight,
+        flight=flight.value,
     )
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
@@ -255,9 +266,15 @@ def _render(sizing: MotorSizing) -> None:
         f"safety factor {sizing.options.safety_factor:g}"
     )
     out_console.print(_mass_line(sizing))
+    physical = sizing.options.flight == "physical"
+    order = (
+        "worst-case righting time, then decided time, then mass" if physical else "worst-case righting time, then mass"
+    )
+    rule = "the physical maneuver" if physical else f"the {sizing.options.flight} flight rule"
     table = _table(
-        "Catalog motors (feasible: safety factor met first, then by worst-case righting time, then mass)",
+        f"Catalog motors with {rule} (feasible: righted on every surface; safety factor met first, then by {order})",
         with_name=True,
+        sizing=sizing,
     )
     for e in sizing.catalog:
         table.add_row(*_cells(e, sizing, with_name=True))
@@ -277,6 +294,7 @@ def _render(sizing: MotorSizing) -> None:
     family = _table(
         f"Gear-ratio family of {sizing.family_line} at {first.voltage:g} V{mass} (re-geared from {sizing.family_base})",
         with_name=False,
+        sizing=sizing,
     )
     for e in sizing.family:
         family.add_row(*_cells(e, sizing, with_name=False))
@@ -293,6 +311,8 @@ def _render(sizing: MotorSizing) -> None:
         )
     if trend["slower_above_fastest"]:
         parts.append(f"slower above it (too little speed; up to {trend['slowest_above_fastest_ms']:.1f} ms)")
+    if trend["over_rotates_from"] is not None:
+        parts.append(f"from {trend['over_rotates_from']:g}:1 the robot over-rotates past its legs (too much torque)")
     if trend["lifts_from"] is not None:
         parts.append(f"from {trend['lifts_from']:g}:1 the stall torque lifts the shell off on the stuck tail")
     out_console.print("; ".join(parts) + ".")
@@ -312,33 +332,39 @@ _COLUMNS = (
     "margin",
     "worst ms",
     "mean ms",
+    "decided ms",
     "W",
     "g",
     "Δm_b g",
     "verdict",
 )
 _NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g", "Δm_b g"}
+_PHYSICAL_ONLY = {"decided ms"}
+"""Columns of the physical maneuver only: the paper's rule decides nothing after 180 deg."""
 """Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
 _WIDE = 130
 
 
-def _shown(name: str, *, with_name: bool) -> bool:
+def _shown(name: str, *, with_name: bool, sizing: MotorSizing) -> bool:
     from tailright.cli.common import out_console
 
     if name in ("motor", "V", "g", "Δm_b g") and not with_name:
         return False
+    if name in _PHYSICAL_ONLY and sizing.options.flight != "physical":
+        return False
     return not (out_console.width < _WIDE and name in _NARROW_DROPS)
 
 
-def _table(title: str, *, with_name: bool) -> Any:
+def _table(title: str, *, with_name: bool, sizing: MotorSizing) -> Any:
     from rich import box
     from rich.table import Table
 
     table = Table(
         title=title,
         title_justify="left",
-        caption="τs stall torque, ω no-load speed, W peak power, g mass, Δm_b body-mass change; "
-        "full reasons: --json or --out",
+        caption="τs stall torque, ω no-load speed, W peak power, g mass, Δm_b body-mass change"
+        + ("; decided: when the outcome was decided (worst case)" if sizing.options.flight == "physical" else "")
+        + "; full reasons: --json or --out",
         caption_justify="left",
         box=box.SIMPLE_HEAD,
         padding=(0, 1),
@@ -346,7 +372,7 @@ def _table(title: str, *, with_name: bool) -> Any:
         pad_edge=False,
     )
     for name in _COLUMNS:
-        if not _shown(name, with_name=with_name):
+        if not _shown(name, with_name=with_name, sizing=sizing):
             continue
         left = name in ("motor", "verdict")
         table.add_column(
@@ -370,8 +396,14 @@ def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
     for run in e.runs:
         if not run.righted:
             failures[run.reason or "failed"] = failures.get(run.reason or "failed", 0) + 1
-    words = {"stalled": "stalls", "lifted_without_rotation": "lifts off", "timeout": "too slow"}
-    tags += [f"{words.get(reason, reason)} ×{n}" for reason, n in failures.items()]
+    words = {
+        "stalled": "stalls",
+        "over_rotated": "over-rotates",
+        "fell_back": "falls back",
+        "lifted_without_rotation": "lifts off",  # the paper's rule only
+        "timeout": "too slow",
+    }
+    tags += [f"{words.get(reason, reason.replace('_', ' '))} ×{n}" for reason, n in failures.items()]
     if options.max_mass is not None and (motor.mass is None or motor.mass > options.max_mass):
         tags.append("mass")
     if options.max_stall_current is not None and (
@@ -383,7 +415,7 @@ def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
 
 def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[str]:
     m = e.motor
-    worst, mean = e.worst_righting_time, e.mean_righting_time
+    worst, mean, decided = e.worst_righting_time, e.mean_righting_time, e.worst_decided_time
     cells = {
         "#": "" if e.rank is None else str(e.rank),
         "motor": m.name,
@@ -394,9 +426,10 @@ def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[
         "margin": f"{e.margin:.2f}",
         "worst ms": _ms(None if worst is None else worst * 1e3),
         "mean ms": _ms(None if mean is None else mean * 1e3),
+        "decided ms": _ms(None if decided is None else decided * 1e3),
         "W": f"{m.peak_power:.2f}",
         "g": "—" if m.mass is None else f"{m.mass * 1e3:g}",
         "Δm_b g": _grams(e.body_mass_change, unit=False),
         "verdict": _verdict(e, sizing),
     }
-    return [cells[name] for name in _COLUMNS if _shown(name, with_name=with_name)]
+    return [cells[name] for name in _COLUMNS if _shown(name, with_name=with_name, sizing=sizing)]

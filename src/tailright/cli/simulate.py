@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -16,7 +17,9 @@ EPILOG = """Examples:
 
   tailright simulate -s high-pile-carpet --initial-slip 12.5cm/s --json
 
-  tailright simulate -s wood --flight ballistic --set tail.length=12cm --out traj.parquet
+  tailright simulate -s wood --flight physical --json
+
+  tailright simulate -s wood --flight physical --set surface.slope=-20deg --out traj.parquet
 
   tailright simulate --set tail.length=15cm --out traj.parquet --force      (replace an existing file)
 """
@@ -27,6 +30,15 @@ class Flight(StrEnum):
 
     paper = "paper"
     ballistic = "ballistic"
+    physical = "physical"
+
+
+FLIGHT_HELP = (
+    "paper: contact ends when the shell lifts, then constant rates to 180 deg (the paper's reading). "
+    "ballistic: follow each contact until it is lost, then free flight, ending at the first touchdown. "
+    "physical: the whole maneuver -- impacts, the tail locking to the body after its swing, landing on "
+    "the legs -- until the outcome (righted, not_righted: over_rotated / fell_back / stalled, timeout) is decided."
+)
 
 
 class Solver(StrEnum):
@@ -50,11 +62,7 @@ def simulate(
     profiles: ProfilesOpt = None,
     flight: Annotated[
         Flight,
-        typer.Option(
-            "--flight",
-            help="paper: contact ends when the shell lifts, then constant rates to 180 deg (the paper's reading). "
-            "ballistic: follow each contact until it is lost, then free flight.",
-        ),
+        typer.Option("--flight", help=FLIGHT_HELP),
     ] = Flight.paper,
     initial_slip: Annotated[
         str,
@@ -134,6 +142,7 @@ def simulate(
     data["surface"] = surface_profile.name
     data["solver"] = solver_used
     if out is not None and result.trajectory is not None:
+        from tailright.cli._maneuver import MARK_KEYS
         from tailright.trajectories import trajectory_metadata, write_trajectory
 
         metadata = trajectory_metadata(
@@ -146,7 +155,7 @@ def simulate(
             surface_ref=surface,
             overrides=sets,
             profile_dirs=profiles,
-            result={k: data[k] for k in ("righted", "righting_time_ms", "reason")},
+            result={k: data.get(k) for k in ("righted", "reason", *MARK_KEYS)},
         )
         write_trajectory(result.trajectory.to_pandas(), out, metadata)
     if as_json:
@@ -170,21 +179,55 @@ def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:
     return "—" if value is None else f"{value:{spec}}{unit}"
 
 
+def _outcome_rows(summary: object, data: dict) -> None:
+    """The physical maneuver's outcome, reason and times."""
+    outcome, reason = data["outcome"], data.get("reason")
+    add = summary.add_row  # type: ignore[attr-defined]
+    if outcome == "righted":
+        add("outcome", "[green]righted[/]")
+    elif outcome == "timeout":
+        add("outcome", f"[yellow]timeout[/] (undecided at {data['final_time_ms']:.0f} ms)")
+    else:
+        add("outcome", f"[red]{outcome.replace('_', ' ')}[/]: {reason}")
+    add("body reaches 180°", _fmt(data.get("righting_time_ms"), ".1f", " ms"))
+    add("outcome decided", _fmt(data.get("decided_time_ms"), ".1f", " ms"))
+    add("at rest", _fmt(data.get("settle_time_ms"), ".1f", " ms"))
+    add("tail locks to the body", _fmt(data.get("lock_time_ms"), ".1f", " ms"))
+    add("impacts", str(data["impacts"]))
+
+
+def _ledger(data: dict) -> str:
+    """motor work - friction work (- impact and lock losses) = change of mechanical energy, and the residual."""
+    mj = 1e3
+    terms = f"{data['motor_work_J'] * mj:.2f} − {data['friction_work_J'] * mj:.2f}"
+    if data.get("outcome") is not None:
+        terms += f" − {data['impact_loss_J'] * mj:.2f} − {data['lock_loss_J'] * mj:.2f}"
+        what = "motor − friction − impacts − lock"
+    else:
+        what = "motor − friction"
+    return f"{what} = ΔE: {terms} = {data['energy_change_J'] * mj:.2f} mJ (residual {data['energy_residual_J']:.1e} J)"
+
+
 def _render(data: dict, robot_name: str, surface: object) -> None:
     from rich.table import Table
 
     title = (
         f"{robot_name} on {getattr(surface, 'name', '?')} (mu_body {surface.mu_body:g}, mu_tail {surface.mu_tail:g})"  # type: ignore[attr-defined]
     )
+    slope = getattr(surface, "slope", 0.0)
+    if slope:
+        title += f", slope {math.degrees(slope):+g}°"
     summary = Table(title=title, show_header=False, title_justify="left")
     summary.add_column("quantity")
     summary.add_column("value", justify="right")
-    if data["righted"]:
+    if data.get("outcome") is not None:
+        _outcome_rows(summary, data)
+    elif data["righted"]:
         summary.add_row("righted", f"[green]yes[/], in [bold]{data['righting_time_ms']:.1f} ms[/]")
     else:
         summary.add_row("righted", f"[red]no[/]: {data['reason']}")
-        if data.get("detail"):
-            summary.add_row("why", str(data["detail"]))
+    if data.get("detail"):
+        summary.add_row("why", str(data["detail"]))
     summary.add_row("flight model", data["flight_model"])
     summary.add_row("shell leaves the ground", _fmt(data["shell_liftoff_ms"], ".1f", " ms"))
     summary.add_row("ground contact ends", _fmt(data["contact_end_ms"], ".1f", " ms"))
@@ -195,8 +238,11 @@ def _render(data: dict, robot_name: str, surface: object) -> None:
     summary.add_row("tail normal force", f"{data['tail_normal_min']:.1%} – {data['tail_normal_max']:.1%} of weight")
     summary.add_row("motor work", f"{data['motor_work_J'] * 1e3:.2f} mJ")
     summary.add_row("friction dissipation", f"{data['friction_work_J'] * 1e3:.2f} mJ")
+    if data.get("outcome") is not None:
+        summary.add_row("impact losses", f"{data['impact_loss_J'] * 1e3:.2f} mJ in {data['impacts']} impacts")
+        summary.add_row("tail lock loss", f"{data['lock_loss_J'] * 1e3:.2f} mJ")
     summary.add_row("mechanical energy change", f"{data['energy_change_J'] * 1e3:.2f} mJ")
-    summary.add_row("energy balance residual", f"{data['energy_residual_J']:.1e} J")
+    summary.add_row("energy ledger", _ledger(data))
     out_console.print(summary)
     events = Table(title="Events", title_justify="left")
     events.add_column("t (ms)", justify="right")

@@ -14,10 +14,17 @@ For every candidate motor
   torque``. The design target is ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`,
   1.5: the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and
   the spread of the measured friction coefficients, so a bare margin of 1 is thin).
-* **Righting time** (section II.D): the terrestrial solver on each surface, from rest (or
-  with a per-surface initial slip, such as the paper's 12.5 cm/s on Table II's starred
-  surfaces: :data:`tailright.design.paper.PAPER_INITIAL_SLIP`). The worst and the mean over
-  the surfaces are reported only when the motor rights the robot on every one of them.
+* **Outcome and righting time** (section II.D, issue 11): the terrestrial solver on each
+  surface, from rest (or with a per-surface initial slip, such as the paper's 12.5 cm/s on
+  Table II's starred surfaces: :data:`tailright.design.paper.PAPER_INITIAL_SLIP`). By default
+  the solver runs the physical maneuver (``flight="physical"``: impacts, the tail lock,
+  landing), whose outcome is ``righted``, ``not_righted`` (``over_rotated``: so strong a motor
+  flips the robot past its legs; ``fell_back``; ``stalled``) or ``timeout``, decided at a
+  ``decided_time``. ``flight="paper"`` is the paper's rule (the maneuver ends at 180 deg), which
+  reproduces the paper's ranking; under it a motor strong enough to lift the shell on the stuck
+  tail fails with ``lifted_without_rotation``, an artifact of that rule that the physical
+  maneuver replaces with what then happens. The worst and the mean righting time over the
+  surfaces are reported only when the motor rights the robot on every one of them.
 * **Peak mechanical power** ``tau_s omega_nl / 4`` (the paper's 0.57 W), the mass and the
   stall current where the catalog knows them.
 * **Body mass**: the candidate replaces the robot's own motor, whose mass the body mass
@@ -34,9 +41,12 @@ For every candidate motor
   reason: an unknown stall current is not taken to be small. Every failed condition is
   named in ``reason``.
 
-Ranking: feasible motors that meet the safety factor first, then those below it; within
-each, by worst-case righting time, then mass (unknown mass last), then name; ``rank`` 1 is
-the best. Catalog motors and a gear-ratio family are ranked separately
+Ranking: a motor is ranked by its outcome on every surface (only a motor that rights the robot
+on every surface is feasible, and only feasible motors get a rank), then its righting time, then
+the time its outcome is decided: feasible motors that meet the safety factor first, then those
+below it; within each, by worst-case righting time, then worst-case decided time (the physical
+maneuver only; the paper's rule decides nothing after 180 deg), then mass (unknown mass last),
+then name; ``rank`` 1 is the best. Catalog motors and a gear-ratio family are ranked separately
 (``group``), so that the family's hypothetical gearboxes do not push real products out of
 the ranking; the family's rank 1 is its best ratio.
 
@@ -61,12 +71,19 @@ SAFETY_FACTOR = 1.5
 FAMILY_POINTS = 40
 """Default number of gear ratios sampled in a family (logarithmically spaced)."""
 
+DEFAULT_FLIGHT = "physical"
+"""The flight rule candidates are judged with: the whole physical maneuver (``paper``: the paper's rule)."""
+
 REASON_HELP: dict[str, str] = {
     "stalled": "stalled (too little torque)",
+    "over_rotated": "over-rotated (so much torque that the robot flips past its legs into the inverted basin)",
+    "fell_back": "fell back (never got past the balance angle on the shell edge)",
     "lifted_without_rotation": "lifted off without rotating (so much torque that the stuck tail lifts the shell)",
     "shell_touchdown": "shell touched down before 180 deg",
     "tail_touchdown": "tail touched down before 180 deg",
     "timeout": "too slow (timed out)",
+    "too_many_switches": "the solver gave up (too many contact-mode switches)",
+    "ambiguous_contact": "no unique consistent contact mode (the model cannot say)",
 }
 """Readable forms of the terrestrial solver's failure reasons."""
 
@@ -85,7 +102,7 @@ class SizingOptions:
     max_mass: float | None = None
     max_stall_current: float | None = None
     initial_slip: Mapping[str, float] = field(default_factory=dict)
-    flight: str = "paper"
+    flight: str = DEFAULT_FLIGHT
     solver: str = "fast"
     max_time: float = 3.0
 
@@ -115,6 +132,30 @@ class SurfaceRun:
     righting_time: float | None
     reason: str | None
     initial_slip: float
+    outcome: str = ""
+    """``righted``, ``not_righted`` or ``timeout`` (under the paper's rule: from ``righted`` and ``reason``)."""
+    decided_time: float | None = None
+    """When the physical maneuver's outcome was decided (s); ``None`` under the paper's rule."""
+    settle_time: float | None = None
+    """When a righted robot came to rest (s); ``None`` if it did not (or under the paper's rule)."""
+
+    @classmethod
+    def from_result(cls, surface: str, result: Any, initial_slip: float) -> SurfaceRun:
+        """The run of a :class:`~tailright.physics.results.RightingResult` on ``surface``."""
+        outcome = result.outcome or (
+            "righted" if result.righted else "timeout" if result.reason == "timeout" else "not_righted"
+        )
+        righted = outcome == "righted"
+        return cls(
+            surface=surface,
+            righted=righted,
+            righting_time=result.righting_time if righted else None,
+            reason=None if righted else result.reason,
+            initial_slip=initial_slip,
+            outcome=outcome,
+            decided_time=result.decided_time,
+            settle_time=result.settle_time,
+        )
 
 
 @dataclass(frozen=True)
@@ -175,6 +216,22 @@ class MotorEvaluation:
         return sum(run.righting_time or 0.0 for run in self.runs) / len(self.runs)
 
     @property
+    def worst_decided_time(self) -> float | None:
+        """Latest time an outcome was decided over the surfaces (s); ``None`` unless every run was decided."""
+        times = [run.decided_time for run in self.runs]
+        if not times or any(t is None for t in times):
+            return None
+        return max(t for t in times if t is not None)
+
+    @property
+    def worst_settle_time(self) -> float | None:
+        """Latest settle time over the surfaces (s); ``None`` unless it rights and settles on all of them."""
+        times = [run.settle_time for run in self.runs]
+        if not self.righted_everywhere or not times or any(t is None for t in times):
+            return None
+        return max(t for t in times if t is not None)
+
+    @property
     def worst_surface(self) -> str | None:
         """The surface of the worst righting time."""
         if self.worst_righting_time is None:
@@ -183,7 +240,8 @@ class MotorEvaluation:
 
     @property
     def outcome(self) -> str:
-        """``righted`` everywhere, else the commonest failure (``stalled``, ``lifted_without_rotation``, ...)."""
+        """``righted`` everywhere, else the commonest failure (``stalled``, ``over_rotated``, ``fell_back``,
+        ``timeout``; under the paper's rule also ``lifted_without_rotation``)."""
         failures = [run.reason or "failed" for run in self.runs if not run.righted]
         if not failures:
             return "righted"
@@ -193,6 +251,7 @@ class MotorEvaluation:
         """The table row (display units in the column names)."""
         motor = self.motor
         worst, mean = self.worst_righting_time, self.mean_righting_time
+        decided, settle = self.worst_decided_time, self.worst_settle_time
         row: dict[str, Any] = {
             "rank": self.rank,
             "motor": motor.name,
@@ -214,6 +273,8 @@ class MotorEvaluation:
             "worst_righting_time_ms": None if worst is None else worst * 1e3,
             "worst_surface": self.worst_surface,
             "mean_righting_time_ms": None if mean is None else mean * 1e3,
+            "worst_decided_time_ms": None if decided is None else decided * 1e3,
+            "worst_settle_time_ms": None if settle is None else settle * 1e3,
             "righted_surfaces": sum(run.righted for run in self.runs),
             "peak_power_W": motor.peak_power,
             "mass_g": None if motor.mass is None else motor.mass * 1e3,
@@ -224,6 +285,11 @@ class MotorEvaluation:
             for run in self.runs:
                 time = None if run.righting_time is None else run.righting_time * 1e3
                 row[surface_column(run.surface)] = time
+            for run in self.runs:
+                row[surface_column(run.surface, "outcome")] = run.outcome if run.righted else run.reason or run.outcome
+            for run in self.runs:
+                time = None if run.decided_time is None else run.decided_time * 1e3
+                row[surface_column(run.surface, "decided_time_ms")] = time
         return row
 
 
@@ -305,9 +371,9 @@ class MotorSizing:
         }
 
 
-def surface_column(surface: str) -> str:
-    """The per-surface righting-time column: ``righting_time_ms_low_pile_carpet``."""
-    return "righting_time_ms_" + "".join(c if c.isalnum() else "_" for c in surface)
+def surface_column(surface: str, quantity: str = "righting_time_ms") -> str:
+    """A per-surface column: ``righting_time_ms_low_pile_carpet``, ``outcome_wood``, ``decided_time_ms_tile``."""
+    return f"{quantity}_" + "".join(c if c.isalnum() else "_" for c in surface)
 
 
 def log_spaced_ratios(low: float, high: float, num: int = FAMILY_POINTS) -> list[float]:
@@ -378,16 +444,7 @@ def evaluate_motor(
         simulation = SimulationOptions(
             flight=options.flight, initial_slip=slip, solver=options.solver, max_time=options.max_time
         )
-        result = simulate_righting(candidate, surface, simulation)
-        runs.append(
-            SurfaceRun(
-                surface=surface.name,
-                righted=result.righted,
-                righting_time=result.righting_time if result.righted else None,
-                reason=result.reason,
-                initial_slip=slip,
-            )
-        )
+        runs.append(SurfaceRun.from_result(surface.name, simulate_righting(candidate, surface, simulation), slip))
     worst_requirement = max(requirements, key=lambda req: req.required_torque)
     evaluation = MotorEvaluation(
         motor=motor,
@@ -441,18 +498,19 @@ def _infeasibility(
 
 def rank(evaluations: Sequence[MotorEvaluation]) -> list[MotorEvaluation]:
     """Feasible motors first (those meeting the safety factor before those below it), by worst righting
-    time, then mass (unknown last), then name, numbered from 1; infeasible ones after them in their
-    given order, without a rank."""
+    time, then worst decided time, then mass (unknown last), then name, numbered from 1; infeasible
+    ones after them in their given order, without a rank."""
     feasible = sorted((e for e in evaluations if e.feasible), key=_rank_key)
     ranked = [dataclasses.replace(e, rank=i) for i, e in enumerate(feasible, start=1)]
     return ranked + [dataclasses.replace(e, rank=None) for e in evaluations if not e.feasible]
 
 
-def _rank_key(evaluation: MotorEvaluation) -> tuple[bool, float, float, str]:
-    mass = evaluation.motor.mass
+def _rank_key(evaluation: MotorEvaluation) -> tuple[bool, float, float, float, str]:
+    mass, decided = evaluation.motor.mass, evaluation.worst_decided_time
     return (
         not evaluation.meets_safety_factor,
         evaluation.worst_righting_time or math.inf,
+        math.inf if decided is None else decided,  # None for every motor under the paper's rule: no effect
         math.inf if mass is None else mass,
         evaluation.motor.name,
     )
@@ -498,8 +556,10 @@ def family_trend(family: Sequence[MotorEvaluation]) -> dict[str, Any]:
     """How the worst righting time of a gear-ratio family varies with the ratio.
 
     ``stalls_up_to``: the largest ratio at which the robot stalls on some surface (too little
-    torque); ``lifts_from``: the smallest ratio past the righting window at which the stall
-    torque lifts the shell off on the stuck tail; ``fastest_gear_ratio`` and its worst-case time;
+    torque); ``over_rotates_from``: the smallest ratio at which the robot over-rotates on some
+    surface (so much torque that it flips past its legs; the physical maneuver);
+    ``lifts_from``: the smallest ratio at which the stall torque lifts the shell off on the stuck
+    tail (the paper's rule only); ``fastest_gear_ratio`` and its worst-case time;
     ``slower_above_fastest``: the righting time rises again past the fastest ratio before the
     window closes (too little speed); ``window``: the ratios that right on every surface.
     """
@@ -507,10 +567,12 @@ def family_trend(family: Sequence[MotorEvaluation]) -> dict[str, Any]:
     righted = [e for e in by_ratio if e.worst_righting_time is not None]
     stalled = [e for e in by_ratio if any(run.reason == "stalled" for run in e.runs)]
     lifted = [e for e in by_ratio if e.outcome == "lifted_without_rotation"]
+    over = [e for e in by_ratio if any(run.reason == "over_rotated" for run in e.runs)]
     fastest = min(righted, key=lambda e: e.worst_righting_time or math.inf) if righted else None
     after = [e for e in righted if fastest is not None and (e.motor.gear_ratio or 0) > (fastest.motor.gear_ratio or 0)]
     return {
         "stalls_up_to": max((e.motor.gear_ratio or 0.0 for e in stalled), default=None),
+        "over_rotates_from": min((e.motor.gear_ratio or 0.0 for e in over), default=None),
         "lifts_from": min((e.motor.gear_ratio or 0.0 for e in lifted), default=None),
         "window": None if not righted else [righted[0].motor.gear_ratio, righted[-1].motor.gear_ratio],
         "fastest_gear_ratio": None if fastest is None else fastest.motor.gear_ratio,
@@ -523,6 +585,7 @@ def family_trend(family: Sequence[MotorEvaluation]) -> dict[str, Any]:
 
 
 __all__ = [
+    "DEFAULT_FLIGHT",
     "FAMILY_POINTS",
     "REASON_HELP",
     "SAFETY_FACTOR",
