@@ -4,7 +4,15 @@ Conventions of :mod:`tailright.physics.kernels`: world E1 right, E2 up, ground a
 the body angle runs CCW from inverted (0) to righted (pi); the body frame is
 ``e1 = (-cos th_b, -sin th_b)``, ``e2 = (sin th_b, -cos th_b)``, and a shell point
 ``(r_w cos phi, r_h sin phi)``, phi in [0, pi], sits at ``C.o.M. + x e1 + (y + h_c) e2``.
-The tail pivots at the body C.o.M.; its tip is at ``(x + l_t cos th_t, y + l_t sin th_t)``.
+The tail pivots at the body-frame offset ``(pivot_x, pivot_y)`` from the C.o.M. (the paper: 0, 0),
+i.e. at ``C.o.M. - pivot_x e1 - pivot_y e2``; its tip is ``l_t (cos th_t, sin th_t)`` from the pivot.
+The two leg tips are the body points ``(-+leg_span/2, leg_height)``, at ``C.o.M. +- leg_span/2 e1 -
+leg_height e2``. These are ground-frame coordinates; on a slope ``alpha`` the drawing turns them by
+``-alpha`` so that gravity points down the page and the ground is inclined.
+
+The moments of :func:`tailright.plots.maneuver_marks` (impacts, the landing, the tail lock, the
+decision) are written under the clock for a while after they happen, and the tail lock and the
+outcome stay on screen once they have happened.
 
 GIF through matplotlib's ``PillowWriter`` (pillow ships with matplotlib); MP4 through
 ``FFMpegWriter`` when ffmpeg is on PATH. One frame per sampled time (:func:`frame_indices`).
@@ -13,12 +21,13 @@ GIF through matplotlib's ``PillowWriter`` (pillow ships with matplotlib); MP4 th
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.plots import require_matplotlib
+from tailright.plots import ManeuverMark, require_matplotlib
 
 ANIMATION_SUFFIXES: tuple[str, ...] = (".gif", ".mp4")
 FORCE_SCALE_CM = 4.0
@@ -36,10 +45,18 @@ class RobotOutline:
     body_height: float
     tail_length: float
     weight: float
+    pivot_x: float = 0.0
+    pivot_y: float = 0.0
+    leg_span: float | None = None
+    """Distance between the leg tips (cm); ``None``: the body width."""
+    leg_height: float | None = None
+    """Leg-tip height above the C.o.M. (cm); ``None``: half the body height."""
+    slope: float = 0.0
+    """Ground slope (rad): the drawing is turned by ``-slope`` so that gravity points down."""
 
     @classmethod
-    def from_robot(cls, robot: Any) -> RobotOutline:
-        """From a :class:`tailright.profiles.schema.Robot` (SI) to cm."""
+    def from_robot(cls, robot: Any, surface: Any = None) -> RobotOutline:
+        """From a :class:`tailright.profiles.schema.Robot` (SI) to cm; ``surface`` gives the slope."""
         return cls(
             major_radius=robot.shell.major_radius * 100,
             minor_radius=robot.shell.minor_radius * 100,
@@ -48,7 +65,22 @@ class RobotOutline:
             body_height=robot.body.height * 100,
             tail_length=robot.tail.length * 100,
             weight=robot.weight,
+            pivot_x=robot.tail.pivot_x * 100,
+            pivot_y=robot.tail.pivot_y * 100,
+            leg_span=robot.body.leg_tip_span * 100,
+            leg_height=robot.body.leg_tip_height * 100,
+            slope=0.0 if surface is None else float(getattr(surface, "slope", 0.0)),
         )
+
+    @property
+    def leg_tip_span(self) -> float:
+        """The leg span in use (cm)."""
+        return self.body_width if self.leg_span is None else self.leg_span
+
+    @property
+    def leg_tip_height(self) -> float:
+        """The leg height in use (cm)."""
+        return self.body_height / 2 if self.leg_height is None else self.leg_height
 
 
 def frame_indices(times_ms: Any, step_ms: float) -> list[int]:
@@ -98,16 +130,31 @@ def body_outline(outline: RobotOutline, x: float, y: float, theta: float) -> Any
     return np.array([[x + a * e1[0] + b * e2[0], y + a * e1[1] + b * e2[1]] for a, b in corners])
 
 
-def leg_segments(outline: RobotOutline, x: float, y: float, theta: float) -> list[list[tuple[float, float]]]:
-    """Three short legs on the side away from the shell (the -e2 side), world cm."""
+def _body_point(x: float, y: float, theta: float, px: float, py: float) -> tuple[float, float]:
+    """A point fixed in the body at body-frame ``(px, py)`` (the frame equal to the ground's at theta 0)."""
     e1, e2 = _body_frame(theta)
-    hw, hh = outline.body_width / 2, outline.body_height / 2
-    legs = []
-    for a in (-0.7 * hw, 0.0, 0.7 * hw):
-        start = (x + a * e1[0] - hh * e2[0], y + a * e1[1] - hh * e2[1])
-        end = (x + a * e1[0] - 1.6 * hh * e2[0], y + a * e1[1] - 1.6 * hh * e2[1])
-        legs.append([start, end])
-    return legs
+    return x - px * e1[0] - py * e2[0], y - px * e1[1] - py * e2[1]
+
+
+def leg_tips(outline: RobotOutline, x: float, y: float, theta: float) -> list[tuple[float, float]]:
+    """The two leg tips, body points (-leg_span/2, leg_height) and (+leg_span/2, leg_height), world cm."""
+    half, height = outline.leg_tip_span / 2, outline.leg_tip_height
+    return [_body_point(x, y, theta, -half, height), _body_point(x, y, theta, half, height)]
+
+
+def leg_segments(outline: RobotOutline, x: float, y: float, theta: float) -> list[list[tuple[float, float]]]:
+    """The two legs, each from the body box's edge on the side away from the shell to its tip, world cm."""
+    half, hh = outline.leg_tip_span / 2, outline.body_height / 2
+    root = min(hh, outline.leg_tip_height)
+    return [
+        [_body_point(x, y, theta, 0.6 * side * half, root), tip]
+        for side, tip in zip((-1, 1), leg_tips(outline, x, y, theta), strict=True)
+    ]
+
+
+def tail_pivot(outline: RobotOutline, x: float, y: float, theta: float) -> tuple[float, float]:
+    """The tail pivot, body point ``(pivot_x, pivot_y)``, world cm."""
+    return _body_point(x, y, theta, outline.pivot_x, outline.pivot_y)
 
 
 def shell_contact_point(outline: RobotOutline, x: float, y: float, theta: float) -> tuple[float, float]:
@@ -117,9 +164,24 @@ def shell_contact_point(outline: RobotOutline, x: float, y: float, theta: float)
     return float(points[k, 0]), float(points[k, 1])
 
 
-def tail_tip(outline: RobotOutline, x: float, y: float, tail_angle: float) -> tuple[float, float]:
-    """The tail tip in world cm: ``(x + l_t cos th_t, y + l_t sin th_t)`` (``tail_angle`` in rad)."""
-    return x + outline.tail_length * math.cos(tail_angle), y + outline.tail_length * math.sin(tail_angle)
+def tail_tip(
+    outline: RobotOutline, x: float, y: float, tail_angle: float, body_angle: float = 0.0
+) -> tuple[float, float]:
+    """The tail tip in world cm: the pivot plus ``l_t (cos th_t, sin th_t)`` (angles in rad; the body angle
+    places an offset pivot, and does not matter for the paper's pivot at the C.o.M.)."""
+    px, py = tail_pivot(outline, x, y, body_angle)
+    return px + outline.tail_length * math.cos(tail_angle), py + outline.tail_length * math.sin(tail_angle)
+
+
+MARK_SHOWN_MS = 25.0
+"""How long after an impact or the landing its note stays under the clock (ms of the maneuver)."""
+
+
+def mark_text(marks: Sequence[ManeuverMark], t_ms: float) -> str:
+    """The notes shown at time ``t_ms``: recent impacts and the landing, then the lock and the decision once passed."""
+    recent = [m.label for m in marks if m.kind in ("impact", "landing") and 0 <= t_ms - m.t_ms <= MARK_SHOWN_MS]
+    lasting = [m.label for m in marks if m.kind in ("lock", "decided", "settled") and m.t_ms <= t_ms]
+    return "\n".join([*recent[-2:], *lasting])
 
 
 def animate(
@@ -131,8 +193,13 @@ def animate(
     frame_step_ms: float = 5.0,
     title: str | None = None,
     dpi: int = 80,
+    marks: Sequence[ManeuverMark] = (),
 ) -> int:
-    """Write the animation of a trajectory frame to ``out`` (.gif or .mp4); returns the number of frames."""
+    """Write the animation of a trajectory frame to ``out`` (.gif or .mp4); returns the number of frames.
+
+    ``marks`` (:func:`tailright.plots.maneuver_marks`) are noted under the clock; any contact-force
+    columns beyond the shell's and the tail's (``leg_minus_force_E1_N``, ...) are drawn at the leg tips.
+    """
     target = Path(out)
     suffix = target.suffix.lower()
     if suffix not in ANIMATION_SUFFIXES:
@@ -174,30 +241,62 @@ def animate(
     tb = frame["body_angle_deg"].to_numpy(dtype=float) * math.pi / 180
     tt = frame["tail_angle_deg"].to_numpy(dtype=float) * math.pi / 180
     forces = {c: frame[c].to_numpy(dtype=float) / outline.weight for c in needed[5:9]}
+    legs = [
+        name
+        for name in ("leg_minus", "leg_plus")
+        if f"{name}_force_E1_N" in frame.columns and f"{name}_force_E2_N" in frame.columns
+    ]
+    for name in legs:
+        for axis in ("E1", "E2"):
+            forces[f"{name}_force_{axis}_N"] = frame[f"{name}_force_{axis}_N"].to_numpy(dtype=float) / outline.weight
     t = frame["t_ms"].to_numpy(dtype=float)
+    cos_a, sin_a = math.cos(outline.slope), math.sin(outline.slope)
+
+    def view(points: Any) -> Any:
+        """Ground frame -> the page: turned by -slope, so that gravity points down."""
+        import numpy as np
+
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        return np.column_stack([cos_a * pts[:, 0] + sin_a * pts[:, 1], -sin_a * pts[:, 0] + cos_a * pts[:, 1]])
+
     modes = [str(m) for m in frame["mode"]]
     phases = [str(p) for p in frame["phase"]]
 
     reach = max(outline.major_radius, outline.tail_length) + 2
     figure, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
     ax.set_aspect("equal")
-    ax.set_xlim(float(x.min()) - reach, float(x.max()) + reach)
-    ax.set_ylim(-2.0, float(y.max()) + reach * 0.8)
-    ax.set_xlabel("E1 (cm)")
-    ax.set_ylabel("E2 (cm)")
+    corners = view(
+        [
+            [x.min() - reach, -2.0],
+            [x.max() + reach, -2.0],
+            [x.min() - reach, y.max() + reach * 0.8],
+            [x.max() + reach, y.max() + reach * 0.8],
+        ]
+    )
+    centre = view([[float(x.mean()), 0.0]])[0]
+    ax.set_xlim(float(corners[:, 0].min()), float(corners[:, 0].max()))
+    ax.set_ylim(float(min(corners[:, 1].min(), centre[1] - 2.0)), float(corners[:, 1].max()))
+    ax.set_xlabel("E1 (cm)" if not outline.slope else "horizontal (cm)")
+    ax.set_ylabel("E2 (cm)" if not outline.slope else "vertical (cm)")
     ax.set_title(title or "Righting maneuver, roll plane")
-    ax.axhspan(-10, 0, color="0.8", zorder=0)
-    ax.axhline(0, color="0.3", linewidth=1.5)
+    span = float(x.max() - x.min()) + 4 * reach
+    ground = view([[x.min() - 2 * reach - span, 0.0], [x.max() + 2 * reach + span, 0.0]])
+    below = view([[x.min() - 2 * reach - span, -40.0], [x.max() + 2 * reach + span, -40.0]])
+    ax.fill([*ground[:, 0], *below[::-1, 0]], [*ground[:, 1], *below[::-1, 1]], color="0.8", zorder=0)
+    ax.plot(ground[:, 0], ground[:, 1], color="0.3", linewidth=1.5)
+    if outline.slope:
+        ax.text(0.02, 0.04, f"slope {math.degrees(outline.slope):+g}°", transform=ax.transAxes, fontsize=8)
     (shell_line,) = ax.plot([], [], color="tab:blue", linewidth=2.5, label="shell")
     (shell_fill,) = ax.fill([0, 0], [0, 0], color="tab:blue", alpha=0.15, linewidth=0)
     (body_line,) = ax.plot([], [], color="0.2", linewidth=1.5)
-    leg_lines = [ax.plot([], [], color="0.2", linewidth=2)[0] for _ in range(3)]
+    leg_lines = [ax.plot([], [], color="0.2", linewidth=2)[0] for _ in range(2)]
     (tail_line,) = ax.plot([], [], color="tab:orange", linewidth=3, solid_capstyle="round", label="tail")
     (com_dot,) = ax.plot([], [], marker="o", color="black", markersize=4)
     (contacts,) = ax.plot([], [], linestyle="none", marker="o", color="crimson", markersize=6, label="contact")
     arrows: list[Any] = []
     clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=11, family="monospace")
     mode_text = ax.text(0.02, 0.88, "", transform=ax.transAxes, ha="left", va="top", fontsize=9)
+    mark_note = ax.text(0.02, 0.81, "", transform=ax.transAxes, ha="left", va="top", fontsize=9, color="tab:purple")
     ax.text(
         0.98,
         0.96,
@@ -214,38 +313,46 @@ def animate(
         for arrow in arrows:
             arrow.remove()
         arrows.clear()
-        shell = shell_outline(outline, x[k], y[k], tb[k])
+        shell = view(shell_outline(outline, x[k], y[k], tb[k]))
         shell_line.set_data(shell[:, 0], shell[:, 1])
         shell_fill.set_xy(shell)
-        body = body_outline(outline, x[k], y[k], tb[k])
+        body = view(body_outline(outline, x[k], y[k], tb[k]))
         body_line.set_data(body[:, 0], body[:, 1])
         for line, seg in zip(leg_lines, leg_segments(outline, x[k], y[k], tb[k]), strict=True):
-            line.set_data([seg[0][0], seg[1][0]], [seg[0][1], seg[1][1]])
-        tip = tail_tip(outline, x[k], y[k], tt[k])
-        tail_line.set_data([x[k], tip[0]], [y[k], tip[1]])
-        com_dot.set_data([x[k]], [y[k]])
-        points = []
-        for point, fx, fy in (
+            drawn = view(seg)
+            line.set_data(drawn[:, 0], drawn[:, 1])
+        tip = tail_tip(outline, x[k], y[k], tt[k], tb[k])
+        tail = view([tail_pivot(outline, x[k], y[k], tb[k]), tip])
+        tail_line.set_data(tail[:, 0], tail[:, 1])
+        com = view([[x[k], y[k]]])[0]
+        com_dot.set_data([com[0]], [com[1]])
+        applied = [
             (
                 shell_contact_point(outline, x[k], y[k], tb[k]),
                 forces["body_force_E1_N"][k],
                 forces["body_force_E2_N"][k],
             ),
             (tip, forces["tail_force_E1_N"][k], forces["tail_force_E2_N"][k]),
-        ):
+        ]
+        leg_points = dict(zip(("leg_minus", "leg_plus"), leg_tips(outline, x[k], y[k], tb[k]), strict=True))
+        applied += [(leg_points[n], forces[f"{n}_force_E1_N"][k], forces[f"{n}_force_E2_N"][k]) for n in legs]
+        points = []
+        for point, fx, fy in applied:
             if math.hypot(fx, fy) > 1e-9:
-                points.append(point)
+                start, end = view([point, (point[0] + FORCE_SCALE_CM * fx, point[1] + FORCE_SCALE_CM * fy)])
+                points.append(start)
                 arrows.append(
                     ax.annotate(
                         "",
-                        xy=(point[0] + FORCE_SCALE_CM * fx, point[1] + FORCE_SCALE_CM * fy),
-                        xytext=point,
+                        xy=(float(end[0]), float(end[1])),
+                        xytext=(float(start[0]), float(start[1])),
                         arrowprops={"arrowstyle": "-|>", "color": "crimson", "linewidth": 2},
                     )
                 )
         contacts.set_data([p[0] for p in points], [p[1] for p in points])
         clock.set_text(f"t = {t[k]:6.1f} ms   body {math.degrees(tb[k]):5.1f}°")
         mode_text.set_text(modes[k] if modes[k].startswith(phases[k]) else f"{phases[k]}: {modes[k]}")
+        mark_note.set_text(mark_text(marks, t[k]))
 
     with matplotlib.rc_context({"animation.embed_limit": 50}):
         with writer.saving(figure, str(target), dpi=dpi):
@@ -259,11 +366,16 @@ def animate(
 __all__ = [
     "ANIMATION_SUFFIXES",
     "FORCE_SCALE_CM",
+    "MARK_SHOWN_MS",
     "RobotOutline",
     "animate",
     "body_outline",
     "frame_indices",
+    "leg_segments",
+    "leg_tips",
+    "mark_text",
     "shell_contact_point",
     "shell_outline",
+    "tail_pivot",
     "tail_tip",
 ]

@@ -14,7 +14,8 @@ Physics stays out: the functions only read columns. Column names carry their uni
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
 from typing import Any
@@ -377,18 +378,88 @@ def mode_intervals(times: Sequence[float], labels: Sequence[str]) -> list[tuple[
     return runs
 
 
+CONTACT_NAMES: dict[str, str] = {
+    "body": "shell",
+    "tail": "tail tip",
+    "leg_minus": "leg −",
+    "leg_plus": "leg +",
+}
+"""Readable names of the model's contacts (:data:`tailright.physics.layout.CONTACTS`)."""
+
+
+@dataclass(frozen=True)
+class ManeuverMark:
+    """A moment of a maneuver worth marking on its plot or animation."""
+
+    t_ms: float
+    kind: str
+    """``impact``, ``landing`` (the first impact of a leg), ``lock`` (the tail locks to the body),
+    ``upright`` (the body first reaches 180 deg), ``decided`` (the outcome is decided), ``settled``."""
+    label: str
+
+
+def maneuver_marks(result: Mapping[str, Any] | None) -> list[ManeuverMark]:
+    """The impacts, the tail lock, the landing, 180 deg, the decision and the rest of a maneuver, in time order.
+
+    ``result`` is the JSON of ``tailright simulate --json`` (or the part of it a trajectory file
+    records); keys it lacks (the paper's rule has no impacts, lock or decision) give no mark.
+    """
+    if not result:
+        return []
+    marks: list[ManeuverMark] = []
+    landed = False
+    for event in result.get("events") or ():
+        # an impact is the switch into the "impact" label; its cause names the contact (leg_plus_touchdown)
+        if event.get("after") != "impact":
+            continue
+        cause = str(event.get("cause", ""))
+        contact = max((name for name in CONTACT_NAMES if cause.startswith(name + "_")), key=len, default=None)
+        where = CONTACT_NAMES[contact] if contact is not None else cause.replace("_", " ")
+        if contact is not None and contact.startswith("leg") and not landed:
+            landed = True
+            marks.append(ManeuverMark(float(event["t_ms"]), "landing", f"landing ({where})"))
+        else:
+            marks.append(ManeuverMark(float(event["t_ms"]), "impact", f"impact ({where})"))
+    outcome = result.get("outcome")
+    for key, kind, label in (
+        ("lock_time_ms", "lock", "tail locks"),
+        ("righting_time_ms", "upright", "180°"),
+        ("decided_time_ms", "decided", f"decided: {str(outcome).replace('_', ' ')}" if outcome else "decided"),
+        ("settle_time_ms", "settled", "at rest"),
+    ):
+        value = result.get(key)
+        if value is not None and math.isfinite(float(value)):
+            marks.append(ManeuverMark(float(value), kind, label))
+    return sorted(marks, key=lambda m: m.t_ms)
+
+
+_MARK_STYLE: dict[str, tuple[str, str]] = {
+    "impact": ("0.45", "--"),
+    "landing": ("tab:brown", "-"),
+    "lock": ("tab:purple", "-."),
+    "upright": ("tab:green", ":"),
+    "decided": ("black", "-"),
+    "settled": ("0.3", ":"),
+}
+
+
 def trajectory_figure(
     frame: Any,
     *,
     weight: float,
     title: str | None = None,
     size: tuple[float, float] | None = None,
+    marks: Sequence[ManeuverMark] = (),
 ) -> Any:
     """Fig. 5 layout: contact modes, body and tail angle, contact forces / weight and motor torque vs time.
 
     ``frame`` is :meth:`Trajectory.to_pandas` output (``t_ms``, ``body_angle_deg``, ...,
     ``mode``, ``phase``); ``weight`` is the robot's m g in newtons. The interval without
-    ground contact (``phase == "flight"``) is shaded in every panel.
+    ground contact (``phase == "flight"``) is shaded in every panel. ``marks``
+    (:func:`maneuver_marks`: impacts, the tail lock, the landing, the decision) are vertical
+    lines through every panel, labelled in the angle panel. Any further contact-force columns
+    the trajectory carries (``leg_minus_force_E2_N``: the legs of the physical maneuver) are
+    drawn beside the shell's and the tail's.
     """
     needed = ["t_ms", "body_angle_deg", "tail_angle_deg", "motor_torque_mNm", "mode", "phase"]
     _require_columns(frame, needed + [c for c, *_ in _FORCE_SERIES], "the Fig. 5 plot")
@@ -427,10 +498,13 @@ def trajectory_figure(
     angle_ax.plot(t, frame["body_angle_deg"], label=r"body $\theta_b$", color="tab:green", linewidth=2)
     angle_ax.plot(t, frame["tail_angle_deg"], label=r"tail $\theta_t$", color="tab:purple", linewidth=2)
     angle_ax.set_ylabel("angle (°)")
-    angle_ax.set_yticks(range(-90, 181, 45))
+    angles = frame[["body_angle_deg", "tail_angle_deg"]].to_numpy(dtype=float)
+    low = min(-90, 45 * math.floor(float(angles.min()) / 45))
+    high = max(180, 45 * math.ceil(float(angles.max()) / 45))
+    angle_ax.set_yticks(range(low, high + 1, 45 if high - low <= 360 else 90))
     angle_ax.legend(loc="upper left", fontsize=9)
 
-    for column, label, color, style in _FORCE_SERIES:
+    for column, label, color, style in [*_FORCE_SERIES, *_extra_force_series(frame)]:
         force_ax.plot(t, frame[column].to_numpy(dtype=float) / weight, label=label, color=color, linestyle=style,
                       linewidth=1.8)
     force_ax.axhline(0, color="black", linewidth=0.8)
@@ -444,15 +518,38 @@ def trajectory_figure(
         start, end = flights[0]
         torque_ax.text((start + end) / 2, 0.5, "no ground contact", transform=torque_ax.get_xaxis_transform(),
                        ha="center", va="center", fontsize=9, color="0.35")
+    for mark in marks:
+        color, style = _MARK_STYLE.get(mark.kind, ("0.45", "--"))
+        for ax in (angle_ax, force_ax, torque_ax):
+            ax.axvline(mark.t_ms, color=color, linestyle=style, linewidth=1.0, zorder=1)
+        angle_ax.text(mark.t_ms, 0.98, f" {mark.label}", transform=angle_ax.get_xaxis_transform(), rotation=90,
+                      ha="right", va="top", fontsize=7, color=color)
     torque_ax.set_xlim(t[0], t[-1])
     return figure
 
 
+def _extra_force_series(frame: Any) -> list[tuple[str, str, str, str]]:
+    """Force columns beyond the shell's and the tail's (the legs), as ``_FORCE_SERIES`` entries."""
+    known = {column for column, *_ in _FORCE_SERIES}
+    colors = ("tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+    series = []
+    names = [c[: -len("_force_E2_N")] for c in frame.columns if c.endswith("_force_E2_N") and c not in known]
+    for k, name in enumerate(names):
+        label = CONTACT_NAMES.get(name, name.replace("_", " "))
+        color = colors[k % len(colors)]
+        if f"{name}_force_E1_N" in frame.columns:
+            series.append((f"{name}_force_E1_N", f"{label} $E_1$", color, "--"))
+        series.append((f"{name}_force_E2_N", f"{label} $E_2$", color, "-"))
+    return series
+
+
 __all__ = [
+    "CONTACT_NAMES",
     "DEFAULT_DPI",
     "DEFAULT_SIZE",
     "FIGURE_SUFFIXES",
     "INSTALL_HINT",
+    "ManeuverMark",
     "column_label",
     "fig4a_figure",
     "fig4b_figure",
@@ -460,6 +557,7 @@ __all__ = [
     "fig6b_figure",
     "friction_label",
     "heatmap_figure",
+    "maneuver_marks",
     "mode_intervals",
     "require_matplotlib",
     "save_figure",

@@ -45,7 +45,11 @@ ManeuverSurfaceOpt = Annotated[
 ]
 FlightOpt = Annotated[
     Flight,
-    typer.Option("--flight", help="Flight model when simulating: paper (default) or ballistic."),
+    typer.Option(
+        "--flight",
+        help="Flight model when simulating: paper (default), ballistic, or physical (the whole maneuver, with "
+        "its impacts, the tail lock and the landing marked).",
+    ),
 ]
 InitialSlipOpt = Annotated[
     str,
@@ -55,6 +59,16 @@ InitialSlipOpt = Annotated[
         help="Initial horizontal body velocity when simulating (the paper used 12.5cm/s on carpet and rocks).",
     ),
 ]
+
+MARK_KEYS: tuple[str, ...] = (
+    "outcome",
+    "righting_time_ms",
+    "decided_time_ms",
+    "settle_time_ms",
+    "lock_time_ms",
+    "events",
+)
+"""What :func:`tailright.plots.maneuver_marks` reads of a result; a trajectory file records these."""
 
 DEFAULT_ROBOT = "velociroach"
 DEFAULT_SURFACE = "wood"
@@ -68,13 +82,16 @@ def maneuver_frame(
     profiles: list[Path] | None,
     flight: Flight,
     initial_slip: str,
-) -> tuple[Any, Any, Any, str]:
-    """``(frame, robot, surface, title)``: the trajectory DataFrame read from ``trajectory`` or simulated.
+) -> tuple[Any, Any, Any, str, list[Any]]:
+    """``(frame, robot, surface, title, marks)``: the trajectory DataFrame read from ``trajectory`` or simulated.
 
     The robot and surface that draw a trajectory file are the ones its metadata records
     (:func:`trajectory_inputs`); without a file they come from ``robot``/``surface``/``sets``.
+    ``marks`` are the maneuver's impacts, landing, tail lock and decision
+    (:func:`tailright.plots.maneuver_marks`), from the run or from what the file records.
     """
     from tailright.cli.common import resolve_inputs
+    from tailright.plots import maneuver_marks
 
     if trajectory is not None:
         from tailright.trajectories import read_trajectory
@@ -83,7 +100,7 @@ def maneuver_frame(
         robot_profile, surface_profile, title = trajectory_inputs(
             trajectory, metadata, robot, surface, sets, profiles
         )
-        return frame, robot_profile, surface_profile, title
+        return frame, robot_profile, surface_profile, title, maneuver_marks((metadata or {}).get("result"))
 
     robot_profile, surface_profile = resolve_inputs(
         robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles
@@ -96,12 +113,25 @@ def maneuver_frame(
         robot_profile, surface_profile, SimulationOptions(flight=flight.value, initial_slip=slip, trajectory=True)
     )
     assert result.trajectory is not None
-    verdict = f"righted in {result.righting_time * 1e3:.1f} ms" if result.righted else f"not righted: {result.reason}"
+    data = result.to_dict()
     title = (
         f"{robot_profile.name} on {surface_profile.name} (μ_b {surface_profile.mu_body:g}, "
-        f"μ_t {surface_profile.mu_tail:g}): {verdict}"
+        f"μ_t {surface_profile.mu_tail:g}): {verdict_text(data)}"
     )
-    return result.trajectory.to_pandas(), robot_profile, surface_profile, title
+    return result.trajectory.to_pandas(), robot_profile, surface_profile, title, maneuver_marks(data)
+
+
+def verdict_text(result: dict[str, Any]) -> str:
+    """``righted in 234.8 ms`` / ``not righted: stalled``; with the physical maneuver's outcome when there is one."""
+    outcome = result.get("outcome")
+    if outcome == "righted":
+        time = result.get("righting_time_ms")
+        return "righted" + (f" (180° at {time:.1f} ms)" if time is not None else "")
+    if outcome is not None:
+        return outcome.replace("_", " ") + (f": {result['reason']}" if result.get("reason") else "")
+    if result.get("righted"):
+        return f"righted in {result['righting_time_ms']:.1f} ms"
+    return f"not righted: {result.get('reason')}"
 
 
 def trajectory_inputs(
@@ -156,12 +186,7 @@ def trajectory_inputs(
             highlight=False,
         )
     result = metadata.get("result", {})
-    if result.get("righted"):
-        verdict = f": righted in {result['righting_time_ms']:.1f} ms"
-    elif result:
-        verdict = f": not righted: {result.get('reason')}"
-    else:
-        verdict = ""
+    verdict = f": {verdict_text(result)}" if result else ""
     title = f"{path.name}: {robot_profile.name} on {surface_profile.name}{verdict}"
     return robot_profile, surface_profile, title
 

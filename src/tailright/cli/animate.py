@@ -24,6 +24,8 @@ EPILOG = """Examples:
   tailright animate --trajectory traj.parquet --out traj.gif --fps 25 --frame-step 2ms      (the robot the file records)
 
   tailright animate -s high-pile-carpet --initial-slip 12.5cm/s --out carpet.mp4      (needs ffmpeg)
+
+  tailright animate --flight physical --set surface.slope=-20deg --out downhill.gif      (impacts, lock, landing)
 """
 
 
@@ -65,9 +67,9 @@ def animate(
     step = parse_option_quantity(frame_step, "time", "--frame-step", unit="ms")
     if not step > 0:
         raise TailrightInputError("expected a positive time", source="--frame-step")
-    frame, robot_profile, _surface, title = maneuver_frame(
+    frame, robot_profile, surface_profile, title, marks = maneuver_frame(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
-    count = write_animation(frame, RobotOutline.from_robot(robot_profile), out, fps=fps, frame_step_ms=step * 1e3,
-                            title=title, dpi=dpi)
+    outline = RobotOutline.from_robot(robot_profile, surface_profile)
+    count = write_animation(frame, outline, out, fps=fps, frame_step_ms=step * 1e3, title=title, dpi=dpi, marks=marks)
     err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")

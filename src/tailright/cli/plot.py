@@ -39,6 +39,7 @@ EXAMPLES = {
         "tailright plot trajectory --surface wood --out fig5.png",
         "tailright plot trajectory --trajectory traj.parquet --out fig5.svg      (the robot the file records)",
         "tailright plot trajectory -s polystyrene --set tail.length=12cm --out poly.png --size 10x8",
+        "tailright plot trajectory --flight physical --out physical.png      (impacts, tail lock, landing marked)",
     ),
     "fig4a": _examples(
         "tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png",
@@ -127,10 +128,10 @@ def trajectory_cmd(
 
     _check_out(out)
     figsize = parse_size(size)
-    frame, robot_profile, _surface, title = maneuver_frame(
+    frame, robot_profile, _surface, title, marks = maneuver_frame(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
-    _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize), out, dpi)
+    _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize, marks=marks), out, dpi)
 
 
 @app.command("fig4a", epilog=EXAMPLES["fig4a"])
