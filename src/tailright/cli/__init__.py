@@ -141,21 +141,58 @@ def main() -> None:
 
 
 def entry() -> None:
-    """The ``tailright`` console script and ``python -m tailright``: :func:`main`, then a quick exit.
+    """The ``tailright`` console script and ``python -m tailright``: :func:`main`, then a quick, safe exit.
 
-    Once the command has finished (or failed), ``gc.freeze()`` moves every live object out of
-    the cyclic collector's reach, so the interpreter's shutdown skips its final collections over
-    the large object graphs of numba and pandas: 0.25 s of every command that ran the solver,
-    about a fifth of a ``tailright simulate``. Nothing else changes: reference counting still
-    frees objects, atexit handlers run, files are flushed and closed. Kept out of :func:`main`,
-    which tests call in-process.
+    Once the command has finished (or failed with an exit status), the process ends without the
+    interpreter's native teardown:
+
+    * ``gc.freeze()`` first moves every live object out of the cyclic collector's reach, so no final
+      collection walks the large object graphs of numba and pandas (0.25 s of every command that ran
+      the solver, about a fifth of a ``tailright simulate``);
+    * then, in the order the interpreter's own finalization uses, non-daemon threads are joined and
+      their exit hooks run (``threading._shutdown``: concurrent.futures and loky executors), the
+      ``atexit`` handlers run (Dask, logging, temporary files), stdout and stderr are flushed, and
+      ``os._exit`` ends the process with the command's status. Finalizing the interpreter
+      would tear down pyarrow's native thread pools while a worker thread may still be alive, which
+      now and then aborts a finished command with ``terminate called without an active exception``
+      (SIGABRT, exit -6: apache/arrow#34314; seen here under load). Every file the command wrote is
+      closed by then (the writers close them, and ``os._exit`` happens after the flush).
+
+    An exception that is not an exit status (a bug: its traceback) takes the normal path. Kept out
+    of :func:`main`, which tests call in-process.
     """
+    import atexit
     import gc
+    import os
+    import sys
+    import threading
 
     try:
         main()
+        status: object = 0
+    except SystemExit as exc:
+        status = exc.code
     finally:
         gc.freeze()
+    if status is None:
+        code = 0
+    elif isinstance(status, int):
+        code = status
+    else:  # SystemExit("message"): Python prints it and exits 1
+        print(status, file=sys.stderr)
+        code = 1
+    try:
+        shutdown_threads = getattr(threading, "_shutdown", None)
+        if shutdown_threads is not None:
+            shutdown_threads()
+        atexit._run_exitfuncs()
+    finally:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except Exception:  # a closed pipe (tailright ... | head): nothing left to say
+                pass
+        os._exit(code)
 
 
 __all__ = ["COMMAND_MODULES", "app", "entry", "main"]
