@@ -186,7 +186,8 @@ def test_shell_region_gives_the_lowest_point_at_any_body_angle(body_angle: float
     depth = -(np.sin(body_angle) * ex + np.cos(body_angle) * ey).min()
     for rate in (-1.0, 0.0, 1.0):
         region, lo, hi = kernels.region_of(body_angle, rate, True)
-        assert lo <= body_angle + 1e-8 and body_angle - 1e-8 <= hi and hi - lo <= np.pi + 1e-12
+        assert lo <= body_angle + 1e-8 and body_angle - 1e-8 <= hi
+        assert hi - lo <= np.pi + 2 * kernels.REGION_HYSTERESIS + 1e-12
         h, _, _ = kernels.support(prm, body_angle, region)
         assert h == pytest.approx(depth, abs=1e-9), (np.degrees(body_angle), region)
 

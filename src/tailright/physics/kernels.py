@@ -248,6 +248,8 @@ N_MODES = 256
 
 HALF_PI = 0.5 * math.pi
 TWO_PI = 2.0 * math.pi
+REGION_HYSTERESIS = 1e-7
+"""Widening of the shell regions' body-angle bounds in the physical maneuver (rad), see :func:`region_of`."""
 MASK_CONTACTS = 2
 """The consistent-mode mask of :func:`select_mode` codes the first two contacts (shell, tail)."""
 
@@ -1074,7 +1076,10 @@ def region_of(body_angle: float, body_rate: float, full_turn: bool) -> tuple[int
     ``(-r_w, -h_c)`` above, unbounded on the far side. With it (the physical maneuver): the arc on
     ``(-90, 90)`` deg, the edge ``(-r_w, -h_c)`` on ``(90, 180)``, the edge ``(+r_w, -h_c)`` on
     ``(180, 270)``, mod 360 -- in each the lowest point of the half-ellipse shell. On a bound the
-    body rate says which side the segment lies on.
+    body rate says which side the segment lies on. The full-turn bounds are widened by
+    ``REGION_HYSTERESIS``: a robot balanced on a bound (upright on both legs at exactly 180 deg on level
+    ground) would otherwise switch regions at every rounding error, Zeno fashion; past a bound by that
+    much the support point is off by ``r_w`` times it, far below the gap tolerance.
     """
     if not full_turn:
         if edge_region(body_angle, body_rate):
@@ -1088,11 +1093,12 @@ def region_of(body_angle: float, body_rate: float, full_turn: bool) -> tuple[int
     k = math.floor((probe + HALF_PI) / TWO_PI)
     base = TWO_PI * k
     r = probe + HALF_PI - base  # in [0, 2 pi)
+    e = REGION_HYSTERESIS
     if r < math.pi:
-        return 0, base - HALF_PI, base + HALF_PI
+        return 0, base - HALF_PI - e, base + HALF_PI + e
     if r < 1.5 * math.pi:
-        return 1, base + HALF_PI, base + math.pi
-    return 2, base + math.pi, base + 1.5 * math.pi
+        return 1, base + HALF_PI - e, base + math.pi + e
+    return 2, base + math.pi - e, base + 1.5 * math.pi + e
 
 
 @njit(cache=True)

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from tailright.physics import hybrid, kernels, layout
-from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT, TIE_TIME
+from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT, simultaneous_cause
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.results import RightingResult, Trajectory
 from tailright.physics.terrestrial import SimulationOptions, decode, event_log_rows, label, option_vector
@@ -148,14 +148,15 @@ def _segment(
         first_step *= 1e-2
     if fired_events:
         t_end, fired = min(fired_events)
-        # simultaneous events (within TIE_TIME of the earliest): the lowest slot, as the compiled integrator
-        t_end, fired = min(((te, i) for te, i in fired_events if te - t_end <= TIE_TIME), key=lambda e: e[1])
         z[:] = sol.y_events[fired][0]
         status = STATUS_EVENT
         missed = _double_crossing(evaluator, z_start, sol, t_end)
         if missed is not None:
             t_end, fired = missed
             z[:] = sol.sol(t_end)
+        if options.flight == "physical":
+            shift = np.minimum(evaluator.events(z_start), 0.0)
+            fired = int(simultaneous_cause(evaluator.events(z).copy(), shift, fired))
     else:
         t_end, fired = float(sol.t[-1]), -1
         z[:] = sol.y[:, -1]
@@ -174,6 +175,12 @@ event only as a sign change between step ends, so one that dips below zero and c
 step -- a slip that reverses and recovers -- would be missed: the known solve_ivp trap)."""
 
 
+WITNESS_FLOOR = 1e-9
+"""A crossing between samples counts once the function had risen above this (scaled values, as
+:data:`~tailright.physics.integrate.SIMULTANEOUS`): a function that starts on zero (a contact just left
+with zero normal velocity) is not taken to cross on rounding noise."""
+
+
 def _double_crossing(
     evaluator: _Evaluator, z_start: np.ndarray, sol: Any, t_end: float
 ) -> tuple[float, int] | None:
@@ -187,7 +194,7 @@ def _double_crossing(
     for ta, tb in itertools.pairwise(times):
         for tk in np.linspace(ta, tb, WITNESS_SAMPLES + 2)[1:-1]:
             values = evaluator.events(sol.sol(tk)) - shift
-            crossed = [i for i in range(kernels.N_EVENTS) if previous[i] > 0.0 and values[i] < 0.0]
+            crossed = [i for i in range(kernels.N_EVENTS) if previous[i] > WITNESS_FLOOR and values[i] < 0.0]
             if crossed:
                 roots = []
                 for i in crossed:
@@ -196,8 +203,7 @@ def _double_crossing(
                         xtol=1e-15, rtol=4 * np.finfo(float).eps,
                     )  # fmt: skip
                     roots.append((root, i))
-                first = min(roots)[0]
-                return min(((t, i) for t, i in roots if t - first <= TIE_TIME), key=lambda e: e[1])
+                return min(roots)
             previous_t, previous = tk, values
         previous_t, previous = tb, evaluator.events(sol.sol(tb)) - shift
     return None

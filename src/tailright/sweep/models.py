@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -127,6 +127,10 @@ class Model:
     option_paths: Mapping[str, str] = field(default_factory=dict)
     """Extra sweep-only axis paths that set an option (``aerial.end_mass`` -> ``end_mass``)."""
     batch: Batch | None = None
+    conditional_outputs: tuple[tuple[str, str], ...] = ()
+    """Columns added after :attr:`outputs` when some point's options select them (:attr:`conditional_when`):
+    the physical maneuver's outputs, so tables of the paper's flight keep their exact columns."""
+    conditional_when: Callable[[Mapping[str, Any]], bool] | None = None
     settings: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
     """Full solver settings for the table metadata (defaults included)."""
     point_seconds: Callable[[Mapping[str, Any]], float] | None = None
@@ -139,6 +143,13 @@ class Model:
         for name, value in given.items():
             options = set_option(self, options, name, value)
         return options
+
+    def table_outputs(self, option_sets: Iterable[Mapping[str, Any]]) -> tuple[tuple[str, str], ...]:
+        """The output columns of a table whose points take these (resolved) option sets: :attr:`outputs`,
+        then :attr:`conditional_outputs` if any set selects them."""
+        if self.conditional_when is not None and any(self.conditional_when(o) for o in option_sets):
+            return self.outputs + self.conditional_outputs
+        return self.outputs
 
     def evaluate_batch(self, points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
         """Rows for many points (the model's own batch path when it has one)."""
@@ -195,6 +206,21 @@ _TERRESTRIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("final_time_ms", "float64"),
     ("events", "string"),
 )
+
+_PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("outcome", "string"),
+    ("decided_time_ms", "float64"),
+    ("settle_time_ms", "float64"),
+    ("lock_time_ms", "float64"),
+    ("impacts", "int64"),
+    ("impact_loss_J", "float64"),
+    ("lock_loss_J", "float64"),
+)
+"""The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``)."""
+
+
+def _is_physical(options: Mapping[str, Any]) -> bool:
+    return options.get("flight") == "physical"
 
 
 def _simulation_options(options: Mapping[str, Any]) -> Any:
@@ -274,6 +300,7 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
         return [None if not math.isfinite(v) else v for v in values.tolist()]
 
     righted = (results[:, col["righted"]] != 0).tolist()
+    physical = simulation.flight == "physical"
     righting_ms = column("righting_time", 1e3)
     reasons = [layout.REASONS[int(code)] for code in results[:, col["reason"]].tolist()]
     contact_end = column("contact_end_time", 1e3)
@@ -299,6 +326,21 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
     switches = results[:, col["switches"]].astype(np.int64).tolist()
     n_events = results[:, col["n_events"]].astype(np.int64).tolist()
     masks = results[:, col["consistent_mask"]].astype(np.int64).tolist()
+
+    impact_loss = results[:, col["impact_loss"]].tolist()
+    lock_loss = results[:, col["lock_loss"]].tolist()
+    losses = [a + b for a, b in zip(impact_loss, lock_loss, strict=True)] if physical else [0.0] * len(impact_loss)
+    extra: dict[str, list[Any]] = {}
+    if physical:
+        extra = {
+            "outcome": [layout.OUTCOMES[int(code)] for code in results[:, col["outcome"]].tolist()],
+            "decided_time_ms": column("decided_time", 1e3),
+            "settle_time_ms": column("settle_time", 1e3),
+            "lock_time_ms": column("lock_time", 1e3),
+            "impacts": results[:, col["impacts"]].astype(np.int64).tolist(),
+            "impact_loss_J": impact_loss,
+            "lock_loss_J": lock_loss,
+        }
 
     entry_cache: dict[tuple[int, int, int, int], str] = {}
     slip_cache: dict[tuple[tuple[int, ...], ...], tuple[str, str]] = {}
@@ -328,7 +370,7 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
         motor, friction, change = plain["motor_work_J"][k], plain["friction_work_J"][k], plain["energy_change_J"][k]
         row: Row = {
             "righted": ok,
-            "righting_time_ms": righting_ms[k] if ok else None,
+            "righting_time_ms": righting_ms[k] if (ok or physical) else None,
             "reason": None if ok else (reason or "unknown"),
             "detail": detail or None,
             "flight_model": simulation.flight,
@@ -345,13 +387,15 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
             motor_work_J=motor,
             friction_work_J=friction,
             energy_change_J=change,
-            energy_residual_J=motor - friction - change,
+            energy_residual_J=motor - friction - losses[k] - change,
             body_slip_directions=slips[0],
             tail_slip_directions=slips[1],
             switches=switches[k],
             final_time_ms=final_ms[k],
             events=events,
         )
+        if physical:
+            row.update({key: extra[key][k] for key, _ in _PHYSICAL_OUTPUTS})
         rows.append(row)
     return rows
 
@@ -485,7 +529,9 @@ MODELS: dict[str, Model] = {
         outputs=_TERRESTRIAL_OUTPUTS,
         options={
             "flight": OptionSpec(
-                "flight", "choice", "paper", "flight model: paper or ballistic", choices=("paper", "ballistic")
+                "flight", "choice", "paper",
+                "flight model: paper, ballistic, or physical (impacts, tail lock, landing, outcome)",
+                choices=("paper", "ballistic", "physical"),
             ),
             "initial_slip": OptionSpec(
                 "initial_slip",
@@ -520,6 +566,8 @@ MODELS: dict[str, Model] = {
         description="terrestrial righting simulation (stick/slip hybrid model, eqs. 1-20)",
         settings=_terrestrial_settings,
         batch=terrestrial_batch,
+        conditional_outputs=_PHYSICAL_OUTPUTS,
+        conditional_when=_is_physical,
     ),
     "quasi-static": Model(
         name="quasi-static",
