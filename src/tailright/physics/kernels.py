@@ -340,7 +340,7 @@ def contact_table(prm: np.ndarray, legs: bool, table: np.ndarray) -> None:
     The leg tips are the body points ``(-leg_span/2, leg_height)`` and ``(+leg_span/2, leg_height)``
     with ``mu_tail`` (the paper measured it on the polyurethane C-legs); without ``legs`` (the paper's
     and the ballistic flight, which end at 180 deg before a leg can touch) their rows are disabled,
-    so every loop skips them.
+    so every loop skips them. Disabled rows are always the trailing ones: loops stop at the first.
     """
     table[CONTACT_BODY, C_KIND] = KIND_SHELL
     table[CONTACT_BODY, C_MU] = prm[P_MU_BODY]
@@ -456,6 +456,8 @@ def _contact_kinematics(
             _tail_point(z, table[c, C_A], ct, st, rpx, rpy, kin[c])
         elif kind == KIND_BODY_POINT:
             body_point(prm, z, table[c, C_A], table[c, C_B], kin[c])
+        else:
+            break  # disabled rows are the trailing ones (contact_table)
 
 
 @njit(cache=True)
@@ -646,9 +648,18 @@ def _gauss_solve(a: np.ndarray, b: np.ndarray, n: int) -> bool:
 
 
 @njit(cache=True, inline="always")
+def _clear_row(a: np.ndarray, n: int) -> None:
+    for j in range(N_Q, n + 1):
+        a[n, j] = 0.0
+        a[j, n] = 0.0
+
+
+@njit(cache=True, inline="always")
 def _add_row(a: np.ndarray, b: np.ndarray, n: int, kin: np.ndarray, c: int, normal: bool, friction: float) -> None:
     """Constraint ``n``: row J (normal or tangential) with rhs -J_dot q_dot; force direction
-    J^T (normal: J_n^T + friction J_t^T, the sliding contact's Coulomb force, eq. 20)."""
+    J^T (normal: J_n^T + friction J_t^T, the sliding contact's Coulomb force, eq. 20). The block of
+    the constraint rows and columns (``a[4:, 4:]``) is zero; the row's part of it is cleared here."""
+    _clear_row(a, n)
     base = KIN_JAC_N0 if normal else KIN_JAC_T0
     for i in range(4):
         row = kin[c, base + i]
@@ -681,18 +692,11 @@ def _solve_mode(
     ``locked``: the tail is locked to the body (the physical maneuver after its swing): no motor
     torque, and the bilateral row ``theta_t_ddot - theta_b_ddot = 0`` with its internal torque.
     """
-    n_total = N_Q + (1 if locked else 0)
-    for c in range(N_CONTACTS):
-        state = modes[c]
-        if state == STICK:
-            n_total += 2
-        elif state != OFF:
-            n_total += 1
-    for i in range(n_total):
-        for j in range(n_total):
-            a[i, j] = 0.0
-        b[i] = 0.0
-    torque = 0.0 if locked else motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
+    # a[:4, :4] and b[:4] are written whole by the mass matrix and the forces, each constraint row by
+    # _add_row (which clears its part of the constraint block)
+    torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
+    if locked:
+        torque = 0.0
     _mass_matrix(prm, ct, st, rpx, rpy, a)
     _generalized_forces(prm, z, torque, ct, st, rpx, rpy, b)
     n = N_Q
@@ -706,6 +710,12 @@ def _solve_mode(
             _add_row(a, b, n, kin, c, True, -table[c, C_MU] * (1.0 if state > 0 else -1.0))
             n += 1
     if locked:  # the lock: row (0, 0, -1, 1), its torque acts -1 on the body, +1 on the tail
+        _clear_row(a, n)
+        a[0, n] = 0.0
+        a[1, n] = 0.0
+        a[n, 0] = 0.0
+        a[n, 1] = 0.0
+        b[n] = 0.0
         a[2, n] = 1.0
         a[3, n] = -1.0
         a[n, 2] = -1.0
@@ -835,7 +845,7 @@ def conditions(
         kinds[k] = COND_NONE
     for c in range(N_CONTACTS):
         if table[c, C_KIND] == KIND_DISABLED:
-            continue
+            break  # disabled rows are the trailing ones (contact_table)
         state = modes[c]
         mu = table[c, C_MU]
         base = EVENT_SLOTS_PER_CONTACT * c
@@ -949,7 +959,7 @@ def select_mode(
     is the code of the mode's shell and tail states (layout.mode_code of the first two contacts; the
     legs' states are not in it, so it fits 16 bits).
     Modes are enumerated in layout.CONTACT_STATES order, first contact most significant; a contact
-    clearly in the air (or disabled) only takes ``off``.
+    clearly in the air (or disabled) only takes ``off``, so only the contacts on the ground are enumerated.
     """
     states = (STICK, SLIDE_POS, SLIDE_NEG, OFF)
     modes = np.empty(N_CONTACTS, dtype=np.int64)
@@ -961,16 +971,19 @@ def select_mode(
     count = 0
     admissible = 0
     mask = 0
-    for code in range(N_MODES):
+    # only the contacts on the ground take every state (the others are off): 4**k modes, not 4**N
+    ground = np.empty(N_CONTACTS, dtype=np.int64)
+    k = 0
+    for c in range(N_CONTACTS):
+        modes[c] = OFF
+        if not airborne[c]:
+            ground[k] = c
+            k += 1
+    for code in range(4**k):
         rest = code
-        skip = False
-        for c in range(N_CONTACTS - 1, -1, -1):
-            modes[c] = states[rest % 4]
+        for j in range(k - 1, -1, -1):
+            modes[ground[j]] = states[rest % 4]
             rest //= 4
-            if airborne[c] and modes[c] != OFF:
-                skip = True
-        if skip:
-            continue
         verdict = consistency(prm, table, modes, z, hs, opt)
         if verdict < 0:
             continue
