@@ -809,6 +809,17 @@ def evaluate(
 # ---------------------------------------------------------------------------- mode consistency and events
 
 
+@njit(cache=True, inline="always")
+def contact_slots(table: np.ndarray) -> int:
+    """Event slots of the enabled contacts (disabled rows are the trailing ones, contact_table)."""
+    n = 0
+    for c in range(N_CONTACTS):
+        if table[c, C_KIND] == KIND_DISABLED:
+            break
+        n += EVENT_SLOTS_PER_CONTACT
+    return n
+
+
 @njit(cache=True)
 def conditions(
     prm: np.ndarray,
@@ -840,12 +851,11 @@ def conditions(
     v_scale = math.sqrt(prm[P_GRAVITY] * prm[P_TAIL_LENGTH])
     tol_v = opt[O_TOL_VELOCITY]
     tol_gap = opt[O_TOL_GAP]
-    for k in range(EVENT_SLOTS_PER_CONTACT * N_CONTACTS):
+    n_slots = contact_slots(table)
+    for k in range(n_slots):  # a disabled contact's slots are never written (callers keep them at 1)
         values[k] = 1.0
         kinds[k] = COND_NONE
-    for c in range(N_CONTACTS):
-        if table[c, C_KIND] == KIND_DISABLED:
-            break  # disabled rows are the trailing ones (contact_table)
+    for c in range(n_slots // EVENT_SLOTS_PER_CONTACT):
         state = modes[c]
         mu = table[c, C_MU]
         base = EVENT_SLOTS_PER_CONTACT * c
@@ -915,7 +925,7 @@ def consistency(
     dz = np.empty(N_STATE)
     if not evaluate(prm, table, modes, z, hs, kin, sol, a, b, dz):
         return 0
-    n_slots = EVENT_SLOTS_PER_CONTACT * N_CONTACTS
+    n_slots = contact_slots(table)
     values = np.empty(n_slots)
     kinds = np.empty(n_slots, dtype=np.int64)
     if not conditions(prm, table, modes, z, kin, sol, opt, True, values, kinds):

@@ -51,7 +51,7 @@ class _Evaluator:
         self.kinds = np.empty(kernels.EVENT_SLOTS_PER_CONTACT * kernels.N_CONTACTS, dtype=np.int64)
         self._key: bytes | None = None
         self.dz = np.empty(kernels.N_STATE)
-        self.g = np.empty(kernels.N_EVENTS)
+        self.g = np.ones(kernels.N_EVENTS)  # a disabled contact's slots stay 1 (kernels.conditions skips them)
 
     def _update(self, z: np.ndarray) -> None:
         key = z.tobytes()

@@ -174,7 +174,9 @@ def simulate_righting(robot: Robot, surface: Surface, options: SimulationOptions
     Returns a :class:`RightingResult`; a failure to right is a result with a ``reason``
     (``stalled``, ``timeout``, ``inconsistent_contact``, ``ambiguous_contact``,
     ``too_many_switches``, ``shell_touchdown``, ``tail_touchdown``, ``lifted_without_rotation``,
-    ``impact``, ``integration_failed``), never an exception.
+    ``impact``, ``integration_failed``; under ``flight="physical"`` also ``over_rotated``,
+    ``fell_back`` and ``inconsistent_impact``, with ``outcome`` set), never an exception. A tail
+    that cannot reach the ground is an input error (``ValueError``).
     """
     return simulate_parameters(Parameters.from_profiles(robot, surface), options or SimulationOptions())
 
