@@ -150,15 +150,17 @@ axes:
 
 
 _WITH_RSS = (
-    "import resource, runpy, sys\n"
+    "import resource, sys\n"
+    "from tailright.cli import main\n"
     "sys.argv = ['tailright', *sys.argv[1:]]\n"
-    "try:\n    runpy.run_module('tailright', run_name='__main__')\n"
+    "try:\n    main()\n"
     "except SystemExit as e:\n    code = e.code\nelse:\n    code = 0\n"
     "own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
     "workers = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss\n"
     "print('MAXRSS', own, workers, file=sys.stderr)\nsys.exit(code or 0)\n"
 )
-"""``python -c _WITH_RSS ARGS...`` runs ``tailright ARGS...`` and prints the peak RSS (KiB) of the
+"""``python -c _WITH_RSS ARGS...`` runs ``tailright ARGS...`` (through ``cli.main``: the console
+script's ``entry`` ends the process with ``os._exit`` before a last line could be printed) and prints the peak RSS (KiB) of the
 process and of its largest child (the loky workers) as its last stderr line."""
 
 

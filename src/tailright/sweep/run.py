@@ -135,9 +135,22 @@ def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
     columns: list[tuple[str, str]] = list(ID_COLUMNS)
     columns += [(axis.column, axis.column_type) for axis in spec.axis_paths]
     taken = {name for name, _ in columns}
-    columns += [(name, kind) for name, kind in spec.model.outputs if name not in taken]
+    columns += [(name, kind) for name, kind in spec.model.table_outputs(option_sets(spec)) if name not in taken]
     columns += list(STATUS_COLUMNS)
     return columns
+
+
+def option_sets(spec: SweepSpec) -> list[dict[str, Any]]:
+    """The option sets a sweep's points can take: the spec's options, and each listed value of an
+    option axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
+    from tailright.sweep.models import set_option
+
+    sets = [dict(spec.options)]
+    for group in spec.groups:
+        for path, values in zip(group.paths, group.values, strict=False):
+            if path.kind == "option" and path.option is not None and values.items is not None:
+                sets += [set_option(spec.model, spec.options, path.option.name, item) for item in values.items]
+    return sets
 
 
 def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
