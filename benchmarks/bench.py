@@ -160,8 +160,9 @@ _WITH_RSS = (
     "print('MAXRSS', own, workers, file=sys.stderr)\nsys.exit(code or 0)\n"
 )
 """``python -c _WITH_RSS ARGS...`` runs ``tailright ARGS...`` (through ``cli.main``: the console
-script's ``entry`` ends the process with ``os._exit`` before a last line could be printed) and prints the peak RSS (KiB) of the
-process and of its largest child (the loky workers) as its last stderr line."""
+script's ``entry`` ends the process with ``os._exit`` before a last line could be printed) and
+prints the peak RSS (KiB) of the process and of its largest child (the loky workers) as its last
+stderr line."""
 
 
 def _run_with_rss(args: list[str]) -> tuple[float, str, float, float]:
