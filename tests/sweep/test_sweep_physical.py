@@ -53,3 +53,22 @@ def test_a_flight_axis_adds_the_columns_and_leaves_paper_rows_empty(tmp_path: Pa
 def test_paper_specs_keep_their_columns(tmp_path: Path) -> None:
     table = _sweep(tmp_path, "axes:\n  tail.length: [9 cm]\n")
     assert not set(PHYSICAL_COLUMNS) & set(table.columns)
+
+
+@pytest.mark.slow
+def test_swing_angle_is_a_sweep_option(tmp_path: Path) -> None:
+    table = _sweep(tmp_path, "options: {flight: physical}\naxes:\n  options.swing_angle: [180 deg, 240 deg]\n")
+    rows = table.set_index("swing_angle_deg")
+    assert rows.loc[180.0, "outcome"] == "righted"
+    # a longer swing keeps driving the tail well past the lock angle of the experiments
+    assert rows.loc[240.0, "lock_time_ms"] > rows.loc[180.0, "lock_time_ms"]
+    assert rows.loc[240.0, "outcome"] == "not_righted" and rows.loc[240.0, "reason"] == "over_rotated"
+
+
+def test_swing_angle_at_its_default_leaves_point_ids_unchanged() -> None:
+    from tailright.sweep.models import MODELS
+
+    model = MODELS["terrestrial"]
+    options = model.resolve_options({})
+    assert "swing_angle" not in model.canonical_options(options)
+    assert model.canonical_options({**options, "swing_angle": 2.0})["swing_angle"] == 2.0

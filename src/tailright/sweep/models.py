@@ -56,6 +56,10 @@ class OptionSpec:
     minimum: float = 0.0
     strict: bool = False
     excludes: tuple[str, ...] = ()
+    hashed_at_default: bool = True
+    """False for options added after the committed tables were made (``swing_angle``): a sweep's
+    point ids and fingerprint leave them out while they hold their default, so those tables keep
+    their ids (:meth:`Model.canonical_options`)."""
 
     @property
     def column(self) -> str:
@@ -143,6 +147,15 @@ class Model:
         for name, value in given.items():
             options = set_option(self, options, name, value)
         return options
+
+    def canonical_options(self, options: Mapping[str, Any]) -> dict[str, Any]:
+        """``options`` as point ids and fingerprints hash them: without the options that are not
+        hashed at their default (:attr:`OptionSpec.hashed_at_default`) while they hold it."""
+        return {
+            name: value
+            for name, value in options.items()
+            if name not in self.options or self.options[name].hashed_at_default or value != self.options[name].default
+        }
 
     def table_outputs(self, option_sets: Iterable[Mapping[str, Any]]) -> tuple[tuple[str, str], ...]:
         """The output columns of a table whose points take these (resolved) option sets: :attr:`outputs`,
@@ -235,6 +248,7 @@ def _simulation_options(options: Mapping[str, Any]) -> Any:
         max_step=options["max_step"],
         max_time=options["max_time"],
         max_switches=options["max_switches"],
+        swing_angle=options["swing_angle"],
     )
 
 
@@ -560,6 +574,11 @@ MODELS: dict[str, Model] = {
                 "max_time", "quantity", 3.0, "give up after this long", dimension="time", unit="s", strict=True
             ),
             "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
+            "swing_angle": OptionSpec(
+                "swing_angle", "quantity", math.pi,
+                "tail swing relative to the body before it locks (physical flight only; the experiments' 180 deg)",
+                dimension="angle", unit="deg", factor=180.0 / math.pi, hashed_at_default=False,
+            ),
         },
         chunk_size=250,
         point_seconds=_terrestrial_point_seconds,

@@ -421,7 +421,8 @@ class SweepSpec:
             if p.kind == "option":
                 assert p.option is not None
                 options = set_option(self.model, options, p.option.name, values[p.path])
-        parts = [self._prefix, surface_json, _canonical_json(sets), _canonical_json(options)]
+        hashed_options = self.model.canonical_options(options)
+        parts = [self._prefix, surface_json, _canonical_json(sets), _canonical_json(hashed_options)]
         swapped = [[kind, self._component_json(kind, values[kind])] for kind in self.components if kind in values]
         if swapped:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
             parts.append(_canonical_json(swapped))
@@ -482,7 +483,7 @@ class SweepSpec:
             "surfaces": {name: profile_data(s) for name, s in self.surfaces.items()},
             **({"components": self.components_dict()} if self.components else {}),
             "set": self.fixed,
-            "options": self.options,
+            "options": self.model.canonical_options(self.options),
             "groups": groups,
             "count": self.count,
         }
