@@ -150,3 +150,23 @@ def test_plot_and_animate_mark_the_physical_maneuver(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     with Image.open(gif) as image:
         assert image.n_frames >= int(frame["t_ms"].iloc[-1] // 50)
+
+
+def test_simulate_swing_angle_changes_the_lock_and_is_checked() -> None:
+    import json
+    import subprocess
+    import sys
+
+    def run(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [sys.executable, "-m", "tailright", "simulate", "--flight", "physical", *args],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+
+    short, full = (json.loads(run("--swing-angle", a, "--json").stdout) for a in ("120 deg", "180 deg"))
+    assert short["lock_time_ms"] < full["lock_time_ms"]
+    bad = run("--swing-angle", "-3 deg")
+    assert bad.returncode == 2
+    assert bad.stderr.strip().splitlines() == ["error: --swing-angle: expected a positive angle such as '180 deg'"]

@@ -76,13 +76,22 @@ def simulate(
         Solver,
         typer.Option(
             "--solver",
-            help="reference: scipy DOP853 at rtol 1e-10 over the Python equations (one maneuver in ~0.1 s, no "
-            "compilation). fast: the compiled twin used by sweeps (~0.5 ms once compiled; the first use on a "
-            "machine compiles for ~15 s). Both agree to 0.1 ms. With --out the run uses reference (the fast "
-            "solver records no trajectory): a note says so and the file's metadata records it.",
+            help="Which integrator drives the one compiled physics core. reference: scipy DOP853 at rtol 1e-10 "
+            "(one maneuver in ~0.05 s). fast: the compiled Dormand-Prince 5(4) loop used by sweeps (~0.4 ms; the "
+            "first use on a machine compiles for ~20 s). Both agree to 0.1 ms. With --out the run uses reference "
+            "(the fast solver records no trajectory): a note says so and the file's metadata records it.",
         ),
     ] = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
+    swing_angle: Annotated[
+        str,
+        typer.Option(
+            "--swing-angle",
+            metavar="ANGLE",
+            help="--flight physical: how far the tail swings relative to the body before it locks "
+            "(the experiments' open-loop command: 180 deg).",
+        ),
+    ] = "180 deg",
     out: Annotated[
         Path | None,
         typer.Option(
@@ -107,6 +116,9 @@ def simulate(
     slip = parse_initial_slip(initial_slip)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
+    swing = parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg")
+    if not swing > 0:
+        raise TailrightInputError("expected a positive angle such as '180 deg'", source="--swing-angle")
     if not limit > 0:
         raise TailrightInputError("expected a positive time", source="--max-time")
     if not step > 0:
@@ -122,6 +134,7 @@ def simulate(
         trajectory=out is not None,
         sample_step=step,
         solver=solver.value,
+        swing_angle=swing,
     )
     solver_used = "fast" if options.uses_fast_path else "reference"
     if solver_used == "fast":
