@@ -1,7 +1,7 @@
 """tailright benchmarks (``make bench``): throughput, sweep wall time, memory, start-up, accuracy.
 
 Prints one table and writes ``benchmarks/results.json`` (with the machine and versions) so
-runs can be compared over time. Targets (issue 7) are printed beside the measurements;
+runs can be compared over time. Targets (issues 7 and 11) are printed beside the measurements;
 this script never fails on a missed target -- it reports it. ``--quick`` runs every
 measurement at a small size (a smoke test of the script itself, used by the test suite).
 """
@@ -69,7 +69,17 @@ def terrestrial_throughput(repeats: int, copies: int) -> dict[str, float]:
             simulate_righting(robot, surface, options)
 
     api_rate = _median_rate(api, len(cases) * max(1, copies // 4), repeats)
-    return {"terrestrial_core_sims_per_s": core, "terrestrial_api_sims_per_s": api_rate}
+    # the physical maneuver (actuation, lock, impacts, landing and rest: ~0.5 s simulated instead of
+    # ~0.2 s) on the same grid, a tenth of the copies; run after the paper rule, same process
+    physical_opt = option_vector(SimulationOptions(flight="physical"))
+    physical_batch = batch[: max(len(cases), len(batch) // 10)]
+    hybrid.simulate_batch(physical_batch[:2], physical_opt)
+    physical = _median_rate(lambda: hybrid.simulate_batch(physical_batch, physical_opt), len(physical_batch), repeats)
+    return {
+        "terrestrial_core_sims_per_s": core,
+        "terrestrial_api_sims_per_s": api_rate,
+        "terrestrial_physical_core_sims_per_s": physical,
+    }
 
 
 def terrestrial_accuracy() -> dict[str, float]:
@@ -304,10 +314,11 @@ def startup_times(repeats: int) -> dict[str, float]:
 
 
 TARGETS = {
-    "terrestrial_core_sims_per_s": (">=", 2000.0),
+    "terrestrial_core_sims_per_s": (">=", 3900.0),  # the hand-specialised core of b6691da on this VM
     "max_righting_time_diff_ms": ("<=", 0.1),
     "verdict_mismatches": ("<=", 0.0),
-    "grid_wall_s_jobs2": ("<", 10.0),
+    "grid_wall_s_jobs1": ("<=", 4.0),
+    "grid_wall_s_jobs2": ("<=", 3.5),
     "parallel_efficiency_2_jobs": (">=", 0.85),
     "stream_peak_rss_MiB": ("<", 1024.0),
     "help_s": ("<", 0.5),
