@@ -416,17 +416,26 @@ class SweepSpec:
         surface_json = self._surface_json(values.get("surface"))
         sets = [[path, value] for path, value in self.fixed.items()]
         sets += [[p.path, values[p.path]] for p in self.axis_paths if p.kind == "parameter"]
-        options = dict(self.options)
-        for p in self.axis_paths:
-            if p.kind == "option":
-                assert p.option is not None
-                options = set_option(self.model, options, p.option.name, values[p.path])
-        hashed_options = self.model.canonical_options(options)
-        parts = [self._prefix, surface_json, _canonical_json(sets), _canonical_json(hashed_options)]
+        options_json = self._fixed_options_json
+        if options_json is None:
+            options = dict(self.options)
+            for p in self.axis_paths:
+                if p.kind == "option":
+                    assert p.option is not None
+                    options = set_option(self.model, options, p.option.name, values[p.path])
+            options_json = _canonical_json(self.model.canonical_options(options))
+        parts = [self._prefix, surface_json, _canonical_json(sets), options_json]
         swapped = [[kind, self._component_json(kind, values[kind])] for kind in self.components if kind in values]
         if swapped:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
             parts.append(_canonical_json(swapped))
         return hashlib.sha256("|".join(parts).encode()).hexdigest()[:16]
+
+    @cached_property
+    def _fixed_options_json(self) -> str | None:
+        """The hashed options' JSON of every point when no axis sets an option (else ``None``)."""
+        if any(p.kind == "option" for p in self.axis_paths):
+            return None
+        return _canonical_json(self.model.canonical_options(dict(self.options)))
 
     @cached_property
     def _component_jsons(self) -> dict[tuple[str, str], Any]:

@@ -66,9 +66,33 @@ def rows_to_table(rows: Sequence[Mapping[str, Any]], schema: Any) -> Any:
 
     columns = {}
     for f in schema:
-        values = [_clean(row.get(f.name)) for row in rows]
-        columns[f.name] = pa.array(values, type=f.type)
+        name = f.name
+        values = [row.get(name) for row in rows]
+        if f.type == pa.float64():
+            array = _float_column(values)
+            if array is not None:
+                columns[name] = array
+                continue
+        if any(type(v) is float for v in values):
+            values = [_clean(v) for v in values]
+        columns[name] = pa.array(values, type=f.type)
     return pa.table(columns, schema=schema)
+
+
+def _float_column(values: list[Any]) -> Any:
+    """A float64 column from Python floats/ints/None through numpy (non-finite and None: null);
+    ``None`` when some value is of another type (then the generic path decides)."""
+    import numpy as np
+    import pyarrow as pa
+
+    if not all(v is None or type(v) is float or type(v) is int for v in values):
+        return None
+    data = np.array(values, dtype=np.float64)  # (None -> NaN)
+    missing = ~np.isfinite(data)
+    if not missing.any():
+        return pa.array(data, type=pa.float64())
+    data[missing] = 0.0
+    return pa.array(data, type=pa.float64(), mask=missing)
 
 
 def _clean(value: Any) -> Any:
