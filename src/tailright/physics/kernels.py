@@ -359,32 +359,40 @@ def contact_table(prm: np.ndarray, legs: bool, table: np.ndarray) -> None:
 
 @njit(cache=True, inline="always")
 def _point_row(
-    row: np.ndarray, px: float, py: float, j2t: float, j3t: float, j2n: float, j3n: float, bt: float, bn: float
+    kin: np.ndarray, c: int, px: float, py: float, j2t: float, j3t: float, j2n: float, j3n: float, bt: float, bn: float
 ) -> None:
-    """Fill one kinematics row: position, Jacobian rows (E1 and E2, unit in x and y), J_dot q_dot."""
-    row[KIN_POS_T] = px
-    row[KIN_POS_N] = py
-    row[KIN_JAC_T0] = 1.0
-    row[KIN_JAC_T1] = 0.0
-    row[KIN_JAC_T2] = j2t
-    row[KIN_JAC_T3] = j3t
-    row[KIN_JAC_N0] = 0.0
-    row[KIN_JAC_N1] = 1.0
-    row[KIN_JAC_N2] = j2n
-    row[KIN_JAC_N3] = j3n
-    row[KIN_BIAS_T] = bt
-    row[KIN_BIAS_N] = bn
+    """Fill kinematics row ``c``: position, Jacobian rows (E1 and E2, unit in x and y), J_dot q_dot.
+
+    The row is addressed as ``kin[c, k]``, not through a row view: a view costs two atomic reference
+    count updates, a large part of a right-hand side's time."""
+    kin[c, KIN_POS_T] = px
+    kin[c, KIN_POS_N] = py
+    kin[c, KIN_JAC_T0] = 1.0
+    kin[c, KIN_JAC_T1] = 0.0
+    kin[c, KIN_JAC_T2] = j2t
+    kin[c, KIN_JAC_T3] = j3t
+    kin[c, KIN_JAC_N0] = 0.0
+    kin[c, KIN_JAC_N1] = 1.0
+    kin[c, KIN_JAC_N2] = j2n
+    kin[c, KIN_JAC_N3] = j3n
+    kin[c, KIN_BIAS_T] = bt
+    kin[c, KIN_BIAS_N] = bn
 
 
 @njit(cache=True, inline="always")
-def body_point(prm: np.ndarray, z: np.ndarray, a: float, b: float, row: np.ndarray) -> None:
-    """A point fixed in the body at body-frame offset (a, b): r = R(theta_b) (a, b) from the C.o.M."""
+def _body_point(z: np.ndarray, a: float, b: float, kin: np.ndarray, k: int) -> None:
     c = math.cos(z[2])
     s = math.sin(z[2])
     rx = c * a - s * b
     ry = s * a + c * b
     wb2 = z[6] * z[6]
-    _point_row(row, z[0] + rx, z[1] + ry, -ry, 0.0, rx, 0.0, -rx * wb2, -ry * wb2)
+    _point_row(kin, k, z[0] + rx, z[1] + ry, -ry, 0.0, rx, 0.0, -rx * wb2, -ry * wb2)
+
+
+@njit(cache=True)
+def body_point(prm: np.ndarray, z: np.ndarray, a: float, b: float, row: np.ndarray) -> None:
+    """A point fixed in the body at body-frame offset (a, b): r = R(theta_b) (a, b) from the C.o.M."""
+    _body_point(z, a, b, row.reshape((1, N_KINEMATICS)), 0)
 
 
 @njit(cache=True, inline="always")
@@ -399,12 +407,13 @@ def pivot_offset(prm: np.ndarray, body_angle: float) -> tuple[float, float]:
 
 @njit(cache=True, inline="always")
 def _tail_point(
-    z: np.ndarray, distance: float, ct: float, st: float, rpx: float, rpy: float, row: np.ndarray
+    z: np.ndarray, distance: float, ct: float, st: float, rpx: float, rpy: float, kin: np.ndarray, k: int
 ) -> None:
     wb2 = z[6] * z[6]
     wt = z[7]
     _point_row(
-        row,
+        kin,
+        k,
         z[0] + rpx + distance * ct,
         z[1] + rpy + distance * st,
         -rpy,
@@ -420,10 +429,17 @@ def _tail_point(
 def tail_point(prm: np.ndarray, z: np.ndarray, distance: float, row: np.ndarray) -> None:
     """A point on the tail ``distance`` from the pivot: pivot + distance (cos theta_t, sin theta_t)."""
     rpx, rpy = pivot_offset(prm, z[2])
-    _tail_point(z, distance, math.cos(z[3]), math.sin(z[3]), rpx, rpy, row)
+    _tail_point(z, distance, math.cos(z[3]), math.sin(z[3]), rpx, rpy, row.reshape((1, N_KINEMATICS)), 0)
 
 
 @njit(cache=True, inline="always")
+def _shell_point(prm: np.ndarray, z: np.ndarray, region: int, kin: np.ndarray, k: int) -> None:
+    h, dh, d2h = support(prm, z[2], region)
+    wb = z[6]
+    _point_row(kin, k, z[0] - dh, z[1] - h, h, 0.0, -dh, 0.0, dh * wb * wb, -d2h * wb * wb)
+
+
+@njit(cache=True)
 def shell_point(prm: np.ndarray, z: np.ndarray, region: int, row: np.ndarray) -> None:
     """The shell's ground contact, from its support function (eqs. 1-5).
 
@@ -431,9 +447,7 @@ def shell_point(prm: np.ndarray, z: np.ndarray, region: int, row: np.ndarray) ->
     ``y - h``, the slip velocity ``x_dot + h theta_b_dot`` (rolling without slip, eq. 5, when zero)
     and the rates of both follow from h' and h''.
     """
-    h, dh, d2h = support(prm, z[2], region)
-    wb = z[6]
-    _point_row(row, z[0] - dh, z[1] - h, h, 0.0, -dh, 0.0, dh * wb * wb, -d2h * wb * wb)
+    _shell_point(prm, z, region, row.reshape((1, N_KINEMATICS)), 0)
 
 
 @njit(cache=True, inline="always")
@@ -451,11 +465,11 @@ def _contact_kinematics(
     for c in range(N_CONTACTS):
         kind = table[c, C_KIND]
         if kind == KIND_SHELL:
-            shell_point(prm, z, region, kin[c])
+            _shell_point(prm, z, region, kin, c)
         elif kind == KIND_TAIL_POINT:
-            _tail_point(z, table[c, C_A], ct, st, rpx, rpy, kin[c])
+            _tail_point(z, table[c, C_A], ct, st, rpx, rpy, kin, c)
         elif kind == KIND_BODY_POINT:
-            body_point(prm, z, table[c, C_A], table[c, C_B], kin[c])
+            _body_point(z, table[c, C_A], table[c, C_B], kin, c)
         else:
             break  # disabled rows are the trailing ones (contact_table)
 
@@ -488,25 +502,25 @@ def _dot_n(kin: np.ndarray, c: int, v: np.ndarray, offset: int) -> float:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slip_velocity(kin: np.ndarray, c: int, z: np.ndarray) -> float:
     """Tangential (E1) velocity of contact ``c``'s point."""
     return _dot_t(kin, c, z, 4)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gap_rate(kin: np.ndarray, c: int, z: np.ndarray) -> float:
     """Normal (E2) velocity of contact ``c``'s point."""
     return _dot_n(kin, c, z, 4)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gap_acceleration(kin: np.ndarray, c: int, sol: np.ndarray) -> float:
     """Second derivative of contact ``c``'s gap under a mode's accelerations: J_n q_ddot + J_dot_n q_dot."""
     return _dot_n(kin, c, sol, 0) + kin[c, KIN_BIAS_N]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slip_acceleration(kin: np.ndarray, c: int, sol: np.ndarray) -> float:
     """Derivative of contact ``c``'s slip velocity under a mode's accelerations."""
     return _dot_t(kin, c, sol, 0) + kin[c, KIN_BIAS_T]
@@ -605,7 +619,7 @@ def mechanical_energy(prm: np.ndarray, z: np.ndarray) -> float:
 # ---------------------------------------------------------------------------- one mode
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gauss_solve(a: np.ndarray, b: np.ndarray, n: int) -> bool:
     """Solve a[:n,:n] x = b[:n] in place (partial pivoting); x is left in b."""
     scale = 0.0
@@ -769,7 +783,7 @@ def solve_mode(
     return _solve_mode(prm, table, modes, z, kin, sol, a, b, math.cos(z[3]), math.sin(z[3]), rpx, rpy, locked)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def state_derivative(modes: np.ndarray, z: np.ndarray, kin: np.ndarray, sol: np.ndarray, dz: np.ndarray) -> None:
     """dz/dt: velocities, accelerations, motor power, and the friction power dissipated at each contact."""
     for i in range(4):
@@ -820,7 +834,7 @@ def contact_slots(table: np.ndarray) -> int:
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def conditions(
     prm: np.ndarray,
     table: np.ndarray,
@@ -901,7 +915,7 @@ def conditions(
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _threshold(kind: int, opt: np.ndarray) -> float:
     if kind == COND_SEPARATION or kind == COND_SLIP_START:
         return opt[O_TOL_ACCELERATION] / 9.81
