@@ -54,43 +54,26 @@ def support_height(
     """C.o.M. height above the ground with the shell in contact, and its first two derivatives.
 
     Returns ``(h, dh/dtheta_b, d2h/dtheta_b^2)``. Shell rolling (eq. 3) for
-    ``|theta_b| <= 90 deg``, edge pivot beyond. ``edge`` forces the branch (the solvers
-    choose it per integration segment, so that the curvature jump at exactly 90 deg is
-    never evaluated on the wrong side, and ``edge=True`` always means the edge the
-    counterclockwise righting pivots on, x^e = +r_w); ``None`` picks branch and edge from
-    the angle.
+    ``|theta_b| <= 90 deg``, edge pivot beyond. ``edge`` forces the branch (``edge=True`` always
+    means the edge the counterclockwise righting pivots on, x^e = +r_w); ``None`` picks branch and
+    edge from the angle. The formula itself is the solvers' (:func:`tailright.physics.kernels.shell_support`).
     """
-    c, s = math.cos(body_angle), math.sin(body_angle)
-    if (abs(body_angle) <= HALF_PI) if edge is None else not edge:
-        a = major_radius * major_radius * s * s + minor_radius * minor_radius * c * c
-        root = math.sqrt(a)
-        k = major_radius * major_radius - minor_radius * minor_radius
-        d1 = k * s * c / root
-        d2 = (k * (c * c - s * s) - d1 * d1) / root
-        return (offset * c + root, -offset * s + d1, -offset * c + d2)
-    sign = 1.0 if edge or body_angle > 0 else -1.0  # a forced edge is the solvers' pivot, x^e = +r_w
-    return (
-        sign * major_radius * s + offset * c,
-        sign * major_radius * c - offset * s,
-        -sign * major_radius * s - offset * c,
-    )
+    from tailright.physics.kernels import support_at
+
+    region = -1 if edge is None else (1 if edge else 0)
+    h, dh, d2h = support_at(float(body_angle), major_radius, minor_radius, offset, region)
+    return h, dh, d2h
 
 
 def support_height_array(
     body_angle: np.ndarray, major_radius: float, minor_radius: float, offset: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`support_height` over an array of body angles (the quasi-static model's curves)."""
-    c, s = np.cos(body_angle), np.sin(body_angle)
-    root = np.sqrt(major_radius * major_radius * s * s + minor_radius * minor_radius * c * c)
-    k = major_radius * major_radius - minor_radius * minor_radius
-    d1 = k * s * c / root
-    d2 = (k * (c * c - s * s) - d1 * d1) / root
-    ellipse = np.abs(body_angle) <= HALF_PI
-    sign = np.where(body_angle > 0, 1.0, -1.0)
-    h = np.where(ellipse, offset * c + root, sign * major_radius * s + offset * c)
-    dh = np.where(ellipse, -offset * s + d1, sign * major_radius * c - offset * s)
-    d2h = np.where(ellipse, -offset * c + d2, -sign * major_radius * s - offset * c)
-    return h, dh, d2h
+    from tailright.physics.kernels import support_curve
+
+    angles = np.ascontiguousarray(body_angle, dtype=np.float64)
+    h, dh, d2h = support_curve(angles.ravel(), major_radius, minor_radius, offset)
+    return h.reshape(angles.shape), dh.reshape(angles.shape), d2h.reshape(angles.shape)
 
 
 def contact_offset(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float]:

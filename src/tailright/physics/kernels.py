@@ -276,22 +276,65 @@ def support(prm: np.ndarray, body_angle: float, region: int) -> tuple[float, flo
     lowest of the half-ellipse shell. The supervisor chooses the region per segment (an event where it
     changes, :func:`region_of`), so no curvature jump is evaluated on the wrong side.
     """
+    return shell_support(body_angle, prm[P_MAJOR_RADIUS], prm[P_MINOR_RADIUS], prm[P_SHELL_OFFSET], region)
+
+
+@njit(cache=True, inline="always")
+def shell_support(
+    body_angle: float, major_radius: float, minor_radius: float, offset: float, region: int
+) -> tuple[float, float, float]:
+    """:func:`support` from the shell's radii and offset: the one implementation of eqs. (1)-(4) (the
+    solvers call it through :func:`support`, the quasi-static model through :func:`support_curve`)."""
     c = math.cos(body_angle)
     s = math.sin(body_angle)
-    hc = prm[P_SHELL_OFFSET]
+    hc = offset
     if region == 1:
-        r = prm[P_MAJOR_RADIUS]
+        r = major_radius
         return r * s + hc * c, r * c - hc * s, -r * s - hc * c
     if region == 2:
-        r = prm[P_MAJOR_RADIUS]
+        r = major_radius
         return -r * s + hc * c, -r * c - hc * s, r * s - hc * c
-    rw2 = prm[P_MAJOR_RADIUS] * prm[P_MAJOR_RADIUS]
-    rh2 = prm[P_MINOR_RADIUS] * prm[P_MINOR_RADIUS]
+    rw2 = major_radius * major_radius
+    rh2 = minor_radius * minor_radius
     root = math.sqrt(rw2 * s * s + rh2 * c * c)
     k = rw2 - rh2
     d1 = k * s * c / root
     d2 = (k * (c * c - s * s) - d1 * d1) / root
     return hc * c + root, -hc * s + d1, -hc * c + d2
+
+
+@njit(cache=True)
+def static_region(body_angle: float) -> int:
+    """The shell region of a body angle in (-180, 180] deg without a segment history (the quasi-static
+    model): the arc for |theta_b| <= 90 deg, the edge (-r_w, -h_c) beyond +90, (+r_w, -h_c) beyond -90."""
+    if abs(body_angle) <= 0.5 * math.pi:
+        return 0
+    return 1 if body_angle > 0.0 else 2
+
+
+@njit(cache=True)
+def support_at(
+    body_angle: float, major_radius: float, minor_radius: float, offset: float, region: int
+) -> tuple[float, float, float]:
+    """:func:`shell_support` for Python callers; ``region`` -1 picks it from the angle (:func:`static_region`)."""
+    if region < 0:
+        region = static_region(body_angle)
+    return shell_support(body_angle, major_radius, minor_radius, offset, region)
+
+
+@njit(cache=True)
+def support_curve(
+    body_angles: np.ndarray, major_radius: float, minor_radius: float, offset: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`shell_support` over an array of body angles, each in its :func:`static_region`."""
+    n = body_angles.shape[0]
+    h = np.empty(n)
+    dh = np.empty(n)
+    d2h = np.empty(n)
+    for i in range(n):
+        angle = body_angles[i]
+        h[i], dh[i], d2h[i] = shell_support(angle, major_radius, minor_radius, offset, static_region(angle))
+    return h, dh, d2h
 
 
 @njit(cache=True, inline="always")
