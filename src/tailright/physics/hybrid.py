@@ -570,6 +570,15 @@ def _settle(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, events: np.ndarray) 
 
 
 @njit(cache=True)
+def _come_to_rest(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, events: np.ndarray, locked: bool) -> int:
+    """The robot is at rest: settled if the tail has locked (:func:`_settle`), else the motor stalled."""
+    if locked:
+        return _settle(prm, z, hs, events)
+    hs[H_REASON] = REASON_STALLED
+    return END
+
+
+@njit(cache=True)
 def _physical_switch(
     prm: np.ndarray, opt: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, events: np.ndarray
 ) -> int:
@@ -591,12 +600,9 @@ def _physical_switch(
         hs[H_BEFORE] = LABEL_IMPACT
         if _decide(prm, z, hs, events, False) == END:
             return END
-    if _at_rest(prm, opt, table, z, hs):
-        if locked:
-            return _settle(prm, z, hs, events)
-        if hs[H_TIME] > 0.0:  # at rest before the swing ended: the motor stalls (at t = 0 the mode decides)
-            hs[H_REASON] = REASON_STALLED
-            return END
+    # at rest before the swing ended: the motor stalls (at t = 0 the mode selection decides)
+    if _at_rest(prm, opt, table, z, hs) and (locked or hs[H_TIME] > 0.0):
+        return _come_to_rest(prm, z, hs, events, locked)
     return CONTINUE
 
 
@@ -659,10 +665,7 @@ def select(
     dz = np.empty(N_STATE)
     evaluate(prm, table, modes, z, hs, kin, sol, a, b, dz)
     if constraints >= N_Q:  # locked: as many sticking constraints as coordinates
-        if locked:
-            return _settle(prm, z, hs, events)
-        hs[H_REASON] = REASON_STALLED
-        return END
+        return _come_to_rest(prm, z, hs, events, locked)
     at_rest = True
     for i in range(4, 8):
         if abs(z[i]) > opt[O_TOL_VELOCITY]:
@@ -673,10 +676,7 @@ def select(
         if abs(sol[0]) <= tol_a and abs(sol[1]) <= tol_a and abs(sol[2]) <= tol_a * scale and (
             abs(sol[3]) <= tol_a * scale
         ):
-            if locked:
-                return _settle(prm, z, hs, events)
-            hs[H_REASON] = REASON_STALLED
-            return END
+            return _come_to_rest(prm, z, hs, events, locked)
     if hs[H_SWITCHES] > opt[O_MAX_SWITCHES]:
         hs[H_REASON] = REASON_TOO_MANY_SWITCHES
         return END
