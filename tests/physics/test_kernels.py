@@ -247,3 +247,22 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
                     internal = (mass @ sol[:4] - forces - contact)[3]
                     contact += internal * np.array([0.0, 0.0, -1.0, 1.0])
                 np.testing.assert_allclose(mass @ sol[:4], forces + contact, rtol=1e-8, atol=1e-10)
+
+
+def test_borrowed_view_shares_the_owners_data_without_owning_it() -> None:
+    """kernels.borrowed: a view of its owner's data, rows included (its point, no reference counting,
+    is measured by `make bench`; the solvers' results are unchanged by it, bit for bit)."""
+    from numba import njit
+
+    @njit
+    def write_through(owner: np.ndarray) -> tuple[float, bool, bool]:
+        view = kernels.borrowed(owner)
+        view[1] = 7.0
+        row = kernels.borrowed(owner.reshape((2, 2)))[1]
+        row[0] = 5.0
+        return view[1] + owner[2], view.shape == owner.shape, row.shape == (2,)
+
+    owner = np.zeros(4)
+    total, same_shape, row_shape = write_through(owner)
+    assert owner.tolist() == [0.0, 7.0, 5.0, 0.0]
+    assert total == 12.0 and same_shape and row_shape

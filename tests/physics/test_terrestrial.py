@@ -281,7 +281,9 @@ def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: s
             assert fn >= -1e-6 * weight, f"{contact} normal force {fn / weight:.3g} W < 0 at {traj.time[k]:.4f} s"
             assert abs(ft) <= mu * fn + 1e-6 * weight, f"{contact} force outside its friction cone"
             if state.startswith("slip"):
-                assert ft * slip <= 1e-9, f"{contact} sliding friction must oppose slip"
+                # opposes the slip, to the same 1e-6 m/s as the slip direction below (a sample taken as
+                # the slip reaches zero at an event lies within that of it, on either side)
+                assert ft * slip <= max(abs(ft) * 1e-6, 1e-9), f"{contact} sliding friction must oppose slip"
                 assert (slip >= -1e-6) if state == "slip+" else (slip <= 1e-6)
             else:
                 assert abs(slip) <= 1e-5, f"{contact} sticks but slips at {slip:.3g} m/s"
