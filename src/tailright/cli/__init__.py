@@ -38,6 +38,7 @@ COMMAND_MODULES: list[str] = [
     "aerial",
     "compare",
     "motor_size",
+    "optimize",
     "plot",
     "animate",
     "reproduce",

@@ -1,0 +1,738 @@
+"""Optimisation specs: YAML -> a validated :class:`OptimizeSpec`, every error before any evaluation.
+
+A spec (``examples/optimize.yaml``)::
+
+    robot: velociroach
+    surfaces: [wood, polystyrene, loose-rocks]   # default: the seven Table II surfaces
+    flight: physical                             # paper | ballistic | physical (default)
+    variables:
+      tail.length: {from: 5 cm, to: 15 cm}       # a range; optional step:, log: true, integer: true
+      motor: {choice: catalog}                   # or a list of motor profile names / files
+    objectives:
+      - {minimize: worst.settle_time_ms}
+      - {minimize: added_mass_g}
+    constraints: [righted_all]
+    trials: 200
+    seed: 1
+
+Other keys: ``profiles`` (folders), ``set`` (parameter paths and parts held fixed, as in sweeps),
+``options`` (the terrestrial model's options: ``initial_slip``, ``max_time``, ...), ``sampler``
+(``tpe``, ``nsga2`` or ``random``, or ``{name: nsga2, population_size: 20}``), ``description``.
+
+The evaluation space is a :class:`~tailright.sweep.spec.SweepSpec` of the terrestrial model with a
+``surface`` axis and one axis per variable, built by the sweep parser itself
+(:func:`tailright.sweep.spec.parse_spec`): the profiles, the ``set:`` block, the options, the
+parameter paths and the motor names are validated exactly as a sweep validates them, and a trial's
+design is evaluated as the sweep points (design, surface) would be (:mod:`tailright.optimize.objectives`).
+
+Errors are one line naming the spec file and the key (``optimize.yaml: variables.tail.length: ...``).
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tailright.errors import TailrightInputError
+from tailright.sweep.spec import AxisPath, SweepSpec, axis_path, parse_spec
+
+TOP_KEYS: tuple[str, ...] = (
+    "robot",
+    "surfaces",
+    "flight",
+    "profiles",
+    "description",
+    "set",
+    "options",
+    "variables",
+    "objectives",
+    "constraints",
+    "trials",
+    "seed",
+    "sampler",
+    "uncertain",
+)
+PAPER_SURFACES: tuple[str, ...] = (
+    "wood",
+    "polystyrene",
+    "tile",
+    "low-pile-carpet",
+    "high-pile-carpet",
+    "fixed-rocks",
+    "loose-rocks",
+)
+"""The seven Table II surfaces: the default ``surfaces``."""
+FLIGHTS: tuple[str, ...] = ("paper", "ballistic", "physical")
+DEFAULT_FLIGHT = "physical"
+DEFAULT_TRIALS = 100
+SAMPLERS: tuple[str, ...] = ("tpe", "nsga2", "random")
+CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell")
+"""Variables whose values are profiles (a choice, ``{choice: [...]}``); ``motor`` also takes ``catalog``."""
+
+MONTE_CARLO_NOTE = "needs the Monte-Carlo uncertainty model (an `uncertain:` block), which this version does not have"
+ELECTRICS_NOTE = (
+    "needs the motor electrics model (battery energy and current), which this version does not have; "
+    "the energy ledger's motor work is here: worst.motor_work_J or mean.motor_work_J"
+)
+CONTROLLER_NOTE = "controller gains need the controller model, which this version does not have"
+
+
+# --------------------------------------------------------------------------------------
+# Metrics: what a trial measures (objectives and constraints name these)
+
+PER_SURFACE: dict[str, bool] = {
+    "righting_time_ms": False,
+    "settle_time_ms": True,
+    "decided_time_ms": True,
+    "motor_work_J": False,
+    "friction_work_J": False,
+    "impact_loss_J": True,
+    "lock_loss_J": True,
+}
+"""Per-surface outputs of the terrestrial model that ``worst.X`` / ``mean.X`` aggregate; the value says
+whether the output needs ``flight: physical``. ``worst`` is the largest over the surfaces."""
+AGGREGATES: tuple[str, ...] = ("worst", "mean")
+DESIGN_METRICS: dict[str, str] = {
+    "added_mass_g": "tail mass + motor mass (g): what the righting system adds to the robot",
+    "tail_mass_g": "tail mass (g)",
+    "motor_mass_g": "motor mass (g)",
+    "righted_surfaces": "number of surfaces on which the robot rights",
+    "quasi_static_margin": "stall torque / the largest quasi-static required torque over the surfaces (section II.C)",
+    "peak_power_W": "the motor's peak mechanical power tau_s omega_nl / 4 (W)",
+}
+PENDING_METRICS: dict[str, str] = {
+    "battery_energy_J": ELECTRICS_NOTE,
+    "peak_current_A": ELECTRICS_NOTE,
+    "success_probability": MONTE_CARLO_NOTE,
+}
+"""Names the issue lists whose models do not exist yet: an objective or constraint on them is a
+one-line error that says which model they need."""
+
+
+def metric_names(physical: bool = True) -> list[str]:
+    """Every metric a trial can report (``worst.settle_time_ms``, ``added_mass_g``, ...)."""
+    names = [f"{a}.{q}" for q, needs_physical in PER_SURFACE.items() if physical or not needs_physical
+             for a in AGGREGATES]
+    return names + list(DESIGN_METRICS)
+
+
+def metric_column(name: str) -> str:
+    """The table column of a metric: ``worst.settle_time_ms`` -> ``worst_settle_time_ms``."""
+    return name.replace(".", "_")
+
+
+def check_metric(name: Any, *, flight: str, source: str, key: str) -> str:
+    """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion)."""
+    if not isinstance(name, str) or not name.strip():
+        raise TailrightInputError(f"expected an output name such as worst.settle_time_ms, got {name!r}",
+                                  source=source, key=key)
+    name = name.strip()
+    base = name.split(".", 1)[1] if name.startswith(tuple(f"{a}." for a in AGGREGATES)) else name
+    if base in PENDING_METRICS:
+        raise TailrightInputError(f"{name!r} {PENDING_METRICS[base]}", source=source, key=key)
+    physical = flight == "physical"
+    if name in metric_names(physical):
+        return name
+    if name in metric_names(True):
+        raise TailrightInputError(f"{name!r} is an output of the physical maneuver: set flight: physical",
+                                  source=source, key=key)
+    close = difflib.get_close_matches(name, metric_names(physical), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise TailrightInputError(
+        f"no output {name!r}{hint}; outputs: {', '.join(metric_names(physical))}", source=source, key=key
+    )
+
+
+# --------------------------------------------------------------------------------------
+# The parts of a spec
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One design variable: a parameter path (or option) with a range or a list, or a profile choice.
+
+    Values are SI floats (``low``, ``high``, ``step``) or profile names (``choices``); the Optuna
+    parameter is named by the path and holds the SI value (or the name).
+    """
+
+    path: str
+    axis: AxisPath
+    low: float | None = None
+    high: float | None = None
+    step: float | None = None
+    log: bool = False
+    integer: bool = False
+    choices: tuple[Any, ...] = ()
+
+    @property
+    def column(self) -> str:
+        """The table column (``tail_length_cm``, ``motor``, ``gear_ratio``)."""
+        return self.axis.column
+
+    @property
+    def is_choice(self) -> bool:
+        return bool(self.choices)
+
+    def distribution(self) -> Any:
+        """The Optuna distribution of this variable."""
+        from optuna.distributions import CategoricalDistribution, FloatDistribution, IntDistribution
+
+        if self.is_choice:
+            return CategoricalDistribution(list(self.choices))
+        assert self.low is not None and self.high is not None
+        if self.integer:
+            return IntDistribution(int(self.low), int(self.high), log=self.log, step=int(self.step or 1))
+        return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
+
+    def canonical(self) -> dict[str, Any]:
+        if self.is_choice:
+            return {"path": self.path, "choices": list(self.choices)}
+        return {"path": self.path, "low": self.low, "high": self.high, "step": self.step, "log": self.log,
+                "integer": self.integer}
+
+
+@dataclass(frozen=True)
+class Objective:
+    """A metric and its direction (``minimize`` or ``maximize``)."""
+
+    metric: str
+    direction: str
+
+    @property
+    def column(self) -> str:
+        return metric_column(self.metric)
+
+    @property
+    def sign(self) -> float:
+        """+1 to minimise, -1 to maximise: ``sign * value`` is minimised."""
+        return 1.0 if self.direction == "minimize" else -1.0
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """One constraint; its value is a violation, feasible when <= 0.
+
+    ``kind``: ``righted_all`` (surfaces not righted), ``mass_budget`` (added mass - budget, g),
+    ``quasi_static_margin`` (safety factor - margin), ``bound`` (``metric`` above ``limit`` for
+    ``sense="max"``, below it for ``"min"``, in the metric's unit).
+    """
+
+    name: str
+    kind: str
+    metric: str | None = None
+    limit: float | None = None
+    sense: str = "max"
+
+    @property
+    def column(self) -> str:
+        """The table column of the violation: ``violation_righted_all``, ``violation_mass_budget``."""
+        return f"violation_{self.name.replace('.', '_')}"
+
+
+@dataclass
+class OptimizeSpec:
+    """A validated optimisation spec (:func:`load_optimize_spec`, :func:`parse_optimize_spec`)."""
+
+    source: str
+    text: str
+    sweep: SweepSpec
+    """The evaluation space: terrestrial model, base profiles, options, a ``surface`` axis and the variables."""
+    surfaces: tuple[str, ...]
+    variables: tuple[Variable, ...]
+    objectives: tuple[Objective, ...]
+    constraints: tuple[Constraint, ...]
+    trials: int
+    seed: int | None
+    sampler: str
+    sampler_options: dict[str, Any] = field(default_factory=dict)
+    description: str = ""
+
+    @property
+    def flight(self) -> str:
+        return str(self.sweep.options["flight"])
+
+    @property
+    def directions(self) -> list[str]:
+        return [o.direction for o in self.objectives]
+
+    @property
+    def needs_quasi_static(self) -> bool:
+        """Whether a trial must run the quasi-static model (a margin objective or constraint)."""
+        return any(o.metric == "quasi_static_margin" for o in self.objectives) or any(
+            c.kind == "quasi_static_margin" or c.metric == "quasi_static_margin" for c in self.constraints
+        )
+
+    def canonical(self) -> dict[str, Any]:
+        """Everything that defines the study's trials (not the budget: ``--trials`` may extend a study)."""
+        return {
+            "evaluation": self.sweep.canonical(),
+            "variables": [v.canonical() for v in self.variables],
+            "objectives": [[o.metric, o.direction] for o in self.objectives],
+            "constraints": [[c.name, c.kind, c.metric, c.limit, c.sense] for c in self.constraints],
+            "seed": self.seed,
+            "sampler": [self.sampler, self.sampler_options],
+        }
+
+    def fingerprint(self) -> str:
+        """Hash of :meth:`canonical`: a stored study made by a different spec is never continued."""
+        text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"), default=str)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# --------------------------------------------------------------------------------------
+# Parsing
+
+
+def load_optimize_spec(path: str | Path, *, profiles_dirs: Sequence[str | Path] | None = None) -> OptimizeSpec:
+    """Read and validate the spec file ``path`` (errors name the file and the key)."""
+    from tailright.profiles.load import display_path, read_yaml
+
+    spec_path = Path(path)
+    data = read_yaml(spec_path)
+    return parse_optimize_spec(
+        data,
+        source=display_path(spec_path),
+        text=spec_path.read_text(encoding="utf-8"),
+        base_dir=spec_path.parent,
+        profiles_dirs=profiles_dirs,
+    )
+
+
+def parse_optimize_spec(
+    data: Mapping[str, Any],
+    *,
+    source: str = "<spec>",
+    text: str = "",
+    base_dir: Path | None = None,
+    profiles_dirs: Sequence[str | Path] | None = None,
+) -> OptimizeSpec:
+    """Validate a spec mapping (see the module docstring)."""
+    from tailright.sweep.models import get_model
+
+    if not isinstance(data, Mapping):
+        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
+    for key in data:
+        if key not in TOP_KEYS:
+            close = difflib.get_close_matches(str(key), TOP_KEYS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
+            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+    if data.get("uncertain") is not None:
+        raise TailrightInputError(
+            "Monte-Carlo evaluation needs the uncertainty model, which this version does not have",
+            source=source, key="uncertain",
+        )
+    model = get_model("terrestrial")
+
+    flight = data.get("flight", DEFAULT_FLIGHT)
+    if flight not in FLIGHTS:
+        raise TailrightInputError(f"expected one of {', '.join(FLIGHTS)}, got {flight!r}", source=source, key="flight")
+    options = data.get("options") or {}
+    if not isinstance(options, Mapping):
+        raise TailrightInputError(f"expected a mapping of model options, got {options!r}", source=source,
+                                  key="options")
+    if "flight" in options:
+        raise TailrightInputError("give the flight rule as the top-level flight: key", source=source,
+                                  key="options.flight")
+
+    surfaces = _surfaces(data.get("surfaces"), source)
+    raw_variables = data.get("variables")
+    if not isinstance(raw_variables, Mapping) or not raw_variables:
+        raise TailrightInputError("expected a mapping of design variables (parameter paths, motor) to ranges",
+                                  source=source, key="variables")
+
+    variables: list[Variable] = []
+    sweep_axes: dict[str, Any] = {"surface": list(surfaces)}
+    choice_keys: dict[str, str] = {"axes.surface": "surfaces"}
+    for raw_path, raw in raw_variables.items():
+        path = str(raw_path)
+        key = f"variables.{path}"
+        if path.startswith("controller."):
+            raise TailrightInputError(CONTROLLER_NOTE, source=source, key=key)
+        if path in ("surface", "robot"):
+            raise TailrightInputError(
+                f"{path!r} is not a design variable: the robot is the spec's robot:, the surfaces its surfaces:",
+                source=source, key=key,
+            )
+        axis = axis_path(path, model, source=source, key=key)
+        if axis.kind == "option" and path == "options.flight":
+            raise TailrightInputError("the flight rule is not a design variable", source=source, key=key)
+        if axis.profile:
+            names = _choice_names(path, raw, source, key, profiles_dirs, base_dir)
+            sweep_axes[path] = names
+            choice_keys[f"axes.{path}"] = f"{key}.choice"
+            variables.append(Variable(path, axis, choices=tuple(names)))
+        else:
+            variable = _numeric_variable(path, axis, raw, source, key)
+            variables.append(variable)
+            # the sweep parser validates the path once more and records it as an axis of the space
+            sweep_axes[path] = list(variable.choices) if variable.is_choice else [variable.low, variable.high]
+
+    sweep_data: dict[str, Any] = {
+        "model": "terrestrial",
+        "robot": data.get("robot", "velociroach"),
+        "surface": surfaces[0],
+        "options": {**options, "flight": flight},
+        "axes": _si_axes(sweep_axes, variables),
+    }
+    for key in ("profiles", "set", "description"):
+        if key in data:
+            sweep_data[key] = data[key]
+    try:
+        sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
+    except TailrightInputError as exc:
+        raise _renamed(exc, choice_keys) from None
+    _check_profiles(sweep, variables, source)
+
+    objectives = _objectives(data.get("objectives"), flight, source)
+    constraints = _constraints(data.get("constraints"), flight, source)
+    if any(o.metric in ("added_mass_g", "motor_mass_g") for o in objectives) or any(
+        c.kind == "mass_budget" or c.metric in ("added_mass_g", "motor_mass_g") for c in constraints
+    ):
+        _check_motor_masses(sweep, variables, source)
+
+    trials = data.get("trials", DEFAULT_TRIALS)
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise TailrightInputError(f"expected a positive whole number of trials, got {trials!r}", source=source,
+                                  key="trials")
+    seed = data.get("seed")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+        raise TailrightInputError(f"expected a non-negative whole number, got {seed!r}", source=source, key="seed")
+    sampler, sampler_options = _sampler(data.get("sampler"), len(objectives), source)
+    return OptimizeSpec(
+        source=source,
+        text=text,
+        sweep=sweep,
+        surfaces=tuple(surfaces),
+        variables=tuple(variables),
+        objectives=tuple(objectives),
+        constraints=tuple(constraints),
+        trials=trials,
+        seed=seed,
+        sampler=sampler,
+        sampler_options=sampler_options,
+        description=str(data.get("description") or ""),
+    )
+
+
+def _surfaces(raw: Any, source: str) -> list[str]:
+    if raw is None:
+        return list(PAPER_SURFACES)
+    items = [raw] if isinstance(raw, str) else raw
+    if not isinstance(items, list) or not items:
+        raise TailrightInputError("expected a list of surface names or files", source=source, key="surfaces")
+    names: list[str] = []
+    for i, item in enumerate(items):
+        if not isinstance(item, str) or not item.strip():
+            raise TailrightInputError(f"expected a surface name or file, got {item!r}", source=source,
+                                      key=f"surfaces[{i}]")
+        if item.strip() in names:
+            raise TailrightInputError(f"surface {item!r} is listed twice", source=source, key=f"surfaces[{i}]")
+        names.append(item.strip())
+    return names
+
+
+def _choice_names(
+    path: str, raw: Any, source: str, key: str, profiles_dirs: Sequence[str | Path] | None, base_dir: Path | None
+) -> list[str]:
+    """The profile names of a ``motor``/``tail``/``shell`` variable: a list, ``{choice: [...]}`` or
+    ``{choice: catalog}`` (motors; ``line:`` keeps one motor line)."""
+    line = None
+    if isinstance(raw, Mapping):
+        allowed = ("choice", "line") if path == "motor" else ("choice",)
+        for k in raw:
+            if k not in allowed:
+                raise TailrightInputError(f"unknown key; a {path} variable is {{choice: [...]}}"
+                                          + (" or {choice: catalog, line: LINE}" if path == "motor" else ""),
+                                          source=source, key=f"{key}.{k}")
+        if "choice" not in raw:
+            raise TailrightInputError("missing key: the profiles to choose from", source=source, key=f"{key}.choice")
+        line = raw.get("line")
+        raw = raw["choice"]
+    if raw == "catalog":
+        if path != "motor":
+            raise TailrightInputError("only the motor has a catalog; list the profiles", source=source,
+                                      key=f"{key}.choice")
+        from tailright.profiles.catalog import catalog
+
+        dirs = [str(d) for d in (profiles_dirs or [])]
+        names = [m.name for m in catalog(dirs or None, line)]
+        if not names:
+            raise TailrightInputError(f"the catalog has no motor of line {line!r}", source=source, key=f"{key}.line")
+        return names
+    if line is not None:
+        raise TailrightInputError("line: goes with choice: catalog", source=source, key=f"{key}.line")
+    items = [raw] if isinstance(raw, str) else raw
+    if not isinstance(items, list) or not items:
+        raise TailrightInputError(f"expected a list of {path} profile names or files, or catalog", source=source,
+                                  key=f"{key}.choice")
+    names = []
+    for i, item in enumerate(items):
+        if not isinstance(item, str) or not item.strip():
+            raise TailrightInputError(f"expected a {path} profile name or file, got {item!r}", source=source,
+                                      key=f"{key}.choice[{i}]")
+        if item.strip() in names:
+            raise TailrightInputError(f"{item!r} is listed twice", source=source, key=f"{key}.choice[{i}]")
+        names.append(item.strip())
+    return names
+
+
+RANGE_KEYS: tuple[str, ...] = ("from", "to", "step", "log", "integer")
+
+
+def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str) -> Variable:
+    """``{from, to}`` (+ ``step``, ``log``, ``integer``) or ``{choice: [values]}`` of a number path."""
+    if not axis.numeric:
+        raise TailrightInputError(f"{path!r} is not a number: give {{choice: [...]}}", source=source, key=key)
+    if isinstance(raw, list) or (isinstance(raw, Mapping) and "choice" in raw):
+        items = raw if isinstance(raw, list) else raw["choice"]
+        if isinstance(raw, Mapping) and set(raw) != {"choice"}:
+            raise TailrightInputError("a choice takes no other keys", source=source, key=key)
+        if not isinstance(items, list) or not items:
+            raise TailrightInputError("expected a non-empty list of values", source=source, key=f"{key}.choice")
+        values = [axis.parse(v, source=source, key=f"{key}.choice[{i}]") for i, v in enumerate(items)]
+        if len(set(values)) != len(values):
+            raise TailrightInputError("a value is listed twice", source=source, key=f"{key}.choice")
+        return Variable(path, axis, choices=tuple(values))
+    if not isinstance(raw, Mapping):
+        raise TailrightInputError(
+            f"expected a range {{from, to}} (optional step, log, integer) or {{choice: [...]}}, got {raw!r}",
+            source=source, key=key,
+        )
+    for k in raw:
+        if k not in RANGE_KEYS:
+            close = difflib.get_close_matches(str(k), RANGE_KEYS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise TailrightInputError(f"unknown range key{hint}; a range is {{from, to}} with optional "
+                                      "step, log, integer", source=source, key=f"{key}.{k}")
+    for k in ("from", "to"):
+        if k not in raw:
+            raise TailrightInputError("missing range key; a range is {from, to}", source=source, key=f"{key}.{k}")
+    low = float(axis.parse(raw["from"], source=source, key=f"{key}.from"))
+    high = float(axis.parse(raw["to"], source=source, key=f"{key}.to"))
+    if not high > low:
+        raise TailrightInputError(
+            f"empty range: from ({raw['from']}) must be below to ({raw['to']}); a fixed value goes in set:",
+            source=source, key=key,
+        )
+    for flag in ("log", "integer"):
+        if flag in raw and not isinstance(raw[flag], bool):
+            raise TailrightInputError(f"expected true or false, got {raw[flag]!r}", source=source, key=f"{key}.{flag}")
+    log, integer = bool(raw.get("log", False)), bool(raw.get("integer", False))
+    if integer:
+        if axis.dimension is not None:
+            raise TailrightInputError(f"{path!r} has a unit: integer ranges are for plain numbers (use step:)",
+                                      source=source, key=f"{key}.integer")
+        if not (low.is_integer() and high.is_integer()):
+            raise TailrightInputError("an integer range needs whole-number bounds", source=source, key=key)
+    if log and low <= 0:
+        raise TailrightInputError("a log range needs a positive from", source=source, key=f"{key}.from")
+    step = None
+    if "step" in raw:
+        if log:
+            raise TailrightInputError("a range takes step or log, not both", source=source, key=f"{key}.step")
+        step = float(axis.parse(raw["step"], source=source, key=f"{key}.step"))
+        if not step > 0:
+            raise TailrightInputError("expected a positive step", source=source, key=f"{key}.step")
+        count = (high - low) / step
+        if abs(count - round(count)) > 1e-9 * max(1.0, count) or (integer and not step.is_integer()):
+            raise TailrightInputError(
+                f"the step must divide the range ({raw['from']} to {raw['to']}) into whole steps",
+                source=source, key=f"{key}.step",
+            )
+    elif integer:
+        step = 1.0
+    return Variable(path, axis, low=low, high=high, step=step, log=log, integer=integer)
+
+
+def _si_axes(axes: Mapping[str, Any], variables: Sequence[Variable]) -> dict[str, Any]:
+    """The sweep axes with numeric variables as their SI bounds written back with SI units, so the
+    sweep parser re-reads exactly the values validated here."""
+    from tailright.units import DIMENSIONS
+
+    result = dict(axes)
+    for variable in variables:
+        if variable.is_choice and variable.axis.profile:
+            continue
+        values = list(variable.choices) if variable.is_choice else [variable.low, variable.high]
+        dimension = variable.axis.dimension
+        if dimension is None:
+            result[variable.path] = values
+        else:
+            unit = DIMENSIONS[dimension][0]
+            result[variable.path] = [f"{float(v)!r} {unit}" for v in values]
+    return result
+
+
+def _renamed(exc: TailrightInputError, keys: Mapping[str, str]) -> TailrightInputError:
+    """A sweep-parser error with the sweep's keys (``axes.motor[3]``) named as this spec names them."""
+    key = exc.key or ""
+    for old, new in keys.items():
+        if key == old or key.startswith((old + "[", old + ".")):
+            key = new + key[len(old):]
+            break
+    return type(exc)(exc.message, source=exc.source, key=key or None)
+
+
+def _check_profiles(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
+    """Checks a sweep makes per point but an optimiser wants before the first trial."""
+    gear = next((v for v in variables if v.path == "motor.gear_ratio"), None)
+    if gear is None:
+        return
+    motors = sweep.components.get("motor") or {"": sweep.robot.motor}
+    for name, motor in motors.items():
+        if motor.gear_ratio is None:
+            key = "variables.motor.choice" if name else "robot"
+            raise TailrightInputError(
+                f"motor {motor.name!r} has no gear_ratio, so variables.motor.gear_ratio cannot re-gear it",
+                source=source, key=key,
+            )
+
+
+def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
+    motors = sweep.components.get("motor") or {"": sweep.robot.motor}
+    for name, motor in motors.items():
+        if motor.mass is None:
+            raise TailrightInputError(
+                f"motor {motor.name!r} has no mass, so added_mass_g cannot be computed", source=source,
+                key="variables.motor.choice" if name else "robot",
+            )
+
+
+def _objectives(raw: Any, flight: str, source: str) -> list[Objective]:
+    if not isinstance(raw, list) or not raw:
+        raise TailrightInputError("expected a list of objectives such as [{minimize: worst.settle_time_ms}]",
+                                  source=source, key="objectives")
+    objectives: list[Objective] = []
+    for i, item in enumerate(raw):
+        key = f"objectives[{i}]"
+        if not isinstance(item, Mapping):
+            raise TailrightInputError(
+                f"an objective needs a direction: {{minimize: {item}}} or {{maximize: {item}}}",
+                source=source, key=key,
+            )
+        directions = [k for k in item if k in ("minimize", "maximize")]
+        others = [k for k in item if k not in ("minimize", "maximize")]
+        if len(directions) != 1 or others:
+            raise TailrightInputError(
+                f"an objective is one direction and an output: {{minimize: OUTPUT}} or {{maximize: OUTPUT}}, "
+                f"got {dict(item)!r}",
+                source=source, key=key,
+            )
+        direction = directions[0]
+        metric = check_metric(item[direction], flight=flight, source=source, key=f"{key}.{direction}")
+        if any(o.metric == metric for o in objectives):
+            raise TailrightInputError(f"{metric!r} is already an objective", source=source, key=key)
+        objectives.append(Objective(metric, direction))
+    return objectives
+
+
+NAMED_CONSTRAINTS: tuple[str, ...] = ("righted_all", "mass_budget", "quasi_static_margin", "success_probability")
+
+
+def _constraints(raw: Any, flight: str, source: str) -> list[Constraint]:
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        raise TailrightInputError("expected a list of constraints such as [righted_all, {mass_budget: 12 g}]",
+                                  source=source, key="constraints")
+    constraints: list[Constraint] = []
+    for i, item in enumerate(raw):
+        key = f"constraints[{i}]"
+        constraint = _constraint(item, flight, source, key)
+        if any(c.name == constraint.name for c in constraints):
+            raise TailrightInputError(f"{constraint.name!r} is constrained twice", source=source, key=key)
+        constraints.append(constraint)
+    return constraints
+
+
+def _constraint(item: Any, flight: str, source: str, key: str) -> Constraint:
+    from tailright.units import parse_quantity
+
+    if item == "righted_all":
+        return Constraint("righted_all", "righted_all")
+    if item == "success_probability" or (isinstance(item, Mapping) and "success_probability" in item):
+        raise TailrightInputError(f"success_probability {MONTE_CARLO_NOTE}", source=source, key=key)
+    if isinstance(item, str):
+        if item in ("mass_budget", "quasi_static_margin"):
+            example = "{mass_budget: 12 g}" if item == "mass_budget" else "{quasi_static_margin: 1.5}"
+            raise TailrightInputError(f"{item} needs a value: {example}", source=source, key=key)
+        close = difflib.get_close_matches(item, NAMED_CONSTRAINTS, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise TailrightInputError(
+            f"unknown constraint {item!r}{hint}; constraints: righted_all, {{mass_budget: MASS}}, "
+            "{quasi_static_margin: FACTOR}, {OUTPUT: {max: VALUE}} or {OUTPUT: {min: VALUE}}",
+            source=source, key=key,
+        )
+    if not isinstance(item, Mapping) or len(item) != 1:
+        raise TailrightInputError(f"expected one constraint per entry, got {item!r}", source=source, key=key)
+    (name, value), = item.items()
+    name = str(name)
+    if name == "righted_all":
+        raise TailrightInputError("righted_all takes no value: write it alone", source=source, key=key)
+    if name == "mass_budget":
+        budget = parse_quantity(value, "mass", source=source, key=f"{key}.mass_budget")
+        if not budget > 0:
+            raise TailrightInputError("expected a positive mass", source=source, key=f"{key}.mass_budget")
+        return Constraint("mass_budget", "mass_budget", metric="added_mass_g", limit=budget * 1e3)
+    if name == "quasi_static_margin":
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise TailrightInputError(f"expected a positive safety factor, got {value!r}", source=source,
+                                      key=f"{key}.quasi_static_margin")
+        return Constraint("quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin",
+                          limit=float(value), sense="min")
+    metric = check_metric(name, flight=flight, source=source, key=key)
+    if not isinstance(value, Mapping) or len(value) != 1 or next(iter(value)) not in ("max", "min"):
+        raise TailrightInputError(f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
+                                  source=source, key=f"{key}.{metric}")
+    (sense, limit), = value.items()
+    if isinstance(limit, bool) or not isinstance(limit, (int, float)) or not math.isfinite(limit):
+        raise TailrightInputError(
+            f"expected a plain number in the output's unit (the name's suffix), got {limit!r}",
+            source=source, key=f"{key}.{metric}.{sense}",
+        )
+    return Constraint(f"{metric}.{sense}", "bound", metric=metric, limit=float(limit), sense=str(sense))
+
+
+def _sampler(raw: Any, n_objectives: int, source: str) -> tuple[str, dict[str, Any]]:
+    """``tpe`` for one objective, ``nsga2`` for several, unless the spec names one."""
+    if raw is None:
+        return ("tpe" if n_objectives == 1 else "nsga2"), {}
+    options: dict[str, Any] = {}
+    if isinstance(raw, Mapping):
+        if "name" not in raw:
+            raise TailrightInputError("missing key: the sampler's name", source=source, key="sampler.name")
+        options = {str(k): v for k, v in raw.items() if k != "name"}
+        raw = raw["name"]
+    if raw not in SAMPLERS:
+        raise TailrightInputError(f"expected one of {', '.join(SAMPLERS)}, got {raw!r}", source=source,
+                                  key="sampler")
+    allowed = {"tpe": ("n_startup_trials",), "nsga2": ("population_size",), "random": ()}[str(raw)]
+    for k, v in options.items():
+        if k not in allowed:
+            raise TailrightInputError(f"unknown {raw} sampler option; options: {', '.join(allowed) or '(none)'}",
+                                      source=source, key=f"sampler.{k}")
+        minimum = 2 if k == "population_size" else 1
+        if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+            raise TailrightInputError(f"expected a whole number >= {minimum}, got {v!r}", source=source,
+                                      key=f"sampler.{k}")
+    return str(raw), options
+
+
+__all__ = [
+    "PAPER_SURFACES",
+    "Constraint",
+    "Objective",
+    "OptimizeSpec",
+    "Variable",
+    "check_metric",
+    "load_optimize_spec",
+    "metric_column",
+    "metric_names",
+    "parse_optimize_spec",
+]
