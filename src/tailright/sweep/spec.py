@@ -22,7 +22,8 @@ written, the first axis varying slowest. Axis paths are
 * ``surface``: surface profile names or paths (``[wood, tile]``), applied before the
   parameter paths, so ``surface.mu_tail`` can still override the chosen surface;
 * ``robot``: robot profile names or paths, replacing the spec's ``robot`` (first of all);
-* ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot
+* ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot (``motor: catalog``:
+  every catalog motor, :func:`tailright.profiles.catalog.catalog`)
   (:func:`tailright.profiles.schema.with_component`: a motor swap changes the body mass by the
   motor-mass difference), after the ``robot`` axis and before the parameter paths, so
   ``motor.voltage`` or ``motor.gear_ratio`` apply to the swapped motor;
@@ -650,6 +651,10 @@ def parse_spec(
         else:
             axis = axis_path(name, model, source=source, key=f"axes.{name}")
             _claim(axis.path, f"axes.{name}", seen, source)
+            if axis.kind == "motor" and value == "catalog":  # every catalog motor (user folders first)
+                from tailright.profiles.catalog import catalog
+
+                value = [m.name for m in catalog(dirs or None)]
             groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
     if "sampling" in data:
         groups.append(_sampling_group(data["sampling"], model, source, seen))
