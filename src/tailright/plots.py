@@ -564,3 +564,58 @@ __all__ = [
     "tick_labels",
     "trajectory_figure",
 ]
+
+
+# ----------------------------------------------------------------------------- an optimisation study
+
+
+def pareto_figure(
+    table: Any,
+    objectives: Sequence[Mapping[str, str]],
+    *,
+    x: str | None = None,
+    y: str | None = None,
+    size: tuple[float, float] | None = None,
+) -> Any:
+    """A ``tailright optimize`` trial table: objective against objective, the Pareto front marked.
+
+    ``objectives`` are the table metadata's (``column``, ``direction``). With two or more objectives,
+    ``x`` and ``y`` (default: the first two objective columns) are plotted for every complete trial,
+    infeasible trials grey, feasible ones blue, the front (the ``pareto`` column) red and joined in the
+    order of ``x``. With one objective: the objective of each feasible trial by trial number, with the
+    best so far as a line (the study's convergence) and the best trials red.
+    """
+    _require_columns(table, ["trial", "feasible", "pareto"], "plot pareto")
+    columns = [str(o["column"]) for o in objectives]
+    complete = table[table["state"] == "complete"] if "state" in table.columns else table
+    figure, ax = _new_figure(size)
+    feasible = complete[complete["feasible"].fillna(False).astype(bool)]
+    front = complete[complete["pareto"].fillna(False).astype(bool)]
+    if len(columns) >= 2 or (x is not None and y is not None):
+        x = x or columns[0]
+        y = y or columns[1]
+        _require_columns(table, [x, y], "plot pareto")
+        infeasible = complete[~complete["feasible"].fillna(False).astype(bool)]
+        ax.scatter(infeasible[x], infeasible[y], s=12, color="0.75", label=f"infeasible ({len(infeasible)})")
+        ax.scatter(feasible[x], feasible[y], s=14, color="tab:blue", label=f"feasible ({len(feasible)})")
+        ordered = front.sort_values(x)
+        ax.plot(ordered[x], ordered[y], "o-", color="tab:red", ms=6, drawstyle="steps-post",
+                label=f"Pareto front ({len(front)})")
+        ax.set_xlabel(column_label(x))
+        ax.set_ylabel(column_label(y))
+        ax.set_title("trials of the study and their Pareto front")
+    else:
+        y = y or columns[0]
+        _require_columns(table, [y], "plot pareto")
+        direction = next((o["direction"] for o in objectives if o["column"] == y), "minimize")
+        ordered = feasible.sort_values("trial")
+        best = ordered[y].cummin() if direction == "minimize" else ordered[y].cummax()
+        ax.scatter(ordered["trial"], ordered[y], s=14, color="tab:blue", label=f"feasible trials ({len(ordered)})")
+        ax.plot(ordered["trial"], best, color="black", drawstyle="steps-post", label="best so far")
+        ax.scatter(front["trial"], front[y], s=40, color="tab:red", zorder=3, label="best")
+        ax.set_xlabel("trial")
+        ax.set_ylabel(column_label(y))
+        ax.set_title("feasible trials of the study and the best so far")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    return figure

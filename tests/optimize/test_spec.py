@@ -108,7 +108,8 @@ BAD_SPECS = [
      "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "uncertain", "Monte-Carlo"),
     ("variables: {controller.kp: {from: 1, to: 2}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.controller.kp", "controller model"),
-    ("flight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.settle_time_ms}]\n",
+    ("flight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: worst.settle_time_ms}]\n",
      "objectives[0].minimize", "flight: physical"),
     ("variables: {tail.length: {from: 5, to: 15}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.tail.length.from", "unit"),

@@ -51,6 +51,10 @@ EXAMPLES = {
         "tailright plot fig6b sweeps/fig6b.parquet --out fig6b.png",
         "tailright plot fig6b my-mu-body-sweep.parquet --out mu.png      (mu_tail fixed: the legend gives both)",
     ),
+    "pareto": _examples(
+        "tailright plot pareto build/optimize.parquet --out pareto.png",
+        "tailright plot pareto build/optimize.parquet --x added_mass_g --y worst_righting_time_ms --out p.svg",
+    ),
     "heatmap": _examples(
         "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
         "--out map.png",
@@ -234,3 +238,28 @@ def heatmap_cmd(
     _check_out(out)
     figsize = parse_size(size)
     _save(heatmap_figure(_table(table), x=x, y=y, z=z, title=title, size=figsize), out, dpi)
+
+
+@app.command("pareto", epilog=EXAMPLES["pareto"])
+def pareto_cmd(
+    table: Annotated[Path, typer.Argument(metavar="RESULTS.parquet", help="A trial table (tailright optimize).")],
+    out: OutOpt,
+    x: Annotated[str | None, typer.Option("--x", metavar="COLUMN", help="Horizontal axis \\[default: the first "
+                                          "objective].")] = None,
+    y: Annotated[str | None, typer.Option("--y", metavar="COLUMN", help="Vertical axis \\[default: the second "
+                                          "objective].")] = None,
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """The trials of an optimisation study, objective against objective, with the Pareto front."""
+    from tailright.cli._maneuver import parse_size
+    from tailright.errors import TailrightInputError
+    from tailright.plots import pareto_figure
+    from tailright.sweep.tables import read_metadata
+
+    _check_out(out)
+    frame = _table(table)
+    objectives = read_metadata(table).get("objectives")
+    if read_metadata(table).get("kind") != "optimize" or not objectives:
+        raise TailrightInputError("not a trial table of `tailright optimize`", source=f"RESULTS.parquet {table}")
+    _save(pareto_figure(frame, objectives, x=x, y=y, size=parse_size(size)), out, dpi)
