@@ -184,6 +184,6 @@ def test_sigkill_then_resume_loses_and_duplicates_no_trial(tmp_path: Path, jobs:
         assert trials[number].state.name == "FAIL"
         retries = [t for t in complete if t.system_attrs.get("failed_trial") == number]
         assert len(retries) == 1
-        if params:  # (killed inside ask, before its design was drawn: the retry draws one)
-            assert retries[0].params == params
+        # killed inside ask, before its whole design was drawn: the retry keeps what was drawn, draws the rest
+        assert params.items() <= retries[0].params.items()
     assert set(frame.loc[frame["state"] == "fail", "trial"]) == set(running)

@@ -108,13 +108,27 @@ def open_storage(url: str) -> Any:
         )
     engine_kwargs: dict[str, Any] = {}
     if url.startswith("sqlite:///"):
-        Path(url[len("sqlite:///"):]).expanduser().parent.mkdir(parents=True, exist_ok=True)
-        engine_kwargs = {"connect_args": {"timeout": 60}}  # several workers write: wait for the lock
+        path = Path(url[len("sqlite:///"):]).expanduser()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        engine_kwargs = {"creator": lambda: _sqlite_connection(path)}
     try:
         return optuna.storages.RDBStorage(url, engine_kwargs=engine_kwargs)
     except Exception as exc:  # SQLAlchemy: a bad URL, a missing driver, a refused connection
         message = " ".join(str(exc).split())
         raise TailrightInputError(f"cannot open {url}: {type(exc).__name__}: {message}", source="--storage") from None
+
+
+def _sqlite_connection(path: Path) -> Any:
+    """A SQLite connection in write-ahead-log mode with ``synchronous=NORMAL``: a commit is not flushed to
+    the disk (about 9 ms here, and a trial makes about twenty), yet a committed trial survives the
+    process being killed (only a power loss can drop the last commits, and the file stays consistent).
+    Workers wait up to 60 s for each other's write lock. (WAL needs a local disk: on NFS use journal:FILE.)"""
+    import sqlite3
+
+    connection = sqlite3.connect(str(path), timeout=60, check_same_thread=False)
+    connection.execute("PRAGMA journal_mode=WAL")
+    connection.execute("PRAGMA synchronous=NORMAL")
+    return connection
 
 
 def _lock_path(url: str, study_name: str) -> Path:
@@ -363,8 +377,7 @@ def run_worker(
                 complete, running, waiting = _count(study)
                 if waiting or complete + running + waiting < budget:
                     trial = study.ask(distributions)
-                    trial.set_user_attr("worker", identity)
-                    trial.set_user_attr("heartbeat", time.time())
+                    trial.set_user_attr("worker", identity)  # (its first heartbeat: the trial's start time)
             if trial is None:
                 if running == 0:
                     return told
