@@ -39,8 +39,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tailright.design.paper import PAPER_SURFACES
 from tailright.errors import TailrightInputError
-from tailright.sweep.spec import AxisPath, SweepSpec, axis_path, parse_spec
+from tailright.sweep.spec import AxisPath, SweepSpec, axis_path, check_top_keys, parse_spec
 
 TOP_KEYS: tuple[str, ...] = (
     "robot",
@@ -58,16 +59,6 @@ TOP_KEYS: tuple[str, ...] = (
     "sampler",
     "uncertain",
 )
-PAPER_SURFACES: tuple[str, ...] = (
-    "wood",
-    "polystyrene",
-    "tile",
-    "low-pile-carpet",
-    "high-pile-carpet",
-    "fixed-rocks",
-    "loose-rocks",
-)
-"""The seven Table II surfaces: the default ``surfaces``."""
 FLIGHTS: tuple[str, ...] = ("paper", "ballistic", "physical")
 DEFAULT_FLIGHT = "physical"
 DEFAULT_TRIALS = 100
@@ -315,13 +306,7 @@ def parse_optimize_spec(
     """Validate a spec mapping (see the module docstring)."""
     from tailright.sweep.models import get_model
 
-    if not isinstance(data, Mapping):
-        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
-    for key in data:
-        if key not in TOP_KEYS:
-            close = difflib.get_close_matches(str(key), TOP_KEYS, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
-            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+    check_top_keys(data, TOP_KEYS, source)
     if data.get("uncertain") is not None:
         raise TailrightInputError(
             "Monte-Carlo evaluation needs the uncertainty model, which this version does not have",
@@ -423,16 +408,21 @@ def parse_optimize_spec(
 def _surfaces(raw: Any, source: str) -> list[str]:
     if raw is None:
         return list(PAPER_SURFACES)
+    return _names(raw, "surface", source, "surfaces", "expected a list of surface names or files")
+
+
+def _names(raw: Any, kind: str, source: str, key: str, empty: str) -> list[str]:
+    """A non-empty list of distinct profile names or files (one name alone is a list of one)."""
     items = [raw] if isinstance(raw, str) else raw
     if not isinstance(items, list) or not items:
-        raise TailrightInputError("expected a list of surface names or files", source=source, key="surfaces")
+        raise TailrightInputError(empty, source=source, key=key)
     names: list[str] = []
     for i, item in enumerate(items):
         if not isinstance(item, str) or not item.strip():
-            raise TailrightInputError(f"expected a surface name or file, got {item!r}", source=source,
-                                      key=f"surfaces[{i}]")
+            raise TailrightInputError(f"expected a {kind} profile name or file, got {item!r}", source=source,
+                                      key=f"{key}[{i}]")
         if item.strip() in names:
-            raise TailrightInputError(f"surface {item!r} is listed twice", source=source, key=f"surfaces[{i}]")
+            raise TailrightInputError(f"{item!r} is listed twice", source=source, key=f"{key}[{i}]")
         names.append(item.strip())
     return names
 
@@ -467,19 +457,7 @@ def _choice_names(
         return names
     if line is not None:
         raise TailrightInputError("line: goes with choice: catalog", source=source, key=f"{key}.line")
-    items = [raw] if isinstance(raw, str) else raw
-    if not isinstance(items, list) or not items:
-        raise TailrightInputError(f"expected a list of {path} profile names or files, or catalog", source=source,
-                                  key=f"{key}.choice")
-    names = []
-    for i, item in enumerate(items):
-        if not isinstance(item, str) or not item.strip():
-            raise TailrightInputError(f"expected a {path} profile name or file, got {item!r}", source=source,
-                                      key=f"{key}.choice[{i}]")
-        if item.strip() in names:
-            raise TailrightInputError(f"{item!r} is listed twice", source=source, key=f"{key}.choice[{i}]")
-        names.append(item.strip())
-    return names
+    return _names(raw, path, source, f"{key}.choice", f"expected a list of {path} profile names or files, or catalog")
 
 
 RANGE_KEYS: tuple[str, ...] = ("from", "to", "step", "log", "integer")

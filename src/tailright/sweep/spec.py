@@ -540,13 +540,7 @@ def parse_spec(
     from tailright.profiles.load import is_path_reference, load_profile_of_kind
     from tailright.profiles.schema import validate
 
-    if not isinstance(data, Mapping):
-        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
-    for key in data:
-        if key not in TOP_KEYS:
-            close = difflib.get_close_matches(str(key), TOP_KEYS, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
-            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+    check_top_keys(data, TOP_KEYS, source)
     if "model" not in data:
         raise TailrightInputError(
             "missing key: which model to run (terrestrial, quasi-static or aerial)", source=source, key="model"
@@ -705,6 +699,17 @@ def parse_spec(
     )
 
 
+def check_top_keys(data: Any, allowed: Sequence[str], source: str) -> None:
+    """A spec is a mapping of ``allowed`` keys; an unknown key is an error with a suggestion."""
+    if not isinstance(data, Mapping):
+        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
+    for key in data:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(allowed)}"
+            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+
+
 def _claim(path: str, key: str, seen: dict[str, str], source: str) -> None:
     if path in seen:
         raise TailrightInputError(f"{path!r} is already swept by {seen[path]}", source=source, key=key)
@@ -831,6 +836,7 @@ __all__ = [
     "SweepSpec",
     "Values",
     "axis_path",
+    "check_top_keys",
     "chunks",
     "load_spec",
     "parse_spec",
