@@ -20,7 +20,7 @@ EPILOG = """Examples:
 
   tailright optimize examples/optimize.yaml --jobs 2 --trials 400      (two workers, a bigger budget)
 
-  tailright optimize big.yaml --storage postgresql://db/tailright --study big      (the same on every machine)
+  tailright optimize big.yaml --storage postgresql://db/studies --study big      (the same on every machine)
 
   tailright plot pareto build/optimize.parquet --out pareto.png
 """
