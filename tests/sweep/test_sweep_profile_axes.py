@@ -167,3 +167,14 @@ def test_cli_sweep_of_two_motors_by_two_tail_lengths_end_to_end(folder: Path) ->
     assert table["righting_time_ms"][0] == pytest.approx(234.8, abs=1.0), "Table II wood, paper's robot"
     meta = json.loads(pq.read_schema(out).metadata[b"tailright"])
     assert meta["profiles"]["components"]["motor"]["heavy-30"]["mass"] == pytest.approx(0.025)
+
+
+def test_a_motor_axis_of_catalog_is_every_catalog_motor():
+    from tailright.profiles.catalog import catalog
+    from tailright.sweep.spec import parse_spec
+
+    spec = parse_spec({"model": "terrestrial", "axes": {"motor": "catalog", "tail.length": ["6 cm", "9 cm"]}})
+    names = [m.name for m in catalog()]
+    assert spec.count == 2 * len(names) == 46
+    assert [spec.point(2 * k).values["motor"] for k in range(len(names))] == names
+    assert set(spec.components["motor"]) == set(names)
