@@ -22,7 +22,8 @@ written, the first axis varying slowest. Axis paths are
 * ``surface``: surface profile names or paths (``[wood, tile]``), applied before the
   parameter paths, so ``surface.mu_tail`` can still override the chosen surface;
 * ``robot``: robot profile names or paths, replacing the spec's ``robot`` (first of all);
-* ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot
+* ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot (``motor: catalog``:
+  every catalog motor, :func:`tailright.profiles.catalog.catalog`)
   (:func:`tailright.profiles.schema.with_component`: a motor swap changes the body mass by the
   motor-mass difference), after the ``robot`` axis and before the parameter paths, so
   ``motor.voltage`` or ``motor.gear_ratio`` apply to the swapped motor;
@@ -539,13 +540,7 @@ def parse_spec(
     from tailright.profiles.load import is_path_reference, load_profile_of_kind
     from tailright.profiles.schema import validate
 
-    if not isinstance(data, Mapping):
-        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
-    for key in data:
-        if key not in TOP_KEYS:
-            close = difflib.get_close_matches(str(key), TOP_KEYS, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(TOP_KEYS)}"
-            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
+    check_top_keys(data, TOP_KEYS, source)
     if "model" not in data:
         raise TailrightInputError(
             "missing key: which model to run (terrestrial, quasi-static or aerial)", source=source, key="model"
@@ -650,6 +645,10 @@ def parse_spec(
         else:
             axis = axis_path(name, model, source=source, key=f"axes.{name}")
             _claim(axis.path, f"axes.{name}", seen, source)
+            if axis.kind == "motor" and value == "catalog":  # every catalog motor (user folders first)
+                from tailright.profiles.catalog import catalog
+
+                value = [m.name for m in catalog(dirs or None)]
             groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
     if "sampling" in data:
         groups.append(_sampling_group(data["sampling"], model, source, seen))
@@ -698,6 +697,17 @@ def parse_spec(
         fixed=fixed,
         components=components,
     )
+
+
+def check_top_keys(data: Any, allowed: Sequence[str], source: str) -> None:
+    """A spec is a mapping of ``allowed`` keys; an unknown key is an error with a suggestion."""
+    if not isinstance(data, Mapping):
+        raise TailrightInputError("expected a mapping of keys at the top level", source=source)
+    for key in data:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(allowed)}"
+            raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
 
 
 def _claim(path: str, key: str, seen: dict[str, str], source: str) -> None:
@@ -826,6 +836,7 @@ __all__ = [
     "SweepSpec",
     "Values",
     "axis_path",
+    "check_top_keys",
     "chunks",
     "load_spec",
     "parse_spec",
