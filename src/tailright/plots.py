@@ -44,6 +44,7 @@ _LABELS: dict[str, str] = {
     "initial_slip_cm_s": "initial slip (cm/s)",
     "contact_end_ms": "contact lost (ms)",
     "body_normal_peak": "shell normal force peak (× weight)",
+    "slope_deg": r"slope $\alpha$ (°; > 0: righting uphill)",
 }
 _UNITS: dict[str, str] = {
     "cm": "cm",
@@ -227,6 +228,74 @@ def fig6a_figure(table: Any, *, size: tuple[float, float] | None = None) -> Any:
     )
     ax.set_ylim(bottom=0)
     ax.legend(loc="best")
+    return figure
+
+
+def slope_figure(
+    table: Any,
+    *,
+    stall_torque_mNm: float | None = None,
+    motor_label: str = "motor stall torque",
+    size: tuple[float, float] | None = None,
+) -> Any:
+    """Quasi-static required torque against slope, one line per surface (issue 13).
+
+    ``table`` is a quasi-static table with ``slope_deg``, ``required_torque_mNm``, ``feasible`` and
+    ``shell_in_cone`` (a sweep over ``surface.slope``, or what ``tailright plot slope`` computes), grouped
+    by ``surface`` when it has that column. The line is solid where the shell rolls (its force inside
+    its friction cone) and dashed where it would slip; infeasible slopes (the tail stops reaching, a
+    normal force turns negative) are left out. With the columns ``max_slope_deg`` and
+    ``max_slope_in_cone_deg`` (option ``slope_limits``) each surface's limits are marked on its line.
+    """
+    import numpy as np
+
+    x, y = "slope_deg", "required_torque_mNm"
+    _require_columns(table, [x, y, "feasible", "shell_in_cone"], "the torque-against-slope figure")
+    figure, ax = _new_figure(size)
+    rows = _ok_rows(table)
+    groups = rows.groupby("surface", sort=False) if "surface" in rows.columns else [("", rows)]
+    marks = (("max_slope_deg", "o", "max slope (shell may slip)"), ("max_slope_in_cone_deg", "D", "max slope, rolling"))
+    marked: set[str] = set()
+    for name, part in groups:
+        part = part[part["feasible"].astype(bool)].sort_values(x)
+        slopes, torques = part[x].to_numpy(float), part[y].to_numpy(float)
+        rolling = part["shell_in_cone"].to_numpy(bool)
+        # dashed where the shell slips, including the neighbours of a slipping sample so the pieces join
+        slipping = ~rolling.copy()
+        slipping[1:] |= ~rolling[:-1]
+        slipping[:-1] |= ~rolling[1:]
+        (line,) = ax.plot(slopes, [t if r else math.nan for t, r in zip(torques, rolling, strict=True)],
+                          linewidth=2, label=str(name) or None)
+        ax.plot(slopes, [t if s else math.nan for t, s in zip(torques, slipping, strict=True)],
+                linewidth=2, linestyle="--", color=line.get_color())
+        for column, marker, label in marks:
+            if column not in part.columns or part[column].isna().all() or not slopes.size:
+                continue
+            limit = float(part[column].dropna().iloc[0])
+            if not slopes[0] <= limit <= slopes[-1]:
+                continue
+            at = float(np.interp(limit, slopes, torques))
+            ax.plot([limit], [at], linestyle="none", marker=marker, markersize=8, color=line.get_color(),
+                    markeredgecolor="black")
+            marked.add(label)
+            ax.annotate(f"{limit:+.1f}°", xy=(limit, at), xytext=(5, -12), textcoords="offset points", fontsize=8,
+                        color=line.get_color())
+    ax.plot([], [], color="0.3", linewidth=2, label="shell rolls (inside its cone)")
+    ax.plot([], [], color="0.3", linewidth=2, linestyle="--", label="shell slips")
+    for _, marker, label in marks:
+        if label in marked:
+            ax.plot([], [], linestyle="none", marker=marker, markersize=8, color="0.6", markeredgecolor="black",
+                    label=label)
+    if stall_torque_mNm is not None:
+        ax.axhline(stall_torque_mNm, color="black", linestyle=":", linewidth=1.5,
+                   label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m")
+    ax.axvline(0.0, color="0.6", linewidth=0.8)
+    ax.set_xlabel(column_label(x))
+    ax.set_ylabel(column_label(y))
+    ax.set_title("Quasi-static torque for righting against slope")
+    ax.grid(True, alpha=0.3)
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="best", fontsize=8)
     return figure
 
 
@@ -561,6 +630,7 @@ __all__ = [
     "mode_intervals",
     "require_matplotlib",
     "save_figure",
+    "slope_figure",
     "tick_labels",
     "trajectory_figure",
 ]

@@ -26,6 +26,8 @@ EPILOG = """Examples:
   tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png
 
   tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms --out map.png
+
+  tailright plot slope -s wood -s fixed-rocks --out slope.png
 """
 
 
@@ -51,6 +53,11 @@ EXAMPLES = {
         "tailright plot fig6b sweeps/fig6b.parquet --out fig6b.png",
         "tailright plot fig6b my-mu-body-sweep.parquet --out mu.png      (mu_tail fixed: the legend gives both)",
     ),
+    "slope": _examples(
+        "tailright plot slope --out slope.png      (the robot on wood, -20 to +30 deg)",
+        "tailright plot slope -s wood -s polystyrene -s fixed-rocks --from -10deg --to 25deg --out slope.svg",
+        "tailright plot slope my-slope-sweep.parquet --out slope.png      (a quasi-static sweep over surface.slope)",
+    ),
     "heatmap": _examples(
         "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
         "--out map.png",
@@ -66,7 +73,8 @@ DpiOpt = Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch
 
 app = typer.Typer(
     name="plot",
-    help="Plot the paper's figures: a maneuver (Fig. 5) or a sweep table (Fig. 4a/4b, 6a/6b, any heatmap).",
+    help="Plot the paper's figures: a maneuver (Fig. 5) or a sweep table (Fig. 4a/4b, 6a/6b, any heatmap), "
+    "and the quasi-static torque against slope.",
     epilog=EPILOG,
     no_args_is_help=True,
     rich_markup_mode="rich",
@@ -234,3 +242,85 @@ def heatmap_cmd(
     _check_out(out)
     figsize = parse_size(size)
     _save(heatmap_figure(_table(table), x=x, y=y, z=z, title=title, size=figsize), out, dpi)
+
+
+@app.command("slope", epilog=EXAMPLES["slope"])
+def slope_cmd(
+    out: OutOpt,
+    table: Annotated[
+        Path | None,
+        typer.Argument(
+            metavar="[TABLE.parquet]",
+            help="A quasi-static sweep table over surface.slope \\[default: compute the curve here].",
+        ),
+    ] = None,
+    robot: RobotOpt = "velociroach",
+    surfaces: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--surface", "-s", metavar="NAME|PATH", help="Surface, one line each (repeatable) \\[default: wood]."
+        ),
+    ] = None,
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    start: Annotated[str, typer.Option("--from", metavar="ANGLE", help="First slope (negative: downhill).")] = "-20deg",
+    stop: Annotated[str, typer.Option("--to", metavar="ANGLE", help="Last slope (positive: uphill).")] = "30deg",
+    step: Annotated[str, typer.Option("--step", metavar="ANGLE", help="Slope step.")] = "1deg",
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Quasi-static required torque against slope, one line per surface, the motor's stall torque and each
+    surface's two slope limits marked: max slope (the shell may slip; filled circle) and max slope rolling
+    without slip (diamond). Dashed where the shell slips. Without TABLE the curves are computed here for
+    --robot on each --surface (--from/--to/--step); the limits are searched, not read off the grid."""
+    import math
+
+    from tailright.cli._maneuver import parse_size
+    from tailright.cli.common import parse_option_quantity, resolve_inputs
+    from tailright.errors import TailrightInputError
+    from tailright.plots import slope_figure
+
+    _check_out(out)
+    figsize = parse_size(size)
+    robot_profile = resolve_inputs(robot, (surfaces or ["wood"])[0], sets, profiles)[0]
+    if table is not None:
+        data = _table(table)
+    else:
+        first, last, by = (parse_option_quantity(text, "angle", option, unit="deg")
+                           for text, option in ((start, "--from"), (stop, "--to"), (step, "--step")))
+        if by <= 0 or not -math.pi / 2 < first < last < math.pi / 2:
+            raise TailrightInputError(
+                f"expected -90 deg < --from < --to < 90 deg and a positive --step, got {start}, {stop}, {step}",
+                source="--from/--to/--step",
+            )
+        count = math.floor((last - first) / by + 1e-9) + 1
+        slopes = [first + k * by for k in range(count)]
+        pairs = [resolve_inputs(robot, name, sets, profiles) for name in surfaces or ["wood"]]
+        data = _slope_table(pairs, slopes)
+    motor = robot_profile.motor
+    figure = slope_figure(data, stall_torque_mNm=motor.stall_torque * 1e3, motor_label=f"{motor.name} stall torque",
+                          size=figsize)
+    _save(figure, out, dpi)
+
+
+def _slope_table(pairs: list[tuple[Any, Any]], slopes: list[float]) -> Any:
+    """The quasi-static rows (the sweep model's) of each (robot, surface) over ``slopes`` and at its two slope
+    limits, with the limits as columns: what a sweep over surface.slope with slope_limits gives."""
+    import dataclasses
+    import math
+
+    import pandas as pd
+
+    from tailright.physics.quasistatic import slope_limits
+    from tailright.sweep.models import quasi_static
+
+    rows = []
+    for robot, surface in pairs:
+        limits = slope_limits(robot, surface)
+        found = {"max_slope_deg": limits.max_slope, "max_slope_in_cone_deg": limits.max_slope_in_cone}
+        extra = {column: None if value is None else math.degrees(value) for column, value in found.items()}
+        at = sorted({*slopes, *(value for value in found.values() if value is not None)})
+        for slope in at:
+            row = quasi_static(robot, dataclasses.replace(surface, slope=slope), {"num_angles": 721})
+            rows.append({"surface": surface.name, "slope_deg": math.degrees(slope), **row, **extra})
+    return pd.DataFrame(rows)
