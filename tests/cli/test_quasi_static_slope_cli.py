@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 from PIL import Image
 
-from .helpers import assert_input_error
+from .helpers import assert_input_error, run_cli
 
 SLOPE_KEYS = (
     "slope_deg",
@@ -25,14 +22,6 @@ SLOPE_KEYS = (
     "max_slope_in_cone_deg",
     "max_slope_in_cone_limited_by",
 )
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=300
-    )
 
 
 def quasi_static_json(*args: str) -> dict:

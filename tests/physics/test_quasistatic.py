@@ -7,8 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
+from hypothesis import assume, given, settings
 
 from tailright.physics.geometry import contact_offset_eq4, support_height
 from tailright.physics.quasistatic import (
@@ -18,7 +17,9 @@ from tailright.physics.quasistatic import (
     quasi_static_torque,
     tail_contact_angle,
 )
-from tailright.profiles.schema import GRAVITY, Body, Motor, Robot, Shell, Surface, Tail, validate
+from tailright.profiles.schema import GRAVITY, Robot, Surface
+
+from .quasistatic_helpers import cross, robots_and_surfaces
 
 TAIL_LENGTHS_CM = range(5, 16)
 FRICTIONS = (0.0, 0.5, 1.0)
@@ -180,33 +181,6 @@ def test_circular_shell_needs_no_torque_but_to_hold_the_tail(fig_4b, paper_robot
 # ----------------------------------------------------------------------------- invariants
 
 
-@st.composite
-def robots_and_surfaces(draw) -> tuple[Robot, Surface, float]:
-    major = draw(st.floats(0.03, 0.08))
-    minor = major * draw(st.floats(0.3, 1.0))
-    offset = draw(st.floats(0.0, 0.02))
-    length = draw(st.floats(minor + offset + 0.005, 0.2))
-    robot = Robot(
-        name="random",
-        body=Body(mass=draw(st.floats(0.02, 0.3)), inertia=draw(st.floats(1e-5, 1e-3)), width=0.07, height=0.04),
-        shell=Shell(major_radius=major, minor_radius=minor, offset=offset),
-        tail=Tail(
-            mass=draw(st.floats(1e-4, 0.02)),
-            inertia=draw(st.floats(1e-7, 1e-4)),
-            length=length,
-            com_distance=length * draw(st.floats(0.0, 1.0)),
-        ),
-        motor=Motor(name="m", stall_torque=0.03, no_load_speed=77.0, voltage=3.7),
-    )
-    surface = Surface(name="s", mu_body=draw(st.floats(0.0, 1.5)), mu_tail=draw(st.floats(0.0, 1.5)))
-    validate(robot, surface)
-    return robot, surface, draw(st.floats(0.0, 1.0))
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> float:
-    return float(a[0] * b[1] - a[1] * b[0])
-
-
 @settings(max_examples=60, deadline=None)
 @given(robots_and_surfaces())
 def test_static_balance_holds_along_the_sweep(case):
@@ -231,8 +205,8 @@ def test_static_balance_holds_along_the_sweep(case):
     scale_f, scale_m = robot.weight, robot.weight * tail.length
     assert r_pt[1] == pytest.approx(-h, abs=1e-12), "eq. (6): tail tip on the ground"
     assert np.allclose(f_b + f_t + m * gravity, 0.0, atol=1e-12 * scale_f), "eq. (10) statics"
-    assert abs(_cross(r_pb - r_g, f_b) + _cross(r_pt - r_g, f_t)) < 1e-12 * scale_m, "eq. (12) statics about G"
-    tail_moment = state.torque + _cross(r_pt, f_t) - tail.com_distance * _cross(e, tail.mass * (-gravity))
+    assert abs(cross(r_pb - r_g, f_b) + cross(r_pt - r_g, f_t)) < 1e-12 * scale_m, "eq. (12) statics about G"
+    tail_moment = state.torque + cross(r_pt, f_t) - tail.com_distance * cross(e, tail.mass * (-gravity))
     assert abs(tail_moment) < 1e-12 * scale_m, "eq. (18) statics"
     # eq. (20): the friction opposes the tip's slip, whose direction comes from a finite difference of
     # the rolling kinematics (x_G,b advances by -h dtheta_b).
@@ -269,12 +243,14 @@ def test_normal_forces_push_and_cone_flag_matches_the_forces(case):
         assert (np.array([com_offset(robot, a) for a in curve.body_angle[1:-1]]) >= -tol).all()
 
 
-@settings(max_examples=30, deadline=None)
-@given(robots_and_surfaces())
+@settings(max_examples=40, deadline=None)
+@given(robots_and_surfaces(pivots=True, max_slope_deg=35.0))
 def test_vectorised_curve_equals_the_scalar_statics(case):
-    """The sweep's curve is computed over an array; it must equal quasi_static_state point by point."""
+    """The sweep's curve is computed over an array; it must equal quasi_static_state point by point
+    (on slopes and with pivot offsets too)."""
     robot, surface, _ = case
     result = quasi_static_torque(robot, surface, num_angles=25)
+    assume(not result.rolls_by_itself)
     for k in (0, 7, 12, 24):
         state = quasi_static_state(robot, surface, float(result.curve.body_angle[k]))
         scale = robot.weight * robot.tail.length

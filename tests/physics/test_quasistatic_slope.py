@@ -16,12 +16,12 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from hypothesis import assume, given, settings
-from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from tailright.physics.outcome import balance_angle, locked_com_offset
 from tailright.physics.quasistatic import (
     SLOPE_XTOL,
+    QuasiStaticState,
     critical_angle,
     quasi_static_state,
     quasi_static_torque,
@@ -29,9 +29,13 @@ from tailright.physics.quasistatic import (
     start_angle,
 )
 from tailright.profiles.load import load_surface
-from tailright.profiles.schema import GRAVITY, Body, Motor, Robot, Shell, Surface, Tail, validate
+from tailright.profiles.schema import GRAVITY, Robot, Surface
+
+from .quasistatic_helpers import cross, robots_and_surfaces
 
 REPO = Path(__file__).resolve().parents[2]
+SLOPED = robots_and_surfaces(pivots=True, max_slope_deg=35.0)
+"""Random robots (pivot offsets up to 1 cm) on random slopes within +-35 deg."""
 TABLE_II = ("wood", "polystyrene", "tile", "low-pile-carpet", "high-pile-carpet", "fixed-rocks", "loose-rocks")
 
 
@@ -42,10 +46,6 @@ def _on_slope(surface: Surface, degrees: float) -> Surface:
 def _rotate(angle: float, x: float, y: float) -> np.ndarray:
     c, s = math.cos(angle), math.sin(angle)
     return np.array([c * x - s * y, s * x + c * y])
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> float:
-    return float(a[0] * b[1] - a[1] * b[0])
 
 
 def _shell_contact(robot: Robot, body_angle: float) -> np.ndarray:
@@ -123,45 +123,26 @@ def _solve_statics(
         [
             [1.0, 0.0, f_t[0], 0.0],
             [0.0, 1.0, 1.0, 0.0],
-            [-r_b[1], r_b[0], _cross(r_t, f_t), 0.0],
-            [0.0, 0.0, _cross(arm, f_t), 1.0],
+            [-r_b[1], r_b[0], cross(r_t, f_t), 0.0],
+            [0.0, 0.0, cross(arm, f_t), 1.0],
         ]
     )
-    b = np.array([-m * gravity[0], -m * gravity[1], 0.0, -_cross(arm_com, m_t * gravity)])
+    b = np.array([-m * gravity[0], -m * gravity[1], 0.0, -cross(arm_com, m_t * gravity)])
     fb1, fb2, ft2, tau = np.linalg.solve(a, b)
     return np.array([fb1, fb2]), ft2 * f_t, float(tau)
 
 
-@st.composite
-def robots_on_slopes(draw) -> tuple[Robot, Surface, float]:
-    major = draw(st.floats(0.03, 0.08))
-    minor = major * draw(st.floats(0.3, 0.95))
-    offset = draw(st.floats(0.0, 0.02))
-    pivot_x = draw(st.sampled_from([0.0, draw(st.floats(-0.01, 0.01))]))
-    pivot_y = draw(st.sampled_from([0.0, draw(st.floats(-0.01, 0.01))]))
-    length = draw(st.floats(minor + offset + max(pivot_y, 0.0) + 0.01, 0.2))
-    robot = Robot(
-        name="random",
-        body=Body(mass=draw(st.floats(0.02, 0.3)), inertia=draw(st.floats(1e-5, 1e-3)), width=0.07, height=0.04),
-        shell=Shell(major_radius=major, minor_radius=minor, offset=offset),
-        tail=Tail(
-            mass=draw(st.floats(1e-4, 0.02)),
-            inertia=draw(st.floats(1e-7, 1e-4)),
-            length=length,
-            com_distance=length * draw(st.floats(0.0, 1.0)),
-            pivot_x=pivot_x,
-            pivot_y=pivot_y,
-        ),
-        motor=Motor(name="m", stall_torque=0.03, no_load_speed=77.0, voltage=3.7),
-    )
-    surface = Surface(
-        name="s",
-        mu_body=draw(st.floats(0.0, 1.5)),
-        mu_tail=draw(st.floats(0.0, 1.5)),
-        slope=math.radians(draw(st.floats(-35.0, 35.0))),
-    )
-    validate(robot, surface)
-    return robot, surface, draw(st.floats(0.0, 1.0))
+def _state_along_the_sweep(robot: Robot, surface: Surface, where: float) -> tuple[float, QuasiStaticState]:
+    """The body angle a fraction ``where`` along the quasi-static sweep and the state there; examples
+    without a sweep (the robot rolls by itself) or at a zero lever (the tip at the shell contact) are
+    skipped."""
+    result = quasi_static_torque(robot, surface, num_angles=41)
+    assume(not result.rolls_by_itself)
+    angles = result.curve.body_angle
+    body_angle = float(angles[0] + where * (angles[-1] - angles[0]))
+    state = quasi_static_state(robot, surface, body_angle)
+    assume(abs(state.tail_force_normal) < 1e3 * robot.weight)
+    return body_angle, state
 
 
 # ----------------------------------------------------------------------------- level ground: today's model
@@ -191,27 +172,22 @@ def test_level_ground_reproduces_the_committed_fig4_tables_bit_for_bit(name: str
 
 
 @settings(max_examples=80, deadline=None)
-@given(robots_on_slopes())
+@given(SLOPED)
 def test_static_balance_holds_on_slopes_with_pivot_offsets(case):
     """Eqs. (10), (12), (18) with zero left sides, (6) and (20), from geometry built here."""
     robot, surface, where = case
-    result = quasi_static_torque(robot, surface, num_angles=41)
-    assume(not result.rolls_by_itself)
-    angles = result.curve.body_angle
-    body_angle = float(angles[0] + where * (angles[-1] - angles[0]))
-    state = quasi_static_state(robot, surface, body_angle)
+    body_angle, state = _state_along_the_sweep(robot, surface, where)
     g = _geometry(robot, body_angle, state.tail_angle)
     gravity = _gravity(surface.slope)
     m, m_t, tail = robot.total_mass, robot.tail.mass, robot.tail
     f_b = np.array([state.body_force_horizontal, state.body_force_normal])
     f_t = np.array([state.tail_force_horizontal, state.tail_force_normal])
     scale_f, scale_m = robot.weight, robot.weight * tail.length
-    assume(abs(state.tail_force_normal) < 1e3 * scale_f)  # not at a zero lever (tip at the shell contact)
     assert g["tip"][1] == pytest.approx(g["shell"][1], abs=1e-9 * tail.length), "eq. (6): tip on the ground"
     assert np.allclose(f_b + f_t + m * gravity, 0.0, atol=1e-9 * scale_f), "eq. (10) statics"
-    moment = _cross(g["shell"] - g["com"], f_b) + _cross(g["tip"] - g["com"], f_t)
+    moment = cross(g["shell"] - g["com"], f_b) + cross(g["tip"] - g["com"], f_t)
     assert abs(moment) < 1e-9 * scale_m, "eq. (12) statics about the system C.o.M."
-    tail_moment = state.torque + _cross(g["tip"] - g["pivot"], f_t) + _cross(g["tail_com"] - g["pivot"], m_t * gravity)
+    tail_moment = state.torque + cross(g["tip"] - g["pivot"], f_t) + cross(g["tail_com"] - g["pivot"], m_t * gravity)
     assert abs(tail_moment) < 1e-9 * scale_m, "eq. (18) statics about the pivot"
     # eq. (20): the friction opposes the tip's slip; the tip's motion along the ground from rolling
     # without slip (the body C.o.M. advances by -h dtheta_b, eq. 5) and the geometry here.
@@ -225,17 +201,12 @@ def test_static_balance_holds_on_slopes_with_pivot_offsets(case):
 
 
 @settings(max_examples=60, deadline=None)
-@given(robots_on_slopes())
+@given(SLOPED)
 def test_generic_solve_and_its_mirror_image_agree_with_the_closed_form(case):
     """The closed form equals a generic linear solve; the mirror image (x -> -x, alpha -> -alpha, the slip
     reversed) has the same normal forces and the opposite tangential forces and torque."""
     robot, surface, where = case
-    result = quasi_static_torque(robot, surface, num_angles=41)
-    assume(not result.rolls_by_itself)
-    angles = result.curve.body_angle
-    body_angle = float(angles[0] + where * (angles[-1] - angles[0]))
-    state = quasi_static_state(robot, surface, body_angle)
-    assume(abs(state.tail_force_normal) < 1e3 * robot.weight)
+    body_angle, state = _state_along_the_sweep(robot, surface, where)
     g = _geometry(robot, body_angle, state.tail_angle)
     slip = state.tail_slip_direction
     f_b, f_t, tau = _solve_statics(g, robot, _gravity(surface.slope), surface.mu_tail, slip)
@@ -251,7 +222,7 @@ def test_generic_solve_and_its_mirror_image_agree_with_the_closed_form(case):
 
 
 @settings(max_examples=60, deadline=None)
-@given(robots_on_slopes())
+@given(SLOPED)
 def test_contacts_push_where_feasible_and_the_flags_match_the_forces(case):
     robot, surface, _ = case
     result = quasi_static_torque(robot, surface, num_angles=81)
@@ -271,28 +242,11 @@ def test_contacts_push_where_feasible_and_the_flags_match_the_forces(case):
     assert result.start_angle <= result.peak_angle <= float(curve.body_angle[-1]) + 1e-12
 
 
-@settings(max_examples=40, deadline=None)
-@given(robots_on_slopes())
-def test_vectorised_curve_equals_the_scalar_statics_on_slopes(case):
-    robot, surface, _ = case
-    result = quasi_static_torque(robot, surface, num_angles=25)
-    assume(not result.rolls_by_itself)
-    for k in (0, 7, 12, 24):
-        state = quasi_static_state(robot, surface, float(result.curve.body_angle[k]))
-        scale = robot.weight * robot.tail.length
-        assert result.curve.torque[k] == pytest.approx(state.torque, rel=1e-9, abs=1e-12 * scale)
-        assert result.curve.tail_force_normal[k] == pytest.approx(state.tail_force_normal, rel=1e-9, abs=1e-12)
-        assert result.curve.body_force_horizontal[k] == pytest.approx(
-            state.body_force_horizontal, rel=1e-9, abs=1e-12
-        )
-        assert result.curve.tail_angle[k] == pytest.approx(state.tail_angle, rel=1e-12, abs=1e-12)
-
-
 # ----------------------------------------------------------------------------- where the sweep runs
 
 
 @settings(max_examples=40, deadline=None)
-@given(robots_on_slopes())
+@given(SLOPED)
 def test_sweep_runs_where_gravity_holds_the_robot_back(case):
     """From the start (0, or the resting angle) to the critical angle the system C.o.M. lies on the +E1
     side of the shell contact across gravity; before a resting angle it is on the far side (the robot
