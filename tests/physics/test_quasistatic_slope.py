@@ -365,9 +365,12 @@ def test_a_steep_uphill_slope_lifts_the_shell(paper_robot, wood):
     """With a strong motor the limit is the shell lifting: the tail takes more than the weight's normal part."""
     strong = dataclasses.replace(paper_robot, motor=dataclasses.replace(paper_robot.motor, stall_torque=1.0))
     limits = slope_limits(strong, wood)
-    assert limits.max_slope_limited_by in ("body_normal", "tail_normal", "tail_reach")
+    assert limits.max_slope_limited_by == "body_normal", limits
+    assert 45.0 < math.degrees(limits.max_slope) < 60.0, math.degrees(limits.max_slope)
+    below = quasi_static_torque(strong, dataclasses.replace(wood, slope=limits.max_slope - 1e-6))
+    assert below.feasible and below.body_normal_min == pytest.approx(0.0, abs=1e-4 * strong.weight)
     past = quasi_static_torque(strong, dataclasses.replace(wood, slope=limits.max_slope + 1e-6))
-    assert not past.feasible and past.reason, past
+    assert not past.feasible and "shell lifts off" in past.reason, past.reason
 
 
 def test_slope_limits_ignore_the_surfaces_own_slope(paper_robot, wood, table_ii_limits):

@@ -27,7 +27,10 @@ def register(app: typer.Typer) -> None:
         "quasi-static",
         epilog=EPILOG,
         help="Quasi-static tail torque required for righting (section II.C, Fig. 4) against the robot's motor, "
-        "on level ground or a slope (--set surface.slope=10deg: uphill), and the steepest slopes the motor manages.",
+        "on level ground or a slope (--set surface.slope=10deg: righting uphill; negative: downhill), and two slope "
+        "limits: max_slope_deg, the steepest uphill slope within the motor's stall torque with the tail on the ground "
+        "and both normal forces positive (the shell may slip there, as on level wood in the paper's own simulation), "
+        "and max_slope_in_cone_deg, where the shell also rolls without slipping.",
     )(quasi_static)
 
 
@@ -37,7 +40,11 @@ def quasi_static(
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
     num_angles: Annotated[
-        int, typer.Option("--num-angles", min=3, help="Body angles sampled from 0 to the critical angle.")
+        int,
+        typer.Option(
+            "--num-angles", min=3, help="Body angles sampled from the start (0, or downhill the resting angle) to the "
+            "critical angle."
+        ),
     ] = 721,
     as_json: JsonOpt = False,
 ) -> None:

@@ -389,7 +389,7 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
         where = math.degrees(angles[int(np.argmax(pulls))])
         reason = (
             f"the tail would have to pull on the ground at body angle {where:.1f} deg "
-            "(its tip is on the uphill side of the shell contact)"
+            "(its tip has passed to the -E1 side of the shell contact)"
         )
     elif lifts.any():
         where = math.degrees(angles[int(np.argmax(lifts))])
