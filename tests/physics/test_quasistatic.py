@@ -259,3 +259,19 @@ def test_vectorised_curve_equals_the_scalar_statics(case):
         assert result.curve.body_force_horizontal[k] == pytest.approx(state.body_force_horizontal, rel=1e-9,
                                                                        abs=1e-12)
         assert result.curve.tail_angle[k] == pytest.approx(state.tail_angle, rel=1e-12, abs=1e-12)
+
+
+def test_a_tail_as_long_as_the_shell_is_wide_stops_reaching_in_a_window_narrower_than_the_scan(paper_robot):
+    """h_c > 0 lifts h a hair above r_w just before 90 deg (h = h_c cos + sqrt(r_w^2 sin^2 + r_h^2 cos^2)):
+    a tail of exactly r_w cannot reach there, though every 0.25 deg scan angle says it can."""
+    shell = dataclasses.replace(paper_robot.shell, major_radius=0.0625, minor_radius=0.0188, offset=1e-5)
+    robot = dataclasses.replace(
+        paper_robot, shell=shell, tail=dataclasses.replace(paper_robot.tail, length=0.0625, com_distance=0.0)
+    )
+    result = quasi_static_torque(robot, _uniform(0.0))
+    assert not result.tail_reaches and not result.feasible
+    reach = result.reach_angle
+    assert math.radians(89.9) < reach < result.critical_angle < math.pi / 2
+    h = support_height(reach, shell.major_radius, shell.minor_radius, shell.offset)[0]
+    assert h == pytest.approx(robot.tail.length, abs=1e-15), "the tail stands vertical at the reach angle"
+    assert (result.curve.tail_force_normal >= 0.0).all(), "no pulling tail from a tail that cannot reach"

@@ -68,10 +68,14 @@ def _shell_contact(robot: Robot, body_angle: float) -> np.ndarray:
         return -sin_b * shell.major_radius * math.sin(phi) - cos_b * shell.minor_radius * math.cos(phi)
 
     grid = np.linspace(0.0, math.pi, 4001)
-    k = int(np.argmin([point(phi)[1] for phi in grid]))
-    if k in (0, len(grid) - 1):
-        return point(float(grid[k]))
-    return point(brentq(slope, float(grid[k - 1]), float(grid[k + 1]), xtol=1e-15))
+    slopes = -sin_b * shell.major_radius * np.sin(grid) - cos_b * shell.minor_radius * np.cos(grid)
+    changes = np.flatnonzero(np.sign(slopes[:-1]) != np.sign(slopes[1:]))
+    roots = [point(brentq(slope, float(grid[i]), float(grid[i + 1]), xtol=1e-15)) for i in changes]
+    edge = min((point(0.0), point(math.pi)), key=lambda p: p[1])
+    # an arc point level with an edge to rounding (the arc meeting the edge near 90 deg) is the tangency
+    # the shell rolls on: its position along the ground is the well-determined one
+    lowest = [p for p in roots if p[1] <= edge[1] + 1e-14 * shell.major_radius]
+    return min(lowest, key=lambda p: p[1]) if lowest else edge
 
 
 def _geometry(robot: Robot, body_angle: float, tail_angle: float) -> dict[str, np.ndarray]:
@@ -91,10 +95,11 @@ def _geometry(robot: Robot, body_angle: float, tail_angle: float) -> dict[str, n
 
 
 def _tail_angle_on_ground(robot: Robot, body_angle: float) -> float:
-    """The tip on the ground (height of the shell contact), c >= 0 branch."""
+    """The tip on the ground (height of the shell contact), c >= 0 branch; where the tail is too short to
+    reach, hanging vertically down (the model's convention for locating the critical angle)."""
     h = -_shell_contact(robot, body_angle)[1]
     pivot_y = _rotate(body_angle, robot.tail.pivot_x, robot.tail.pivot_y)[1]
-    return -math.asin((h + pivot_y) / robot.tail.length)
+    return -math.asin(min(1.0, (h + pivot_y) / robot.tail.length))
 
 
 def _gravity(slope: float) -> np.ndarray:
@@ -134,10 +139,9 @@ def _solve_statics(
 
 def _state_along_the_sweep(robot: Robot, surface: Surface, where: float) -> tuple[float, QuasiStaticState]:
     """The body angle a fraction ``where`` along the quasi-static sweep and the state there; examples
-    without a sweep (the robot rolls by itself) or at a zero lever (the tip at the shell contact) are
-    skipped."""
+    without a sweep or at a zero lever (the tip at the shell contact) are skipped."""
     result = quasi_static_torque(robot, surface, num_angles=41)
-    assume(not result.rolls_by_itself)
+    assume(result.curve.body_angle.size > 0)  # not rolling by itself, not a tail out of reach at rest
     angles = result.curve.body_angle
     body_angle = float(angles[0] + where * (angles[-1] - angles[0]))
     state = quasi_static_state(robot, surface, body_angle)
@@ -230,13 +234,19 @@ def test_contacts_push_where_feasible_and_the_flags_match_the_forces(case):
     if result.rolls_by_itself:
         assert result.feasible and result.required_torque == 0.0 and curve.body_angle.size == 0
         return
+    if curve.body_angle.size == 0:  # downhill, the tail stops reaching before the resting angle
+        assert not result.feasible and not result.tail_reaches and result.reach_angle < result.start_angle
+        assert math.isnan(result.required_torque) and "resting angle" in result.reason
+        return
     slack = 1e-12 * robot.weight
     pushes = bool((curve.tail_force_normal >= -slack).all() and (curve.body_force_normal >= -slack).all())
     assert result.normals_push == pushes
     assert result.feasible == (result.tail_reaches and pushes)
     assert result.tail_normal_min == float(curve.tail_force_normal.min())
     assert result.body_normal_min == float(curve.body_force_normal.min())
-    inside = np.abs(curve.body_force_horizontal) <= surface.mu_body * curve.body_force_normal + slack
+    inside = (np.abs(curve.body_force_horizontal) <= surface.mu_body * curve.body_force_normal + slack) & (
+        curve.body_force_normal >= -slack
+    )
     assert result.shell_in_cone == bool(inside.all())
     assert result.required_torque >= float(np.max(np.abs(curve.torque))) - 1e-15
     assert result.start_angle <= result.peak_angle <= float(curve.body_angle[-1]) + 1e-12

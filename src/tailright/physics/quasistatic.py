@@ -153,13 +153,15 @@ class QuasiStaticResult:
     * ``start_angle``: where the sweep starts: 0 (inverted), or on a downhill slope the resting
       angle the robot rolls to by itself first;
     * ``rolls_by_itself``: on a steep downhill slope gravity rolls the robot onto its legs from
-      the inverted pose: no torque is needed and there is no curve;
+      the inverted pose: no torque is needed and there is no curve (the shell's cone is not checked:
+      nothing is static);
     * ``shell_in_cone``: the shell's static force stays inside its friction cone
       (``|F_b.E1| <= mu_b F_b.E2``, ``F_b.E2 >= 0``) over the sweep; if not,
       ``cone_exit_angle`` is the first swept angle where it leaves it (the shell would
       slide there and the no-slip assumption of the model does not hold);
     * ``tail_reaches``: the tail tip reaches the ground up to the critical angle; if not,
-      ``reach_angle`` is where the tail stands vertical and the sweep stops;
+      ``reach_angle`` is where the tail stands vertical and the sweep stops (if that is before the
+      resting angle downhill there is no sweep: an empty curve and a NaN ``required_torque``);
     * ``body_normal_min``, ``tail_normal_min``: the smallest normal forces over the sweep (N;
       NaN when the robot rolls by itself); ``normals_push``: both stay non-negative;
     * ``feasible``: quasi-static righting is possible (the tail reaches and both contacts push);
@@ -290,12 +292,23 @@ def critical_angle(robot: Robot, slope: float = 0.0, start: float | None = None)
 
 
 def reach_angle(robot: Robot) -> float | None:
-    """First body angle at which the tail tip's height above the ground reaches the tail length, or ``None``."""
+    """First body angle at which the pivot's height above the ground reaches the tail length, or ``None``.
+
+    Besides the sign changes of the clearance ``l_t - (h + r_p.E2)`` on the scan grid, its local minima
+    between grid angles are refined: a shell offset ``h_c > 0`` lifts ``h`` a little above ``r_w`` just
+    before 90 deg, so a tail about as long as ``r_w`` can stop reaching over a window narrower than the
+    grid step.
+    """
     length = robot.tail.length
-    angle = _first_crossing(
-        lambda a: length - (_support(robot, a)[0] + _pivot(robot, a)[1]),
-        strict=False,
-        vectorised=lambda a: length - (_support_array(robot, a)[0] + _pivot(robot, a)[1]),
+
+    def clearance(a: float) -> float:
+        return length - (_support(robot, a)[0] + _pivot(robot, a)[1])
+
+    def clearances(a: np.ndarray) -> np.ndarray:
+        return length - (_support_array(robot, a)[0] + _pivot(robot, a)[1])
+
+    angle = min(
+        _first_crossing(clearance, strict=False, vectorised=clearances), _first_narrow_dip(clearance, clearances)
     )
     return None if angle >= math.pi else angle
 
@@ -351,7 +364,9 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
     critical = critical_angle(robot, slope, start)
     reach = reach_angle(robot)
     reaches = reach is None or reach >= critical
-    end = critical if reaches else max(float(reach), start)  # type: ignore[arg-type]
+    if reach is not None and reach < start:
+        return _without_reach(robot, slope, start, critical, reach)
+    end = critical if reaches else float(reach)  # type: ignore[arg-type]
     angles = np.linspace(start, end, num_angles)
     states = _states_array(robot, surface, angles)
     torque = states["torque"]
@@ -506,21 +521,38 @@ def _bisect_limit(failure: Callable[[float], str | None], works: float, fails: f
 
 def _rolling_by_itself(robot: Robot, slope: float) -> QuasiStaticResult:
     """The result on a downhill slope where gravity rolls the inverted robot onto its legs (no equilibrium)."""
+    return _without_sweep(slope, start=0.0, critical=0.0, required=0.0, reach=None, rolls=True, reason="")
+
+
+def _without_reach(robot: Robot, slope: float, start: float, critical: float, reach: float) -> QuasiStaticResult:
+    """The result when the tail stops reaching the ground before the resting angle the robot rolls to downhill."""
+    reason = (
+        f"the tail ({robot.tail.length * 100:g} cm) cannot reach the ground at the resting angle "
+        f"{math.degrees(start):.1f} deg the robot rolls to (it stands vertical from {math.degrees(reach):.1f} deg)"
+    )
+    return _without_sweep(slope, start=start, critical=critical, required=math.nan, reach=reach, rolls=False,
+                          reason=reason)
+
+
+def _without_sweep(
+    slope: float, *, start: float, critical: float, required: float, reach: float | None, rolls: bool, reason: str
+) -> QuasiStaticResult:
+    """A result with no equilibrium to sweep (an empty curve): rolling by itself, or a tail out of reach."""
     empty = np.empty(0)
     return QuasiStaticResult(
-        required_torque=0.0,
-        peak_angle=0.0,
-        critical_angle=0.0,
+        required_torque=required,
+        peak_angle=start,
+        critical_angle=critical,
         shell_in_cone=True,
         cone_exit_angle=None,
-        tail_reaches=True,
-        reach_angle=None,
-        feasible=True,
-        reason="",
+        tail_reaches=reach is None,
+        reach_angle=reach,
+        feasible=rolls,
+        reason=reason,
         curve=QuasiStaticCurve(empty, empty, empty, empty, empty, empty, empty),
         slope=slope,
-        start_angle=0.0,
-        rolls_by_itself=True,
+        start_angle=start,
+        rolls_by_itself=rolls,
     )
 
 
@@ -625,6 +657,23 @@ def _first_crossing(
                 return float(angle)
             return float(brentq(func, previous_angle, float(angle), xtol=1e-14))
         previous_angle, previous_value = float(angle), value
+    return math.pi
+
+
+def _first_narrow_dip(func: Callable[[float], float], vectorised: Callable[[np.ndarray], np.ndarray]) -> float:
+    """First angle in (0, pi] where ``func`` turns negative inside a dip the scan grid does not see; pi if none.
+
+    At each interior local minimum of ``func`` on the :func:`_first_crossing` grid that is not negative, the
+    minimum is refined between its neighbours; if it is negative there, the crossing before it is located.
+    """
+    angles = np.arange(_SCAN_STEP, math.pi + _SCAN_STEP / 2, _SCAN_STEP)
+    values = vectorised(angles)
+    interior = np.flatnonzero((values[1:-1] <= values[:-2]) & (values[1:-1] <= values[2:]) & (values[1:-1] >= 0.0))
+    for i in interior + 1:
+        lo, hi = float(angles[i - 1]), float(angles[i + 1])
+        lowest = minimize_scalar(func, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        if lowest.fun < 0.0 and func(lo) > 0.0:
+            return float(brentq(func, lo, float(lowest.x), xtol=1e-14))
     return math.pi
 
 
