@@ -11,7 +11,7 @@ PY          := $(VENV)/bin/python
 STAMP       := $(VENV)/.tailright-installed
 PIP_FLAGS   ?= --disable-pip-version-check --quiet
 
-.PHONY: demo test lint tables check-tables bench clean venv
+.PHONY: demo test lint tables check-tables bench docs clean venv
 
 venv: $(STAMP)
 
@@ -57,6 +57,17 @@ check-tables: $(STAMP)
 ## bench: throughput, sweep wall time, memory, start-up, fast-vs-reference accuracy -> benchmarks/results.json
 bench: $(STAMP)
 	$(PY) benchmarks/bench.py $(if $(QUICK),--quick,)
+
+## docs: the documentation site (MkDocs + Material + mkdocstrings) into build/docs/ (--strict: any warning fails);
+##       installs the docs extra into $(VENV) first. Open build/docs/index.html.
+DOCS_STAMP := $(VENV)/.tailright-docs-installed
+$(DOCS_STAMP): pyproject.toml setup.py $(STAMP)
+	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,docs]"
+	@touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --clean --site-dir build/docs
+	@echo "docs: build/docs/index.html"
 
 ## clean: build and test leftovers (keeps the virtualenv; `rm -rf .venv` for that)
 clean:
