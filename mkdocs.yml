@@ -42,6 +42,38 @@ hooks:
   - docs/_ext/hooks.py
 nav:
   - Home: index.md
+  - Getting started: getting-started.md
+  - Tutorials:
+      - tutorials/index.md
+      - Reproduce the paper: tutorials/reproduce-the-paper.md
+      - Size a motor for your own robot: tutorials/size-a-motor.md
+      - Sweep tail length × friction and plot it: tutorials/sweep-and-plot.md
+      - Run a sweep on a Dask cluster: tutorials/dask-cluster.md
+  - User guide:
+      - guide/index.md
+      - Profiles and units: guide/profiles.md
+      - Motor catalog: guide/motor-catalog.md
+      - Parameter paths and --set: guide/parameters.md
+      - Command reference: guide/cli.md
+      - "Flight rules: the paper's and the physical maneuver": guide/flight-rules.md
+      - Terrain, legs and tail pivot: guide/terrain.md
+      - Quasi-static, aerial and compare: guide/quasi-static-aerial.md
+      - Motor sizing: guide/motor-sizing.md
+      - Sweep spec reference: guide/sweep-spec.md
+      - Running sweeps: guide/running-sweeps.md
+      - Outputs: guide/outputs.md
+      - Plots and animation: guide/plots.md
+      - Reproduction report: guide/reproduction.md
+      - Python library: guide/library.md
+  - Model:
+      - Equations and conventions: model/index.md
+      - Quasi-static and aerial models: model/quasi-static-aerial.md
+      - The solver: model/solver.md
+      - Against the paper: model/validation.md
+      - The reproduction report: report/index.md
+  - Performance: performance.md
+  - Development: development.md
+  - Changelog: changelog.md
   - API reference:
       - api/index.md
       - tailright: api/tailright.md
