@@ -58,7 +58,7 @@ def test_fig4a_draws_one_line_per_mu_and_the_stall_torque(tmp_path: Path) -> Non
 def test_fig6b_marks_failed_tail_lengths_without_inventing_a_time() -> None:
     table = _table("fig6b")
     failed = sorted(set(table.loc[~table["righted"], "tail_length_cm"]))
-    assert failed == [5.0], "the 5 cm tail does not right in the model (see README)"
+    assert failed == [5.0], "the 5 cm tail does not right in the model (see docs/model/validation.md)"
     ax = plots.fig6b_figure(table).axes[0]
     marks = [line for line in ax.get_lines() if line.get_linestyle() == ":"]
     assert [list(line.get_xdata()) for line in marks] == [[5.0, 5.0]], "one vertical line at 5 cm"

@@ -2,7 +2,7 @@
 
 Issue 16: pint evaluates a whole string as an expression, so ``12,5 cm`` was read as 125 cm,
 ``12cm=3`` and ``12cm 3`` as 36 cm and ``12.5.3cm`` as 3.75 cm. Each must be an error now, and
-every form the README documents must keep its value (to the bit).
+every form the documentation shows must keep its value (to the bit).
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ OUTCOME_KEYS = (
 )
 
 PAPER_RANKING = ["pololu-hp-6v-30", "pololu-lp-6v-50", "pololu-lp-6v-75", "pololu-hp-30", "pololu-lp-6v-30"]
-"""``motor-size --flight paper`` on the paper's robot: the ranked motors, best first (README, issue 4)."""
+"""``motor-size --flight paper`` on the paper's robot: the ranked motors, best first (docs: Motor sizing, issue 4)."""
 
 
 def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:

@@ -42,7 +42,7 @@ def register(app: typer.Typer) -> None:
     app.command(
         "sweep",
         epilog=EPILOG,
-        help="Run a parameter sweep (a YAML spec, see README 'Sweeps') in parallel into a Parquet table, "
+        help="Run a parameter sweep (a YAML spec: the docs' sweep spec reference) in parallel into a Parquet table, "
         "checkpointed and resumable.",
     )(sweep)
 

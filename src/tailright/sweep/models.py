@@ -6,7 +6,7 @@ values, see :attr:`Model.options`) and returns one row: a flat dict of JSON-comp
 values named as in the model's JSON output (``righting_time_ms``, ``required_torque_mNm``).
 Adding a model is one entry here; the sweep machinery never branches on the model name.
 
-``version`` is part of every point id (:func:`tailright.sweep.spec.point_id`): bump it when
+``version`` is part of every point id (:meth:`tailright.sweep.spec.SweepSpec.point_id`): bump it when
 a model's results change, so that checkpoints and committed tables made by the old model
 are not mistaken for the new one's.
 
