@@ -38,6 +38,7 @@ markdown_extensions:
   - pymdownx.details
 exclude_docs: |
   _ext/
+  _pending/
 hooks:
   - docs/_ext/hooks.py
 nav:

@@ -139,8 +139,10 @@ def parse_page(path: Path) -> Page:
 
 
 def marked_pages() -> list[Page]:
-    """Every page with a marked block: the README and ``docs/**/*.md``."""
-    pages = [parse_page(path) for path in [ROOT / "README.md", *sorted(DOCS.rglob("*.md"))]]
+    """Every page with a marked block: the README and ``docs/**/*.md`` (not ``docs/_pending/``, drafts
+    waiting to be folded into the pages)."""
+    docs = [path for path in sorted(DOCS.rglob("*.md")) if "_pending" not in path.relative_to(DOCS).parts]
+    pages = [parse_page(path) for path in [ROOT / "README.md", *docs]]
     return [page for page in pages if page.blocks]
 
 
