@@ -62,7 +62,7 @@ bench: $(STAMP)
 ##       installs the docs extra into $(VENV) first. Open build/docs/index.html.
 DOCS_STAMP := $(VENV)/.tailright-docs-installed
 $(DOCS_STAMP): pyproject.toml setup.py $(STAMP)
-	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,docs]"
+	$(PY) -m pip install $(PIP_FLAGS) -e ".[docs]"
 	@touch $(DOCS_STAMP)
 
 docs: $(DOCS_STAMP)
