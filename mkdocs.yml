@@ -50,6 +50,7 @@ nav:
       - Size a motor for your own robot: tutorials/size-a-motor.md
       - Sweep tail length × friction and plot it: tutorials/sweep-and-plot.md
       - Run a sweep on a Dask cluster: tutorials/dask-cluster.md
+      - Optimise a design: tutorials/optimize-a-design.md
   - User guide:
       - guide/index.md
       - Profiles and units: guide/profiles.md
@@ -62,6 +63,7 @@ nav:
       - Motor sizing: guide/motor-sizing.md
       - Sweep spec reference: guide/sweep-spec.md
       - Running sweeps: guide/running-sweeps.md
+      - Optimisation: guide/optimization.md
       - Outputs: guide/outputs.md
       - Plots and animation: guide/plots.md
       - Reproduction report: guide/reproduction.md
