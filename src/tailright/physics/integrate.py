@@ -86,12 +86,20 @@ gaps by the tail length, forces by the weight, slips by sqrt(g l_t), angles in r
 
 
 @njit(cache=True)
-def simultaneous_cause(values: np.ndarray, shift: np.ndarray, fired: int) -> int:
+def simultaneous_cause(values: np.ndarray, start: np.ndarray, shift: np.ndarray, fired: int) -> int:
     """The cause reported for an event ``fired``: the lowest slot whose (shifted) function is zero there
     too (two slips stopping together as the robot comes to rest). Both integrators report so, in the
-    physical maneuver (the paper's and the ballistic flight keep the earliest root's slot)."""
+    physical maneuver (the paper's and the ballistic flight keep the earliest root's slot).
+
+    Only a slot that has *reached* zero in the segment counts: one that started the segment on zero
+    (``start``, the unshifted values at the segment start, within ``SIMULTANEOUS`` of its shift) and
+    is still there has not crossed anything -- it is the boundary of the mode just entered (a leg that
+    just left the ground with zero normal velocity). Naming such a slot would hide the event that did
+    fire: the supervisor handles only the reported slot, so the real one (the body passing 180 deg as a
+    leg lands upright, both at zero together) stays pending and fires again at once in every following
+    segment, a zero-progress loop ending ``too_many_switches``."""
     for i in range(fired):
-        if values[i] - shift[i] <= SIMULTANEOUS:
+        if values[i] - shift[i] <= SIMULTANEOUS and start[i] - shift[i] > SIMULTANEOUS:
             return i
     return fired
 
@@ -134,6 +142,7 @@ def _integrate_segment_borrowed(
     g_new: np.ndarray,
     g_tmp: np.ndarray,
     shift: np.ndarray,
+    g_start: np.ndarray,
     kinds: np.ndarray,
 ) -> tuple[int, int, float, float, int]:
     """:func:`integrate_segment` over its work arrays, every array argument borrowed (kernels.borrowed)."""
@@ -161,6 +170,7 @@ def _integrate_segment_borrowed(
     g_new = borrowed(g_new)
     g_tmp = borrowed(g_tmp)
     shift = borrowed(shift)
+    g_start = borrowed(g_start)
     kinds = borrowed(kinds)
     rtol = opt[O_RTOL]
     atol = opt[O_ATOL]
@@ -194,6 +204,7 @@ def _integrate_segment_borrowed(
     evaluate(prm, table, modes, z, hs, kin, sol, a, b, k_stages[0])
     event_values(prm, table, modes, z, kin, sol, hs, opt, g_old, kinds)
     for i in range(N_EVENTS):
+        g_start[i] = g_old[i]
         shift[i] = min(g_old[i], 0.0)
         g_old[i] -= shift[i]
     sample_forces(stats, t, sol, modes, weight, contact_phase)
@@ -275,9 +286,14 @@ def _integrate_segment_borrowed(
                         break
                     a_lo = th
                     f_lo = fk
-                if a_lo == 0.0 and f_lo <= 0.0:
+                if a_lo == 0.0:
                     # not positive at the first sample either: halve towards the start until it is
-                    # (a contact that separates and is driven straight back, within 1/8 of a step)
+                    # (a contact that separates and is driven straight back, within 1/8 of a step).
+                    # The start value does not count as positive even when it is by a hair: it is the
+                    # boundary, and its sign is rounding (a leg lifted by an impact at 7e-7 m/s has a
+                    # gap of +7e-18 m there, one ulp of its height): taken as the bracket's positive
+                    # end, the root finder lands on that rounding noise next to the start -- a touchdown
+                    # with the leg still rising -- instead of where the leg comes back down.
                     th = a_hi
                     for _ in range(40):
                         th *= 0.5
@@ -332,7 +348,7 @@ def _integrate_segment_borrowed(
             evaluate_with_events(prm, table, modes, z_root, hs, opt, kin, sol_mid, a, b, dz_ws, g_tmp, kinds)
             sample_forces(stats, t_fire, sol_mid, modes, weight, contact_phase)
             if opt[O_FLIGHT] == FLIGHT_PHYSICAL:
-                fired = simultaneous_cause(g_tmp, shift, fired)
+                fired = simultaneous_cause(g_tmp, g_start, shift, fired)
             for i in range(N_STATE):
                 z[i] = z_root[i]
             return STATUS_EVENT, fired, t_fire, h, steps
@@ -393,6 +409,7 @@ def integrate_segment(
         np.empty(N_STATE),
         np.empty(N_STATE),
         np.empty((N_STATE, 4)),
+        np.empty(N_EVENTS),
         np.empty(N_EVENTS),
         np.empty(N_EVENTS),
         np.empty(N_EVENTS),

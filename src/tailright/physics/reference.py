@@ -155,8 +155,9 @@ def _segment(
             t_end, fired = missed
             z[:] = sol.sol(t_end)
         if options.flight == "physical":
-            shift = np.minimum(evaluator.events(z_start), 0.0)
-            fired = int(simultaneous_cause(evaluator.events(z).copy(), shift, fired))
+            start = evaluator.events(z_start).copy()
+            shift = np.minimum(start, 0.0)
+            fired = int(simultaneous_cause(evaluator.events(z).copy(), start, shift, fired))
     else:
         t_end, fired = float(sol.t[-1]), -1
         z[:] = sol.y[:, -1]
