@@ -187,6 +187,47 @@ def test_fast_and_reference_agree_on_the_5cm_tail_outcome(robot: Robot, wood: Su
     assert abs(fast["decided_time_ms"] - ref["decided_time_ms"]) <= 0.1
 
 
+def test_lp_150_motor_rights_as_a_leg_lands_upright_at_180_deg(robot: Robot, wood: Surface) -> None:
+    """The Pololu LP 150:1 motor on wood: the second leg lands exactly as the body reaches 180 deg (on
+    level ground both legs touch at 180 deg), the body goes on turning over it. The 180 deg event was
+    renamed after the leg that had just left the ground (its gap still on zero) and fired again at once:
+    ~190 zero-length segments ending ``too_many_switches``. Both integrators must right it, log the same
+    events (the leg's 26 ns hop after the tail's impact included) and close the ledger."""
+    from tailright.profiles.load import apply_overrides
+
+    r, s = apply_overrides(robot, wood, ["motor=pololu-lp-6v-150"])
+    fast = simulate_righting(r, s, physical("fast")).to_dict()
+    ref = simulate_righting(r, s, physical("reference")).to_dict()
+    for data in (fast, ref):
+        assert (data["outcome"], data["reason"]) == ("righted", None), (data["reason"], data["detail"])
+        assert data["switches"] < 60, data["switches"]
+        assert abs(data["energy_residual_J"]) <= LEDGER, f"ledger residual {data['energy_residual_J']:.3g} J"
+        causes = [e["cause"] for e in data["events"]]
+        landing = causes.index("righted")
+        assert causes[landing - 1] == "leg_plus_touchdown" and data["events"][landing - 1]["after"] != "impact"
+    assert _sequence(fast) == _sequence(ref)
+    for key in ("righting_time_ms", "lock_time_ms", "decided_time_ms", "settle_time_ms"):
+        assert abs(fast[key] - ref[key]) <= 0.1, f"{key} fast {fast[key]:.4f} vs reference {ref[key]:.4f} ms"
+    assert fast["impacts"] == ref["impacts"]
+
+
+def test_a_slot_still_on_its_starting_zero_is_not_a_simultaneous_cause() -> None:
+    """simultaneous_cause names the lowest slot that reached zero with the fired one, not one that
+    started the segment on zero and stayed there (the boundary of the mode just entered)."""
+    from tailright.physics.integrate import simultaneous_cause
+
+    start = np.ones(kernels.N_EVENTS)
+    shift = np.zeros(kernels.N_EVENTS)
+    values = np.ones(kernels.N_EVENTS)
+    values[kernels.EV_RIGHTED] = 0.0
+    start[kernels.EV_RIGHTED] = 0.0
+    values[6] = 1e-14  # leg- touchdown: left the ground at the start, gap still ~0
+    start[6] = 1e-14
+    assert simultaneous_cause(values, start, shift, kernels.EV_RIGHTED) == kernels.EV_RIGHTED
+    start[6] = 0.3  # a slot that came down to zero in the segment does count
+    assert simultaneous_cause(values, start, shift, kernels.EV_RIGHTED) == 6
+
+
 @st.composite
 def maneuvers(draw: st.DrawFn) -> tuple[Robot, Surface]:
     base = load_robot("velociroach")

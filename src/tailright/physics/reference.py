@@ -121,6 +121,7 @@ def _segment(
     kernels.sample_forces(stats, t0, evaluator.solution(z), seg_modes, weight, contact_phase)
     first_step = min(FIRST_STEP, options.max_step)
     start_values = evaluator.events(z) - np.minimum(evaluator.events(z), 0.0)
+    first: tuple[Any, list[tuple[float, int]]] | None = None
     while True:
         sol = solve_ivp(
             evaluator.rhs,
@@ -139,11 +140,22 @@ def _segment(
         fired_events = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
         # an event that started on its boundary and is found at the start itself (scipy sees the sign
         # change 0 -> negative over the first step): the crossing after it was positive lies inside
-        # that first step (a contact leaving and driven straight back), so retry with a smaller one
-        if not fired_events or first_step <= MIN_FIRST_STEP:
+        # that first step (a contact leaving and driven straight back), so retry with a smaller one.
+        # If none is found there, the first step's verdict stands: over the smallest steps a function
+        # that starts on zero with zero rate (a leg just lifted) moves by less than its rounding, so
+        # which of several zero functions "fires" at the start would be rounding noise -- over the
+        # first step the one really going negative (the body passing 180 deg) is told apart from the
+        # one rising (the leg), as the compiled integrator tells them apart by sampling its first step.
+        if not fired_events:
             break
         t_first, i_first = min(fired_events)
-        if t_first > t0 or start_values[i_first] > 1e-9:
+        at_start = t_first <= t0 and start_values[i_first] <= 1e-9
+        if first is None:
+            first = (sol, fired_events)
+        if not at_start:
+            break
+        if first_step <= MIN_FIRST_STEP:
+            sol, fired_events = first
             break
         first_step *= 1e-2
     if fired_events:
