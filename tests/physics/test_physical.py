@@ -211,6 +211,25 @@ def test_lp_150_motor_rights_as_a_leg_lands_upright_at_180_deg(robot: Robot, woo
     assert fast["impacts"] == ref["impacts"]
 
 
+@pytest.mark.parametrize(("motor", "surface"), [("pololu-hp-6v-298", "tile"), ("pololu-hp-6v-1000", "low-pile-carpet")])
+def test_the_motor_kink_does_not_refire_at_its_own_root(robot: Robot, motor: str, surface: str) -> None:
+    """At the motor kink the relative speed is zero only to the root's resolution; the reference
+    integrator's root left it at +1e-12 rad/s with the relative acceleration negative, the next segment
+    was oriented by that residual and the kink fired again at once (``too_many_switches``, reference only).
+    The event is oriented by the relative acceleration at its own root: both integrators agree."""
+    from tailright.profiles.load import apply_overrides
+
+    r, s = apply_overrides(robot, load_surface(surface), [f"motor={motor}"])
+    fast = simulate_righting(r, s, physical("fast")).to_dict()
+    ref = simulate_righting(r, s, physical("reference")).to_dict()
+    assert (fast["outcome"], fast["reason"]) == (ref["outcome"], ref["reason"])
+    for data in (fast, ref):
+        assert data["reason"] != "too_many_switches", (motor, surface, data["detail"])
+        assert abs(data["energy_residual_J"]) <= LEDGER, f"ledger residual {data['energy_residual_J']:.3g} J"
+        kinks = [e["t_ms"] for e in data["events"] if e["cause"] == "motor_kink"]
+        assert len(kinks) == len(set(kinks)), "a motor kink fired twice at one time"
+
+
 def test_a_slot_still_on_its_starting_zero_is_not_a_simultaneous_cause() -> None:
     """simultaneous_cause names the lowest slot that reached zero with the fired one, not one that
     started the segment on zero and stayed there (the boundary of the mode just entered)."""

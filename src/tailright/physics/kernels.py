@@ -1206,10 +1206,17 @@ def select_mode(
 
 
 @njit(cache=True)
-def motor_kink_sign(z: np.ndarray, sol: np.ndarray) -> float:
-    """Orientation of the motor-kink event (eq. 19 changes form at zero relative speed) for a segment."""
+def motor_kink_sign(z: np.ndarray, sol: np.ndarray, at_kink: bool) -> float:
+    """Orientation of the motor-kink event (eq. 19 changes form at zero relative speed) for a segment.
+
+    ``at_kink``: the switch is the kink event itself. The relative speed is then zero up to the root's
+    resolution (one ulp of time times the relative acceleration, which can exceed 1e-12 rad/s), so
+    its sign is noise and the side the segment lies on is where the relative acceleration takes it;
+    oriented by a residual speed of the other sign, the event would fire again at once, every
+    segment (zero-progress switches at the kink).
+    """
     w0 = z[7] - z[6]
-    if abs(w0) > 1e-12:
+    if abs(w0) > 1e-12 and not at_kink:
         return 1.0 if w0 > 0 else -1.0
     return 1.0 if sol[3] - sol[2] > 0 else -1.0
 
