@@ -176,3 +176,69 @@ def test_whatever_is_accepted_holds_exactly_one_number(text: str) -> None:
     rest = re.sub(r"(\^|\*\*)\s*[+-]?\d+", "", re.sub(r"[a-z]\w*", "u", rest))
     assert not re.search(r"[\d.,=()+-]", rest), (text, rest)
     assert parts[0] == float(leading.group(0))
+
+
+# ----------------------------------------------------------------------------------------
+# The generated conversion factors (the common units convert without pint's registry)
+
+
+def test_generated_conversion_factors_are_pints_own() -> None:
+    from tailright.units import current_factors, generated_factors
+
+    assert current_factors() == generated_factors(), "stale: run python -m tailright.units"
+
+
+def _through_pint(text: str, dimension: str, monkeypatch: pytest.MonkeyPatch) -> float:
+    import tailright.units as units
+
+    with monkeypatch.context() as patch:
+        patch.setattr(units, "_TO_SI", {})
+        return units.parse_quantity(text, dimension)
+
+
+@given(data=st.data())
+def test_table_units_parse_to_the_bit_as_pint_does(data: st.DataObject) -> None:
+    from tailright.units import TABLE_UNITS
+
+    dimension, unit = data.draw(st.sampled_from(TABLE_UNITS))
+    text = f"{data.draw(numbers)}{data.draw(st.sampled_from(['', ' ']))}{unit}"
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        expected = _through_pint(text, dimension, monkeypatch)
+    value = parse_quantity(text, dimension)
+    assert value == expected and math.copysign(1.0, value) == math.copysign(1.0, expected), text
+
+
+def test_display_units_convert_to_the_bit_as_pint_does() -> None:
+    import tailright.units as units
+
+    ureg = units.registry()
+    for unit in units.DISPLAY_UNITS:
+        for si in (0.0, 1.0, 0.09, 5.83e-05, 0.0295, math.pi / 7, -12.5, 3.7):
+            expected = float(ureg.Quantity(si, units._si_of(unit)).to(unit).magnitude)
+            assert units.convert(si, unit) == expected, (unit, si)
+
+
+def test_a_table_unit_of_another_dimension_keeps_pints_message() -> None:
+    with pytest.raises(TailrightInputError, match=r"expected mass\*length\^2, got '583 g'"):
+        parse_quantity("583 g", "inertia")
+    with pytest.raises(TailrightInputError, match=r"expected a length with a unit, e.g. '90 cm', got '90 deg'"):
+        parse_quantity("90 deg", "length")
+
+
+def test_loading_the_paper_profiles_and_sweeps_builds_no_unit_registry() -> None:
+    """pint (0.2 s to import, with the dask it imports) stays out of a sweep of the shipped units."""
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parent.parent
+    code = (
+        "import sys\n"
+        "from tailright.profiles.load import load_robot, load_surface\n"
+        "from tailright.sweep.spec import load_spec\n"
+        "load_robot('velociroach'); load_surface('wood')\n"
+        "for name in ('fig4a', 'fig4b', 'fig6a', 'fig6b', 'table2'):\n"
+        f"    load_spec({str(root / 'sweeps')!r} + '/' + name + '.yaml')\n"
+        "print('pint' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root)
+    assert out.stdout.strip() == "False", "a shipped profile or sweep spec imported pint"
