@@ -54,45 +54,184 @@ def table_schema(columns: Sequence[tuple[str, str]], metadata: Mapping[str, Any]
     schema = pa.schema([pa.field(name, arrow_type(kind)) for name, kind in columns])
     if metadata is None:
         return schema
-    pandas_schema = pa.Schema.from_pandas(schema.empty_table().to_pandas(), preserve_index=False)
-    merged = dict(pandas_schema.metadata or {})
+    merged = {b"pandas": pandas_metadata(schema)}
     merged[METADATA_KEY] = json.dumps(metadata, sort_keys=True, default=str).encode()
     return schema.with_metadata(merged)
 
 
-def rows_to_table(rows: Sequence[Mapping[str, Any]], schema: Any) -> Any:
-    """Rows (dicts) as a pyarrow table of ``schema``; missing keys are nulls, non-finite floats nulls."""
+_PANDAS_TYPES: dict[str, tuple[str, str]] = {
+    "bool": ("bool", "bool"),
+    "double": ("float64", "float64"),
+    "int64": ("int64", "int64"),
+    "string": ("empty", "object"),
+}
+"""Arrow type -> (``pandas_type``, ``numpy_type``) of an empty column of that type in a pandas < 3 DataFrame."""
+
+
+def pandas_metadata(schema: Any) -> bytes:
+    """pandas' schema key for ``schema``: what ``pa.Schema.from_pandas`` writes for its empty table as a
+    DataFrame (``preserve_index=False``), byte for byte.
+
+    Built from pyarrow's layout of that key without importing pandas (0.2 s, a fifth of a sweep's
+    fixed cost) when the installed pandas is 1.x or 2.x, whose empty text columns are ``object``
+    columns; with any other pandas, or another column type, pandas itself writes it.
+    ``tests/sweep/test_sweep_tables.py`` checks the two agree.
+    """
     import pyarrow as pa
 
-    columns = {}
-    for f in schema:
-        name = f.name
-        values = [row.get(name) for row in rows]
-        if f.type == pa.float64():
-            array = _float_column(values)
-            if array is not None:
-                columns[name] = array
-                continue
-        if any(type(v) is float for v in values):
-            values = [_clean(v) for v in values]
-        columns[name] = pa.array(values, type=f.type)
-    return pa.table(columns, schema=schema)
+    version = _installed_version("pandas")
+    types = [_PANDAS_TYPES.get(str(f.type)) for f in schema]
+    if version is None or version.split(".")[0] not in ("1", "2") or None in types:
+        pandas_schema = pa.Schema.from_pandas(schema.empty_table().to_pandas(), preserve_index=False)
+        return (pandas_schema.metadata or {})[b"pandas"]
+    columns = [
+        {"name": f.name, "field_name": f.name, "pandas_type": kind, "numpy_type": dtype, "metadata": None}
+        for f, (kind, dtype) in zip(schema, types, strict=True)
+    ]
+    return json.dumps({
+        "index_columns": [],
+        "column_indexes": [],
+        "columns": columns,
+        "attributes": {},
+        "creator": {"library": "pyarrow", "version": pa.__version__},
+        "pandas_version": version,
+    }).encode("utf8")
 
 
-def _float_column(values: list[Any]) -> Any:
-    """A float64 column from Python floats/ints/None through numpy (non-finite and None: null);
-    ``None`` when some value is of another type (then the generic path decides)."""
+def _installed_version(name: str) -> str | None:
+    from importlib import metadata
+
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+Column = Sequence[Any]
+"""A table column: a list (``None`` is null) or a numpy array (a masked array for nulls); a float64
+column's non-finite values are nulls too."""
+
+
+def rows_to_columns(rows: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
+    """Rows (dicts) as columns, named in the order the rows first use them; a missing key is null."""
+    names = dict.fromkeys(name for row in rows for name in row)
+    return {name: [row.get(name) for row in rows] for name in names}
+
+
+def scatter(parts: Sequence[tuple[Sequence[int], Mapping[str, Column]]], rows: int) -> dict[str, Column]:
+    """Columns of ``rows`` rows from parts that each hold the rows at their positions; null elsewhere.
+
+    Numpy columns of one dtype stay numpy (masked arrays); any other mix becomes lists.
+    """
+    import numpy as np
+
+    names = dict.fromkeys(name for _, columns in parts for name in columns)
+    out: dict[str, Column] = {}
+    for name in names:
+        pieces = [(positions, columns[name]) for positions, columns in parts if name in columns]
+        dtypes = {c.dtype for _, c in pieces if isinstance(c, np.ndarray)}
+        if len(dtypes) == 1 and all(isinstance(c, np.ndarray) for _, c in pieces):
+            data = np.zeros(rows, dtype=dtypes.pop())
+            mask = np.ones(rows, dtype=np.bool_)
+            for positions, column in pieces:
+                index = np.asarray(positions, dtype=np.intp)
+                data[index] = np.ma.getdata(column)
+                mask[index] = np.ma.getmaskarray(column)
+            out[name] = np.ma.array(data, mask=mask)
+            continue
+        full: list[Any] = [None] * rows
+        for positions, column in pieces:
+            for position, value in zip(positions, column.tolist() if isinstance(column, np.ndarray) else column,
+                                       strict=True):
+                full[position] = value
+        out[name] = full
+    return out
+
+
+def rows_to_table(rows: Sequence[Mapping[str, Any]], schema: Any) -> Any:
+    """Rows (dicts) as a pyarrow table of ``schema``; missing keys are nulls, non-finite floats nulls."""
+    return columns_to_table({f.name: [row.get(f.name) for row in rows] for f in schema}, len(rows), schema)
+
+
+def columns_to_table(columns: Mapping[str, Column], rows: int, schema: Any) -> Any:
+    """Columns of ``rows`` values as a pyarrow table of ``schema``; a column not given is all null."""
+    import pyarrow as pa
+
+    arrays = [column_array(columns.get(f.name), f.type, rows) for f in schema]
+    return pa.Table.from_arrays(arrays, schema=schema)
+
+
+def column_array(values: Column | None, arrow: Any, rows: int) -> Any:
+    """One Arrow column of type ``arrow`` (bool, float64, int64 or string) from ``rows`` values.
+
+    Built from numpy buffers (``pa.Array.from_buffers``): ``pa.array`` imports pandas (0.2 s) the
+    first time it runs, to look for pandas objects among its inputs. Values of another Python type
+    than the column's (an int in a text column) take ``pa.array``, which converts or refuses them.
+    Equal to ``pa.array(values, type=arrow)`` with non-finite floats as nulls.
+    """
     import numpy as np
     import pyarrow as pa
 
-    if not all(v is None or type(v) is float or type(v) is int for v in values):
-        return None
-    data = np.array(values, dtype=np.float64)  # (None -> NaN)
-    missing = ~np.isfinite(data)
-    if not missing.any():
-        return pa.array(data, type=pa.float64())
-    data[missing] = 0.0
-    return pa.array(data, type=pa.float64(), mask=missing)
+    kind = str(arrow)
+    if values is None:
+        values = [None] * rows
+    if isinstance(values, np.ndarray):
+        valid = ~np.ma.getmaskarray(values)
+        data = np.ma.getdata(values)
+        if kind == "double":
+            data = data.astype(np.float64, copy=False)
+            valid &= np.isfinite(data)
+        elif kind in ("int64", "bool"):
+            data = data.astype(np.int64 if kind == "int64" else np.bool_, copy=False)
+        else:
+            return column_array([None if not ok else v for v, ok in zip(data.tolist(), valid, strict=True)], arrow,
+                                rows)
+        return _from_buffers(arrow, data, valid)
+    python_types = {"double": (float, int), "int64": (int,), "bool": (bool,), "string": (str,)}.get(kind)
+    if python_types is None or not all(v is None or type(v) in python_types for v in values):
+        return pa.array([_clean(v) for v in values], type=arrow)
+    valid = np.fromiter((v is not None for v in values), dtype=np.bool_, count=len(values))
+    if kind == "string":
+        return _string_array(values, valid)
+    if kind == "double":
+        data = np.array(values, dtype=np.float64)  # (None -> NaN)
+        valid &= np.isfinite(data)
+    else:
+        data = np.array([0 if v is None else v for v in values], dtype=np.int64 if kind == "int64" else np.bool_)
+    return _from_buffers(arrow, data, valid)
+
+
+def _validity(valid: Any) -> tuple[Any, int]:
+    """The validity bitmap of ``valid`` (``None`` when nothing is null) and the null count."""
+    import numpy as np
+    import pyarrow as pa
+
+    nulls = int(valid.size - np.count_nonzero(valid))
+    return (pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None), nulls
+
+
+def _from_buffers(arrow: Any, data: Any, valid: Any) -> Any:
+    import numpy as np
+    import pyarrow as pa
+
+    bitmap, nulls = _validity(valid)
+    if data.dtype == np.bool_:
+        buffer = pa.py_buffer(np.packbits(data, bitorder="little"))
+    else:
+        buffer = pa.py_buffer(np.ascontiguousarray(data))
+    return pa.Array.from_buffers(arrow, len(data), [bitmap, buffer], null_count=nulls)
+
+
+def _string_array(values: Sequence[str | None], valid: Any) -> Any:
+    import numpy as np
+    import pyarrow as pa
+
+    encoded = [b"" if v is None else v.encode("utf-8") for v in values]
+    offsets = np.zeros(len(encoded) + 1, dtype=np.int32)
+    np.cumsum(np.fromiter(map(len, encoded), dtype=np.int32, count=len(encoded)), out=offsets[1:])
+    bitmap, nulls = _validity(valid)
+    return pa.Array.from_buffers(pa.string(), len(encoded), [bitmap, pa.py_buffer(offsets),
+                                                            pa.py_buffer(b"".join(encoded))], null_count=nulls)
 
 
 def _clean(value: Any) -> Any:
@@ -128,7 +267,9 @@ def assemble(parts: Iterable[Path], path: Path, schema: Any) -> int:
     try:
         with pq.ParquetWriter(tmp, schema) as writer:
             for part in parts:
-                table = pq.read_table(part).cast(schema)
+                table = pq.ParquetFile(part).read()  # (pq.read_table imports pandas)
+                if not table.schema.equals(schema, check_metadata=False):  # (a cast imports pyarrow.compute)
+                    table = table.cast(schema)
                 rows += table.num_rows
                 writer.write_table(table)
         os.replace(tmp, path)
