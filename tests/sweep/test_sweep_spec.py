@@ -82,6 +82,71 @@ def test_point_is_decoded_directly_and_matches_iteration() -> None:
     assert s.point(4).values == {"tail.length": 0.07, "shell.offset": 0.01}
 
 
+MIXED = """
+model: terrestrial
+set: {tail.mass: 1 g}
+axes:
+  tail.length: {from: 3 cm, to: 15 cm, num: 7}
+  surface: [wood, tile]
+  zip:
+    surface.mu_tail: [0.2, 0.4, 0.6]
+    options.initial_slip: [0 cm/s, 12.5 cm/s, -0 cm/s]
+sampling: {method: sobol, n: 4, seed: 3, bounds: {motor.stall_torque: {low: 10 mN*m, high: 40 mN*m}}}
+"""
+
+
+def _decoded_one_by_one(s: Any, index: int) -> dict[str, Any]:
+    """A point's values as the spec defines them: mixed radix, then each group's :meth:`Group.row`."""
+    positions = []
+    for group in reversed(s.groups):
+        index, position = divmod(index, group.size)
+        positions.append(position)
+    values = {}
+    for group, position in zip(s.groups, reversed(positions), strict=True):
+        values.update(zip((p.path for p in group.paths), group.row(position), strict=True))
+    return values
+
+
+def test_points_decoded_by_column_are_the_one_by_one_values_to_the_bit() -> None:
+    s = spec(MIXED)
+    batch = s.batch(0, s.count)
+    assert len(batch) == s.count == 7 * 2 * 3 * 4
+    for k in range(s.count):
+        expected = _decoded_one_by_one(s, k)
+        values = batch.point_values(k)
+        assert list(values) == list(expected)
+        assert all(repr(values[p]) == repr(expected[p]) for p in values), k  # (-0.0 is not 0.0 here)
+    middle = s.batch(5, 9)
+    assert middle.point_ids == batch.point_ids[5:9] and middle.point_values(0) == batch.point_values(5)
+
+
+def test_batch_resolution_equals_resolving_each_point_alone() -> None:
+    """Each distinct robot and surface is built once per chunk: the same profiles, options and errors."""
+    from tailright.profiles.schema import with_parameters
+    from tailright.sweep.models import set_option
+
+    s = spec(MIXED)
+    batch = s.batch(0, s.count)
+    resolved = s.resolver.resolve_batch(batch.values, s.count)
+    errors = 0
+    for k, got in enumerate(resolved):
+        values = batch.point_values(k)
+        surface = s.surfaces[values["surface"]]
+        parameters = {**s.fixed, **{p.path: values[p.path] for p in s.axis_paths if p.kind == "parameter"}}
+        options = set_option(s.model, s.options, "initial_slip", values["options.initial_slip"])
+        try:
+            expected: Any = (*with_parameters(s.robot, surface, parameters), options)
+        except Exception as exc:
+            expected = exc
+        if isinstance(expected, Exception):
+            errors += 1
+            assert isinstance(got, type(expected)) and str(got) == str(expected), k
+        else:
+            assert got == expected, k
+            assert repr(got[2]["initial_slip"]) == repr(expected[2]["initial_slip"]), "-0.0 kept apart from 0.0"
+    assert errors == 2 * 3 * 4, "the 3 cm tail cannot reach the ground: every such point is an error"
+
+
 def test_point_id_is_stable_and_depends_on_inputs_and_model_version() -> None:
     text = "model: quasi-static\naxes:\n  tail.length: [6 cm, 7 cm]\n"
     a, b = spec(text), spec(text + "# a comment\n")

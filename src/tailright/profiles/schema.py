@@ -472,17 +472,20 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
             key="tail.pivot_y" if robot.tail.length > reach else "tail.length",
         )
     if surface is not None:
-        for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
-            if not (math.isfinite(value) and value >= 0):
-                raise ProfileError(
-                    f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key
-                )
-        if not (math.isfinite(surface.slope) and abs(surface.slope) < 0.5 * math.pi):
-            raise ProfileError(
-                f"expected a slope between -90 deg and 90 deg, got {display_value('surface.slope', surface.slope)}",
-                source=source,
-                key="surface.slope",
-            )
+        validate_surface(surface, source=source)
+
+
+def validate_surface(surface: Surface, *, source: str | None = None) -> None:
+    """The surface's part of :func:`validate` (which checks the robot first)."""
+    for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
+        if not (math.isfinite(value) and value >= 0):
+            raise ProfileError(f"expected a non-negative friction coefficient, got {value!r}", source=source, key=key)
+    if not (math.isfinite(surface.slope) and abs(surface.slope) < 0.5 * math.pi):
+        raise ProfileError(
+            f"expected a slope between -90 deg and 90 deg, got {display_value('surface.slope', surface.slope)}",
+            source=source,
+            key="surface.slope",
+        )
 
 
 __all__ = [
@@ -501,6 +504,7 @@ __all__ = [
     "motor_mass_change",
     "profile_data",
     "validate",
+    "validate_surface",
     "with_component",
     "with_parameters",
 ]

@@ -225,6 +225,19 @@ class Values:
             return self.stop
         return self.start + (self.stop - self.start) * index / (self.num - 1) if self.num > 1 else self.start
 
+    def take(self, positions: Any) -> list[Any]:
+        """``[self[i] for i in positions]`` (an int array), the range's arithmetic done by numpy in the
+        same order, so to the bit the same floats."""
+        if self.items is not None:
+            return [self.items[i] for i in positions.tolist()]
+        import numpy as np
+
+        values = np.full(len(positions), self.start)
+        if self.num > 1:
+            values = self.start + (self.stop - self.start) * positions / (self.num - 1)
+        values[positions == self.num - 1] = self.stop
+        return values.tolist()
+
 
 @dataclass(frozen=True)
 class Group:
@@ -248,6 +261,14 @@ class Group:
             return tuple(v[index] for v in self.values)
         unit = self._unit_sample[index]
         return tuple(float(lo + (hi - lo) * u) for lo, hi, u in zip(self.lows, self.highs, unit.tolist(), strict=True))
+
+    def columns(self, positions: Any) -> list[list[Any]]:
+        """The values of each of this group's paths at ``positions`` (an int array): :meth:`row`, by column."""
+        if not self.method:
+            return [v.take(positions) for v in self.values]
+        unit = self._unit_sample[positions]
+        return [(lo + (hi - lo) * unit[:, j]).tolist() for j, (lo, hi) in enumerate(zip(self.lows, self.highs,
+                                                                                        strict=True))]
 
     @cached_property
     def _unit_sample(self) -> Any:
@@ -284,6 +305,23 @@ class Point:
 
 
 @dataclass(frozen=True)
+class PointBatch:
+    """Points ``start`` to ``start + len(point_ids)`` of a spec, by column: ``values`` maps each swept
+    path to one value per point (SI or a name), as :attr:`Point.values` holds them point by point."""
+
+    start: int
+    point_ids: list[str]
+    values: dict[str, list[Any]]
+
+    def __len__(self) -> int:
+        return len(self.point_ids)
+
+    def point_values(self, k: int) -> dict[str, Any]:
+        """The values of the batch's ``k``-th point (:attr:`Point.values`)."""
+        return {path: column[k] for path, column in self.values.items()}
+
+
+@dataclass(frozen=True)
 class Resolver:
     """Base profiles, named surfaces, options and swept paths: enough to resolve any point."""
 
@@ -305,34 +343,107 @@ class Resolver:
         Raises :class:`~tailright.errors.ProfileError` when the point's parameters are not
         physical (a too-short tail); the sweep records that point as an error row.
         """
+        resolved = self.resolve_batch({path: [value] for path, value in values.items()}, 1)[0]
+        if isinstance(resolved, Exception):
+            raise resolved
+        return resolved
+
+    def resolve_batch(
+        self, values: Mapping[str, Sequence[Any]], count: int
+    ) -> list[tuple[Robot, Surface, dict[str, Any]] | Exception]:
+        """:meth:`resolve` of ``count`` points given by column (path -> one value per point); a point
+        that does not resolve is its exception.
+
+        A point's robot depends only on its robot-side values (the ``robot``, ``motor``, ``tail`` and
+        ``shell`` axes and the parameter paths outside ``surface.``), its surface only on the surface-side
+        ones, and :func:`~tailright.profiles.schema.validate` checks the robot, then the surface; so each
+        distinct robot, surface and option set is built and checked once, as one point would be
+        (a 100 x 100 grid builds 100 robots and 100 surfaces instead of 10,000 of each).
+        """
+        from tailright.profiles.schema import validate, validate_surface
         from tailright.sweep.models import MODELS
 
         model = MODELS[self.model_name]
-        robot = self.robot
-        if "robot" in values:
-            robot = self.components["robot"][values["robot"]]
-        swapped = False
-        for kind in COMPONENTS:
-            if kind in values:
-                robot = with_component(robot, kind, self.components[kind][values[kind]])
-                swapped = True
-        surface = self.surface
-        parameters: dict[str, float] = dict(self.fixed)
-        options = dict(self.options)
-        for path in self.axis_paths:
-            value = values[path.path]
-            if path.kind in ("robot", *COMPONENTS):
-                continue
-            if path.kind == "surface":
-                surface = self.surfaces[value]
-            elif path.kind == "parameter":
-                parameters[path.path] = value
-            else:
+        robot_side = [p for p in self.axis_paths if p.kind in ("robot", *COMPONENTS)
+                      or (p.kind == "parameter" and not p.path.startswith("surface."))]
+        surface_side = [p for p in self.axis_paths if p.kind == "surface"
+                        or (p.kind == "parameter" and p.path.startswith("surface."))]
+        option_side = [p for p in self.axis_paths if p.kind == "option"]
+        swapped = any(p.kind in COMPONENTS for p in self.axis_paths)
+        check = bool(self.fixed) or swapped or any(p.kind == "parameter" for p in self.axis_paths)
+        fixed_robot = {path: v for path, v in self.fixed.items() if not path.startswith("surface.")}
+        fixed_surface = {path: v for path, v in self.fixed.items() if path.startswith("surface.")}
+
+        def build_robot(k: int) -> Robot | Exception:
+            point = {p.path: values[p.path][k] for p in robot_side}
+            robot = self.components["robot"][point["robot"]] if "robot" in point else self.robot
+            for kind in COMPONENTS:
+                if kind in point:
+                    robot = with_component(robot, kind, self.components[kind][point[kind]])
+            parameters = {**fixed_robot, **{p.path: point[p.path] for p in robot_side if p.kind == "parameter"}}
+            try:
+                if parameters:
+                    robot = with_parameters(robot, self.surface, parameters, check=False)[0]
+                if check:  # a swapped tail or shell may not fit: validated like a parameter
+                    validate(robot)
+            except Exception as exc:
+                return exc
+            return robot
+
+        def build_surface(k: int) -> Surface | Exception:
+            point = {p.path: values[p.path][k] for p in surface_side}
+            surface = self.surfaces[point["surface"]] if "surface" in point else self.surface
+            parameters = {**fixed_surface, **{p.path: point[p.path] for p in surface_side if p.kind == "parameter"}}
+            try:
+                if parameters:
+                    surface = with_parameters(self.robot, surface, parameters, check=False)[1]
+                if check:
+                    validate_surface(surface)
+            except Exception as exc:
+                return exc
+            return surface
+
+        def build_options(k: int) -> dict[str, Any]:
+            options = dict(self.options)
+            for path in option_side:
                 assert path.option is not None
-                options = set_option(model, options, path.option.name, value)
-        if parameters or swapped:  # a swapped tail or shell may not fit: validated like a parameter
-            robot, surface = with_parameters(robot, surface, parameters)
-        return robot, surface, options
+                options = set_option(model, options, path.option.name, values[path.path][k])
+            return options
+
+        def keys(paths: list[AxisPath]) -> list[tuple[Any, ...]]:
+            return list(zip(*(_as_keys(values[p.path]) for p in paths), strict=True)) if paths else [()] * count
+
+        robots: dict[tuple[Any, ...], Robot | Exception] = {}
+        surfaces: dict[tuple[Any, ...], Surface | Exception] = {}
+        option_sets: dict[tuple[Any, ...], dict[str, Any]] = {}
+        out: list[tuple[Robot, Surface, dict[str, Any]] | Exception] = []
+        for k, (robot_key, surface_key, option_key) in enumerate(
+            zip(keys(robot_side), keys(surface_side), keys(option_side), strict=True)
+        ):
+            robot = robots.get(robot_key)
+            if robot is None:
+                robot = robots[robot_key] = build_robot(k)
+            surface = surfaces.get(surface_key)
+            if surface is None:
+                surface = surfaces[surface_key] = build_surface(k)
+            options = option_sets.get(option_key)
+            if options is None:
+                options = option_sets[option_key] = build_options(k)
+            if isinstance(robot, Exception):
+                out.append(robot)
+            elif isinstance(surface, Exception):
+                out.append(surface)
+            else:
+                out.append((robot, surface, options))
+        return out
+
+
+def _as_keys(column: Sequence[Any]) -> Sequence[Any]:
+    """``column`` as dictionary keys: 0.0 and -0.0 are equal keys but not the same input, so a column
+    holding a -0.0 keeps its zeros apart."""
+    if any(type(v) is float and v == 0.0 and math.copysign(1.0, v) < 0 for v in column):
+        return [(v, math.copysign(1.0, v)) if type(v) is float and v == 0.0 else v for v in column]
+    return column
 
 
 @dataclass
@@ -377,22 +488,33 @@ class SweepSpec:
         """The point at ``index`` (``0 <= index < count``), decoded directly (mixed radix)."""
         if not 0 <= index < self.count:
             raise IndexError(index)
-        values: dict[str, Any] = {}
-        remainder = index
-        positions = []
-        for group in reversed(self.groups):
-            remainder, position = divmod(remainder, group.size)
-            positions.append(position)
-        for group, position in zip(self.groups, reversed(positions), strict=True):
-            for path, value in zip(group.paths, group.row(position), strict=True):
-                values[path.path] = value
-        return Point(index, values, self.point_id(values))
+        batch = self.batch(index, index + 1)
+        return Point(index, batch.point_values(0), batch.point_ids[0])
 
     def points(self, start: int = 0, stop: int | None = None) -> Iterator[Point]:
-        """Points ``start`` to ``stop`` (default: all), lazily."""
+        """Points ``start`` to ``stop`` (default: all), lazily (decoded a thousand at a time)."""
         stop = self.count if stop is None else min(stop, self.count)
-        for index in range(start, stop):
-            yield self.point(index)
+        for first in range(start, stop, 1000):
+            batch = self.batch(first, min(first + 1000, stop))
+            for k, point_id in enumerate(batch.point_ids):
+                yield Point(first + k, batch.point_values(k), point_id)
+
+    def batch(self, start: int, stop: int) -> PointBatch:
+        """Points ``start`` to ``stop`` by column, with their ids: every index decoded directly (mixed
+        radix, the first group varying slowest), all of them at once with numpy."""
+        import numpy as np
+
+        stop = min(stop, self.count)
+        remainder = np.arange(start, max(start, stop), dtype=np.int64)
+        positions = []
+        for group in reversed(self.groups):
+            remainder, position = np.divmod(remainder, group.size)
+            positions.append(position)
+        values: dict[str, list[Any]] = {}
+        for group, position in zip(self.groups, reversed(positions), strict=True):
+            for path, column in zip(group.paths, group.columns(position), strict=True):
+                values[path.path] = column
+        return PointBatch(start, self.point_ids(values, len(remainder)), values)
 
     @cached_property
     def resolver(self) -> Resolver:
@@ -414,22 +536,41 @@ class SweepSpec:
 
     def point_id(self, values: Mapping[str, Any]) -> str:
         """Stable id: a hash of the canonical inputs (base profiles, point values, options) and model version."""
-        surface_json = self._surface_json(values.get("surface"))
-        sets = [[path, value] for path, value in self.fixed.items()]
-        sets += [[p.path, values[p.path]] for p in self.axis_paths if p.kind == "parameter"]
-        options_json = self._fixed_options_json
-        if options_json is None:
-            options = dict(self.options)
-            for p in self.axis_paths:
-                if p.kind == "option":
+        return self.point_ids({path: [value] for path, value in values.items()}, 1)[0]
+
+    def point_ids(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+        """:meth:`point_id` of ``count`` points given by column (path -> one value per point).
+
+        The hashed text is ``prefix|surface|sets|options`` (``|components`` with robot, motor, tail or
+        shell axes); the hash of its first two parts, the same for every point on a surface, is
+        computed once and copied.
+        """
+        surfaces = values.get("surface")
+        fixed = [[path, value] for path, value in self.fixed.items()]
+        swept = [(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
+        option_paths = [p for p in self.axis_paths if p.kind == "option"]
+        kinds = [kind for kind in self.components if kind in values]
+        heads: dict[str | None, Any] = {}
+        ids = []
+        for k in range(count):
+            name = surfaces[k] if surfaces is not None else None
+            head = heads.get(name)
+            if head is None:
+                head = heads[name] = hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
+            options_json = self._fixed_options_json
+            if options_json is None:
+                options = dict(self.options)
+                for p in option_paths:
                     assert p.option is not None
-                    options = set_option(self.model, options, p.option.name, values[p.path])
-            options_json = _canonical_json(self.model.canonical_options(options))
-        parts = [self._prefix, surface_json, _canonical_json(sets), options_json]
-        swapped = [[kind, self._component_json(kind, values[kind])] for kind in self.components if kind in values]
-        if swapped:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
-            parts.append(_canonical_json(swapped))
-        return hashlib.sha256("|".join(parts).encode()).hexdigest()[:16]
+                    options = set_option(self.model, options, p.option.name, values[p.path][k])
+                options_json = _canonical_json(self.model.canonical_options(options))
+            tail = f"{_canonical_json(fixed + [[path, column[k]] for path, column in swept])}|{options_json}"
+            if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
+                tail += "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])] for kind in kinds])
+            digest = head.copy()
+            digest.update(tail.encode())
+            ids.append(digest.hexdigest()[:16])
+        return ids
 
     @cached_property
     def _fixed_options_json(self) -> str | None:
@@ -507,8 +648,12 @@ class SweepSpec:
         return hashlib.sha256(_canonical_json(self.canonical()).encode()).hexdigest()[:16]
 
 
+_CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"), default=str)
+"""``json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)``'s encoder, made once."""
+
+
 def _canonical_json(data: Any) -> str:
-    return json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+    return _CANONICAL.encode(data)
 
 
 # --------------------------------------------------------------------------------------
@@ -832,6 +977,7 @@ __all__ = [
     "AxisPath",
     "Group",
     "Point",
+    "PointBatch",
     "Resolver",
     "SweepSpec",
     "Values",
