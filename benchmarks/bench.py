@@ -258,7 +258,7 @@ from tailright.sweep.spec import load_spec
 spec = load_spec(sys.argv[1])
 t2 = time.perf_counter()
 from tailright.sweep.run import run_chunk
-run_chunk(spec.resolver, [(p.index, p.point_id, p.values) for p in spec.points(0, 1)])
+run_chunk(spec.resolver, spec.batch(0, 1))
 t3 = time.perf_counter()
 import pyarrow.parquet  # noqa: F401
 t4 = time.perf_counter()

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
@@ -79,3 +82,19 @@ def test_pandas_key_is_the_one_pandas_writes() -> None:
     assert pandas_metadata(schema) == pandas_schema.metadata[b"pandas"]
     written = table_schema([("n", "int64")], {"model": "m"}).metadata
     assert list(written) == [b"pandas", b"tailright"] and json.loads(written[b"tailright"]) == {"model": "m"}
+
+
+def test_a_terrestrial_sweep_imports_neither_pandas_nor_pint(tmp_path: Path) -> None:
+    """Start-up budget (issue 11): pandas (0.2 s) and pint (0.2 s) stay out of a sweep's process."""
+    spec = tmp_path / "s.yaml"
+    spec.write_text("model: terrestrial\naxes:\n  tail.length: [7 cm, 9 cm]\n  surface.mu_body: [0.3, 0.5]\n")
+    code = (
+        "import sys\n"
+        "from pathlib import Path\n"
+        "from tailright.sweep.run import run_sweep\n"
+        "from tailright.sweep.spec import load_spec\n"
+        f"run_sweep(load_spec({str(spec)!r}), Path({str(tmp_path / 't.parquet')!r}), jobs=1)\n"
+        "print(sorted(m for m in ('pandas', 'pint') if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

@@ -10,9 +10,10 @@ Adding a model is one entry here; the sweep machinery never branches on the mode
 a model's results change, so that checkpoints and committed tables made by the old model
 are not mistaken for the new one's.
 
-``evaluate_batch`` runs a list of points; today it loops over ``evaluate``. A model with a
-vectorised or compiled batch path (issue 7) can supply its own ``batch`` function with the
-same contract and the sweep runner picks it up unchanged.
+``evaluate_batch`` runs a list of points and returns their outputs by column (one list or numpy
+array per output, :data:`tailright.sweep.tables.Column`); without a ``batch`` function of its own
+a model's rows are turned into columns. The terrestrial model's batch runs the compiled solver
+once per chunk and builds its columns straight from the result vectors and event logs.
 """
 
 from __future__ import annotations
@@ -27,8 +28,10 @@ from tailright.errors import TailrightInputError
 from tailright.profiles.schema import Robot, Surface
 
 Row = dict[str, Any]
+Columns = dict[str, Any]
+"""Output name -> one value per point (a list, ``None`` for null, or a numpy array)."""
 Evaluate = Callable[[Robot, Surface, Mapping[str, Any]], Row]
-Batch = Callable[[Sequence[tuple[Robot, Surface, Mapping[str, Any]]]], list[Row]]
+Batch = Callable[[Sequence[tuple[Robot, Surface, Mapping[str, Any]]]], Columns]
 
 
 # --------------------------------------------------------------------------------------
@@ -164,11 +167,13 @@ class Model:
             return self.outputs + self.conditional_outputs
         return self.outputs
 
-    def evaluate_batch(self, points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
-        """Rows for many points (the model's own batch path when it has one)."""
+    def evaluate_batch(self, points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> Columns:
+        """The outputs of many points by column (the model's own batch path when it has one)."""
+        from tailright.sweep.tables import rows_to_columns
+
         if self.batch is not None:
             return self.batch(points)
-        return [self.evaluate(robot, surface, options) for robot, surface, options in points]
+        return rows_to_columns([self.evaluate(robot, surface, options) for robot, surface, options in points])
 
     def work_seconds(self, options: Mapping[str, Any], points: int) -> float:
         """Rough single-core time for ``points`` points (:attr:`point_seconds`; 1 ms each if unset)."""
@@ -271,34 +276,46 @@ def _terrestrial_row(result: Any) -> Row:
     return data
 
 
-def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> list[Row]:
-    """Many terrestrial points: the same rows as :func:`terrestrial`.
+def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> Columns:
+    """Many terrestrial points: :func:`terrestrial`'s rows, by column.
 
     Points whose options select the compiled integrator run through its batch path
     (:func:`tailright.physics.terrestrial.simulate_many`: one compiled call per distinct option
-    set, rows built straight from the result vectors and event logs); the others one by one.
+    set, columns built straight from the result vectors and event logs, :func:`_compiled_columns`);
+    the others one by one.
     """
     from tailright.physics.layout import Parameters
     from tailright.physics.terrestrial import simulate_righting
+    from tailright.sweep.tables import rows_to_columns, scatter
 
+    by_object: dict[int, tuple[Mapping[str, Any], list[int]]] = {}
+    for k, (_, _, options) in enumerate(points):  # (a chunk's points share few option dicts)
+        by_object.setdefault(id(options), (options, []))[1].append(k)
     groups: dict[tuple[tuple[str, Any], ...], list[int]] = {}
-    for k, (_, _, options) in enumerate(points):
-        groups.setdefault(tuple(sorted(options.items())), []).append(k)
-    rows: list[Row | None] = [None] * len(points)
+    for options, indices in by_object.values():
+        groups.setdefault(tuple(sorted(options.items())), []).extend(indices)
+    parts: list[tuple[list[int], Columns]] = []
     for indices in groups.values():
+        indices.sort()
         simulation = _simulation_options(points[indices[0]][2])
         if simulation.uses_fast_path:
             parameters = [Parameters.from_profiles(points[k][0], points[k][1]) for k in indices]
-            for k, row in zip(indices, _compiled_rows(parameters, simulation), strict=True):
-                rows[k] = row
+            parts.append((indices, _compiled_columns(parameters, simulation)))
         else:
-            for k in indices:
-                rows[k] = _terrestrial_row(simulate_righting(points[k][0], points[k][1], simulation))
-    return [row for row in rows if row is not None]
+            rows = [_terrestrial_row(simulate_righting(points[k][0], points[k][1], simulation)) for k in indices]
+            parts.append((indices, rows_to_columns(rows)))
+    if len(parts) == 1:
+        return parts[0][1]
+    return scatter(parts, len(points))
 
 
-def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
-    """Table rows (:func:`_terrestrial_row`'s) from one compiled batch, without per-point result objects."""
+def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
+    """:func:`_terrestrial_row`'s values by column, from one compiled batch (no per-point result objects).
+
+    The numbers are whole-column numpy operations on the result vectors, the same operations
+    :func:`tailright.physics.terrestrial.decode` applies to one; the text columns come from the
+    event logs, each distinct event and each distinct event sequence decoded once.
+    """
     import numpy as np
 
     from tailright.physics import layout
@@ -306,112 +323,105 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
     from tailright.physics.modes import Mode, slip_directions
 
     results, logs = tr.simulate_many(parameters, simulation)
+    count = len(parameters)
     col = {name: i for i, name in enumerate(layout.RESULTS)}
     ev = {name: i for i, name in enumerate(layout.EVENT_LOG)}
-
-    def column(name: str, scale: float = 1.0) -> list[Any]:
-        values = results[:, col[name]] * scale
-        return [None if not math.isfinite(v) else v for v in values.tolist()]
-
-    righted = (results[:, col["righted"]] != 0).tolist()
     physical = simulation.flight == "physical"
-    righting_ms = column("righting_time", 1e3)
-    reasons = [layout.REASONS[int(code)] for code in results[:, col["reason"]].tolist()]
-    contact_end = column("contact_end_time", 1e3)
-    liftoff = column("shell_liftoff_time", 1e3)
-    angle = [None if math.isnan(v) else math.degrees(v) for v in results[:, col["body_angle_at_contact_end"]].tolist()]
-    plain = {
-        key: results[:, col[name]].tolist()
-        for key, name in (
-            ("body_normal_peak", "body_normal_peak"),
-            ("body_tangential_min", "body_tangential_min"),
-            ("body_tangential_max", "body_tangential_max"),
-            ("tail_normal_min", "tail_normal_min"),
-            ("tail_normal_max", "tail_normal_max"),
-            ("tail_tangential_min", "tail_tangential_min"),
-            ("tail_tangential_max", "tail_tangential_max"),
-            ("motor_work_J", "motor_work"),
-            ("friction_work_J", "friction_work"),
-            ("energy_change_J", "energy_change"),
-        )
-    }
-    peak_ms = (results[:, col["body_normal_peak_time"]] * 1e3).tolist()
-    final_ms = (results[:, col["final_time"]] * 1e3).tolist()
-    switches = results[:, col["switches"]].astype(np.int64).tolist()
-    n_events = results[:, col["n_events"]].astype(np.int64).tolist()
-    masks = results[:, col["consistent_mask"]].astype(np.int64).tolist()
 
-    impact_loss = results[:, col["impact_loss"]].tolist()
-    lock_loss = results[:, col["lock_loss"]].tolist()
-    losses = [a + b for a, b in zip(impact_loss, lock_loss, strict=True)] if physical else [0.0] * len(impact_loss)
-    extra: dict[str, list[Any]] = {}
-    if physical:
-        extra = {
-            "outcome": [layout.OUTCOMES[int(code)] for code in results[:, col["outcome"]].tolist()],
-            "decided_time_ms": column("decided_time", 1e3),
-            "settle_time_ms": column("settle_time", 1e3),
-            "lock_time_ms": column("lock_time", 1e3),
-            "impacts": results[:, col["impacts"]].astype(np.int64).tolist(),
-            "impact_loss_J": impact_loss,
-            "lock_loss_J": lock_loss,
-        }
+    def value(name: str) -> Any:
+        return results[:, col[name]]
 
-    entry_cache: dict[tuple[int, int, int, int], str] = {}
-    slip_cache: dict[tuple[tuple[int, ...], ...], tuple[str, str]] = {}
+    righted = value("righted") != 0
+    righting_ms = value("righting_time") * 1e3
+    if not physical:
+        righting_ms[~righted] = np.nan  # (null: no righting time without righting)
+    reason_codes = value("reason").astype(np.int64).tolist()
+    masks = value("consistent_mask").astype(np.int64).tolist()
+    n_events = value("n_events").astype(np.int64)
+    losses = value("impact_loss") + value("lock_loss") if physical else 0.0
 
-    def entry(cause: int, state: int, before: int, after: int) -> str:
-        key = (cause, state, before, after)
-        text = entry_cache.get(key)
-        if text is None:
-            names = {"cause": tr.cause_name(cause, state), "before": tr.label(before), "after": tr.label(after)}
-            text = entry_cache[key] = json.dumps(names, separators=(",", ":"))[1:]
-        return text
+    # the event logs, flattened: the logged events of point 0, then those of point 1, ...
+    logged = np.minimum(n_events, logs.shape[1])
+    flat = logs[np.arange(logs.shape[1]) < logged[:, None]]
+    bounds = np.concatenate(([0], np.cumsum(logged))).tolist()
+    codes = flat[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).tolist()
+    keys = [tuple(c) for c in codes]
+    entries: dict[tuple[int, ...], str] = {}
+    for key in dict.fromkeys(keys):
+        cause, state, before, after = key
+        names = {"cause": tr.cause_name(cause, state), "before": tr.label(before), "after": tr.label(after)}
+        entries[key] = json.dumps(names, separators=(",", ":"))[1:]
+    texts = ['{"t_ms":' + repr(t) + "," + entries[key] for t, key in zip((flat[:, ev["time"]] * 1e3).tolist(),
+                                                                           keys, strict=True)]
 
-    rows: list[Row] = []
-    for k in range(len(parameters)):
-        reason = reasons[k]
-        log = logs[k, : n_events[k]]
-        codes = log[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).tolist()
-        times = (log[:, ev["time"]] * 1e3).tolist()
-        events = "[" + ",".join(f'{{"t_ms":{t!r},' + entry(*c) for t, c in zip(times, codes, strict=True)) + "]"
-        modes = tuple(tr.integrated_modes(log, n_events[k], reason))
-        slips = slip_cache.get(modes)
-        if slips is None:
+    sequences: dict[tuple[Any, ...], tuple[str, str, str]] = {}
+    details: dict[tuple[int, int, str], str | None] = {}
+    reasons: list[str | None] = []
+    detail: list[str | None] = []
+    body_slips: list[str] = []
+    tail_slips: list[str] = []
+    events: list[str] = []
+    n_list = n_events.tolist()
+    for k in range(count):
+        first, last = bounds[k], bounds[k + 1]
+        code = reason_codes[k]
+        reason = layout.REASONS[code]
+        sequence = (tuple(keys[first:last]), n_list[k], code)
+        decoded = sequences.get(sequence)
+        if decoded is None:  # the slip directions and the last mode follow from the event codes alone
+            log = logs[k, : n_list[k]]
+            modes = tr.integrated_modes(log, n_list[k], reason)
             body, tail = slip_directions(Mode(*m) for m in modes)
-            slips = slip_cache[modes] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail))
-        ok = righted[k]
-        detail = tr.detail_text(reason, simulation, masks[k], tr.last_mode_label(log, n_events[k]))
-        motor, friction, change = plain["motor_work_J"][k], plain["friction_work_J"][k], plain["energy_change_J"][k]
-        row: Row = {
-            "righted": ok,
-            "righting_time_ms": righting_ms[k] if (ok or physical) else None,
-            "reason": None if ok else (reason or "unknown"),
-            "detail": detail or None,
-            "flight_model": simulation.flight,
-            "contact_end_ms": contact_end[k],
-            "shell_liftoff_ms": liftoff[k],
-            "body_angle_at_contact_end_deg": angle[k],
-            "body_normal_peak": plain["body_normal_peak"][k],
-            "body_normal_peak_ms": peak_ms[k],
-        }
-        for key in ("body_tangential_min", "body_tangential_max", "tail_normal_min", "tail_normal_max",
-                    "tail_tangential_min", "tail_tangential_max"):  # fmt: skip
-            row[key] = plain[key][k]
-        row.update(
-            motor_work_J=motor,
-            friction_work_J=friction,
-            energy_change_J=change,
-            energy_residual_J=motor - friction - losses[k] - change,
-            body_slip_directions=slips[0],
-            tail_slip_directions=slips[1],
-            switches=switches[k],
-            final_time_ms=final_ms[k],
-            events=events,
-        )
-        if physical:
-            row.update({key: extra[key][k] for key, _ in _PHYSICAL_OUTPUTS})
-        rows.append(row)
-    return rows
+            decoded = sequences[sequence] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail),
+                                             tr.last_mode_label(log, n_list[k]))
+        key = (code, masks[k], decoded[2])
+        if key not in details:
+            details[key] = tr.detail_text(reason, simulation, masks[k], decoded[2]) or None
+        reasons.append(None if righted[k] else (reason or "unknown"))
+        detail.append(details[key])
+        body_slips.append(decoded[0])
+        tail_slips.append(decoded[1])
+        events.append("[" + ",".join(texts[first:last]) + "]")
+
+    motor, friction, change = value("motor_work"), value("friction_work"), value("energy_change")
+    columns: Columns = {
+        "righted": righted,
+        "righting_time_ms": righting_ms,
+        "reason": reasons,
+        "detail": detail,
+        "flight_model": [simulation.flight] * count,
+        "contact_end_ms": value("contact_end_time") * 1e3,
+        "shell_liftoff_ms": value("shell_liftoff_time") * 1e3,
+        "body_angle_at_contact_end_deg": value("body_angle_at_contact_end") * (180.0 / math.pi),  # math.degrees
+        "body_normal_peak": value("body_normal_peak"),
+        "body_normal_peak_ms": value("body_normal_peak_time") * 1e3,
+        "body_tangential_min": value("body_tangential_min"),
+        "body_tangential_max": value("body_tangential_max"),
+        "tail_normal_min": value("tail_normal_min"),
+        "tail_normal_max": value("tail_normal_max"),
+        "tail_tangential_min": value("tail_tangential_min"),
+        "tail_tangential_max": value("tail_tangential_max"),
+        "motor_work_J": motor,
+        "friction_work_J": friction,
+        "energy_change_J": change,
+        "energy_residual_J": motor - friction - losses - change,
+        "body_slip_directions": body_slips,
+        "tail_slip_directions": tail_slips,
+        "switches": value("switches").astype(np.int64),
+        "final_time_ms": value("final_time") * 1e3,
+        "events": events,
+    }
+    if physical:
+        columns.update({
+            "outcome": [layout.OUTCOMES[code] for code in value("outcome").astype(np.int64).tolist()],
+            "decided_time_ms": value("decided_time") * 1e3,
+            "settle_time_ms": value("settle_time") * 1e3,
+            "lock_time_ms": value("lock_time") * 1e3,
+            "impacts": value("impacts").astype(np.int64),
+            "impact_loss_J": value("impact_loss"),
+            "lock_loss_J": value("lock_loss"),
+        })
+    return columns
 
 
 def _terrestrial_point_seconds(options: Mapping[str, Any]) -> float:

@@ -7,8 +7,10 @@
 * Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
   beside the output, with a ``manifest.json`` holding the spec's fingerprint. ``resume=True``
   skips the chunks already there and refuses parts made by a different spec.
-* Workers only compute and return rows; the parent process builds the tables and writes
-  every file, so a dask cluster needs no shared filesystem.
+* A chunk goes to its worker as a :class:`~tailright.sweep.spec.PointBatch` (the points' values
+  by column, and their ids); workers only compute and return its columns
+  (:func:`run_chunk`); the parent process builds the tables and writes every file, so a dask
+  cluster needs no shared filesystem.
 * ``backend="dask"`` drives dask.distributed directly (``Client.submit`` of one pure task per
   chunk, ``as_completed``), never joblib's Dask backend, which runs the tasks in the calling
   process when the cluster has a single thread. Every chunk runs on a worker of the cluster.
@@ -28,22 +30,25 @@ import os
 import shutil
 import time
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.sweep.spec import Resolver, SweepSpec, chunks
+from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
 from tailright.sweep.tables import (
     ID_COLUMNS,
     STATUS_COLUMNS,
+    Column,
     assemble,
+    columns_to_table,
     git_commit,
     library_versions,
     read_metadata,
-    rows_to_table,
+    rows_to_columns,
+    scatter,
     table_schema,
     write_atomically,
 )
@@ -164,44 +169,48 @@ def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
     return max(1, min(cores, int(work // WORK_PER_WORKER_S)))
 
 
-def run_chunk(resolver: Resolver, points: Sequence[tuple[int, str, dict[str, Any]]]) -> list[dict[str, Any]]:
-    """Evaluate one chunk of ``(index, point_id, values)``; a point that raises becomes an error row.
+def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
+    """Evaluate one chunk of points; its table's columns (ids, swept inputs, outputs, status), by name.
 
-    Runs in the worker. Pure: the same points give the same rows in any process.
+    A point that raises becomes an error row (status ``error``, the exception's message, no
+    outputs). Runs in the worker. Pure: the same points give the same columns in any process.
     """
+    import numpy as np
+
     from tailright.sweep.models import MODELS
 
     model = MODELS[resolver.model_name]
-    rows: list[dict[str, Any]] = []
-    resolved: list[tuple[int, Any]] = []
-    for position, (index, pid, values) in enumerate(points):
-        row: dict[str, Any] = {"point_id": pid, "point_index": index}
-        for axis in resolver.axis_paths:
-            row[axis.column] = axis.display(values[axis.path])
-        rows.append(row)
-        try:
-            resolved.append((position, resolver.resolve(values)))
-        except Exception as exc:
-            row.update(status="error", error=_message(exc))
-    outputs: list[dict[str, Any] | BaseException]
+    count = len(batch)
+    columns: dict[str, Column] = {"point_id": batch.point_ids,
+                                  "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64)}
+    for axis in resolver.axis_paths:
+        columns[axis.column] = [axis.display(v) for v in batch.values[axis.path]]
+    status: list[str] = ["ok"] * count
+    error: list[str | None] = [None] * count
+    resolved = resolver.resolve_batch(batch.values, count)
+    for k, point in enumerate(resolved):
+        if isinstance(point, Exception):
+            status[k], error[k] = "error", _message(point)
+    positions = [k for k, point in enumerate(resolved) if not isinstance(point, Exception)]
+    points = [resolved[k] for k in positions]
     try:
-        outputs = list(model.evaluate_batch([r for _, r in resolved]))
+        outputs = model.evaluate_batch(points) if points else {}  # type: ignore[arg-type]
     except Exception:  # one bad point in a batch: evaluate them one by one
-        outputs = []
-        for _, (robot, surface, options) in resolved:
+        rows: list[dict[str, Any]] = []
+        kept: list[int] = []
+        for k, (robot, surface, options) in zip(positions, points, strict=True):  # type: ignore[misc]
             try:
-                outputs.append(model.evaluate(robot, surface, options))
+                rows.append(model.evaluate(robot, surface, options))
+                kept.append(k)
             except Exception as exc:
-                outputs.append(exc)
-    for (position, _), output in zip(resolved, outputs, strict=True):
-        row = rows[position]
-        if isinstance(output, BaseException):
-            row.update(status="error", error=_message(output))
-            continue
-        for key, value in output.items():
-            row.setdefault(key, value)
-        row.update(status="ok", error=None)
-    return rows
+                status[k], error[k] = "error", _message(exc)
+        positions, outputs = kept, rows_to_columns(rows)
+    if len(positions) < count:
+        outputs = scatter([(positions, outputs)], count)
+    for name, column in outputs.items():
+        columns.setdefault(name, column)  # (an output named like a swept input: the input column holds it)
+    columns["status"], columns["error"] = status, error
+    return columns
 
 
 def _message(exc: BaseException) -> str:
@@ -209,16 +218,15 @@ def _message(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
-def _task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
-    """One chunk's rows. The parent turns them into a table: building Arrow arrays from Python
-    objects imports pandas (pyarrow's pandas shim), 0.3 s that each worker would pay at start."""
-    return chunk, run_chunk(resolver, points)
+def _task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
+    """One chunk's columns (the parent turns them into a table and writes it)."""
+    return chunk, run_chunk(resolver, batch)
 
 
 _GC_FROZEN = False
 
 
-def _loky_task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]) -> tuple[int, list]:
+def _loky_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
     """:func:`_task` in a local loky worker, which after its first chunk calls ``gc.freeze()`` once.
 
     That takes the objects of the imports (numba's registries, the compiled solver) out of the
@@ -228,7 +236,7 @@ def _loky_task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict
     on Dask workers (long-lived processes of somebody else's cluster).
     """
     global _GC_FROZEN
-    result = _task(resolver, chunk, points)
+    result = _task(resolver, chunk, batch)
     if not _GC_FROZEN:
         import gc
 
@@ -237,20 +245,14 @@ def _loky_task(resolver: Resolver, chunk: int, points: list[tuple[int, str, dict
     return result
 
 
-def _dask_task(
-    resolver: Resolver, chunk: int, points: list[tuple[int, str, dict[str, Any]]]
-) -> tuple[int, list, dict[str, Any]]:
+def _dask_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column], dict[str, Any]]:
     """:func:`_task` on a Dask worker, with where it ran (worker address, host, pid) for the metadata."""
     import socket
 
     from distributed import get_worker
 
-    chunk, rows = _task(resolver, chunk, points)
-    return chunk, rows, {"address": get_worker().address, "host": socket.gethostname(), "pid": os.getpid()}
-
-
-def _chunk_points(spec: SweepSpec, start: int, stop: int) -> list[tuple[int, str, dict[str, Any]]]:
-    return [(p.index, p.point_id, p.values) for p in spec.points(start, stop)]
+    chunk, columns = _task(resolver, chunk, batch)
+    return chunk, columns, {"address": get_worker().address, "host": socket.gethostname(), "pid": os.getpid()}
 
 
 def _part_path(parts: Path, chunk: int) -> Path:
@@ -384,12 +386,12 @@ def run_sweep(
     try:
         with _quiet_cancellation(), _quiet_distributed(backend == "dask") as logs:
             try:
-                for chunk, rows, where in results:
-                    table = rows_to_table(rows, schema)
-                    write_atomically(table, _part_path(parts, chunk))
+                for chunk, columns, where in results:
+                    rows = len(columns["status"])
+                    write_atomically(columns_to_table(columns, rows, schema), _part_path(parts, chunk))
                     done.add(chunk)
-                    completed += table.num_rows
-                    errors += _error_count(table)
+                    completed += rows
+                    errors += columns["status"].count("error")
                     if where is not None:
                         computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
                     if on_progress:
@@ -452,17 +454,11 @@ def run_sweep(
     )
 
 
-def _error_count(table: Any) -> int:
-    import pyarrow.compute as pc
-
-    return int(pc.sum(pc.equal(table["status"], "error")).as_py() or 0)
-
-
 def _errors_in(part: Path) -> int:
     """Error rows of a checkpointed chunk (read back when resuming)."""
     import pyarrow.parquet as pq
 
-    return _error_count(pq.read_table(part, columns=["status"]))
+    return pq.ParquetFile(part).read(columns=["status"]).column("status").to_pylist().count("error")
 
 
 def _asdict(obj: Any) -> dict[str, Any]:
@@ -486,8 +482,8 @@ def _execute(
     scheduler: str | None,
     key_prefix: str,
     worker_timeout: float,
-) -> Iterator[tuple[int, list[dict[str, Any]], dict[str, Any] | None]]:
-    """Yield ``(chunk, rows, where)`` as chunks finish (any order); ``where`` is the Dask worker, else ``None``.
+) -> Iterator[tuple[int, dict[str, Column], dict[str, Any] | None]]:
+    """Yield ``(chunk, columns, where)`` as chunks finish (any order); ``where`` is the Dask worker, else ``None``.
 
     Close the generator to stop early: it stops the loky workers or cancels the Dask futures.
     """
@@ -500,11 +496,11 @@ def _execute(
     resolver = spec.resolver
     if jobs == 1:  # ``jobs``: the worker count run_sweep resolved; 1 is in-process (no start-up, same results)
         for c, start, stop in todo:
-            yield (*_task(resolver, c, _chunk_points(spec, start, stop)), None)
+            yield (*_task(resolver, c, spec.batch(start, stop)), None)
         return
     from joblib import Parallel, delayed, parallel_config
 
-    local = (delayed(_loky_task)(resolver, c, _chunk_points(spec, start, stop)) for c, start, stop in todo)
+    local = (delayed(_loky_task)(resolver, c, spec.batch(start, stop)) for c, start, stop in todo)
     with parallel_config(backend="loky", n_jobs=jobs):
         outputs = Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
         with contextlib.closing(outputs):
@@ -520,7 +516,7 @@ def _execute_dask(
     scheduler: str | None,
     key_prefix: str,
     worker_timeout: float,
-) -> Iterator[tuple[int, list[dict[str, Any]], dict[str, Any]]]:
+) -> Iterator[tuple[int, dict[str, Column], dict[str, Any]]]:
     """The chunks as Dask futures, at most ``jobs`` (unset: two per thread of the cluster) at a time.
 
     One ``Client.submit`` per chunk of the pure task :func:`_dask_task` (key: the sweep's
@@ -545,7 +541,7 @@ def _execute_dask(
 
     def submit(room: int) -> None:
         for c, start, stop in itertools.islice(waiting, max(room, 0)):
-            future = client.submit(_dask_task, resolver, c, _chunk_points(spec, start, stop),
+            future = client.submit(_dask_task, resolver, c, spec.batch(start, stop),
                                    key=f"{key_prefix}-{c:06d}", retries=TASK_RETRIES)
             running[future] = c
             finished.add(future)
