@@ -342,10 +342,12 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
 
     # the event logs, flattened: the logged events of point 0, then those of point 1, ...
     logged = np.minimum(n_events, logs.shape[1])
-    flat = logs[np.arange(logs.shape[1]) < logged[:, None]]
+    width = int(logged.max(initial=0))
+    flat = logs[:, :width][np.arange(width) < logged[:, None]]
     bounds = np.concatenate(([0], np.cumsum(logged))).tolist()
-    codes = flat[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).tolist()
-    keys = [tuple(c) for c in codes]
+    starts, ends = bounds[:-1], bounds[1:]
+    codes = flat[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).T.tolist()
+    keys = list(zip(*codes, strict=True))
     entries: dict[tuple[int, ...], str] = {}
     for key in dict.fromkeys(keys):
         cause, state, before, after = key
@@ -353,42 +355,32 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         entries[key] = json.dumps(names, separators=(",", ":"))[1:]
     texts = ['{"t_ms":' + repr(t) + "," + entries[key] for t, key in zip((flat[:, ev["time"]] * 1e3).tolist(),
                                                                            keys, strict=True)]
+    events = ["[" + ",".join(texts[a:b]) + "]" for a, b in zip(starts, ends, strict=True)]
 
-    sequences: dict[tuple[Any, ...], tuple[str, str, str]] = {}
-    details: dict[tuple[int, int, str], str | None] = {}
-    reasons: list[str | None] = []
-    detail: list[str | None] = []
-    body_slips: list[str] = []
-    tail_slips: list[str] = []
-    events: list[str] = []
+    # the slip directions and the last mode follow from a point's event codes alone: once per sequence
     n_list = n_events.tolist()
-    for k in range(count):
-        first, last = bounds[k], bounds[k + 1]
-        code = reason_codes[k]
-        reason = layout.REASONS[code]
-        sequence = (tuple(keys[first:last]), n_list[k], code)
-        decoded = sequences.get(sequence)
-        if decoded is None:  # the slip directions and the last mode follow from the event codes alone
+    sequences = [(tuple(keys[a:b]), n, code) for a, b, n, code in zip(starts, ends, n_list, reason_codes, strict=True)]
+    decoded: dict[tuple[Any, ...], tuple[str, str, str]] = {}
+    for k, sequence in enumerate(sequences):
+        if sequence not in decoded:
             log = logs[k, : n_list[k]]
-            modes = tr.integrated_modes(log, n_list[k], reason)
+            modes = tr.integrated_modes(log, n_list[k], layout.REASONS[reason_codes[k]])
             body, tail = slip_directions(Mode(*m) for m in modes)
-            decoded = sequences[sequence] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail),
-                                             tr.last_mode_label(log, n_list[k]))
-        key = (code, masks[k], decoded[2])
-        if key not in details:
-            details[key] = tr.detail_text(reason, simulation, masks[k], decoded[2]) or None
-        reasons.append(None if righted[k] else (reason or "unknown"))
-        detail.append(details[key])
-        body_slips.append(decoded[0])
-        tail_slips.append(decoded[1])
-        events.append("[" + ",".join(texts[first:last]) + "]")
+            decoded[sequence] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail),
+                                 tr.last_mode_label(log, n_list[k]))
+    per_point = [decoded[sequence] for sequence in sequences]
+    detail_keys = list(zip(reason_codes, masks, (d[2] for d in per_point), strict=True))
+    details = {key: tr.detail_text(layout.REASONS[key[0]], simulation, key[1], key[2]) or None
+               for key in dict.fromkeys(detail_keys)}
+    reasons = [None if ok else (layout.REASONS[code] or "unknown")
+               for ok, code in zip(righted.tolist(), reason_codes, strict=True)]
 
     motor, friction, change = value("motor_work"), value("friction_work"), value("energy_change")
     columns: Columns = {
         "righted": righted,
         "righting_time_ms": righting_ms,
         "reason": reasons,
-        "detail": detail,
+        "detail": [details[key] for key in detail_keys],
         "flight_model": [simulation.flight] * count,
         "contact_end_ms": value("contact_end_time") * 1e3,
         "shell_liftoff_ms": value("shell_liftoff_time") * 1e3,
@@ -405,8 +397,8 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         "friction_work_J": friction,
         "energy_change_J": change,
         "energy_residual_J": motor - friction - losses - change,
-        "body_slip_directions": body_slips,
-        "tail_slip_directions": tail_slips,
+        "body_slip_directions": [d[0] for d in per_point],
+        "tail_slip_directions": [d[1] for d in per_point],
         "switches": value("switches").astype(np.int64),
         "final_time_ms": value("final_time") * 1e3,
         "events": events,

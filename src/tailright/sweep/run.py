@@ -40,6 +40,7 @@ from tailright.errors import TailrightInputError
 from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
 from tailright.sweep.tables import (
     ID_COLUMNS,
+    PART_OPTIONS,
     STATUS_COLUMNS,
     Column,
     assemble,
@@ -388,7 +389,7 @@ def run_sweep(
             try:
                 for chunk, columns, where in results:
                     rows = len(columns["status"])
-                    write_atomically(columns_to_table(columns, rows, schema), _part_path(parts, chunk))
+                    write_atomically(columns_to_table(columns, rows, schema), _part_path(parts, chunk), **PART_OPTIONS)
                     done.add(chunk)
                     completed += rows
                     errors += columns["status"].count("error")

@@ -546,8 +546,8 @@ class SweepSpec:
         computed once and copied.
         """
         surfaces = values.get("surface")
-        fixed = [[path, value] for path, value in self.fixed.items()]
-        swept = [(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
+        fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
+        swept = [(f"[{_canonical_json(p.path)},", values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
         option_paths = [p for p in self.axis_paths if p.kind == "option"]
         kinds = [kind for kind in self.components if kind in values]
         heads: dict[str | None, Any] = {}
@@ -564,7 +564,8 @@ class SweepSpec:
                     assert p.option is not None
                     options = set_option(self.model, options, p.option.name, values[p.path][k])
                 options_json = _canonical_json(self.model.canonical_options(options))
-            tail = f"{_canonical_json(fixed + [[path, column[k]] for path, column in swept])}|{options_json}"
+            sets = fixed + [f"{head}{_number_json(column[k])}]" for head, column in swept]  # [[path, value], ...]
+            tail = f"[{','.join(sets)}]|{options_json}"
             if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
                 tail += "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])] for kind in kinds])
             digest = head.copy()
@@ -654,6 +655,11 @@ _CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"), default=str
 
 def _canonical_json(data: Any) -> str:
     return _CANONICAL.encode(data)
+
+
+def _number_json(value: Any) -> str:
+    """:func:`_canonical_json` of one value; a finite float is its ``repr``, as json writes it."""
+    return repr(value) if type(value) is float and math.isfinite(value) else _CANONICAL.encode(value)
 
 
 # --------------------------------------------------------------------------------------

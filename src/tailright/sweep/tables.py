@@ -187,10 +187,13 @@ def column_array(values: Column | None, arrow: Any, rows: int) -> Any:
             return column_array([None if not ok else v for v, ok in zip(data.tolist(), valid, strict=True)], arrow,
                                 rows)
         return _from_buffers(arrow, data, valid)
-    python_types = {"double": (float, int), "int64": (int,), "bool": (bool,), "string": (str,)}.get(kind)
-    if python_types is None or not all(v is None or type(v) in python_types for v in values):
+    types = set(map(type, values))
+    if not types <= _PYTHON_TYPES.get(kind, set()):
         return pa.array([_clean(v) for v in values], type=arrow)
-    valid = np.fromiter((v is not None for v in values), dtype=np.bool_, count=len(values))
+    if type(None) in types:
+        valid = np.fromiter((v is not None for v in values), dtype=np.bool_, count=len(values))
+    else:
+        valid = np.ones(len(values), dtype=np.bool_)
     if kind == "string":
         return _string_array(values, valid)
     if kind == "double":
@@ -199,6 +202,15 @@ def column_array(values: Column | None, arrow: Any, rows: int) -> Any:
     else:
         data = np.array([0 if v is None else v for v in values], dtype=np.int64 if kind == "int64" else np.bool_)
     return _from_buffers(arrow, data, valid)
+
+
+_PYTHON_TYPES: dict[str, set[type]] = {
+    "double": {float, int, type(None)},
+    "int64": {int, type(None)},
+    "bool": {bool, type(None)},
+    "string": {str, type(None)},
+}
+"""The Python types :func:`column_array` builds each column type from itself (``None``: null)."""
 
 
 def _validity(valid: Any) -> tuple[Any, int]:
@@ -240,14 +252,21 @@ def _clean(value: Any) -> Any:
     return value
 
 
-def write_atomically(table: Any, path: Path) -> None:
-    """Write a table to ``path`` through a temporary file and a rename: never half-written."""
+PART_OPTIONS: dict[str, Any] = {"use_dictionary": False, "write_statistics": False}
+"""``pq.write_table`` options of a sweep's checkpoint parts, which are read back once, whole: no
+dictionary pages and no column statistics (a third less time to write and to read, smaller files;
+the same values). The assembled table is written with pyarrow's defaults."""
+
+
+def write_atomically(table: Any, path: Path, **options: Any) -> None:
+    """Write a table to ``path`` (``pq.write_table`` ``options``) through a temporary file and a rename:
+    never half-written."""
     import pyarrow.parquet as pq
 
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        pq.write_table(table, tmp)
+        pq.write_table(table, tmp, **options)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
