@@ -106,3 +106,17 @@ def test_cli_profiles_list_shows_the_broken_file(folder: Path) -> None:
     entries = {e["name"]: e for e in json.loads(listed.stdout)}
     assert entries["malformed"]["broken"] is True and "malformed YAML" in entries["malformed"]["error"]
     assert entries["carbon-9cm"]["broken"] is False and entries["carbon-9cm"]["error"] is None
+
+
+def test_libyaml_and_the_python_parser_read_every_shipped_file_alike() -> None:
+    """read_yaml parses with libyaml when PyYAML has it: the same data as yaml.safe_load, every file."""
+    import yaml
+
+    from tailright.profiles.load import compose_yaml
+
+    root = Path(__file__).resolve().parents[2]
+    files = sorted([*root.glob("configs/**/*.yaml"), *root.glob("sweeps/*.yaml")])
+    assert len(files) > 10
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        assert yaml.SafeLoader("").construct_document(compose_yaml(text)) == yaml.safe_load(text), path

@@ -139,7 +139,7 @@ def read_yaml(path: Path, key_prefix: str = "") -> dict[str, Any]:
     except (OSError, UnicodeDecodeError) as exc:
         raise ProfileError(f"cannot read the file: {exc}", source=source) from None
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = compose_yaml(text)
     except yaml.MarkedYAMLError as exc:
         raise ProfileError(_yaml_error_text(exc), source=source) from None
     except yaml.YAMLError as exc:
@@ -150,12 +150,30 @@ def read_yaml(path: Path, key_prefix: str = "") -> dict[str, Any]:
         key_prefix = ""
     _check_nodes(root, key_prefix, source)
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:  # pragma: no cover - compose already parsed it
+        data = yaml.SafeLoader("").construct_document(root)  # what yaml.safe_load builds from the same nodes
+    except yaml.YAMLError as exc:
         raise ProfileError(f"malformed YAML: {exc}", source=source) from None
     if not isinstance(data, dict):
         raise ProfileError(f"expected a mapping of keys at the top level, got {type(data).__name__}", source=source)
     return data
+
+
+def compose_yaml(text: str) -> Any:
+    """The YAML node tree of ``text``, as ``yaml.compose(text, Loader=yaml.SafeLoader)`` makes it.
+
+    Parsed by libyaml when PyYAML has it (``yaml.CSafeLoader``: the same resolver, so the same nodes,
+    ten times faster: a sweep reads a dozen profile files); a text libyaml refuses is parsed again by
+    the pure-Python parser, whose error messages the tools report.
+    """
+    import yaml
+
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None:
+        try:
+            return yaml.compose(text, Loader=fast)
+        except yaml.YAMLError:
+            pass
+    return yaml.compose(text, Loader=yaml.SafeLoader)
 
 
 def _yaml_error_text(exc: Any) -> str:
