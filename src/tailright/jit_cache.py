@@ -11,7 +11,9 @@ in numba's order: ``$NUMBA_CACHE_DIR/<parent>_<sha1 of the folder>``, else ``__p
 the source when writable, else the user cache folder (``~/.cache/numba/<parent>_<sha1>``).
 
 :func:`fast_solver_cache_is_warm` repeats those checks, so the CLI can say "compiling ..."
-exactly when numba will compile, whatever the machine's load. It reads the index with a
+exactly when numba will compile, whatever the machine's load. A named function's index is found
+by name, at any line: only an index stamped for the current source counts, and that one is at the
+function's current line, so the source is not parsed (30 ms of every command's start). It reads the index with a
 pickle loader that builds no numba objects (numba's import costs ~0.3 s and the CLI's parent
 process of a sweep never needs it). A cache built on another CPU model (the signature keys also
 record the target CPU) is not detected: numba would recompile without a notice.
@@ -54,18 +56,22 @@ def fast_solver_cache_is_warm(
         text = source.read_bytes()
     except OSError:
         return False
-    lines = cached_functions(text.decode("utf-8", errors="replace"))
-    names = list(lines) if functions is None else list(functions)
-    if not names or any(name not in lines for name in names):
-        return False
     version = _numba_version()
     if version is None:
         return False
     stamps = _accepted_stamps(source, text)
     folders = cache_folders(source)
-    return all(
-        any(_index_is_fresh(folder / index_name(source, name, lines[name]), version, stamps) for folder in folders)
-        for name in names
+    if functions is not None:  # an index stamped for this very source is the one at the function's line
+        names = list(functions)
+        return bool(names) and all(
+            any(_index_is_fresh(index, version, stamps) for folder in folders
+                for index in folder.glob(index_name(source, name, "*")))
+            for name in names
+        )
+    lines = cached_functions(text.decode("utf-8", errors="replace"))
+    return bool(lines) and all(
+        any(_index_is_fresh(folder / index_name(source, name, line), version, stamps) for folder in folders)
+        for name, line in lines.items()
     )
 
 
@@ -92,8 +98,9 @@ def cached_functions(source_text: str) -> dict[str, int]:
     return found
 
 
-def index_name(source: Path, function: str, line: int) -> str:
-    """numba's index file name of ``function`` (defined at ``line`` of ``source``) for this Python."""
+def index_name(source: Path, function: str, line: int | str) -> str:
+    """numba's index file name of ``function`` (defined at ``line`` of ``source``; ``"*"``: a glob pattern
+    for any line) for this Python."""
     abiflags = getattr(sys, "abiflags", "")
     return f"{source.stem}.{function}-{line}.py{sys.version_info[0]}{sys.version_info[1]}{abiflags}.nbi"
 
