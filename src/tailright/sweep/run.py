@@ -58,6 +58,9 @@ DEFAULT_MAX_POINTS = 1_000_000
 WORK_PER_WORKER_S = 2.0
 """With ``jobs`` unset, a local sweep starts one worker per this much estimated work (up to the
 cores): a worker costs about 1 s to start (Python, numpy, numba and its cached solver)."""
+ASSEMBLY_MEMORY = 32 * 2**20
+"""Bytes of the chunk tables a run keeps in memory to assemble the output without reading their
+parts back (a 10,000-point terrestrial grid takes about 5 MB); the others are read from their parts."""
 BACKENDS: tuple[str, ...] = ("loky", "dask")
 MANIFEST = "manifest.json"
 DEFAULT_WORKER_TIMEOUT = 60.0
@@ -381,6 +384,8 @@ def run_sweep(
     key_prefix = f"tailright-{spec.model.name}-{fingerprint}-{size}"
     if on_progress:
         on_progress(completed, spec.count)
+    kept: dict[Path, Any] = {}  # the tables of parts written by this run, up to ASSEMBLY_MEMORY bytes
+    kept_bytes = 0
     compute_started = last_written = time.perf_counter()
     results = _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler, key_prefix=key_prefix,
                        worker_timeout=worker_timeout)
@@ -389,7 +394,11 @@ def run_sweep(
             try:
                 for chunk, columns, where in results:
                     rows = len(columns["status"])
-                    write_atomically(columns_to_table(columns, rows, schema), _part_path(parts, chunk), **PART_OPTIONS)
+                    table = columns_to_table(columns, rows, schema)
+                    write_atomically(table, _part_path(parts, chunk), **PART_OPTIONS)
+                    if kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
+                        kept[_part_path(parts, chunk)] = table
+                        kept_bytes += table.nbytes
                     done.add(chunk)
                     completed += rows
                     errors += columns["status"].count("error")
@@ -447,7 +456,7 @@ def run_sweep(
         "error_count": errors,
     }
     files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    rows = assemble(files, out, table_schema(column_types(spec), metadata))
+    rows = assemble(files, out, table_schema(column_types(spec), metadata), kept)
     shutil.rmtree(parts)
     return SweepReport(
         out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,

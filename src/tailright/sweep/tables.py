@@ -273,10 +273,12 @@ def write_atomically(table: Any, path: Path, **options: Any) -> None:
             tmp.unlink()
 
 
-def assemble(parts: Iterable[Path], path: Path, schema: Any) -> int:
+def assemble(parts: Iterable[Path], path: Path, schema: Any, in_memory: Mapping[Path, Any] | None = None) -> int:
     """Stream the part files into one table at ``path`` (atomically); returns the row count.
 
-    Parts are read one at a time, so memory stays flat however many points the sweep has.
+    Parts are read one at a time, so memory stays flat however many points the sweep has;
+    ``in_memory`` holds tables of some parts already in memory (written by this process), which
+    are used instead of reading their files back.
     """
     import pyarrow.parquet as pq
 
@@ -286,7 +288,9 @@ def assemble(parts: Iterable[Path], path: Path, schema: Any) -> int:
     try:
         with pq.ParquetWriter(tmp, schema) as writer:
             for part in parts:
-                table = pq.ParquetFile(part).read()  # (pq.read_table imports pandas)
+                table = (in_memory or {}).get(part)
+                if table is None:
+                    table = pq.ParquetFile(part).read()  # (pq.read_table imports pandas)
                 if not table.schema.equals(schema, check_metadata=False):  # (a cast imports pyarrow.compute)
                     table = table.cast(schema)
                 rows += table.num_rows
