@@ -120,6 +120,14 @@ def test_points_decoded_by_column_are_the_one_by_one_values_to_the_bit() -> None
     assert middle.point_ids == batch.point_ids[5:9] and middle.point_values(0) == batch.point_values(5)
 
 
+def test_a_column_is_displayed_as_its_values_one_by_one() -> None:
+    s = spec(MIXED)
+    batch = s.batch(0, s.count)
+    for axis in s.axis_paths:
+        values = batch.values[axis.path] + [0.0, -0.0, 0.0] * (axis.kind in ("parameter", "option"))
+        assert [repr(v) for v in axis.display_column(values)] == [repr(axis.display(v)) for v in values], axis.path
+
+
 def test_batch_resolution_equals_resolving_each_point_alone() -> None:
     """Each distinct robot and surface is built once per chunk: the same profiles, options and errors."""
     from tailright.profiles.schema import with_parameters

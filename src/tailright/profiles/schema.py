@@ -336,22 +336,37 @@ def with_parameters(
     validated (:func:`validate`) unless ``check`` is false (a caller that applies more
     changes validates once at the end).
     """
-    for path, value in values.items():
-        group, leaf = _split(path)
+    for group, fields in _runs(values):
         if group == "surface":
-            surface = dataclasses.replace(surface, **{leaf: float(value)})
-        elif path == "motor.voltage":
-            robot = dataclasses.replace(robot, motor=robot.motor.at_voltage(float(value)))
-        elif path == "motor.gear_ratio":
-            robot = dataclasses.replace(robot, motor=robot.motor.with_gear_ratio(float(value)))
+            surface = dataclasses.replace(surface, **fields)
+        elif group == "motor.voltage":
+            robot = dataclasses.replace(robot, motor=robot.motor.at_voltage(fields["voltage"]))
+        elif group == "motor.gear_ratio":
+            robot = dataclasses.replace(robot, motor=robot.motor.with_gear_ratio(fields["gear_ratio"]))
         else:
-            part = dataclasses.replace(getattr(robot, group), **{leaf: float(value)})
+            part = dataclasses.replace(getattr(robot, group), **fields)
             if group == "motor":
-                part = dataclasses.replace(part, published=tuple(p for p in part.published if p != leaf))
+                part = dataclasses.replace(part, published=tuple(p for p in part.published if p not in fields))
             robot = dataclasses.replace(robot, **{group: part})
     if check:
         validate(robot, surface)
     return robot, surface
+
+
+def _runs(values: dict[str, float]) -> list[tuple[str, dict[str, float]]]:
+    """``values`` in order, consecutive paths of one part merged: ``(part, {field: value})``, one
+    ``dataclasses.replace`` each; ``motor.voltage`` and ``motor.gear_ratio`` (which re-evaluate the
+    motor) are parts of their own."""
+    runs: list[tuple[str, dict[str, float]]] = []
+    for path, value in values.items():
+        group, leaf = _split(path)
+        if path in ("motor.voltage", "motor.gear_ratio"):
+            group = path
+        if runs and runs[-1][0] == group and group not in ("motor.voltage", "motor.gear_ratio"):
+            runs[-1][1][leaf] = float(value)
+        else:
+            runs.append((group, {leaf: float(value)}))
+    return runs
 
 
 COMPONENTS: tuple[str, ...] = ("shell", "tail", "motor")

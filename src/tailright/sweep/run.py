@@ -188,7 +188,7 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
     columns: dict[str, Column] = {"point_id": batch.point_ids,
                                   "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64)}
     for axis in resolver.axis_paths:
-        columns[axis.column] = [axis.display(v) for v in batch.values[axis.path]]
+        columns[axis.column] = axis.display_column(batch.values[axis.path])
     status: list[str] = ["ok"] * count
     error: list[str | None] = [None] * count
     resolved = resolver.resolve_batch(batch.values, count)

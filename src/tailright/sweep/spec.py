@@ -160,6 +160,17 @@ class AxisPath:
             return float(f"{value * self.factor:.12g}")
         return value
 
+    def display_column(self, values: Sequence[Any]) -> list[Any]:
+        """``[self.display(v) for v in values]``, each distinct value (a chunk repeats a few) shown once."""
+        shown: dict[Any, Any] = {}
+        out = []
+        for value in values:
+            key = value if value or type(value) is not float else (value, math.copysign(1.0, value))  # (-0.0)
+            if key not in shown:
+                shown[key] = self.display(value)
+            out.append(shown[key])
+        return out
+
 
 def axis_path(path: str, model: Model, *, source: str | None = None, key: str | None = None) -> AxisPath:
     """What ``path`` means for ``model``; an unknown path is an input error with a suggestion."""
