@@ -224,3 +224,15 @@ def test_an_unreachable_scheduler_is_an_input_error_that_leaves_nothing_behind(t
     with pytest.raises(TailrightInputError, match="cannot reach the dask scheduler"):
         run_sweep(spec, out, backend="dask", scheduler=address)
     assert not out.exists() and not (tmp_path / "t.parquet.parts").exists(), "a later run would need --resume"
+
+
+def test_a_fetched_chunk_result_is_kept_whatever_its_future_says_later() -> None:
+    """A chunk's result already in hand is good even once its worker has died (future status "lost");
+    only a failed task's (type, exception, traceback) is an error."""
+    from tailright.sweep.run import _is_chunk_result
+
+    assert _is_chunk_result((3, {"status": ["ok"]}, {"address": "tcp://w:1"}))
+    try:
+        raise MemoryError("worker out of memory")
+    except MemoryError as exc:
+        assert not _is_chunk_result((type(exc), exc, exc.__traceback__))

@@ -594,8 +594,8 @@ def _execute_dask(
                 continue
             for future, result in batch:
                 chunk = running.pop(future)
-                if future.status == "finished":
-                    yield result
+                if future.status == "finished" or _is_chunk_result(result):
+                    yield result  # (a result in hand stays good when its worker dies afterwards: status "lost")
                     continue
                 if future.status == "cancelled" or isinstance(result, CancelledError):
                     reason = getattr(result, "reason", "scheduler-connection-lost")
@@ -618,6 +618,12 @@ def _execute_dask(
         if cluster is not None:
             with contextlib.suppress(Exception):
                 cluster.close(timeout=10)
+
+
+def _is_chunk_result(result: Any) -> bool:
+    """Whether ``result`` is what :func:`_dask_task` returns, ``(chunk, columns, where)``, rather than the
+    ``(type, exception, traceback)`` of a failed task."""
+    return isinstance(result, tuple) and len(result) == 3 and isinstance(result[0], int) and isinstance(result[1], dict)
 
 
 class _HeldErrors(logging.Handler):
