@@ -268,6 +268,68 @@ gc.freeze()  # as tailright.cli.entry does before the interpreter shuts down
 """
 
 
+_KERNEL_SPLIT = """
+import importlib.abc, importlib.machinery, json, resource, sys, time
+kernel = [0.0]
+
+
+class _WrapKernel(importlib.abc.MetaPathFinder):
+    # times hybrid.simulate_batch_with_events once the module is imported, where the sweep imports it
+    def find_spec(self, name, path, target=None):
+        if name != "tailright.physics.hybrid":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        run = spec.loader.exec_module
+
+        def exec_module(module):
+            run(module)
+            batch = module.simulate_batch_with_events
+
+            def timed(*args):
+                start = time.process_time()
+                try:
+                    return batch(*args)
+                finally:
+                    kernel[0] += time.process_time() - start
+
+            module.simulate_batch_with_events = timed
+
+        spec.loader.exec_module = exec_module
+        return spec
+
+
+sys.meta_path.insert(0, _WrapKernel())
+from tailright.cli import main
+sys.argv = ["tailright", "sweep", sys.argv[1], "--out", sys.argv[2], "--jobs", "1", "--force", "--json"]
+try:
+    main()
+except SystemExit:
+    pass
+usage = resource.getrusage(resource.RUSAGE_SELF)
+print(json.dumps({"cpu": usage.ru_utime + usage.ru_stime, "kernel": kernel[0]}), file=sys.stderr)
+"""
+"""``python -c _KERNEL_SPLIT SPEC TABLE``: ``tailright sweep SPEC --jobs 1`` in this process, then (last stderr
+line) its CPU time (start-up included) and the part spent inside the compiled batch."""
+
+
+def sweep_cpu_split(folder: Path, side: int, repeats: int) -> dict[str, float]:
+    """CPU time of the ``side x side`` terrestrial sweep at one job (fresh process, in-process run): all of
+    it, the compiled kernels' (``hybrid.simulate_batch_with_events``), and the rest (start-up, points,
+    profiles, decoding, tables, files): the part the sweep side owns (issue 11: <= 1 s for 10,000 points).
+    CPU time, not wall time, so that the shared VM's load matters less; medians of ``repeats`` runs."""
+    spec = _grid_spec(folder, "split.yaml", side, side)
+    runs = []
+    for _ in range(repeats):
+        proc = subprocess.run([sys.executable, "-c", _KERNEL_SPLIT, str(spec), str(folder / "split.parquet")],
+                              capture_output=True, text=True, check=True, cwd=ROOT)
+        runs.append(json.loads(proc.stderr.strip().splitlines()[-1]))
+    cpu = statistics.median(r["cpu"] for r in runs)
+    kernel = statistics.median(r["kernel"] for r in runs)
+    rest = statistics.median(r["cpu"] - r["kernel"] for r in runs)
+    return {"grid_cpu_s_jobs1": cpu, "grid_kernel_cpu_s_jobs1": kernel, "grid_nonkernel_cpu_s_jobs1": rest}
+
+
 def startup_breakdown(folder: Path) -> dict[str, float]:
     """Where a sweep's fixed cost goes (one fresh process): CLI import, spec (YAML, pint), the first
     terrestrial point (numba import + loading the compiled solver from its disk cache), pyarrow."""
@@ -320,6 +382,7 @@ TARGETS = {
     "grid_wall_s_jobs1": ("<=", 4.0),
     "grid_wall_s_jobs2": ("<=", 3.5),
     "parallel_efficiency_2_jobs": (">=", 0.85),
+    "grid_nonkernel_cpu_s_jobs1": ("<=", 1.0),  # everything but the compiled kernels, start-up included
     "stream_peak_rss_MiB": ("<", 1024.0),
     "help_s": ("<", 0.5),
     "simulate_s": ("<", 2.0),
@@ -348,6 +411,8 @@ def main() -> None:
                     folder, side=10 if quick else 100, large_mus=20 if quick else 1000, repeats=1 if quick else 3
                 ),
             ),
+            ("kernel / non-kernel CPU of the 10,000-point sweep",
+             lambda: sweep_cpu_split(folder, side=10 if quick else 100, repeats=1 if quick else 3)),
             ("start-up breakdown", lambda: startup_breakdown(folder)),
             ("1,000,000-point stream", lambda: streaming_memory(folder, points=400 if quick else 1_000_000)),
             ("start-up", lambda: startup_times(repeats=1 if quick else 5)),
