@@ -120,6 +120,38 @@ def test_points_decoded_by_column_are_the_one_by_one_values_to_the_bit() -> None
     assert middle.point_ids == batch.point_ids[5:9] and middle.point_values(0) == batch.point_values(5)
 
 
+def _id_by_definition(s: Any, values: dict[str, Any]) -> str:
+    """A point id as defined: the sha256 of the canonical JSON of the model, the base robot, the surface,
+    the parameter values (set, then swept) and the hashed options, joined by ``|``."""
+    import hashlib
+    import json
+
+    from tailright.profiles.schema import profile_data
+    from tailright.sweep.models import set_option
+
+    def canonical(data: Any) -> str:
+        return json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+
+    surface = s.surfaces[values["surface"]] if "surface" in values else s.surface
+    sets = [[path, value] for path, value in s.fixed.items()]
+    sets += [[p.path, values[p.path]] for p in s.axis_paths if p.kind == "parameter"]
+    options = dict(s.options)
+    for p in s.axis_paths:
+        if p.kind == "option":
+            options = set_option(s.model, options, p.option.name, values[p.path])
+    parts = [canonical({"model": s.model.name, "version": s.model.version, "robot": profile_data(s.robot)}),
+             canonical(profile_data(surface)), canonical(sets), canonical(s.model.canonical_options(options))]
+    return hashlib.sha256("|".join(parts).encode()).hexdigest()[:16]
+
+
+@pytest.mark.parametrize("text", [MIXED, "model: quasi-static\naxes:\n  tail.length: [6 cm, 7 cm]\n",
+                                  "model: aerial\noptions: {end_mass: 2 g}\n"], ids=["mixed", "one-axis", "no-axis"])
+def test_point_ids_of_a_batch_are_the_defined_hash(text: str) -> None:
+    s = spec(text)
+    batch = s.batch(0, s.count)
+    assert batch.point_ids == [_id_by_definition(s, batch.point_values(k)) for k in range(s.count)]
+
+
 def test_a_column_is_displayed_as_its_values_one_by_one() -> None:
     s = spec(MIXED)
     batch = s.batch(0, s.count)

@@ -556,30 +556,32 @@ class SweepSpec:
         shell axes); the hash of its first two parts, the same for every point on a surface, is
         computed once and copied.
         """
-        surfaces = values.get("surface")
         fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
-        swept = [(f"[{_canonical_json(p.path)},", values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
-        option_paths = [p for p in self.axis_paths if p.kind == "option"]
-        kinds = [kind for kind in self.components if kind in values]
-        heads: dict[str | None, Any] = {}
-        ids = []
-        for k in range(count):
-            name = surfaces[k] if surfaces is not None else None
-            head = heads.get(name)
-            if head is None:
-                head = heads[name] = hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
-            options_json = self._fixed_options_json
-            if options_json is None:
+        swept = [[f"[{_canonical_json(p.path)},{text}]" for text in _numbers_json(values[p.path])]  # [path, value]
+                 for p in self.axis_paths if p.kind == "parameter"]
+        sets = [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)] if swept else [
+            f"[{','.join(fixed)}]"] * count
+        if self._fixed_options_json is not None:
+            tails = [f"{text}|{self._fixed_options_json}" for text in sets]
+        else:
+            option_paths = [p for p in self.axis_paths if p.kind == "option"]
+            tails = []
+            for k, text in enumerate(sets):
                 options = dict(self.options)
                 for p in option_paths:
                     assert p.option is not None
                     options = set_option(self.model, options, p.option.name, values[p.path][k])
-                options_json = _canonical_json(self.model.canonical_options(options))
-            sets = fixed + [f"{head}{_number_json(column[k])}]" for head, column in swept]  # [[path, value], ...]
-            tail = f"[{','.join(sets)}]|{options_json}"
-            if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
-                tail += "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])] for kind in kinds])
-            digest = head.copy()
+                tails.append(f"{text}|{_canonical_json(self.model.canonical_options(options))}")
+        kinds = [kind for kind in self.components if kind in values]
+        if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
+            tails = [tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])]
+                                                   for kind in kinds]) for k, tail in enumerate(tails)]
+        heads = {name: hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
+                 for name in dict.fromkeys(values.get("surface", [None]))}
+        names = values.get("surface") or [None] * count
+        ids = []
+        for name, tail in zip(names, tails, strict=True):
+            digest = heads[name].copy()
             digest.update(tail.encode())
             ids.append(digest.hexdigest()[:16])
         return ids
@@ -668,9 +670,11 @@ def _canonical_json(data: Any) -> str:
     return _CANONICAL.encode(data)
 
 
-def _number_json(value: Any) -> str:
-    """:func:`_canonical_json` of one value; a finite float is its ``repr``, as json writes it."""
-    return repr(value) if type(value) is float and math.isfinite(value) else _CANONICAL.encode(value)
+def _numbers_json(values: Sequence[Any]) -> list[str]:
+    """:func:`_canonical_json` of each value; a finite float is its ``repr``, as json writes it."""
+    if set(map(type, values)) <= {float} and all(map(math.isfinite, values)):
+        return list(map(repr, values))
+    return [_CANONICAL.encode(v) for v in values]
 
 
 # --------------------------------------------------------------------------------------
