@@ -120,14 +120,16 @@ def test_sweep_batch_rows_equal_single_runs(paper_robot: Robot) -> None:
     import json
 
     from tailright.sweep.models import MODELS, _terrestrial_row
+    from tailright.sweep.tables import columns_to_rows, rows_to_columns
 
     model = MODELS["terrestrial"]
     for flight in ("paper", "ballistic"):
         options = model.resolve_options({"flight": flight})
         cases = _grid_cases(paper_robot)
         points = [(robot, ground, options) for robot, ground, _ in cases]
-        batch = model.evaluate_batch(points)
-        for (robot, ground, _), row in zip(cases, batch, strict=True):
-            single = _terrestrial_row(simulate_righting(robot, ground, SimulationOptions(flight=flight)))
+        batch = columns_to_rows(model.evaluate_batch(points))
+        singles = [_terrestrial_row(simulate_righting(robot, ground, SimulationOptions(flight=flight)))
+                   for robot, ground, _ in cases]
+        for row, single in zip(batch, columns_to_rows(rows_to_columns(singles)), strict=True):
             assert json.loads(row.pop("events")) == json.loads(single.pop("events"))
             assert row == single

@@ -310,16 +310,17 @@ def test_resolve_impact_matches_the_supervisor_on_two_legs() -> None:
 
 def test_sweep_batch_rows_carry_the_physical_columns(robot: Robot, wood: Surface) -> None:
     from tailright.sweep.models import MODELS
+    from tailright.sweep.tables import columns_to_rows, rows_to_columns
 
     model = MODELS["terrestrial"]
     options = model.resolve_options({"flight": "physical"})
     points = [(robot, wood, options), (with_parts(robot, tail__pivot_y=0.01), wood, options)]
-    batch = model.evaluate_batch(points)
-    single = [model.evaluate(*point) for point in points]
-    assert batch == single  # the compiled batch path builds the JSON's rows
+    batch = columns_to_rows(model.evaluate_batch(points))
+    single = columns_to_rows(rows_to_columns([model.evaluate(*point) for point in points]))
+    assert batch == single  # the compiled batch path builds the JSON's rows, cell for cell
     assert batch[0]["outcome"] == "righted" and batch[1]["reason"] == "over_rotated"
     columns = [name for name, _ in model.table_outputs([options])]
     assert set(columns) >= PHYSICAL_KEYS and set(batch[0]) == set(columns)
     paper = model.resolve_options({})
     assert not PHYSICAL_KEYS & {name for name, _ in model.table_outputs([paper])}
-    assert not PHYSICAL_KEYS & set(model.evaluate_batch([(robot, wood, paper)])[0])
+    assert not PHYSICAL_KEYS & set(model.evaluate_batch([(robot, wood, paper)]))

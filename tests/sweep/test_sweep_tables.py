@@ -76,6 +76,15 @@ def test_a_missing_column_is_all_null_and_rows_match_columns() -> None:
     assert columns_to_table({"a": np.array([1.0, 2.0])}, 2, schema).column("b").null_count == 2
 
 
+def test_columns_read_back_as_the_rows_a_table_holds() -> None:
+    from tailright.sweep.tables import columns_to_rows, scatter
+
+    columns = {"x": np.array([1.5, np.nan]), "n": np.ma.array([3, 4], mask=[False, True]), "s": ["a", None]}
+    assert columns_to_rows(columns) == [{"x": 1.5, "n": 3, "s": "a"}, {"x": None, "n": None, "s": None}]
+    spread = scatter([([0, 2], {"x": np.array([1.0, 2.0]), "s": ["a", "b"]}), ([1], {"s": ["c"]})], 3)
+    assert columns_to_rows(spread) == [{"x": 1.0, "s": "a"}, {"x": None, "s": "c"}, {"x": 2.0, "s": "b"}]
+
+
 def test_pandas_key_is_the_one_pandas_writes() -> None:
     schema = table_schema([("point_id", "string"), ("n", "int64"), ("x_ms", "float64"), ("ok", "bool")])
     pandas_schema = pa.Schema.from_pandas(schema.empty_table().to_pandas(), preserve_index=False)

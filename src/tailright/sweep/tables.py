@@ -118,6 +118,25 @@ def rows_to_columns(rows: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
     return {name: [row.get(name) for row in rows] for name in names}
 
 
+def columns_to_rows(columns: Mapping[str, Column]) -> list[dict[str, Any]]:
+    """The rows of ``columns`` as a table of them holds them: Python values, ``None`` for a null (a masked
+    value, a non-finite float)."""
+    import numpy as np
+
+    cells: dict[str, list[Any]] = {}
+    for name, column in columns.items():
+        if isinstance(column, np.ndarray):
+            null = np.ma.getmaskarray(column)
+            if column.dtype.kind == "f":
+                null = null | ~np.isfinite(np.ma.getdata(column))
+            values = np.ma.getdata(column).tolist()
+            cells[name] = [None if n else v for v, n in zip(values, null.tolist(), strict=True)]
+        else:
+            cells[name] = [_clean(v) for v in column]
+    count = len(next(iter(cells.values()))) if cells else 0
+    return [{name: values[k] for name, values in cells.items()} for k in range(count)]
+
+
 def scatter(parts: Sequence[tuple[Sequence[int], Mapping[str, Column]]], rows: int) -> dict[str, Column]:
     """Columns of ``rows`` rows from parts that each hold the rows at their positions; null elsewhere.
 
