@@ -193,3 +193,21 @@ def test_dask_local_cluster_equals_loky(tmp_path: Path) -> None:
     assert data(tmp_path / "dask.parquet").equals(data(tmp_path / "loky.parquet")), "dask and loky tables differ"
     meta = json.loads(pq.read_schema(tmp_path / "dask.parquet").metadata[b"tailright"])
     assert meta["run"]["backend"] == "dask" and meta["run"]["scheduler"].startswith("tcp://127.0.0.1:")
+
+
+def test_an_in_process_sweep_leaves_the_garbage_collector_as_it_found_it(tmp_path: Path) -> None:
+    """The first chunk runs with the collector paused and the solver's objects are frozen while the
+    chunks run (run._in_process); afterwards the caller's collector is as it was."""
+    import gc
+
+    s = spec(TERRESTRIAL)
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+    run_sweep(s, tmp_path / "a.parquet", jobs=1, chunk_size=2)
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+    gc.disable()
+    try:
+        run_sweep(s, tmp_path / "b.parquet", jobs=1, chunk_size=2)
+        assert not gc.isenabled() and gc.get_freeze_count() == 0
+    finally:
+        gc.enable()
+    assert data(tmp_path / "a.parquet").equals(data(tmp_path / "b.parquet"))

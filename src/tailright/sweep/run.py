@@ -231,22 +231,46 @@ _GC_FROZEN = False
 
 
 def _loky_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
-    """:func:`_task` in a local loky worker, which after its first chunk calls ``gc.freeze()`` once.
+    """:func:`_task` in a local loky worker: its first chunk with the collector paused
+    (:func:`_collector_paused`), then ``gc.freeze()`` once.
 
     That takes the objects of the imports (numba's registries, the compiled solver) out of the
     cyclic collector's reach, as ``gc.freeze`` is meant for, so the worker's shutdown at the end
     of the sweep, which the parent waits for, takes 0.03 s instead of 0.3 s. Objects created
-    later are collected as usual. Not done in-process (``--jobs 1``: the caller's process) nor
-    on Dask workers (long-lived processes of somebody else's cluster).
+    later are collected as usual. In-process (``--jobs 1``: the caller's process) the freeze is
+    undone after the last chunk (:func:`_in_process`); not done on Dask workers (long-lived
+    processes of somebody else's cluster).
     """
     global _GC_FROZEN
-    result = _task(resolver, chunk, batch)
-    if not _GC_FROZEN:
-        import gc
+    if _GC_FROZEN:
+        return _task(resolver, chunk, batch)
+    import gc
 
-        gc.freeze()
-        _GC_FROZEN = True
+    with _collector_paused():
+        result = _task(resolver, chunk, batch)
+    gc.freeze()
+    _GC_FROZEN = True
     return result
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """The cyclic garbage collector paused (then restored as it was), for a process's first chunk.
+
+    That chunk imports numba and loads the compiled solver: some 100,000 objects that live as long as
+    the process. Collecting while they are made finds nothing to free and costs 0.1 s (two full
+    collections and a few hundred young ones); what the chunk leaves for the collector is collected
+    once it runs again.
+    """
+    import gc
+
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _dask_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column], dict[str, Any]]:
@@ -505,8 +529,7 @@ def _execute(
         return
     resolver = spec.resolver
     if jobs == 1:  # ``jobs``: the worker count run_sweep resolved; 1 is in-process (no start-up, same results)
-        for c, start, stop in todo:
-            yield (*_task(resolver, c, spec.batch(start, stop)), None)
+        yield from _in_process(resolver, spec, todo)
         return
     from joblib import Parallel, delayed, parallel_config
 
@@ -516,6 +539,32 @@ def _execute(
         with contextlib.closing(outputs):
             for chunk, rows in outputs:
                 yield chunk, rows, None
+
+
+def _in_process(
+    resolver: Resolver, spec: SweepSpec, todo: list[tuple[int, int, int]]
+) -> Iterator[tuple[int, dict[str, Column], None]]:
+    """The chunks computed in this process, the first with the garbage collector paused
+    (:func:`_collector_paused`) and then, unless the caller froze objects of its own, what it loaded
+    frozen (``gc.freeze``) until the last chunk is done: the collections between chunks then leave
+    numba's objects alone (0.06 s of full collections per sweep)."""
+    import gc
+
+    frozen = False
+    try:
+        for n, (c, start, stop) in enumerate(todo):
+            if n == 0:
+                with _collector_paused():
+                    columns = _task(resolver, c, spec.batch(start, stop))[1]
+                if gc.isenabled() and gc.get_freeze_count() == 0:
+                    gc.freeze()
+                    frozen = True
+            else:
+                columns = _task(resolver, c, spec.batch(start, stop))[1]
+            yield c, columns, None
+    finally:
+        if frozen:
+            gc.unfreeze()
 
 
 def _execute_dask(
