@@ -557,8 +557,7 @@ class SweepSpec:
         computed once and copied.
         """
         fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
-        swept = [[f"[{_canonical_json(p.path)},{text}]" for text in _numbers_json(values[p.path])]  # [path, value]
-                 for p in self.axis_paths if p.kind == "parameter"]
+        swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
         sets = [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)] if swept else [
             f"[{','.join(fixed)}]"] * count
         if self._fixed_options_json is not None:
@@ -668,6 +667,12 @@ _CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"), default=str
 
 def _canonical_json(data: Any) -> str:
     return _CANONICAL.encode(data)
+
+
+def _pairs_json(path: str, values: Sequence[Any]) -> list[str]:
+    """:func:`_canonical_json` of ``[path, value]`` for each value."""
+    opening = f"[{_canonical_json(path)},"
+    return [f"{opening}{text}]" for text in _numbers_json(values)]
 
 
 def _numbers_json(values: Sequence[Any]) -> list[str]:
