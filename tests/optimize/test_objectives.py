@@ -7,7 +7,7 @@ import yaml
 
 from tailright.optimize.objectives import UNDEFINED_OBJECTIVES, evaluate_design
 from tailright.optimize.spec import parse_optimize_spec
-from tailright.sweep.run import run_chunk
+from tailright.sweep.run import chunk_rows
 from tailright.sweep.spec import parse_spec
 
 SURFACES = ["wood", "loose-rocks"]
@@ -34,7 +34,7 @@ def sweep_rows(tail_cm: float, motor: str):
         "model": "terrestrial", "options": {"flight": "physical"},
         "axes": {"surface": SURFACES, "motor": [motor], "tail.length": [f"{tail_cm} cm"]},
     })
-    return run_chunk(sweep.resolver, [(p.index, p.point_id, p.values) for p in sweep.points()])
+    return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))
 
 
 def test_rows_are_the_sweep_rows_of_the_same_points(opt):

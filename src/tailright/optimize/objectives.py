@@ -3,7 +3,7 @@
 A design is a mapping of the spec's variables to values (SI floats or profile names). It is
 evaluated as the points ``{**design, surface: s}`` of the spec's evaluation space
 (:attr:`tailright.optimize.spec.OptimizeSpec.sweep`), through the sweep's own chunk runner
-(:func:`tailright.sweep.run.run_chunk`: the compiled batch path of the terrestrial model, a point that
+(:func:`tailright.sweep.run.chunk_rows`: the compiled batch path of the terrestrial model, a point that
 raises becoming an error row), so a trial's per-surface rows are the rows ``tailright sweep`` writes
 for the same points, point ids included. The quasi-static margin, when a spec asks for it, runs the
 quasi-static model on the same resolved profiles (the same runner, the ``quasi-static`` model).
@@ -33,6 +33,7 @@ from typing import Any
 
 from tailright.design.motor_size import surface_column
 from tailright.optimize.spec import PER_SURFACE, Constraint, OptimizeSpec, metric_column
+from tailright.sweep.spec import PointBatch
 
 UNDEFINED_OBJECTIVES = "undefined_objectives"
 """The constraint every study has: how many of a design's objectives are undefined."""
@@ -85,14 +86,12 @@ def surface_value(row: Mapping[str, Any], quantity: str) -> float | None:
 
 def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int = 0) -> Evaluation:
     """Evaluate ``design`` (variable path -> SI value or profile name) on every surface of ``spec``."""
-    from tailright.sweep.run import run_chunk
+    from tailright.sweep.run import chunk_rows
 
     sweep = spec.sweep
-    points = []
-    for k, surface in enumerate(spec.surfaces):
-        values = {**design, "surface": surface}
-        points.append((index * len(spec.surfaces) + k, sweep.point_id(values), values))
-    rows = run_chunk(sweep.resolver, points)
+    values = _on_each_surface(spec, design)
+    rows = chunk_rows(sweep.resolver, PointBatch(index * len(spec.surfaces),
+                                                 sweep.point_ids(values, len(spec.surfaces)), values))
 
     metrics: dict[str, float | None] = {}
     physical = spec.flight == "physical"
@@ -124,6 +123,12 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
     return Evaluation(metrics, violations, tuple(rows), _table_row(spec, design, metrics, violations, rows))
 
 
+def _on_each_surface(spec: OptimizeSpec, design: Mapping[str, Any]) -> dict[str, list[Any]]:
+    """The points ``{**design, surface: s}`` for the spec's surfaces, by column (a sweep's PointBatch values)."""
+    count = len(spec.surfaces)
+    return {**{path: [value] * count for path, value in design.items()}, "surface": list(spec.surfaces)}
+
+
 def _resolved_robot(spec: OptimizeSpec, design: Mapping[str, Any]) -> Any:
     from tailright.errors import TailrightInputError
 
@@ -137,7 +142,7 @@ def _resolved_robot(spec: OptimizeSpec, design: Mapping[str, Any]) -> Any:
 def _quasi_static_margin(spec: OptimizeSpec, design: Mapping[str, Any], robot: Any) -> float | None:
     """Stall torque / the largest quasi-static required torque over the surfaces (``None``: not computable)."""
     from tailright.sweep.models import MODELS
-    from tailright.sweep.run import run_chunk
+    from tailright.sweep.run import chunk_rows
 
     if robot is None:
         return None
@@ -148,8 +153,7 @@ def _quasi_static_margin(spec: OptimizeSpec, design: Mapping[str, Any], robot: A
         options=model.resolve_options({}),
         axis_paths=tuple(p for p in spec.sweep.resolver.axis_paths if p.kind != "option"),
     )
-    points = [(k, "", {**design, "surface": s}) for k, s in enumerate(spec.surfaces)]
-    rows = run_chunk(resolver, points)
+    rows = chunk_rows(resolver, PointBatch(0, [""] * len(spec.surfaces), _on_each_surface(spec, design)))
     if any(row.get("status") != "ok" for row in rows):
         return None
     if not all(row.get("feasible") for row in rows):

@@ -217,6 +217,14 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
     return columns
 
 
+def chunk_rows(resolver: Resolver, batch: PointBatch) -> list[dict[str, Any]]:
+    """:func:`run_chunk`'s table rows, row by row (Python values, ``None`` for null), for callers that
+    evaluate a few points and read them as rows (``tailright optimize``'s designs)."""
+    from tailright.sweep.tables import columns_to_rows
+
+    return columns_to_rows(run_chunk(resolver, batch))
+
+
 def _message(exc: BaseException) -> str:
     text = " ".join(str(exc).split())
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
@@ -762,6 +770,7 @@ __all__ = [
     "SweepStopped",
     "auto_jobs",
     "check_size",
+    "chunk_rows",
     "column_types",
     "parts_dir",
     "run_chunk",
