@@ -16,6 +16,15 @@
 # 29.86:1 (the gearbox is shared by every motor type of the line), rated voltage 6 V,
 # approximate weight 10 g (9.5 g in older product pages). The stall current at 3.7 V is
 # not given by the paper or Pololu, so it is left unknown.
+#
+# ELECTRICAL MODEL (controllers, batteries; issue 12): it needs a stall current, and takes
+# `assumed_stall_current` while `stall_current` is unknown: the HP 6V line's 1.5 A at 6 V
+# (pololu-micro-metal-hp-6v.yaml, itself derived there from the HPCB 12V figures; the motor,
+# not the gearbox, sets the stall current) scaled to 3.7 V like any ideal DC motor's:
+# 1.5 A x 3.7 / 6 = 0.925 A. With the figures above this gives R = 4.0 ohm, k = 31.9 mN*m/A and
+# (tailright.physics.motor) a drivetrain friction that implies a no-load current of 0.31 A: an
+# apparent efficiency tau_s omega_nl / (V i_s) of 0.66 (the HP 6V 29.86:1 entry's own figures give
+# 0.58). This key is read by the electrical model only, and left out of sweep point ids otherwise.
 name: pololu-hp-30
 line: pololu-micro-metal-hp-6v
 description: Pololu 30:1 HP micro metal gearmotor at 3.7 V, as in the paper
@@ -27,5 +36,6 @@ gearbox_efficiency: null
 stall_torque: 29.5 mN*m
 no_load_speed: 77 rad/s
 stall_current: null
+assumed_stall_current: 0.925 A
 mass: 10 g
 published: [stall_torque, no_load_speed, voltage, rated_voltage, gear_ratio, mass]

@@ -26,6 +26,11 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "time": ("s", "time"),
     "angle": ("rad", "angle"),
     "power": ("W", "power"),
+    "resistance": ("ohm", "resistance"),
+    "charge": ("C", "charge"),
+    "proportional_gain": ("V/rad", "voltage/angle (a proportional gain)"),
+    "integral_gain": ("V/rad/s", "voltage/(angle*time) (an integral gain)"),
+    "derivative_gain": ("V*s/rad", "voltage*time/angle (a derivative gain)"),
 }
 
 
@@ -41,6 +46,11 @@ EXAMPLE_UNITS: dict[str, str] = {
     "time": "ms",
     "angle": "deg",
     "power": "W",
+    "resistance": "ohm",
+    "charge": "mA*h",
+    "proportional_gain": "V/rad",
+    "integral_gain": "V/rad/s",
+    "derivative_gain": "V*s/rad",
 }
 """The unit suggested in error messages: the scale of a small robot, not SI (``'12 cm'``, not ``'12 m'``)."""
 

@@ -8,6 +8,8 @@ states and parameters (slope and tail-pivot offset included) are compared with t
 
 from __future__ import annotations
 
+import dataclasses
+
 import itertools
 
 import numpy as np
@@ -15,7 +17,7 @@ import pytest
 import sympy as sp
 
 from tailright.physics import kernels
-from tailright.physics.layout import PARAMETERS
+from tailright.physics.layout import PARAMETERS, Parameters
 
 x, y, tb, tt, xd, yd, wb, wt = sp.symbols("x y theta_b theta_t xd yd wb wt", real=True)
 mb, jb, mt, jt, lt, lg, rw, rh, hc, g, alpha, px, py, tau = sp.symbols(
@@ -96,7 +98,9 @@ def _random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, tupl
         "leg_span": rng.uniform(0.04, 0.1),
         "leg_height": rng.uniform(0.01, 0.03),
     }
-    prm = np.array([values[name] for name in PARAMETERS])
+    # the drive's fields at their defaults: eq. (19), no electrical model
+    defaults = {f.name: f.default for f in dataclasses.fields(Parameters) if f.default is not dataclasses.MISSING}
+    prm = np.array([values.get(name, defaults.get(name)) for name in PARAMETERS])
     z = np.zeros(kernels.N_STATE)
     z[:4] = rng.uniform(-0.05, 0.05), rng.uniform(0.0, 0.05), rng.uniform(-3, 3), rng.uniform(-3, 3)
     z[4:8] = rng.uniform(-5, 5, 4)

@@ -28,7 +28,13 @@ def test_kernel_constants_follow_the_declarations() -> None:
         assert getattr(kernels, "R_" + name.upper()) == i
     for i, reason in enumerate(layout.REASONS):
         assert getattr(kernels, "REASON_" + (reason or "none").upper()) == i
-    assert kernels.N_STATE == 9 + len(layout.CONTACTS)
+    assert kernels.N_STATE_MECHANICAL == 9 + len(layout.CONTACTS)
+    assert kernels.N_STATE == kernels.N_STATE_MECHANICAL + len(layout.DRIVE_STATE)
+    for i, name in enumerate(layout.DRIVE_STATE):
+        assert getattr(kernels, "Z_" + name.upper()) == kernels.N_STATE_MECHANICAL + i
+    for i, name in enumerate(layout.DRIVE_SOLUTION):
+        assert getattr(kernels, "S_" + name.upper()) == kernels.S_TORQUE + 1 + i
+    assert kernels.N_SOLUTION == kernels.S_TORQUE + 1 + len(layout.DRIVE_SOLUTION)
     assert kernels.N_EVENTS == layout.EVENT_SLOTS_PER_CONTACT * len(layout.CONTACTS) + len(layout.GLOBAL_EVENTS)
     assert [f.name for f in dataclasses.fields(layout.Parameters)] == list(layout.PARAMETERS)
 

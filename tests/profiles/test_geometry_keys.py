@@ -176,7 +176,9 @@ def test_profile_data_leaves_the_new_fields_out_only_at_their_defaults() -> None
     assert "pivot_x" not in data["tail"] and "pivot_y" not in data["tail"]
     assert "slope" not in profile_data(wood)
     assert data["body"] == {k: v for k, v in dataclasses.asdict(robot.body).items() if v is not None}
-    assert data["motor"] == dataclasses.asdict(robot.motor), "the other parts are asdict's data"
+    electrical = {"assumed_stall_current"}  # the electrical model's figures: hashed only with a drive
+    motor = {k: v for k, v in dataclasses.asdict(robot.motor).items() if k not in electrical}
+    assert data["motor"] == motor, "the other parts are asdict's data"
     moved, tilted = with_parameters(robot, wood, {"tail.pivot_y": 0.01, "surface.slope": 0.1, "body.leg_span": 0.07})
     assert profile_data(moved)["tail"]["pivot_y"] == 0.01
     assert profile_data(moved)["body"]["leg_span"] == 0.07

@@ -41,8 +41,24 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
         ("gear_ratio", "", None, None),
         ("gearbox_efficiency", "", None, None),
         ("stall_current", "", "current", "A"),
+        ("assumed_stall_current", "", "current", "A"),
         ("mass", "", "mass", "g"),
         ("peak_power", "tau_s omega_nl / 4", "power", "W"),
+    ],
+    "controller": [
+        ("kp", "", "proportional_gain", "V/rad"),
+        ("ki", "", "integral_gain", "V/rad/s"),
+        ("kd", "", "derivative_gain", "V*s/rad"),
+        ("tolerance", "", "angle", "deg"),
+        ("period", "T", "time", "s"),
+        ("amplitude", "p_amp", "angle", "deg"),
+        ("centre", "", "angle", "deg"),
+        ("current_limit", "", "current", "A"),
+    ],
+    "battery": [
+        ("voltage", "V_b", "voltage", "V"),
+        ("internal_resistance", "R_b", "resistance", "ohm"),
+        ("capacity", "", "charge", "mA*h"),
     ],
     "surface": [
         ("mu_body", "mu_b", None, None),
@@ -68,10 +84,12 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
     from tailright.units import DIMENSIONS, convert
 
     parts = ["body", "shell", "tail", "motor"] if kind == "robot" else [kind]
+    if kind == "robot":
+        parts += [part for part in ("controller", "battery") if _part(profile, part) is not None]
     rows: list[dict[str, Any]] = []
     for part in parts:
-        obj = getattr(profile, part) if kind == "robot" else profile
-        origin = provenance(obj) if part == "motor" else {}
+        obj = _part(profile, part) if kind == "robot" else profile
+        origin = provenance(obj) if part == "motor" else _drive_provenance(obj) if part == "battery" else {}
         for field, symbol, dimension, unit in _ROWS[part]:
             si = getattr(obj, field)
             note = "derived" if field == "peak_power" else origin.get(field, "")
@@ -108,6 +126,25 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
     return rows
 
 
+def _part(robot: Any, part: str) -> Any:
+    """A robot's part (``battery``: the battery in use, the controller's when the robot names none)."""
+    return robot.supply if part == "battery" else getattr(robot, part)
+
+
+def _drive_provenance(battery: Any) -> dict[str, str]:
+    """``published`` / ``assumed`` / ``unknown`` for a battery's fields."""
+    result = {}
+    for field in ("voltage", "internal_resistance", "capacity"):
+        value = getattr(battery, field)
+        if value is None:
+            result[field] = "motor voltage" if field == "voltage" else "unknown"
+        elif field in battery.assumed:
+            result[field] = "assumed"
+        else:
+            result[field] = "published" if field in battery.published else ""
+    return result
+
+
 def _fmt(value: Any, unit: str | None) -> str:
     if value is None:
         return "[dim]unknown[/dim]"
@@ -119,8 +156,9 @@ def _components(kind: str, profile: Any) -> dict[str, dict[str, str]]:
     if kind != "robot":
         return {}
     return {
-        part: {"name": getattr(profile, part).name, "source": getattr(profile, part).source}
-        for part in ("shell", "tail", "motor")
+        part: {"name": _part(profile, part).name, "source": _part(profile, part).source}
+        for part in ("shell", "tail", "motor", "controller", "battery")
+        if _part(profile, part) is not None
     }
 
 
@@ -133,7 +171,7 @@ def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from tailright.profiles.load import list_profiles
+    from tailright.profiles.load import KINDS, list_profiles
 
     entries = list_profiles(profiles or None)
     if as_json:
@@ -159,7 +197,7 @@ def _list(as_json: JsonOpt = False, profiles: ProfilesOpt = None) -> None:
     table.add_column("name", no_wrap=True)
     for column in ("origin", "file", "source"):
         table.add_column(column, overflow="fold")
-    for e in sorted(entries, key=lambda e: ("robot", "shell", "tail", "motor", "surface").index(e.kind)):
+    for e in sorted(entries, key=lambda e: KINDS.index(e.kind)):
         origin = f"{e.origin} (shadowed)" if e.shadowed else e.origin
         if e.broken:
             reason = e.error.removeprefix(f"{_short(e.path)}: ")
@@ -186,7 +224,8 @@ def _show(
     as_json: JsonOpt = False,
     profiles: ProfilesOpt = None,
 ) -> None:
-    """Show every parameter of a robot, surface, motor, shell or tail in the paper's units and in SI.
+    """Show every parameter of a robot, surface, motor, shell, tail, controller or battery in the paper's units
+    and in SI.
 
     With --set, show a robot or surface after the overrides (the check a simulation would do).
     """
@@ -252,7 +291,7 @@ def _examples(*lines: str) -> str:
 def register(app: typer.Typer) -> None:
     """Add the ``profiles`` command group to ``app``."""
     group = typer.Typer(
-        help="Hardware profiles: robots, shells, tails, motors and surfaces.",
+        help="Hardware profiles: robots, shells, tails, motors, surfaces, controllers and batteries.",
         no_args_is_help=True,
         epilog=_examples("tailright profiles list", "tailright profiles show velociroach"),
     )

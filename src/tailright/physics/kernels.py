@@ -55,7 +55,22 @@ P_PIVOT_X = 15
 P_PIVOT_Y = 16
 P_LEG_SPAN = 17
 P_LEG_HEIGHT = 18
-N_PARAMETERS = 19
+P_ELECTRICAL = 19
+P_CONTROLLER = 20
+P_SUPPLY_VOLTAGE = 21
+P_BATTERY_RESISTANCE = 22
+P_ARMATURE_RESISTANCE = 23
+P_TORQUE_CONSTANT = 24
+P_DRIVETRAIN_DAMPING = 25
+P_CURRENT_LIMIT = 26
+P_KP = 27
+P_KI = 28
+P_KD = 29
+P_TOLERANCE = 30
+P_REFLEX_PERIOD = 31
+P_REFLEX_AMPLITUDE = 32
+P_REFLEX_CENTRE = 33
+N_PARAMETERS = 34
 # option vector (layout.OPTIONS)
 O_FLIGHT = 0
 O_INITIAL_SLIP = 1
@@ -110,7 +125,14 @@ R_LOCK_TIME = 25
 R_IMPACTS = 26
 R_IMPACT_LOSS = 27
 R_LOCK_LOSS = 28
-N_RESULTS = 29
+R_ATTEMPTS = 29
+R_BATTERY_ENERGY = 30
+R_JOULE_LOSS = 31
+R_DRIVETRAIN_LOSS = 32
+R_PEAK_CURRENT = 33
+R_MIN_TERMINAL_VOLTAGE = 34
+R_HOLD_TIME = 35
+N_RESULTS = 36
 # reason codes (layout.REASONS)
 REASON_NONE = 0
 REASON_STALLED = 1
@@ -126,6 +148,7 @@ REASON_INTEGRATION_FAILED = 10
 REASON_OVER_ROTATED = 11
 REASON_FELL_BACK = 12
 REASON_INCONSISTENT_IMPACT = 13
+REASON_OUT_OF_ATTEMPTS = 14
 # special event-log labels (layout.LABELS)
 LABEL_RIGHTED = -1
 LABEL_IMPACT = -2
@@ -138,6 +161,12 @@ LABEL_FLIGHT = -8
 LABEL_LOCK = -9
 LABEL_DECIDED = -10
 LABEL_SETTLED = -11
+LABEL_HOLD = -12
+LABEL_RELEASE = -13
+LABEL_UNDECIDED = -14
+LABEL_REFERENCE = -15
+LABEL_UPRIGHT = -16
+LABEL_INVERTED = -17
 # contact states (layout.CONTACT_STATES)
 STICK = 0
 SLIDE_POS = 1
@@ -203,7 +232,16 @@ H_DECISION = 30
 H_DECIDED_TIME = 31
 H_SETTLE_TIME = 32
 H_RIGHTING_OPEN = 33
-N_HYBRID = 34
+H_HOLDING = 34
+H_BASINS = 35
+H_REFERENCE = 36
+H_ATTEMPTS = 37
+H_SWINGING = 38
+H_NEXT_STEP = 39
+H_TARGET = 40
+H_INVERTED = 41
+H_HOLD_TIME = 42
+N_HYBRID = 43
 # force statistics (layout.STATS)
 ST_BODY_NORMAL_PEAK = 0
 ST_BODY_NORMAL_PEAK_TIME = 1
@@ -214,7 +252,9 @@ ST_TAIL_NORMAL_MAX = 5
 ST_TAIL_TANGENTIAL_MIN = 6
 ST_TAIL_TANGENTIAL_MAX = 7
 ST_TAIL_SAMPLED = 8
-N_STATS = 9
+ST_PEAK_CURRENT = 9
+ST_MIN_TERMINAL_VOLTAGE = 10
+N_STATS = 11
 # event log row (layout.EVENT_LOG)
 E_TIME = 0
 E_CAUSE = 1
@@ -228,12 +268,30 @@ CONTACT_TAIL = 1
 CONTACT_LEG_MINUS = 2
 CONTACT_LEG_PLUS = 3
 N_CONTACTS = 4
-# state: q (4), q_dot (4), motor work, friction work per contact
+# state: q (4), q_dot (4), motor work, friction work per contact, the drive's (layout.DRIVE_STATE)
 N_Q = 4
-N_STATE = 13
-# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque
-N_SOLUTION = 13
+N_STATE_MECHANICAL = 13
+Z_BATTERY_ENERGY = 13
+Z_JOULE_LOSS = 14
+Z_DRIVETRAIN_LOSS = 15
+Z_PID_INTEGRAL = 16
+Z_CLOCK = 17
+N_STATE = 18
+# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque, the drive's (DRIVE_SOLUTION)
 S_TORQUE = 12
+S_VOLTAGE = 13
+S_CURRENT = 14
+S_TERMINAL_VOLTAGE = 15
+S_BATTERY_CURRENT = 16
+S_BATTERY_POWER = 17
+S_JOULE_POWER = 18
+S_DRIVETRAIN_POWER = 19
+S_INTEGRAL_RATE = 20
+N_SOLUTION = 21
+# controller codes (profiles.schema.CONTROLLER_KINDS)
+CONTROL_OPEN_LOOP = 0
+CONTROL_SWING = 1
+CONTROL_REFLEX = 2
 # unknowns of a mode: q_ddot, two per contact, the lock's internal torque
 N_UNKNOWNS = 13
 # event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)
@@ -244,7 +302,9 @@ EV_MOTOR_KINK = 14
 EV_SWING_END = 15
 EV_DECIDED = 16
 EV_FAR_BALANCE = 17
-N_EVENTS = 18
+EV_REFERENCE_STEP = 18
+EV_ORIENTATION = 19
+N_EVENTS = 20
 N_MODES = 256
 # --- END GENERATED
 
@@ -392,6 +452,101 @@ def motor_torque(relative_speed: float, stall_torque: float, no_load_speed: floa
     if relative_speed < 0.0:
         return -stall_torque * (1.0 + relative_speed / no_load_speed)
     return -stall_torque
+
+
+@njit(cache=True, inline="always")
+def pid_command(prm: np.ndarray, z: np.ndarray, hs: np.ndarray) -> tuple[float, float]:
+    """The controller's voltage command (V, positive clockwise relative to the body) and the angle error.
+
+    Open-loop: full effort (+inf, clamped by :func:`drive`). PID (swing, reflex) on the tail angle
+    relative to the body: ``e = (theta_t - theta_b) - reference`` (the angle still to go clockwise),
+    ``u = kp e + ki I + kd de/dt`` with ``de/dt = theta_t_dot - theta_b_dot`` (the encoder's rate).
+    """
+    if prm[P_CONTROLLER] == CONTROL_OPEN_LOOP:
+        return np.inf, 0.0
+    error = (z[3] - z[2]) - hs[H_REFERENCE]
+    command = prm[P_KP] * error + prm[P_KI] * z[Z_PID_INTEGRAL] + prm[P_KD] * (z[7] - z[6])
+    return command, error
+
+
+@njit(cache=True)
+def drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.ndarray) -> float:
+    """The motor's torque on the tail at ``z`` (eq. 19's sign: negative = clockwise relative to the body).
+
+    Without the electrical model: eq. (19) at full effort (:func:`motor_torque`), zero once locked; with
+    it, :func:`electrical_drive` (which also fills the drive's entries of ``sol``).
+    """
+    if prm[P_ELECTRICAL] == 0.0:
+        torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
+        return 0.0 if hs[H_LOCKED] != 0.0 else torque
+    return electrical_drive(prm, z, hs, sol)
+
+
+@njit(cache=True, inline="always")
+def electrical_drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.ndarray) -> float:
+    """The DC motor behind its gearbox, driven from the battery (:mod:`tailright.physics.motor`).
+
+    At the output shaft, speed ``omega = -(theta_t_dot - theta_b_dot)`` (positive clockwise relative to
+    the body, the driving direction): the controller's command (:func:`pid_command`) clamped at the
+    battery's terminal voltage at full duty either way, ``u_max = (R V_b + R_b k omega) / (R + R_b)``,
+    ``u_min = -(R V_b - R_b k omega) / (R + R_b)``, and at the driver's current limit
+    ``|u - k omega| <= R i_max``; the current ``i = (u - k omega) / R``; the output torque
+    ``tau = k i - b omega`` (``b``: the drivetrain's viscous friction, gearbox and motor). The battery
+    current follows from the driver's power balance ``V_t i_b = u i`` with ``V_t = V_b - R_b i_b``:
+    ``i_b = 2 u i / (V_b + sqrt(V_b^2 - 4 R_b u i))``. Writes the voltage, the currents, the terminal
+    voltage, the ledger's powers (battery ``V_b i_b``; Joule ``R i^2 + R_b i_b^2``; drivetrain ``b omega^2``)
+    and the PID integral's rate (``e``; anti-windup by clamping: 0 while the output is held at a limit
+    that the error pushes it against) into ``sol``. Once locked (the open-loop controller's end of swing)
+    the driver is off: no current.
+    """
+    vb = prm[P_SUPPLY_VOLTAGE]
+    if hs[H_LOCKED] != 0.0:
+        for k in range(S_VOLTAGE, N_SOLUTION):
+            sol[k] = 0.0
+        sol[S_TERMINAL_VOLTAGE] = vb
+        return 0.0
+    r = prm[P_ARMATURE_RESISTANCE]
+    rb = prm[P_BATTERY_RESISTANCE]
+    k = prm[P_TORQUE_CONSTANT]
+    omega = z[6] - z[7]
+    emf = k * omega
+    command, error = pid_command(prm, z, hs)
+    if rb == 0.0:
+        hi = vb
+        lo = -vb
+    else:
+        hi = (r * vb + rb * emf) / (r + rb)
+        lo = -(r * vb - rb * emf) / (r + rb)
+    limit = prm[P_CURRENT_LIMIT]
+    if limit < np.inf:
+        hi = min(hi, emf + r * limit)
+        lo = max(lo, emf - r * limit)
+    u = min(max(command, lo), hi)
+    i = (u - emf) / r
+    friction = prm[P_DRIVETRAIN_DAMPING] * omega
+    power = u * i
+    root = vb * vb - 4.0 * rb * power
+    ib = 2.0 * power / (vb + math.sqrt(root if root > 0.0 else 0.0))
+    sol[S_VOLTAGE] = u
+    sol[S_CURRENT] = i
+    sol[S_TERMINAL_VOLTAGE] = vb - rb * ib
+    sol[S_BATTERY_CURRENT] = ib
+    sol[S_BATTERY_POWER] = vb * ib
+    sol[S_JOULE_POWER] = r * i * i + rb * ib * ib
+    sol[S_DRIVETRAIN_POWER] = friction * omega
+    # anti-windup by clamping: the integral is frozen while the output is held at a limit in the direction
+    # the error pushes it (it would only wind up); otherwise it integrates the error
+    rate = error
+    if prm[P_KI] == 0.0 or (u < command and error > 0.0) or (u > command and error < 0.0):
+        rate = 0.0
+    sol[S_INTEGRAL_RATE] = rate
+    return friction - k * i
+
+
+@njit(cache=True)
+def drive_torque(prm: np.ndarray, z: np.ndarray, hs: np.ndarray) -> float:
+    """:func:`drive`'s torque alone (the rest test's generalized forces)."""
+    return drive(prm, z, hs, np.empty(N_SOLUTION))
 
 
 @njit(cache=True)
@@ -793,13 +948,17 @@ def _solve_mode(
     ``sol`` = (q_ddot, then (F.E1, F.E2) per contact, then the motor torque); ``a`` (N_UNKNOWNS^2)
     and ``b`` (N_UNKNOWNS) are work space. False when the mode's linear system is singular.
     ``locked``: the tail is locked to the body (the physical maneuver after its swing): no motor
-    torque, and the bilateral row ``theta_t_ddot - theta_b_ddot = 0`` with its internal torque.
+    torque, and the bilateral row ``theta_t_ddot - theta_b_ddot = 0`` with its internal torque. The
+    motor torque is eq. (19) at full effort, or with the electrical model the one :func:`electrical_drive`
+    left in ``sol[S_TORQUE]``.
     """
     # a[:4, :4] and b[:4] are written whole by the mass matrix and the forces, each constraint row by
     # _add_row (which clears its part of the constraint block)
     torque = motor_torque(z[7] - z[6], prm[P_STALL_TORQUE], prm[P_NO_LOAD_SPEED])
     if locked:
         torque = 0.0
+    elif prm[P_ELECTRICAL] != 0.0:
+        torque = sol[S_TORQUE]
     _mass_matrix(prm, ct, st, rpx, rpy, a)
     _generalized_forces(prm, z, torque, ct, st, rpx, rpy, b)
     n = N_Q
@@ -866,7 +1025,8 @@ def solve_mode(
 
     ``sol`` = (q_ddot, then (F.E1, F.E2) per contact, then the motor torque); ``a`` (N_UNKNOWNS^2)
     and ``b`` (N_UNKNOWNS) are work space. False when the mode's linear system is singular.
-    ``locked``: the tail locked to the body (no motor, a bilateral row).
+    ``locked``: the tail locked to the body (no motor, a bilateral row). With the electrical model the
+    motor torque is the one in ``sol[S_TORQUE]`` (:func:`evaluate` runs the whole drive).
     """
     rpx, rpy = pivot_offset(prm, z[2])
     return _solve_mode(prm, table, modes, z, kin, sol, a, b, math.cos(z[3]), math.sin(z[3]), rpx, rpy, locked)
@@ -881,6 +1041,17 @@ def state_derivative(modes: np.ndarray, z: np.ndarray, kin: np.ndarray, sol: np.
     dz[8] = sol[S_TORQUE] * (z[7] - z[6])
     for c in range(N_CONTACTS):
         dz[9 + c] = -sol[4 + 2 * c] * slip_velocity(kin, c, z) if modes[c] != OFF else 0.0
+
+
+@njit(cache=True, inline="always")
+def drive_derivative(sol: np.ndarray, dz: np.ndarray) -> None:
+    """dz/dt of the electrical model's entries (layout.DRIVE_STATE): the battery, Joule and drivetrain powers,
+    the PID integral's rate, the clock. Without the electrical model they are not integrated."""
+    dz[Z_BATTERY_ENERGY] = sol[S_BATTERY_POWER]
+    dz[Z_JOULE_LOSS] = sol[S_JOULE_POWER]
+    dz[Z_DRIVETRAIN_LOSS] = sol[S_DRIVETRAIN_POWER]
+    dz[Z_PID_INTEGRAL] = sol[S_INTEGRAL_RATE]
+    dz[Z_CLOCK] = 1.0
 
 
 @njit(cache=True)
@@ -900,12 +1071,40 @@ def evaluate(
 
     ``hs`` is the supervisor's state (layout.HYBRID): the segment's shell region and the tail lock.
     """
+    if prm[P_ELECTRICAL] != 0.0:  # out of line: the paper rule's right-hand side is compiled as before
+        return evaluate_electrical(prm, table, modes, z, hs, kin, sol, a, b, dz)
     rpx, rpy = pivot_offset(prm, z[2])
     ct = math.cos(z[3])
     st = math.sin(z[3])
     _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
     ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
     state_derivative(modes, z, kin, sol, dz)
+    return ok
+
+
+@njit(cache=True)
+def evaluate_electrical(
+    prm: np.ndarray,
+    table: np.ndarray,
+    modes: np.ndarray,
+    z: np.ndarray,
+    hs: np.ndarray,
+    kin: np.ndarray,
+    sol: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    dz: np.ndarray,
+) -> bool:
+    """:func:`evaluate` with the electrical model: the drive (:func:`electrical_drive`) first, its torque to
+    the mode solve, and its state entries' rates (:func:`drive_derivative`)."""
+    rpx, rpy = pivot_offset(prm, z[2])
+    ct = math.cos(z[3])
+    st = math.sin(z[3])
+    _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
+    sol[S_TORQUE] = electrical_drive(prm, z, hs, sol)
+    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
+    state_derivative(modes, z, kin, sol, dz)
+    drive_derivative(sol, dz)
     return ok
 
 
@@ -1239,15 +1438,47 @@ def event_values(
     out[EV_BODY_90] = min(z[2] - hs[H_REGION_LO], hs[H_REGION_HI] - z[2])
     out[EV_RIGHTED] = math.pi - z[2] if hs[H_RIGHTING_OPEN] != 0.0 else 1.0
     locked = hs[H_LOCKED] != 0.0
-    out[EV_MOTOR_KINK] = 1.0 if locked else hs[H_KINK_SIGN] * (z[7] - z[6])
+    out[EV_MOTOR_KINK] = 1.0 if (locked or prm[P_ELECTRICAL] != 0.0) else hs[H_KINK_SIGN] * (z[7] - z[6])
     target = hs[H_SWING_TARGET]
     out[EV_SWING_END] = (z[3] - z[2]) - target if (not locked and math.isfinite(target)) else 1.0
-    if locked and hs[H_DECISION] == 0.0:
+    holding = hs[H_HOLDING] != 0.0
+    if (locked or holding) and hs[H_DECISION] == 0.0:
         scale = (prm[P_BODY_MASS] + prm[P_TAIL_MASS]) * prm[P_GRAVITY] * prm[P_TAIL_LENGTH]
         out[EV_DECIDED] = (mechanical_energy(prm, z) - min(hs[H_NEAR_BARRIER], hs[H_FAR_BARRIER])) / scale
     else:
         out[EV_DECIDED] = 1.0
-    out[EV_FAR_BALANCE] = hs[H_FAR_ANGLE] - z[2] if (locked and hs[H_PASSED_FAR] == 0.0) else 1.0
+    basins = locked or hs[H_BASINS] != 0.0
+    out[EV_FAR_BALANCE] = hs[H_FAR_ANGLE] - z[2] if (basins and hs[H_PASSED_FAR] == 0.0) else 1.0
+    out[EV_REFERENCE_STEP] = 1.0
+    out[EV_ORIENTATION] = 1.0
+    if prm[P_CONTROLLER] != CONTROL_OPEN_LOOP:
+        control_events(prm, z, hs, out)
+
+
+@njit(cache=True)
+def control_events(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, out: np.ndarray) -> None:
+    """The PID controllers' events (:func:`event_values`), each positive inside the segment.
+
+    The hold (the swing's end slot): the tail entering its target's tolerance, ``e^2 - tol^2``, and
+    once holding leaving it; the decision once taken with the tail held, not locked: the energy back
+    above a barrier (the hold's work undoes it); the reflex, while it swings: its next reference step
+    (``next_step - t``), and the robot turning upright or inverted, ``cos(theta_b - alpha)``.
+    """
+    reflex = prm[P_CONTROLLER] == CONTROL_REFLEX
+    swinging = reflex and hs[H_SWINGING] != 0.0
+    if not swinging:
+        tol2 = prm[P_TOLERANCE] * prm[P_TOLERANCE]
+        error = (z[3] - z[2]) - hs[H_REFERENCE]
+        excess = (error * error - tol2) / tol2
+        out[EV_SWING_END] = -excess if hs[H_HOLDING] != 0.0 else excess
+    if hs[H_DECISION] != 0.0 and hs[H_BASINS] != 0.0:
+        scale = (prm[P_BODY_MASS] + prm[P_TAIL_MASS]) * prm[P_GRAVITY] * prm[P_TAIL_LENGTH]
+        out[EV_DECIDED] = (min(hs[H_NEAR_BARRIER], hs[H_FAR_BARRIER]) - mechanical_energy(prm, z)) / scale
+    if reflex:
+        if swinging:
+            out[EV_REFERENCE_STEP] = hs[H_NEXT_STEP] - z[Z_CLOCK]
+        upward = math.cos(z[2] - prm[P_SLOPE])
+        out[EV_ORIENTATION] = upward if hs[H_INVERTED] != 0.0 else -upward
 
 
 @njit(cache=True)
@@ -1312,6 +1543,16 @@ def region_of(body_angle: float, body_rate: float, full_turn: bool) -> tuple[int
     if r < 1.5 * math.pi:
         return 1, base + HALF_PI - e, base + math.pi + e
     return 2, base + math.pi - e, base + 1.5 * math.pi + e
+
+
+@njit(cache=True)
+def sample_drive(stats: np.ndarray, sol: np.ndarray) -> None:
+    """Fold one sample into the drive's statistics (peak motor current, lowest terminal voltage)."""
+    current = abs(sol[S_CURRENT])
+    if current > stats[ST_PEAK_CURRENT]:
+        stats[ST_PEAK_CURRENT] = current
+    if sol[S_TERMINAL_VOLTAGE] < stats[ST_MIN_TERMINAL_VOLTAGE]:
+        stats[ST_MIN_TERMINAL_VOLTAGE] = sol[S_TERMINAL_VOLTAGE]
 
 
 @njit(cache=True)

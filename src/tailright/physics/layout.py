@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +33,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from tailright.profiles.schema import GRAVITY
+from tailright.profiles.schema import CONTROLLER_KINDS, GRAVITY
 
 if TYPE_CHECKING:
     from tailright.profiles.schema import Robot, Surface
@@ -67,11 +68,45 @@ class Parameters:
     (m; default Table I's overall width)."""
     leg_height: float = 0.0225
     """Leg-tip height above the body C.o.M. in the body frame (m; default half Table I's height)."""
+    # the tail's drive (issue 12, :mod:`tailright.physics.motor`); the defaults are eq. (19) itself
+    electrical: float = 0.0
+    """1: the electrical model (DC motor, gearbox, battery, controller); 0: the paper's torque law, eq. (19)."""
+    controller: float = 0.0
+    """Controller code (index of ``profiles.schema.CONTROLLER_KINDS``: 0 open-loop, 1 swing, 2 reflex)."""
+    supply_voltage: float = 0.0
+    """Battery open-circuit voltage V_b (V)."""
+    battery_resistance: float = 0.0
+    """Battery (and driver) series resistance R_b (ohm)."""
+    armature_resistance: float = 0.0
+    """Motor armature resistance R (ohm)."""
+    torque_constant: float = 0.0
+    """Torque constant at the output shaft, k = N k_m (N m/A = V s/rad)."""
+    drivetrain_damping: float = 0.0
+    """Viscous friction of the gearbox and motor at the output shaft, b (N m s/rad)."""
+    current_limit: float = math.inf
+    """The driver's current limit (A; inf: none)."""
+    kp: float = 0.0
+    """PID proportional gain (V/rad)."""
+    ki: float = 0.0
+    """PID integral gain (V/(rad s))."""
+    kd: float = 0.0
+    """PID derivative gain (V s/rad)."""
+    tolerance: float = 0.0
+    """The tail is at its target within this angle (rad)."""
+    reflex_period: float = 0.0
+    """The reflex's swing period T (s)."""
+    reflex_amplitude: float = 0.0
+    """The reflex's swing amplitude about its centre (rad)."""
+    reflex_centre: float = 0.0
+    """The reflex's centre, clockwise from the tail's initial angle relative to the body (rad)."""
 
     @classmethod
     def from_profiles(cls, robot: Robot, surface: Surface) -> Parameters:
-        """Collect the parameters of a robot on a surface."""
+        """Collect the parameters of a robot on a surface (its drive: :func:`tailright.physics.motor.drive_of`)."""
+        from tailright.physics.motor import drive_of
+
         return cls(
+            **dataclasses.asdict(drive_of(robot)),
             body_mass=robot.body.mass,
             body_inertia=robot.body.inertia,
             tail_mass=robot.tail.mass,
@@ -161,6 +196,13 @@ RESULTS: tuple[str, ...] = (
     "impacts",
     "impact_loss",
     "lock_loss",
+    "attempts",
+    "battery_energy",
+    "joule_loss",
+    "drivetrain_loss",
+    "peak_current",
+    "min_terminal_voltage",
+    "hold_time",
 )
 """The result vector of one maneuver, in order (SI; forces in weights; NaN = none)."""
 
@@ -179,6 +221,7 @@ REASONS: tuple[str | None, ...] = (
     "over_rotated",
     "fell_back",
     "inconsistent_impact",
+    "out_of_attempts",
 )
 """Reason codes (index = code); 0 is no failure."""
 
@@ -194,6 +237,12 @@ LABELS: tuple[str, ...] = (
     "lock",
     "decided",
     "settled",
+    "hold",
+    "release",
+    "undecided",
+    "reference",
+    "upright",
+    "inverted",
 )
 """Special entries of the event log's before/after columns; label i has code -(i + 1) (modes are >= 0)."""
 
@@ -218,11 +267,16 @@ CONTACT_STATES: tuple[tuple[str, int], ...] = (("stick", 0), ("slide_pos", 1), (
 EVENT_SLOTS_PER_CONTACT = 3
 """Per contact: 0 normal force / touchdown / separation, 1 cone (+) / slip stops, 2 cone (-)."""
 
-GLOBAL_EVENTS: tuple[str, ...] = ("body_90", "righted", "motor_kink", "swing_end", "decided", "far_balance")
+GLOBAL_EVENTS: tuple[str, ...] = (
+    "body_90", "righted", "motor_kink", "swing_end", "decided", "far_balance", "reference_step", "orientation",
+)
 """Events after the contact slots: the shell's lowest point changes (arc <-> edge at 90 deg; in the
 physical maneuver also edge <-> edge at 180 deg and edge <-> arc at 270 deg), body at 180 deg, motor
-torque-speed kink, the tail's swing completed (the lock), the energy below both barriers (the outcome
-decided), the body past the far balance angle (over-rotation)."""
+torque-speed kink (zero relative speed), the tail's swing completed (the lock; with a PID: the tail
+entering or leaving its target's tolerance, the hold), the energy below both barriers (the outcome
+decided; once decided with a PID hold: back above one, the decision withdrawn), the body past the far
+balance angle (over-rotation), the reflex's next reference step (a time) and the robot turning
+upright or inverted (the reflex's switch between swinging and holding)."""
 
 CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b")
 """A contact table row: geometry kind, friction coefficient, two geometry numbers (a body-frame
@@ -281,14 +335,28 @@ HYBRID: tuple[str, ...] = (
     "decided_time",
     "settle_time",
     "righting_open",
+    "holding",
+    "basins",
+    "reference",
+    "attempts",
+    "swinging",
+    "next_step",
+    "target",
+    "inverted",
+    "hold_time",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
 force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
 ``edge`` is the shell region of the segment (0 the arc, 1 the edge (-r_w, -h_c), 2 the edge (+r_w, -h_c))
 and ``region_lo``/``region_hi`` its body-angle bounds; ``locked``, ``swing_target``, the balance angles
 and barriers (computed at the lock), ``passed_far`` and ``decision`` (outcome.decide's code) are the
-physical maneuver's. The kernels read the segment's fields (region, kink sign, lock, event targets)
-from this array."""
+physical maneuver's. The drive's (issue 12): ``holding`` (the PID's tail within tolerance of its
+target, the lock's part), ``basins`` (balance angles and barriers known: at the lock or the hold),
+``reference`` (the PID's target, tail angle relative to the body), ``attempts`` (swings started), the
+reflex's ``swinging`` (1 while inverted), ``next_step`` (time of its next reference step), ``target``
+(0/1, which of its two targets) and ``inverted``, and ``hold_time`` (when the hold began). The
+kernels read the segment's fields (region, kink sign, lock, event targets, the reference) from this
+array."""
 
 STATS: tuple[str, ...] = (
     "body_normal_peak",
@@ -300,8 +368,23 @@ STATS: tuple[str, ...] = (
     "tail_tangential_min",
     "tail_tangential_max",
     "tail_sampled",
+    "peak_current",
+    "min_terminal_voltage",
 )
-"""Force statistics folded over the samples of a maneuver (forces in weights)."""
+"""Force statistics folded over the samples of a maneuver (forces in weights), and the drive's peak
+motor current and lowest battery terminal voltage (electrical model)."""
+
+DRIVE_STATE: tuple[str, ...] = ("battery_energy", "joule_loss", "drivetrain_loss", "pid_integral", "clock")
+"""State entries of the electrical model, after the mechanical ones (integrated only when it runs): the
+battery's energy, the Joule losses (winding and battery), the drivetrain losses (gearbox and motor
+friction), the PID's integral of the angle error (rad s), and the time (for the reflex's time events)."""
+
+DRIVE_SOLUTION: tuple[str, ...] = (
+    "voltage", "current", "terminal_voltage", "battery_current", "battery_power", "joule_power",
+    "drivetrain_power", "integral_rate",
+)
+"""Entries of a mode solution after the motor torque (electrical model): motor voltage, motor current,
+battery terminal voltage and current, the powers of the ledger, and the PID integral's rate."""
 
 EVENT_LOG: tuple[str, ...] = ("time", "cause", "cause_state", "before", "after")
 """A row of the event log: time, cause (event slot, -1 start), the state the cause's contact had in the
@@ -352,12 +435,21 @@ def generated_constants() -> str:
     for i, (name, _, _) in enumerate(CONTACTS):
         lines.append(f"{_constant('CONTACT_', name)} = {i}")
     lines.append(f"N_CONTACTS = {len(CONTACTS)}")
-    lines.append("# state: q (4), q_dot (4), motor work, friction work per contact")
+    lines.append("# state: q (4), q_dot (4), motor work, friction work per contact, the drive's (layout.DRIVE_STATE)")
     lines.append("N_Q = 4")
-    lines.append(f"N_STATE = {8 + 1 + len(CONTACTS)}")
-    lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque")
-    lines.append(f"N_SOLUTION = {4 + 2 * len(CONTACTS) + 1}")
+    n_mechanical = 8 + 1 + len(CONTACTS)
+    lines.append(f"N_STATE_MECHANICAL = {n_mechanical}")
+    for i, name in enumerate(DRIVE_STATE):
+        lines.append(f"{_constant('Z_', name)} = {n_mechanical + i}")
+    lines.append(f"N_STATE = {n_mechanical + len(DRIVE_STATE)}")
+    lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque, the drive's (DRIVE_SOLUTION)")
     lines.append(f"S_TORQUE = {4 + 2 * len(CONTACTS)}")
+    for i, name in enumerate(DRIVE_SOLUTION):
+        lines.append(f"{_constant('S_', name)} = {4 + 2 * len(CONTACTS) + 1 + i}")
+    lines.append(f"N_SOLUTION = {4 + 2 * len(CONTACTS) + 1 + len(DRIVE_SOLUTION)}")
+    lines.append("# controller codes (profiles.schema.CONTROLLER_KINDS)")
+    for i, name in enumerate(CONTROLLER_KINDS):
+        lines.append(f"{_constant('CONTROL_', name)} = {i}")
     lines.append("# unknowns of a mode: q_ddot, two per contact, the lock's internal torque")
     lines.append(f"N_UNKNOWNS = {4 + 2 * len(CONTACTS) + 1}")
     lines.append("# event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)")

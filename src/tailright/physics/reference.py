@@ -41,9 +41,15 @@ class _Evaluator:
     """The compiled right-hand side and event values of one mode, cached for the last state
     (solve_ivp evaluates every event function at the points it evaluates the right-hand side)."""
 
-    def __init__(self, prm: np.ndarray, opt: np.ndarray, table: np.ndarray, modes: np.ndarray, hs: np.ndarray):
+    def __init__(
+        self, prm: np.ndarray, opt: np.ndarray, table: np.ndarray, modes: np.ndarray, hs: np.ndarray, z: np.ndarray
+    ):
         self.args = (prm, table, modes)
         self.hs, self.opt = hs, opt
+        # the entries solve_ivp integrates: the mechanical state, and the drive's with the electrical model
+        # (the others are held at their values in ``full``)
+        self.n = kernels.N_STATE if prm[kernels.P_ELECTRICAL] != 0.0 else kernels.N_STATE_MECHANICAL
+        self.full = z.copy()
         self.kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
         self.sol = np.empty(kernels.N_SOLUTION)
         self.a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
@@ -57,15 +63,22 @@ class _Evaluator:
         key = z.tobytes()
         if key != self._key:
             prm, table, modes = self.args
+            self.full[: self.n] = z[: self.n]
             kernels.evaluate_with_events(
-                prm, table, modes, np.ascontiguousarray(z), self.hs, self.opt,
+                prm, table, modes, self.full, self.hs, self.opt,
                 self.kin, self.sol, self.a, self.b, self.dz, self.g, self.kinds,
             )  # fmt: skip
             self._key = key
 
     def rhs(self, _t: float, z: np.ndarray) -> np.ndarray:
         self._update(z)
-        return self.dz.copy()
+        return self.dz[: self.n].copy()
+
+    def state(self, y: np.ndarray) -> np.ndarray:
+        """A full state vector from solve_ivp's ``y`` (the entries it does not integrate held)."""
+        out = self.full.copy()
+        out[: self.n] = y[: self.n]
+        return out
 
     def events(self, z: np.ndarray) -> np.ndarray:
         self._update(z)
@@ -114,24 +127,25 @@ def _segment(
     from scipy.integrate import solve_ivp  # the fast path never needs scipy.integrate
 
     t0 = float(hs[kernels.H_TIME])
-    evaluator = _Evaluator(prm, opt, table, modes.copy(), hs.copy())
+    evaluator = _Evaluator(prm, opt, table, modes.copy(), hs.copy(), z)
+    n = evaluator.n
     weight = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY]
     contact_phase = bool(np.any(modes != kernels.OFF))
     seg_modes = evaluator.args[2]
-    kernels.sample_forces(stats, t0, evaluator.solution(z), seg_modes, weight, contact_phase)
+    _sample(prm, stats, t0, evaluator.solution(z[:n]), seg_modes, weight, contact_phase)
     first_step = min(FIRST_STEP, options.max_step)
-    start_values = evaluator.events(z) - np.minimum(evaluator.events(z), 0.0)
+    start_values = evaluator.events(z[:n]) - np.minimum(evaluator.events(z[:n]), 0.0)
     while True:
         sol = solve_ivp(
             evaluator.rhs,
             (t0, options.max_time),
-            z.copy(),
+            z[:n].copy(),
             method=options.method,
             rtol=options.effective_rtol,
             atol=options.effective_atol,
             max_step=options.max_step,
             first_step=first_step,
-            events=_event_functions(evaluator, z),
+            events=_event_functions(evaluator, z[:n]),
             dense_output=True,
         )
         if sol.status == -1:
@@ -148,25 +162,35 @@ def _segment(
         first_step *= 1e-2
     if fired_events:
         t_end, fired = min(fired_events)
-        z[:] = sol.y_events[fired][0]
+        z[:n] = sol.y_events[fired][0]
         status = STATUS_EVENT
-        missed = _double_crossing(evaluator, z_start, sol, t_end)
+        missed = _double_crossing(evaluator, z_start[:n], sol, t_end)
         if missed is not None:
             t_end, fired = missed
-            z[:] = sol.sol(t_end)
+            z[:n] = sol.sol(t_end)
         if options.flight == "physical":
-            shift = np.minimum(evaluator.events(z_start), 0.0)
-            fired = int(simultaneous_cause(evaluator.events(z).copy(), shift, fired))
+            shift = np.minimum(evaluator.events(z_start[:n]), 0.0)
+            fired = int(simultaneous_cause(evaluator.events(z[:n]).copy(), shift, fired))
     else:
         t_end, fired = float(sol.t[-1]), -1
-        z[:] = sol.y[:, -1]
+        z[:n] = sol.y[:, -1]
         status = STATUS_TIMEOUT
     times = [t for t in sol.t if t < t_end] + [t_end]
     for ta, tb in itertools.pairwise(times):
         for tk in (0.5 * (ta + tb), tb):
-            zk = z if tk == t_end else sol.sol(tk)
-            kernels.sample_forces(stats, tk, evaluator.solution(zk), seg_modes, weight, contact_phase)
+            zk = z[:n] if tk == t_end else sol.sol(tk)
+            _sample(prm, stats, tk, evaluator.solution(zk), seg_modes, weight, contact_phase)
     return status, fired, float(t_end), _Segment(t0, float(t_end), seg_modes, evaluator, sol.sol)
+
+
+def _sample(
+    prm: np.ndarray, stats: np.ndarray, t: float, solution: np.ndarray, modes: np.ndarray, weight: float,
+    contact_phase: bool,
+) -> None:
+    """Fold one sample into the statistics, as the compiled integrator does (forces; the drive's too)."""
+    kernels.sample_forces(stats, t, solution, modes, weight, contact_phase)
+    if prm[kernels.P_ELECTRICAL] != 0.0:
+        kernels.sample_drive(stats, solution)
 
 
 WITNESS_SAMPLES = 8
@@ -235,7 +259,8 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
     decoded = decode(options, result, events)
     if not options.trajectory:
         return decoded
-    return dataclasses.replace(decoded, trajectory=_trajectory(options, segments, z, decoded))
+    electrical = bool(prm[kernels.P_ELECTRICAL] != 0.0)
+    return dataclasses.replace(decoded, trajectory=_trajectory(options, segments, z, decoded, electrical))
 
 
 def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
@@ -244,23 +269,25 @@ def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
 
 
 def _trajectory(
-    options: SimulationOptions, segments: list[_Segment], z_end: np.ndarray, result: RightingResult
+    options: SimulationOptions, segments: list[_Segment], z_end: np.ndarray, result: RightingResult, electrical: bool
 ) -> Trajectory:
     times: list[float] = []
     states: list[np.ndarray] = []
     sols: list[np.ndarray] = []
     modes: list[str] = []
     phases: list[str] = []
+    references: list[float] = []
     for seg in segments:
         if seg.t1 <= seg.t0:
             continue
         mode_label = label(layout.mode_code(tuple(int(m) for m in seg.modes)))
         phase = "contact" if np.any(seg.modes != kernels.OFF) else "flight"
         for tk in _sample_times(seg.t0, seg.t1, options.sample_step):
-            zk = seg.dense(tk)
+            zk = seg.evaluator.state(seg.dense(tk))
             times.append(float(tk))
             states.append(zk)
             sols.append(seg.evaluator.solution(zk))
+            references.append(float(seg.evaluator.hs[kernels.H_REFERENCE]))
             modes.append(mode_label)
             phases.append(phase)
     contact_end = result.contact_end_time
@@ -276,6 +303,7 @@ def _trajectory(
             sols.append(np.zeros(kernels.N_SOLUTION))
             modes.append("flight (constant rates)")
             phases.append("flight")
+            references.append(math.nan)
     arr = np.array(states) if states else np.zeros((0, kernels.N_STATE))
     sol_arr = np.array(sols) if sols else np.zeros((0, kernels.N_SOLUTION))
     body, tail = 4 + 2 * kernels.CONTACT_BODY, 4 + 2 * kernels.CONTACT_TAIL
@@ -296,4 +324,16 @@ def _trajectory(
         motor_torque=sol_arr[:, kernels.S_TORQUE],
         mode=modes,
         phase=phases,
+        **(_drive_columns(sol_arr, np.array(references)) if electrical else {}),
     )
+
+
+def _drive_columns(sol_arr: np.ndarray, references: np.ndarray) -> dict[str, Any]:
+    """The trajectory's electrical columns (the drive's voltage, currents, reference)."""
+    return {
+        "voltage": sol_arr[:, kernels.S_VOLTAGE],
+        "current": sol_arr[:, kernels.S_CURRENT],
+        "terminal_voltage": sol_arr[:, kernels.S_TERMINAL_VOLTAGE],
+        "battery_current": sol_arr[:, kernels.S_BATTERY_CURRENT],
+        "reference": references,
+    }

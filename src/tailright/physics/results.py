@@ -43,11 +43,32 @@ class Trajectory:
     motor_torque: np.ndarray
     mode: list[str]
     phase: list[str]  # "contact", "flight"
+    voltage: np.ndarray | None = None
+    """Motor voltage (V, positive clockwise relative to the body); electrical model only."""
+    current: np.ndarray | None = None
+    """Motor current (A)."""
+    terminal_voltage: np.ndarray | None = None
+    """Battery terminal voltage (V)."""
+    battery_current: np.ndarray | None = None
+    """Battery current (A)."""
+    reference: np.ndarray | None = None
+    """The controller's reference, the tail angle relative to the body (rad; NaN: none)."""
+
+    ELECTRICAL_COLUMNS = ("voltage_V", "current_A", "terminal_voltage_V", "battery_current_A", "reference_deg")
 
     def to_pandas(self) -> Any:
-        """The trajectory as a DataFrame with units in the column names."""
+        """The trajectory as a DataFrame with units in the column names (the drive's columns when it has them)."""
         import pandas as pd
 
+        extra: dict[str, Any] = {}
+        if self.current is not None:
+            extra = {
+                "voltage_V": self.voltage,
+                "current_A": self.current,
+                "terminal_voltage_V": self.terminal_voltage,
+                "battery_current_A": self.battery_current,
+                "reference_deg": None if self.reference is None else np.degrees(self.reference),
+            }
         return pd.DataFrame(
             {
                 "t_ms": self.time * 1e3,
@@ -66,6 +87,7 @@ class Trajectory:
                 "motor_torque_mNm": self.motor_torque * 1e3,
                 "mode": self.mode,
                 "phase": self.phase,
+                **extra,
             }
         )
 
@@ -117,12 +139,33 @@ class RightingResult:
     """Kinetic energy lost in impacts (J)."""
     lock_loss: float = 0.0
     """Kinetic energy lost when the tail locked to the body (J)."""
+    attempts: int = 1
+    """Tail swings started (the reflex swings again after a failed one; otherwise 1)."""
+    battery_energy: float | None = None
+    """Energy drawn from the battery (J; electrical model only, ``None`` on the ideal torque law)."""
+    joule_loss: float | None = None
+    """Joule losses in the winding and the battery (J)."""
+    drivetrain_loss: float | None = None
+    """Gearbox and motor-friction losses (J)."""
+    peak_current: float | None = None
+    """Largest motor current magnitude (A, sampled like the force statistics)."""
+    min_terminal_voltage: float | None = None
+    """Lowest battery terminal voltage (V)."""
+    hold_time: float | None = None
+    """When a PID first held the tail at its target, within tolerance (s)."""
     trajectory: Trajectory | None = field(default=None, repr=False, compare=False)
 
     @property
     def energy_residual(self) -> float:
         """motor work - friction work - impact and lock losses - change in mechanical energy (J); ~0."""
         return self.motor_work - self.friction_work - self.impact_loss - self.lock_loss - self.energy_change
+
+    @property
+    def electrical_residual(self) -> float | None:
+        """battery energy - Joule losses - drivetrain losses - motor work (J); ~0 (``None``: no electrical model)."""
+        if self.battery_energy is None or self.joule_loss is None or self.drivetrain_loss is None:
+            return None
+        return self.battery_energy - self.joule_loss - self.drivetrain_loss - self.motor_work
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``tailright simulate --json``."""
@@ -169,5 +212,16 @@ class RightingResult:
                 impacts=self.impacts,
                 impact_loss_J=self.impact_loss,
                 lock_loss_J=self.lock_loss,
+            )
+        if physical or self.battery_energy is not None:  # the drive's outputs (issue 12)
+            data.update(
+                attempts=self.attempts,
+                hold_time_ms=ms(self.hold_time),
+                battery_energy_J=self.battery_energy,
+                joule_loss_J=self.joule_loss,
+                gearbox_loss_J=self.drivetrain_loss,
+                electrical_residual_J=self.electrical_residual,
+                peak_current_A=self.peak_current,
+                min_terminal_voltage_V=self.min_terminal_voltage,
             )
         return data

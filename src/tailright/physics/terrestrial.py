@@ -48,7 +48,7 @@ from tailright.physics import layout
 from tailright.physics.layout import FLIGHT_MODELS, Parameters, parameter_vector
 from tailright.physics.modes import Mode, slip_directions
 from tailright.physics.results import Event, RightingResult
-from tailright.profiles.schema import Robot, Surface
+from tailright.profiles.schema import CONTROLLER_KINDS, Robot, Surface
 
 SOLVERS = ("fast", "reference")
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
@@ -159,12 +159,19 @@ def event_log_rows(options: SimulationOptions) -> int:
     return int(hybrid.log_rows(option_vector(options)))
 
 
-def check_parameters(p: Parameters) -> None:
-    """Input errors the kernels would only report as NaN: a tail that cannot reach the ground (eq. 6)."""
+def check_parameters(p: Parameters, options: SimulationOptions | None = None) -> None:
+    """Input errors the kernels would only report as NaN: a tail that cannot reach the ground (eq. 6);
+    the reflex outside the physical maneuver (it swings until the robot is upright, which only the
+    physical maneuver follows)."""
     reach = p.minor_radius + p.shell_offset + p.pivot_y
     if p.tail_length <= reach:
         raise ValueError(
             f"tail length {p.tail_length} m does not reach the ground (needs > r_h + h_c + pivot_y = {reach} m)"
+        )
+    if options is not None and p.controller == CONTROLLER_KINDS.index("reflex") and options.flight != "physical":
+        raise ValueError(
+            "the reflex controller needs flight='physical' (it swings until the robot is upright), "
+            f"got {options.flight!r}"
         )
 
 
@@ -183,7 +190,7 @@ def simulate_righting(robot: Robot, surface: Surface, options: SimulationOptions
 
 def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingResult:
     """:func:`simulate_righting` on a flat parameter set."""
-    check_parameters(p)
+    check_parameters(p, options)
     if options.uses_fast_path:
         return simulate_fast(p, options)
     from tailright.physics.reference import simulate_reference
@@ -212,7 +219,7 @@ def simulate_many(parameters: list[Parameters], options: SimulationOptions) -> t
     if not options.uses_fast_path:
         raise ValueError("simulate_many runs the compiled integrator: solver='fast' without a trajectory")
     for p in parameters:
-        check_parameters(p)
+        check_parameters(p, options)
     results = np.empty((len(parameters), len(layout.RESULTS)))
     events = np.zeros((len(parameters), event_log_rows(options), len(layout.EVENT_LOG)))
     hybrid.simulate_batch_with_events(layout.parameter_matrix(parameters), option_vector(options), results, events)
@@ -344,6 +351,13 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         impacts=int(result[_R["impacts"]]),
         impact_loss=float(result[_R["impact_loss"]]),
         lock_loss=float(result[_R["lock_loss"]]),
+        attempts=int(result[_R["attempts"]]),
+        battery_energy=_nan_to_none(result[_R["battery_energy"]]),
+        joule_loss=_nan_to_none(result[_R["joule_loss"]]),
+        drivetrain_loss=_nan_to_none(result[_R["drivetrain_loss"]]),
+        peak_current=_nan_to_none(result[_R["peak_current"]]),
+        min_terminal_voltage=_nan_to_none(result[_R["min_terminal_voltage"]]),
+        hold_time=_nan_to_none(result[_R["hold_time"]]),
     )
 
 

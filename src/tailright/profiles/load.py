@@ -19,7 +19,8 @@ Profiles are found by name or by path:
   3. the shipped ``configs/`` folder (:func:`shipped_configs_dir`).
 
 Every profile folder has the layout of ``configs/``: ``robots/``, ``shells/``,
-``tails/``, ``motors/`` and ``surfaces/``, each holding ``*.yaml`` files. A
+``tails/``, ``motors/``, ``surfaces/``, ``controllers/`` and ``batteries/`` (folder
+``<kind>s/``, ``batteries/`` for batteries), each holding ``*.yaml`` files. A
 shell, tail or robot file holds one profile named by its ``name:`` key (default:
 the file stem). A motor file holds one motor, or a catalog (``motors:`` list with
 shared ``defaults:``). A surface file holds one surface, or several under
@@ -43,8 +44,11 @@ from typing import Any
 from tailright.errors import ProfileError, TailrightInputError
 from tailright.profiles.schema import (
     COMPONENTS,
+    CONTROLLER_KINDS,
     PARAMETER_PATHS,
+    Battery,
     Body,
+    Controller,
     Motor,
     Robot,
     Shell,
@@ -55,7 +59,7 @@ from tailright.profiles.schema import (
     with_parameters,
 )
 
-KINDS: tuple[str, ...] = ("robot", "shell", "tail", "motor", "surface")
+KINDS: tuple[str, ...] = ("robot", "shell", "tail", "motor", "surface", "controller", "battery")
 """Profile kinds; each lives in the ``<kind>s/`` sub-folder of a profile folder."""
 
 ENV_VAR = "TAILRIGHT_PROFILES"
@@ -329,7 +333,7 @@ def _text(data: dict[str, Any], key: str, ctx: _Ctx, default: str = "") -> str:
 _SHELL_KEYS = (("major_radius", "minor_radius"), ("offset", "name", "source", "description"))
 _TAIL_KEYS = (("mass", "inertia", "length", "com_distance"), ("pivot_x", "pivot_y", "name", "source", "description"))
 _BODY_KEYS = (("mass", "inertia", "width", "height"), ("leg_span", "leg_height", "source"))
-_ROBOT_KEYS = (("body", "shell", "tail", "motor"), ("name", "source", "description"))
+_ROBOT_KEYS = (("body", "shell", "tail", "motor"), ("name", "source", "description", "controller", "battery"))
 _MOTOR_FIELDS = (
     ("stall_torque", "no_load_speed", "voltage"),
     (
@@ -344,6 +348,7 @@ _MOTOR_FIELDS = (
         "stall_current",
         "mass",
         "published",
+        "assumed_stall_current",
     ),
 )
 _MOTOR_REF_KEYS = (("profile",), ("name", "voltage", "gear_ratio", "gearbox_efficiency"))
@@ -431,7 +436,107 @@ def build_motor(data: Any, ctx: _Ctx, default_name: str = "") -> Motor:
         line=_text(data, "line", ctx),
         source=_text(data, "source", ctx),
         published=tuple(published),
+        assumed_stall_current=_optional_quantity(data, "assumed_stall_current", "current", ctx),
     )
+
+
+_BATTERY_KEYS = (
+    ("internal_resistance",),
+    ("name", "voltage", "capacity", "source", "description", "published", "assumed", "notes"),
+)
+_CONTROLLER_KEYS = (
+    ("kind",),
+    (
+        "name", "kp", "ki", "kd", "tolerance", "period", "amplitude", "centre", "current_limit",
+        "battery", "source", "description", "notes",
+    ),
+)
+_CONTROLLER_QUANTITIES = {
+    "kp": "proportional_gain",
+    "ki": "integral_gain",
+    "kd": "derivative_gain",
+    "tolerance": "angle",
+    "period": "time",
+    "amplitude": "angle",
+    "centre": "angle",
+    "current_limit": "current",
+}
+
+
+def _field_list(data: dict[str, Any], key: str, fields: Sequence[str], ctx: _Ctx) -> tuple[str, ...]:
+    """A ``published:``/``assumed:`` list of field names."""
+    items = data.get(key) or []
+    if not isinstance(items, list) or not all(isinstance(p, str) for p in items):
+        raise ProfileError(f"expected a list of field names, got {items!r}", source=ctx.source, key=ctx.key(key))
+    for item in items:
+        if item not in fields:
+            close = difflib.get_close_matches(item, fields, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; fields: {', '.join(fields)}"
+            raise ProfileError(f"unknown field {item!r}{hint}", source=ctx.source, key=ctx.key(key))
+    return tuple(items)
+
+
+def build_battery(data: Any, ctx: _Ctx, default_name: str = "") -> Battery:
+    """A :class:`Battery` from a mapping (``internal_resistance``; optional ``voltage``, ``capacity``)."""
+    data = _check_keys(data, *_BATTERY_KEYS, ctx, "battery")
+    fields = ("voltage", "internal_resistance", "capacity")
+    return Battery(
+        name=_text(data, "name", ctx, default_name),
+        voltage=_optional_quantity(data, "voltage", "voltage", ctx),
+        internal_resistance=_quantity(data, "internal_resistance", "resistance", ctx, positive=False),
+        capacity=_optional_quantity(data, "capacity", "charge", ctx),
+        source=_text(data, "source", ctx),
+        published=_field_list(data, "published", fields, ctx),
+        assumed=_field_list(data, "assumed", fields, ctx),
+    )
+
+
+def build_controller(
+    data: Any, ctx: _Ctx, default_name: str = "", profiles_dirs: Sequence[PathLike] | None = None
+) -> Controller:
+    """A :class:`Controller` from a mapping (``kind``: open-loop, swing or reflex; gains with their units)."""
+    data = _check_keys(data, *_CONTROLLER_KEYS, ctx, "controller")
+    kind = _text(data, "kind", ctx)
+    if kind not in CONTROLLER_KINDS:
+        close = difflib.get_close_matches(kind, CONTROLLER_KINDS, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise ProfileError(
+            f"unknown controller kind {kind!r}{hint}; kinds: {', '.join(CONTROLLER_KINDS)}",
+            source=ctx.source, key=ctx.key("kind"),
+        )
+    values: dict[str, float | None] = {}
+    for key, dimension in _CONTROLLER_QUANTITIES.items():
+        if data.get(key) is None:
+            values[key] = None
+        elif dimension == "angle":
+            path = f"controller.{key}"
+            values[key] = parse_parameter_quantity(path, data[key], source=ctx.source, key=ctx.key(key))
+        else:
+            values[key] = _quantity(data, key, dimension, ctx, positive=False)
+    battery = None
+    if data.get("battery") is not None:
+        battery = _component("battery", data["battery"], ctx, profiles_dirs)
+    controller = Controller(
+        name=_text(data, "name", ctx, default_name), kind=kind, battery=battery, source=_text(data, "source", ctx),
+        **values,
+    )
+    from tailright.profiles.schema import Body, Robot, Shell, Tail, validate_drive
+
+    probe = Robot("probe", Body(1, 1, 1, 1), Shell(1, 1), Tail(1, 1, 1, 0), Motor("probe", 1, 1, 1),
+                  controller=controller)
+    try:
+        validate_drive(probe)
+    except ProfileError as exc:
+        raise ProfileError(exc.message, source=ctx.source, key=_local_key(ctx, exc.key)) from None
+    return controller
+
+
+def _local_key(ctx: _Ctx, key: str | None) -> str | None:
+    """A ``controller.kp``/``battery.voltage`` key as it reads in the file being loaded."""
+    if key is None:
+        return ctx.prefix or None
+    leaf = key.split(".", 1)[1] if "." in key else key
+    return ctx.key(leaf)
 
 
 def _efficiency(data: dict[str, Any], ctx: _Ctx) -> float:
@@ -559,7 +664,7 @@ def list_profiles(profiles_dirs: Iterable[PathLike] | None = None, kind: str | N
     seen: set[tuple[str, str]] = set()
     for directory, origin in search_dirs(profiles_dirs):
         for k in kinds:
-            folder = directory / f"{k}s"
+            folder = directory / folder_of(k)
             if not folder.is_dir():
                 continue
             for path in sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")]):
@@ -583,7 +688,7 @@ def find_profile(kind: str, name: str, profiles_dirs: Iterable[PathLike] | None 
             return entry  # a broken one raises its own error when it is loaded
     raise ProfileError(
         _unknown_name_message(
-            f"{kind} profile", name, [e.name for e in entries if not e.broken], entries, f"known {kind}s"
+            f"{kind} profile", name, [e.name for e in entries if not e.broken], entries, f"known {folder_of(kind)}"
         ),
         key=f"--{kind}" if kind in ("robot", "surface") else kind,
     )
@@ -617,7 +722,12 @@ def _load_from_file(kind: str, path: Path, name: str | None, profiles_dirs: Sequ
     default_name = path.stem
     if kind == "robot":
         return _build_robot(data, ctx, default_name, profiles_dirs)
-    builder = {"shell": build_shell, "tail": build_tail, "motor": build_motor, "surface": build_surface}[kind]
+    if kind == "controller":
+        return build_controller(data, ctx, default_name, profiles_dirs)
+    builder = {
+        "shell": build_shell, "tail": build_tail, "motor": build_motor, "surface": build_surface,
+        "battery": build_battery,
+    }[kind]
     return builder(data, ctx, default_name)
 
 
@@ -690,6 +800,10 @@ def _build_robot(data: Any, ctx: _Ctx, default_name: str, profiles_dirs: Sequenc
         tail=_component("tail", data["tail"], ctx, profiles_dirs),
         motor=_component("motor", data["motor"], ctx, profiles_dirs),
         source=_text(data, "source", ctx),
+        controller=None if data.get("controller") is None else _component(
+            "controller", data["controller"], ctx, profiles_dirs
+        ),
+        battery=None if data.get("battery") is None else _component("battery", data["battery"], ctx, profiles_dirs),
     )
     validate(robot, source=ctx.source)
     return robot
@@ -712,8 +826,11 @@ def _component(kind: str, ref: Any, ctx: _Ctx, profiles_dirs: Sequence[PathLike]
     if isinstance(ref, dict) and kind == "motor" and "profile" in ref:
         return _motor_reference(ref, sub, profiles_dirs)
     if isinstance(ref, dict):
-        builder = {"shell": build_shell, "tail": build_tail, "motor": build_motor}[kind]
-        return builder(ref, sub, f"{ctx.prefix or 'robot'}-{kind}")
+        name = f"{ctx.prefix or 'robot'}-{kind}"
+        if kind == "controller":
+            return build_controller(ref, sub, name, profiles_dirs)
+        builder = {"shell": build_shell, "tail": build_tail, "motor": build_motor, "battery": build_battery}[kind]
+        return builder(ref, sub, name)
     raise ProfileError(
         f"expected a {kind} profile name, a path or an inline mapping, got {ref!r}", source=ctx.source, key=sub.prefix
     )
@@ -773,7 +890,22 @@ def load_tail(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None =
     return load_profile_of_kind("tail", name_or_path, profiles_dirs)
 
 
-_KIND_BY_FOLDER = {f"{k}s": k for k in KINDS}
+def load_controller(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = None) -> Controller:
+    """A tail controller by name (``open-loop``, ``swing``, ``reflex``) or path."""
+    return load_profile_of_kind("controller", name_or_path, profiles_dirs)
+
+
+def load_battery(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = None) -> Battery:
+    """A battery by name (``lipo-1s-300mah``, ``ideal``) or path."""
+    return load_profile_of_kind("battery", name_or_path, profiles_dirs)
+
+
+def folder_of(kind: str) -> str:
+    """The sub-folder of a profile folder that holds profiles of ``kind`` (``batteries`` for batteries)."""
+    return "batteries" if kind == "battery" else f"{kind}s"
+
+
+_KIND_BY_FOLDER = {folder_of(k): k for k in KINDS}
 
 
 def guess_kind(path: Path) -> str:
@@ -788,11 +920,14 @@ def guess_kind(path: Path) -> str:
         ("motor", {"motors", "stall_torque", "no_load_speed"}),
         ("shell", {"major_radius"}),
         ("tail", {"com_distance", "length"}),
+        ("controller", {"kind"}),
+        ("battery", {"internal_resistance"}),
     ):
         if keys & set(data):
             return kind
     raise ProfileError(
-        "cannot tell what kind of profile this is (robot, shell, tail, motor or surface)", source=display_path(path)
+        "cannot tell what kind of profile this is (robot, shell, tail, motor, surface, controller or battery)",
+        source=display_path(path),
     )
 
 
@@ -807,7 +942,7 @@ def load_any(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = 
         return kind, _load_from_file(kind, path, None, profiles_dirs), path
     name = os.fspath(name_or_path)
     entries = [e for e in list_profiles(profiles_dirs) if not e.shadowed]
-    for kind in ("robot", "surface", "motor", "shell", "tail"):
+    for kind in ("robot", "surface", "motor", "shell", "tail", "controller", "battery"):
         for entry in entries:
             if entry.kind == kind and entry.name == name:  # a broken one raises its own error here
                 return kind, _load_from_file(kind, entry.path, entry.name, profiles_dirs), entry.path
@@ -911,11 +1046,14 @@ __all__ = [
     "ProfileEntry",
     "apply_overrides",
     "find_profile",
+    "folder_of",
     "guess_kind",
     "is_path_reference",
     "list_profiles",
     "load_any",
+    "load_battery",
     "load_component",
+    "load_controller",
     "load_motor",
     "load_profile_of_kind",
     "load_robot",

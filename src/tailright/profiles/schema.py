@@ -30,6 +30,15 @@ Beyond Table I (issue 11's physical maneuver; each default is the paper's robot)
 ``Surface.slope``          ground slope alpha (default 0; alpha > 0: the robot rights uphill)
 =========================  ==========================================================
 
+Beyond the paper's model (issue 12, the tail's drive; each default is "not used", so a robot
+without them runs the paper's ideal torque-speed line, eq. 19):
+
+==============================  =====================================================
+``Robot.controller``            the tail controller (:class:`Controller`: open-loop, swing PID, reflex)
+``Robot.battery``               the supply (:class:`Battery`); ``None`` with a controller: its own battery
+``Motor.assumed_stall_current`` the stall current the electrical model takes when ``stall_current`` is unknown
+==============================  =====================================================
+
 Physics code only ever sees these classes; :mod:`tailright.profiles.load` builds
 them from YAML and is the only place that knows about files and units.
 """
@@ -50,6 +59,12 @@ _LATER = {"omitted_at_default": True}
 """Field metadata of the fields added after the paper's tables were made (legs, pivot, slope):
 :func:`profile_data` leaves them out at their default, so a sweep point's id (a hash of its
 profiles) is the same as before they existed."""
+
+_ELECTRICAL = {"omitted_at_default": True, "electrical": True}
+"""Field metadata of the motor figures only the electrical model reads (issue 12): besides being left
+out at their default, :func:`profile_data` leaves them out of a robot that has no drive (no controller,
+no battery), whose results they cannot change; so the paper's motor can state an assumed stall current
+without changing the ids of the tables made before it did."""
 
 
 @dataclass(frozen=True)
@@ -128,6 +143,14 @@ class Motor:
     line: str = ""
     source: str = ""
     published: tuple[str, ...] = ()
+    assumed_stall_current: float | None = field(default=None, metadata=_ELECTRICAL)
+    """The stall current (A, at ``voltage``) the electrical model takes while ``stall_current`` is unknown;
+    the profile says where it comes from. Never used when ``stall_current`` is known."""
+
+    @property
+    def stall_current_in_use(self) -> float | None:
+        """The stall current the electrical model uses: ``stall_current``, else ``assumed_stall_current``."""
+        return self.stall_current if self.stall_current is not None else self.assumed_stall_current
 
     @property
     def peak_power(self) -> float:
@@ -149,6 +172,7 @@ class Motor:
             stall_torque=self.stall_torque * scale,
             no_load_speed=self.no_load_speed * scale,
             stall_current=None if self.stall_current is None else self.stall_current * scale,
+            assumed_stall_current=None if self.assumed_stall_current is None else self.assumed_stall_current * scale,
             voltage=voltage,
             published=_kept(self.published, "stall_torque", "no_load_speed", "stall_current", "voltage"),
         )
@@ -190,8 +214,69 @@ def _kept(published: tuple[str, ...], *changed: str) -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
+class Battery:
+    """The tail motor's supply: open-circuit ``voltage`` (V) behind an ``internal_resistance`` (ohm).
+
+    ``voltage`` ``None``: the motor's own ``voltage`` (the ideal source of its figures).
+    ``capacity`` (C) is reported against the energy a maneuver draws; over a maneuver of a
+    fraction of a second the open-circuit voltage is taken as constant (state of charge unchanged).
+    ``published`` lists the fields taken from a datasheet; ``assumed`` the fields that are not
+    sourced, with the value taken (the profile says why).
+    """
+
+    name: str
+    voltage: float | None
+    internal_resistance: float
+    capacity: float | None = None
+    source: str = ""
+    published: tuple[str, ...] = ()
+    assumed: tuple[str, ...] = ()
+
+
+CONTROLLER_KINDS: tuple[str, ...] = ("open-loop", "swing", "reflex")
+"""``open-loop``: full voltage, the tail locks after its swing (the paper's model); ``swing``: a PID on the
+tail angle relative to the body, reference a step of the swing angle clockwise (the paper's open-loop
+experiments, section III.B); ``reflex``: the autonomous reflex of Figs. 10-11 (periodic reference while
+inverted, holding once upright)."""
+
+
+@dataclass(frozen=True)
+class Controller:
+    """The tail controller and its motor driver (issue 12).
+
+    The PID acts on the tail angle relative to the body, ``theta_t - theta_b``, and commands the motor
+    voltage (positive: clockwise, the righting direction): ``u = kp e + ki I + kd de/dt`` with
+    ``e`` the angle still to go clockwise, clamped at the battery's terminal voltage (and at the
+    driver's ``current_limit``); anti-windup by clamping (the integral is frozen while the output is
+    held at a limit the error pushes it against). ``tolerance``:
+    the tail counts as at its target within it. The reflex's reference alternates between
+    ``centre`` +/- ``amplitude`` every ``period / 2``; these angles are measured like Fig. 8's tail angle,
+    clockwise from the tail's initial (ground contact) angle relative to the body. ``battery``: the
+    supply this controller is run from when the robot names none (``None``: the ideal source).
+    """
+
+    name: str
+    kind: str
+    kp: float | None = None
+    ki: float | None = None
+    kd: float | None = None
+    tolerance: float | None = None
+    period: float | None = None
+    amplitude: float | None = None
+    centre: float | None = None
+    current_limit: float | None = None
+    battery: Battery | None = None
+    source: str = ""
+
+    @property
+    def closed_loop(self) -> bool:
+        """Whether this controller runs a PID (swing, reflex)."""
+        return self.kind != "open-loop"
+
+
+@dataclass(frozen=True)
 class Robot:
-    """A complete robot: body, shell, tail and tail motor."""
+    """A complete robot: body, shell, tail and tail motor; optionally its tail controller and battery."""
 
     name: str
     body: Body
@@ -199,6 +284,22 @@ class Robot:
     tail: Tail
     motor: Motor
     source: str = ""
+    controller: Controller | None = field(default=None, metadata=_LATER)
+    """The tail controller; ``None``: the paper's open-loop drive on the ideal torque-speed line (eq. 19)."""
+    battery: Battery | None = field(default=None, metadata=_LATER)
+    """The supply; ``None``: the controller's own battery, or the ideal source of the motor's figures."""
+
+    @property
+    def has_drive(self) -> bool:
+        """Whether the electrical model runs (a controller or a battery is given)."""
+        return self.controller is not None or self.battery is not None
+
+    @property
+    def supply(self) -> Battery | None:
+        """The battery in use: ``battery``, else the controller's, else ``None`` (the ideal source)."""
+        if self.battery is not None:
+            return self.battery
+        return None if self.controller is None else self.controller.battery
 
     @property
     def total_mass(self) -> float:
@@ -249,9 +350,22 @@ PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
     "motor.no_load_speed": ("angular_velocity", "rad/s"),
     "motor.voltage": ("voltage", "V"),
     "motor.gear_ratio": (None, None),
+    "motor.gearbox_efficiency": (None, None),
+    "motor.stall_current": ("current", "A"),
     "surface.mu_body": (None, None),
     "surface.mu_tail": (None, None),
     "surface.slope": ("angle", "deg"),
+    "battery.voltage": ("voltage", "V"),
+    "battery.internal_resistance": ("resistance", "ohm"),
+    "battery.capacity": ("charge", "mA*h"),
+    "controller.kp": ("proportional_gain", "V/rad"),
+    "controller.ki": ("integral_gain", "V/rad/s"),
+    "controller.kd": ("derivative_gain", "V*s/rad"),
+    "controller.tolerance": ("angle", "deg"),
+    "controller.period": ("time", "s"),
+    "controller.amplitude": ("angle", "deg"),
+    "controller.centre": ("angle", "deg"),
+    "controller.current_limit": ("current", "A"),
 }
 
 # Column-name suffix for each display unit (``tail_length_cm``, ``stall_torque_mNm``).
@@ -263,6 +377,14 @@ UNIT_SUFFIX: dict[str, str] = {
     "rad/s": "rad_s",
     "V": "V",
     "deg": "deg",
+    "A": "A",
+    "ohm": "ohm",
+    "mA*h": "mAh",
+    "V/rad": "V_rad",
+    "V/rad/s": "V_rad_s",
+    "V*s/rad": "Vs_rad",
+    "ms": "ms",
+    "s": "s",
 }
 
 
@@ -275,6 +397,14 @@ _DISPLAY_FACTOR: dict[str, float] = {
     "rad/s": 1.0,
     "V": 1.0,
     "deg": 180.0 / math.pi,
+    "A": 1.0,
+    "ohm": 1.0,
+    "mA*h": 1.0 / 3.6,
+    "V/rad": 1.0,
+    "V/rad/s": 1.0,
+    "V*s/rad": 1.0,
+    "ms": 1e3,
+    "s": 1.0,
 }
 
 
@@ -295,31 +425,40 @@ def column_name(path: str) -> str:
 
 
 def get_parameter(robot: Robot, surface: Surface, path: str) -> float:
-    """Read the SI value at a parameter path (the value in use: ``body.leg_span`` defaults to the width)."""
+    """Read the SI value at a parameter path (the value in use: ``body.leg_span`` defaults to the width,
+    ``battery.*`` reads the battery in use, :attr:`Robot.supply`). An unknown value reads as NaN."""
     group, leaf = _split(path)
-    obj: Any = surface if group == "surface" else getattr(robot, group)
-    return float(getattr(obj, _IN_USE.get(path, leaf)))
+    obj: Any = surface if group == "surface" else robot.supply if group == "battery" else getattr(robot, group)
+    value = None if obj is None else getattr(obj, _IN_USE.get(path, leaf))
+    return math.nan if value is None else float(value)
 
 
 _IN_USE: dict[str, str] = {"body.leg_span": "leg_tip_span", "body.leg_height": "leg_tip_height"}
 """Parameter paths whose field may be ``None`` (a default), and the property that gives the value in use."""
 
 
-def profile_data(profile: Any) -> Any:
+def profile_data(profile: Any, *, electrical: bool | None = None) -> Any:
     """A profile (or a robot, with its parts) as plain data, like :func:`dataclasses.asdict`.
 
-    The fields added after the paper's tables (:data:`_LATER`: legs, pivot, slope) are left out
-    while they hold their default, so the data (and the sweep point ids hashed from it) of a
-    profile that does not use them is what it was before they existed.
+    The fields added after the paper's tables (:data:`_LATER`: legs, pivot, slope, controller,
+    battery) are left out while they hold their default, so the data (and the sweep point ids hashed
+    from it) of a profile that does not use them is what it was before they existed. The motor
+    figures only the electrical model reads (:data:`_ELECTRICAL`) are also left out of a robot without
+    a drive (:attr:`Robot.has_drive`), whose results they cannot change.
     """
     if not dataclasses.is_dataclass(profile):
         return profile
+    if isinstance(profile, Robot):
+        electrical = profile.has_drive
     data: dict[str, Any] = {}
     for f in dataclasses.fields(profile):
         value = getattr(profile, f.name)
         if f.metadata.get("omitted_at_default") and value == f.default:
             continue
-        data[f.name] = profile_data(value)  # the other values are floats, text, None and tuples of text
+        if f.metadata.get("electrical") and electrical is False:
+            continue
+        # the other values are floats, text, None and tuples of text
+        data[f.name] = profile_data(value, electrical=electrical)
     return data
 
 
@@ -340,6 +479,8 @@ def with_parameters(
         group, leaf = _split(path)
         if group == "surface":
             surface = dataclasses.replace(surface, **{leaf: float(value)})
+        elif group in ("controller", "battery"):
+            robot = _with_drive_value(robot, group, leaf, float(value))
         elif path == "motor.voltage":
             robot = dataclasses.replace(robot, motor=robot.motor.at_voltage(float(value)))
         elif path == "motor.gear_ratio":
@@ -354,8 +495,32 @@ def with_parameters(
     return robot, surface
 
 
-COMPONENTS: tuple[str, ...] = ("shell", "tail", "motor")
-"""The parts of a robot that can be swapped for another profile (``--set motor=pololu-hp-6v-30``)."""
+def _with_drive_value(robot: Robot, group: str, leaf: str, value: float) -> Robot:
+    """``robot`` with a ``controller.*`` or ``battery.*`` value set (on the battery in use, which then becomes
+    the robot's own)."""
+    if group == "controller":
+        if robot.controller is None:
+            raise ProfileError(
+                "the robot has no controller to set: choose one first (--controller swing, or --set controller=NAME)",
+                key=f"controller.{leaf}",
+            )
+        return dataclasses.replace(robot, controller=dataclasses.replace(robot.controller, **{leaf: value}))
+    battery = robot.supply
+    if battery is None:
+        raise ProfileError(
+            "the robot runs from the ideal source, which has no battery to set: choose one first "
+            "(--battery lipo-1s-300mah, or --set battery=NAME)",
+            key=f"battery.{leaf}",
+        )
+    published = tuple(p for p in battery.published if p != leaf)
+    assumed = tuple(p for p in battery.assumed if p != leaf)
+    changed = dataclasses.replace(battery, published=published, assumed=assumed, **{leaf: value})
+    return dataclasses.replace(robot, battery=changed)
+
+
+COMPONENTS: tuple[str, ...] = ("shell", "tail", "motor", "controller", "battery")
+"""The parts of a robot that can be swapped for another profile (``--set motor=pololu-hp-6v-30``,
+``--set controller=swing``, ``--set battery=lipo-1s-300mah``)."""
 
 
 def motor_mass_change(robot: Robot, motor: Motor) -> float | None:
@@ -369,7 +534,7 @@ def motor_mass_change(robot: Robot, motor: Motor) -> float | None:
     return motor.mass - robot.motor.mass
 
 
-def with_component(robot: Robot, kind: str, profile: Shell | Tail | Motor) -> Robot:
+def with_component(robot: Robot, kind: str, profile: Shell | Tail | Motor | Controller | Battery) -> Robot:
     """``robot`` with its shell, tail or motor (``kind``, one of :data:`COMPONENTS`) replaced by ``profile``.
 
     * **motor**: the body mass changes by the difference of the motor masses
@@ -380,6 +545,8 @@ def with_component(robot: Robot, kind: str, profile: Shell | Tail | Motor) -> Ro
     * **tail**: the tail carries its own mass and inertia (m_t, J_t), which replace the old ones.
     * **shell**: the shell's mass is part of ``body.mass`` and is not in the shell profile, so
       the body is unchanged.
+    * **controller**, **battery**: the drive (their masses are part of ``body.mass``, like the paper's
+      LiPo and board).
 
     Not validated: call :func:`validate` on the result (a short tail may not reach the ground
     around another shell).
@@ -471,6 +638,7 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
             source=source,
             key="tail.pivot_y" if robot.tail.length > reach else "tail.length",
         )
+    validate_drive(robot, source=source)
     if surface is not None:
         for key, value in (("surface.mu_body", surface.mu_body), ("surface.mu_tail", surface.mu_tail)):
             if not (math.isfinite(value) and value >= 0):
@@ -485,11 +653,79 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
             )
 
 
+_PID_FIELDS = ("kp", "ki", "kd", "tolerance")
+_REFLEX_FIELDS = ("period", "amplitude", "centre")
+
+
+def validate_drive(robot: Robot, *, source: str | None = None) -> None:
+    """Checks of the motor's electrical figures, the controller and the battery (issue 12); keys as parameter paths."""
+    motor = robot.motor
+    for key, value in (
+        ("motor.stall_current", motor.stall_current),
+        ("motor.assumed_stall_current", motor.assumed_stall_current),
+    ):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ProfileError(f"expected a positive current, got {value!r} A", source=source, key=key)
+    if motor.gearbox_efficiency is not None and not 0 < motor.gearbox_efficiency <= 1:
+        raise ProfileError(
+            f"expected an efficiency in (0, 1], got {motor.gearbox_efficiency!r}", source=source,
+            key="motor.gearbox_efficiency",
+        )
+    controller = robot.controller
+    if controller is not None:
+        if controller.kind not in CONTROLLER_KINDS:
+            raise ProfileError(
+                f"unknown controller kind {controller.kind!r}; kinds: {', '.join(CONTROLLER_KINDS)}",
+                source=source, key="controller.kind",
+            )
+        needed = _PID_FIELDS + (_REFLEX_FIELDS if controller.kind == "reflex" else ())
+        unused = [f for f in (*_PID_FIELDS, *_REFLEX_FIELDS) if f not in needed or not controller.closed_loop]
+        for name in unused:
+            if getattr(controller, name) is not None:
+                raise ProfileError(
+                    f"the {controller.kind} controller does not use {name}", source=source, key=f"controller.{name}"
+                )
+        if controller.closed_loop:
+            for name in needed:
+                value = getattr(controller, name)
+                strict = name in ("kp", "tolerance", "period", "amplitude")
+                if name == "centre":
+                    ok = value is not None and math.isfinite(value)
+                else:
+                    ok = value is not None and math.isfinite(value) and (value > 0 if strict else value >= 0)
+                if not ok:
+                    what = "a finite angle" if name == "centre" else "a positive value" if strict else "a value >= 0"
+                    raise ProfileError(
+                        f"the {controller.kind} controller needs {what}, got {value!r}", source=source,
+                        key=f"controller.{name}",
+                    )
+        limit = controller.current_limit
+        if limit is not None and not (math.isfinite(limit) and limit > 0):
+            raise ProfileError(f"expected a positive current, got {limit!r} A", source=source,
+                               key="controller.current_limit")
+    battery = robot.supply
+    if battery is not None:
+        if battery.voltage is not None and not (math.isfinite(battery.voltage) and battery.voltage > 0):
+            raise ProfileError(f"expected a positive voltage, got {battery.voltage!r} V", source=source,
+                               key="battery.voltage")
+        if not (math.isfinite(battery.internal_resistance) and battery.internal_resistance >= 0):
+            raise ProfileError(
+                f"expected a non-negative resistance, got {battery.internal_resistance!r} ohm", source=source,
+                key="battery.internal_resistance",
+            )
+        if battery.capacity is not None and not (math.isfinite(battery.capacity) and battery.capacity > 0):
+            raise ProfileError(f"expected a positive charge, got {battery.capacity!r} C", source=source,
+                               key="battery.capacity")
+
+
 __all__ = [
     "COMPONENTS",
+    "CONTROLLER_KINDS",
     "GRAVITY",
     "PARAMETER_PATHS",
+    "Battery",
     "Body",
+    "Controller",
     "Motor",
     "Robot",
     "Shell",
@@ -501,6 +737,7 @@ __all__ = [
     "motor_mass_change",
     "profile_data",
     "validate",
+    "validate_drive",
     "with_component",
     "with_parameters",
 ]
