@@ -61,8 +61,32 @@ SetOpt = Annotated[
         help="Override a parameter, unit inside the value (repeatable): "
         "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8; "
         "geometry and terrain: body.leg_span, body.leg_height, tail.pivot_x, tail.pivot_y (lengths), "
-        "surface.slope=10deg (an angle, with its unit); "
-        "or swap a part for a profile name or file: --set motor=pololu-hp-6v-30 (also tail=, shell=).",
+        "surface.slope=10deg (an angle, with its unit); the drive: controller.kp=40V/rad, controller.kd, "
+        "controller.ki, controller.tolerance, battery.internal_resistance=0.2ohm, motor.stall_current=1A; "
+        "or swap a part for a profile name or file: --set motor=pololu-hp-6v-30 (also tail=, shell=, "
+        "controller=, battery=).",
+    ),
+]
+ControllerOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--controller",
+        metavar="NAME|PATH",
+        help="Tail controller (configs/controllers/): open-loop (full voltage, then the tail locks: the paper's "
+        "model), swing (PID step of the swing angle, the paper's experiments) or reflex (the autonomous reflex of "
+        "Figs. 10-11, needs --flight physical), or a YAML file; its gains are controller.* paths for --set. "
+        "Without it: the paper's ideal torque-speed line, eq. (19). swing and reflex run from their battery "
+        "(the 1S 300 mAh LiPo) unless --battery says otherwise.",
+    ),
+]
+BatteryOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--battery",
+        metavar="NAME|PATH",
+        help="The tail motor's supply (configs/batteries/): lipo-1s-300mah (the paper's), ideal (the motor's "
+        "figure voltage, no resistance), or a YAML file; battery.* paths for --set. With it the motor runs on "
+        "the electrical model (voltage sag, current, Joule losses).",
     ),
 ]
 ProfilesOpt = Annotated[
@@ -90,16 +114,29 @@ def report_error(message: str) -> None:
 
 
 def resolve_inputs(
-    robot: str, surface: str, sets: Sequence[str] | None = None, profiles: Sequence[Path] | None = None
+    robot: str,
+    surface: str,
+    sets: Sequence[str] | None = None,
+    profiles: Sequence[Path] | None = None,
+    *,
+    controller: str | None = None,
+    battery: str | None = None,
 ) -> tuple[Robot, Surface]:
-    """Load ``--robot`` and ``--surface`` (names or paths), then apply ``--set`` overrides in order."""
-    from tailright.profiles.load import apply_overrides, load_robot, load_surface
+    """Load ``--robot`` and ``--surface`` (names or paths), put in ``--controller`` and ``--battery``, then
+    apply ``--set`` overrides in order."""
+    from tailright.profiles.load import apply_overrides, load_component, load_robot, load_surface
+    from tailright.profiles.schema import with_component
 
     dirs = list(profiles) if profiles else None
     with from_option("--robot", robot):
         robot_profile = load_robot(robot, dirs)
     with from_option("--surface", surface):
         surface_profile = load_surface(surface, dirs)
+    for kind, ref in (("controller", controller), ("battery", battery)):
+        if ref is not None:
+            with from_option(f"--{kind}", ref):
+                part = load_component(kind, ref, dirs, source=f"--{kind}")
+            robot_profile = with_component(robot_profile, kind, part)
     return apply_overrides(robot_profile, surface_profile, sets, dirs)
 
 
@@ -217,6 +254,8 @@ def describe_workers(workers: int | None) -> str:
 __all__ = [
     "COMPILE_NOTICE",
     "SURFACE_NAMES",
+    "BatteryOpt",
+    "ControllerOpt",
     "JsonOpt",
     "ProfilesOpt",
     "RobotOpt",

@@ -9,7 +9,17 @@ from typing import Annotated
 
 import typer
 
-from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt, SurfaceOpt, err_console, out_console
+from tailright.cli.common import (
+    BatteryOpt,
+    ControllerOpt,
+    JsonOpt,
+    ProfilesOpt,
+    RobotOpt,
+    SetOpt,
+    SurfaceOpt,
+    err_console,
+    out_console,
+)
 
 EPILOG = """Examples:
 
@@ -20,6 +30,10 @@ EPILOG = """Examples:
   tailright simulate -s wood --flight physical --json
 
   tailright simulate -s wood --flight physical --set surface.slope=-20deg --out traj.parquet
+
+  tailright simulate -s wood --flight physical --controller swing --json      (PID swing from the 1S LiPo)
+
+  tailright simulate -s wood --flight physical --controller reflex --set motor.stall_torque=22mN*m
 
   tailright simulate --set tail.length=15cm --out traj.parquet --force      (replace an existing file)
 """
@@ -60,6 +74,8 @@ def simulate(
     surface: SurfaceOpt = "wood",
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
+    controller: ControllerOpt = None,
+    battery: BatteryOpt = None,
     flight: Annotated[
         Flight,
         typer.Option("--flight", help=FLIGHT_HELP),
@@ -112,7 +128,10 @@ def simulate(
     from tailright.errors import TailrightInputError
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
-    robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
+    robot_profile, surface_profile = resolve_inputs(
+        robot, surface, sets, profiles, controller=controller, battery=battery
+    )
+    check_controller_flight(robot_profile, flight.value)
     slip = parse_initial_slip(initial_slip)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
@@ -154,6 +173,8 @@ def simulate(
     data["robot"] = robot_profile.name
     data["surface"] = surface_profile.name
     data["solver"] = solver_used
+    data["controller"] = robot_profile.controller.name if robot_profile.controller is not None else None
+    data["battery"] = robot_profile.supply.name if robot_profile.supply is not None else None
     if out is not None and result.trajectory is not None:
         from tailright.cli._maneuver import MARK_KEYS
         from tailright.trajectories import trajectory_metadata, write_trajectory
@@ -177,6 +198,18 @@ def simulate(
         _render(data, robot_profile.name, surface_profile)
     if out is not None:
         err_console.print(f"trajectory written to [bold]{out}[/]")
+
+
+def check_controller_flight(robot: object, flight: str) -> None:
+    """The reflex swings until the robot is upright, which only ``--flight physical`` follows."""
+    from tailright.errors import TailrightInputError
+
+    controller = getattr(robot, "controller", None)
+    if controller is not None and controller.kind == "reflex" and flight != "physical":
+        raise TailrightInputError(
+            f"the reflex controller needs --flight physical (it swings until the robot is upright), got {flight}",
+            source="--controller",
+        )
 
 
 def parse_initial_slip(text: str) -> float:
@@ -221,6 +254,27 @@ def _ledger(data: dict) -> str:
     return f"{what} = ΔE: {terms} = {data['energy_change_J'] * mj:.2f} mJ (residual {data['energy_residual_J']:.1e} J)"
 
 
+def _drive_rows(summary: object, data: dict) -> None:
+    """The tail drive's rows: controller and battery, swings, the hold, the electrical side of the ledger."""
+    add = summary.add_row  # type: ignore[attr-defined]
+    if data.get("controller") is not None or data.get("battery") is not None:
+        add("tail drive", f"{data.get('controller') or 'open-loop'} controller, "
+                          f"{data.get('battery') or 'ideal source'}")
+    if "attempts" in data:
+        add("tail swings", str(data["attempts"]))
+    if data.get("hold_time_ms") is not None:
+        add("tail held at its target", _fmt(data["hold_time_ms"], ".1f", " ms"))
+    if data.get("battery_energy_J") is None:
+        return
+    add("peak motor current", f"{data['peak_current_A']:.3f} A")
+    add("lowest battery terminal voltage", f"{data['min_terminal_voltage_V']:.3f} V")
+    add("electrical ledger", (
+        f"battery − Joule − gearbox = motor: {data['battery_energy_J'] * 1e3:.2f} − {data['joule_loss_J'] * 1e3:.2f}"
+        f" − {data['gearbox_loss_J'] * 1e3:.2f} = {data['motor_work_J'] * 1e3:.2f} mJ "
+        f"(residual {data['electrical_residual_J']:.1e} J)"
+    ))
+
+
 def _render(data: dict, robot_name: str, surface: object) -> None:
     from rich.table import Table
 
@@ -256,6 +310,7 @@ def _render(data: dict, robot_name: str, surface: object) -> None:
         summary.add_row("tail lock loss", f"{data['lock_loss_J'] * 1e3:.2f} mJ")
     summary.add_row("mechanical energy change", f"{data['energy_change_J'] * 1e3:.2f} mJ")
     summary.add_row("energy ledger", _ledger(data))
+    _drive_rows(summary, data)
     out_console.print(summary)
     events = Table(title="Events", title_justify="left")
     events.add_column("t (ms)", justify="right")

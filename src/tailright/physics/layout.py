@@ -203,6 +203,7 @@ RESULTS: tuple[str, ...] = (
     "peak_current",
     "min_terminal_voltage",
     "hold_time",
+    "hold_work",
 )
 """The result vector of one maneuver, in order (SI; forces in weights; NaN = none)."""
 
@@ -344,6 +345,7 @@ HYBRID: tuple[str, ...] = (
     "target",
     "inverted",
     "hold_time",
+    "hold_start_work",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
 force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
@@ -354,7 +356,8 @@ physical maneuver's. The drive's (issue 12): ``holding`` (the PID's tail within 
 target, the lock's part), ``basins`` (balance angles and barriers known: at the lock or the hold),
 ``reference`` (the PID's target, tail angle relative to the body), ``attempts`` (swings started), the
 reflex's ``swinging`` (1 while inverted), ``next_step`` (time of its next reference step), ``target``
-(0/1, which of its two targets) and ``inverted``, and ``hold_time`` (when the hold began). The
+(0/1, which of its two targets) and ``inverted``, ``hold_time`` (when the hold began) and
+``hold_start_work`` (the motor work then: the hold's own work is the rest). The
 kernels read the segment's fields (region, kink sign, lock, event targets, the reference) from this
 array."""
 

@@ -153,6 +153,8 @@ class RightingResult:
     """Lowest battery terminal voltage (V)."""
     hold_time: float | None = None
     """When a PID first held the tail at its target, within tolerance (s)."""
+    hold_work: float | None = None
+    """The motor's work from then on (J; in ``motor_work``, so in the ledger): what the hold still does."""
     trajectory: Trajectory | None = field(default=None, repr=False, compare=False)
 
     @property
@@ -217,6 +219,7 @@ class RightingResult:
             data.update(
                 attempts=self.attempts,
                 hold_time_ms=ms(self.hold_time),
+                hold_work_J=self.hold_work,
                 battery_energy_J=self.battery_energy,
                 joule_loss_J=self.joule_loss,
                 gearbox_loss_J=self.drivetrain_loss,

@@ -358,6 +358,7 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         peak_current=_nan_to_none(result[_R["peak_current"]]),
         min_terminal_voltage=_nan_to_none(result[_R["min_terminal_voltage"]]),
         hold_time=_nan_to_none(result[_R["hold_time"]]),
+        hold_work=_nan_to_none(result[_R["hold_work"]]),
     )
 
 

@@ -291,8 +291,12 @@ class Robot:
 
     @property
     def has_drive(self) -> bool:
-        """Whether the electrical model runs (a controller or a battery is given)."""
-        return self.controller is not None or self.battery is not None
+        """Whether the electrical model runs: a battery, a PID controller, or a driver current limit. The
+        open-loop controller without them is the paper's ideal torque law, eq. (19), bit for bit."""
+        if self.supply is not None:
+            return True
+        controller = self.controller
+        return controller is not None and (controller.closed_loop or controller.current_limit is not None)
 
     @property
     def supply(self) -> Battery | None:
