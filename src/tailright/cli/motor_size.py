@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import time
+from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.common import BatteryOpt, ControllerOpt, JsonOpt, ProfilesOpt, RobotOpt, SetOpt
 from tailright.cli.compare import PaperSlipOpt
 from tailright.cli.simulate import Flight
 from tailright.design.motor_size import DEFAULT_FLIGHT
@@ -17,6 +18,14 @@ if TYPE_CHECKING:
     from tailright.design.motor_size import MotorEvaluation, MotorSizing
 
 _DEFAULT_FLIGHT = Flight(DEFAULT_FLIGHT)
+
+
+class RankBy(StrEnum):
+    """The first ranking criterion of feasible motors (design.motor_size.RANK_BY)."""
+
+    righting_time = "righting_time"
+    settle_time = "settle_time"
+    battery_energy = "battery_energy"
 
 EPILOG = """Examples:
 
@@ -27,6 +36,10 @@ EPILOG = """Examples:
   tailright motor-size --gear-ratios 5:300 --voltage 3.7V --out motors.parquet
 
   tailright motor-size -s wood -s tile --max-stall-current 1A --safety-factor 2 --json
+
+  tailright motor-size --controller swing --rank-by settle_time      (the PID swing from the 1S LiPo)
+
+  tailright motor-size --controller swing --rank-by battery_energy
 """
 
 
@@ -121,6 +134,16 @@ def motor_size(
     out: Annotated[
         Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write every evaluated motor as a table.")
     ] = None,
+    rank_by: Annotated[
+        RankBy,
+        typer.Option(
+            "--rank-by",
+            help="Rank feasible motors first by their worst righting time (180 deg), their worst settle time "
+            "(at rest on the legs), or the most battery energy a maneuver draws (needs --controller or --battery).",
+        ),
+    ] = RankBy.righting_time,
+    controller: ControllerOpt = None,
+    battery: BatteryOpt = None,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
     as_json: JsonOpt = False,
@@ -142,7 +165,10 @@ def motor_size(
             )
     volts = _positive(voltage, "voltage", "--voltage")
     dirs = list(profiles) if profiles else None
-    loaded = [resolve_inputs(robot, name, sets, profiles) for name in (surfaces or PAPER_SURFACES)]
+    loaded = [
+        resolve_inputs(robot, name, sets, profiles, controller=controller, battery=battery)
+        for name in (surfaces or PAPER_SURFACES)
+    ]
     robot_profile = loaded[0][0]
     surface_profiles = [surface for _, surface in loaded]
     motors = catalog(dirs)
@@ -173,7 +199,11 @@ def motor_size(
         max_stall_current=_positive(max_stall_current, "current", "--max-stall-current"),
         initial_slip=dict(PAPER_INITIAL_SLIP) if paper_slip else {},
         flight=flight.value,
+        rank_by=rank_by.value,
     )
+    from tailright.cli.simulate import check_controller_flight
+
+    check_controller_flight(robot_profile, flight.value)
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
     if options.solver == "fast":
@@ -270,6 +300,8 @@ def _render(sizing: MotorSizing) -> None:
     order = (
         "worst-case righting time, then decided time, then mass" if physical else "worst-case righting time, then mass"
     )
+    if sizing.options.rank_by != "righting_time":
+        order = f"worst-case {sizing.options.rank_by.replace('_', ' ')}, then " + order
     rule = "the physical maneuver" if physical else f"the {sizing.options.flight} flight rule"
     table = _table(
         f"Catalog motors with {rule} (feasible: righted on every surface; safety factor met first, then by {order})",
@@ -333,13 +365,15 @@ _COLUMNS = (
     "worst ms",
     "mean ms",
     "decided ms",
+    "settle ms",
+    "battery J",
     "W",
     "g",
     "Δm_b g",
     "verdict",
 )
 _NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g", "Δm_b g"}
-_PHYSICAL_ONLY = {"decided ms"}
+_PHYSICAL_ONLY = {"decided ms", "settle ms"}
 """Columns of the physical maneuver only: the paper's rule decides nothing after 180 deg."""
 """Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
 _WIDE = 130
@@ -352,6 +386,8 @@ def _shown(name: str, *, with_name: bool, sizing: MotorSizing) -> bool:
         return False
     if name in _PHYSICAL_ONLY and sizing.options.flight != "physical":
         return False
+    if name == "battery J" and not any(r.battery_energy is not None for e in sizing.evaluations for r in e.runs):
+        return False  # the ideal torque law: no electrical model
     return not (out_console.width < _WIDE and name in _NARROW_DROPS)
 
 
@@ -427,6 +463,8 @@ def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[
         "worst ms": _ms(None if worst is None else worst * 1e3),
         "mean ms": _ms(None if mean is None else mean * 1e3),
         "decided ms": _ms(None if decided is None else decided * 1e3),
+        "settle ms": _ms(None if e.worst_settle_time is None else e.worst_settle_time * 1e3),
+        "battery J": "—" if e.worst_battery_energy is None else f"{e.worst_battery_energy:.3f}",
         "W": f"{m.peak_power:.2f}",
         "g": "—" if m.mass is None else f"{m.mass * 1e3:g}",
         "Δm_b g": _grams(e.body_mass_change, unit=False),

@@ -42,7 +42,8 @@ For every candidate motor
   named in ``reason``.
 
 Ranking: a motor is ranked by its outcome on every surface (only a motor that rights the robot
-on every surface is feasible, and only feasible motors get a rank), then its righting time, then
+on every surface is feasible, and only feasible motors get a rank), then (``SizingOptions.rank_by``,
+default) its righting time -- or first its settle time or the battery energy it draws -- then
 the time its outcome is decided: feasible motors that meet the safety factor first, then those
 below it; within each, by worst-case righting time, then worst-case decided time (the physical
 maneuver only; the paper's rule decides nothing after 180 deg), then mass (unknown mass last),
@@ -71,6 +72,10 @@ SAFETY_FACTOR = 1.5
 FAMILY_POINTS = 40
 """Default number of gear ratios sampled in a family (logarithmically spaced)."""
 
+RANK_BY: tuple[str, ...] = ("righting_time", "settle_time", "battery_energy")
+"""What feasible motors are ranked by first: the worst righting time (180 deg), the worst settle time (at rest
+on the legs), or the most battery energy a maneuver draws (the tail drive's electrical model)."""
+
 DEFAULT_FLIGHT = "physical"
 """The flight rule candidates are judged with: the whole physical maneuver (``paper``: the paper's rule)."""
 
@@ -84,6 +89,7 @@ REASON_HELP: dict[str, str] = {
     "timeout": "too slow (timed out)",
     "too_many_switches": "the solver gave up (too many contact-mode switches)",
     "ambiguous_contact": "no unique consistent contact mode (the model cannot say)",
+    "out_of_attempts": "not righted by any of the reflex's swings within the time budget",
 }
 """Readable forms of the terrestrial solver's failure reasons."""
 
@@ -105,10 +111,14 @@ class SizingOptions:
     flight: str = DEFAULT_FLIGHT
     solver: str = "fast"
     max_time: float = 3.0
+    rank_by: str = "righting_time"
+    """The first ranking criterion after the safety factor (:data:`RANK_BY`)."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.safety_factor) and self.safety_factor > 0):
             raise ValueError(f"safety_factor must be positive, got {self.safety_factor!r}")
+        if self.rank_by not in RANK_BY:
+            raise ValueError(f"rank_by must be one of {RANK_BY}, got {self.rank_by!r}")
 
 
 @dataclass(frozen=True)
@@ -138,6 +148,8 @@ class SurfaceRun:
     """When the physical maneuver's outcome was decided (s); ``None`` under the paper's rule."""
     settle_time: float | None = None
     """When a righted robot came to rest (s); ``None`` if it did not (or under the paper's rule)."""
+    battery_energy: float | None = None
+    """Energy drawn from the battery (J); ``None`` on the ideal torque law (no controller, no battery)."""
 
     @classmethod
     def from_result(cls, surface: str, result: Any, initial_slip: float) -> SurfaceRun:
@@ -155,6 +167,7 @@ class SurfaceRun:
             outcome=outcome,
             decided_time=result.decided_time,
             settle_time=result.settle_time,
+            battery_energy=result.battery_energy,
         )
 
 
@@ -232,6 +245,14 @@ class MotorEvaluation:
         return max(t for t in times if t is not None)
 
     @property
+    def worst_battery_energy(self) -> float | None:
+        """Most battery energy drawn over the surfaces (J); ``None`` unless it rights and every run has one."""
+        energies = [run.battery_energy for run in self.runs]
+        if not self.righted_everywhere or not energies or any(e is None for e in energies):
+            return None
+        return max(e for e in energies if e is not None)
+
+    @property
     def worst_surface(self) -> str | None:
         """The surface of the worst righting time."""
         if self.worst_righting_time is None:
@@ -275,6 +296,7 @@ class MotorEvaluation:
             "mean_righting_time_ms": None if mean is None else mean * 1e3,
             "worst_decided_time_ms": None if decided is None else decided * 1e3,
             "worst_settle_time_ms": None if settle is None else settle * 1e3,
+            "worst_battery_energy_J": self.worst_battery_energy,
             "righted_surfaces": sum(run.righted for run in self.runs),
             "peak_power_W": motor.peak_power,
             "mass_g": None if motor.mass is None else motor.mass * 1e3,
@@ -496,19 +518,25 @@ def _infeasibility(
     return reasons
 
 
-def rank(evaluations: Sequence[MotorEvaluation]) -> list[MotorEvaluation]:
-    """Feasible motors first (those meeting the safety factor before those below it), by worst righting
-    time, then worst decided time, then mass (unknown last), then name, numbered from 1; infeasible
-    ones after them in their given order, without a rank."""
-    feasible = sorted((e for e in evaluations if e.feasible), key=_rank_key)
+def rank(evaluations: Sequence[MotorEvaluation], by: str = "righting_time") -> list[MotorEvaluation]:
+    """Feasible motors first (those meeting the safety factor before those below it), by ``by`` (:data:`RANK_BY`;
+    unknown last), then worst righting time, then worst decided time, then mass (unknown last), then name,
+    numbered from 1; infeasible ones after them in their given order, without a rank."""
+    feasible = sorted((e for e in evaluations if e.feasible), key=lambda e: _rank_key(e, by))
     ranked = [dataclasses.replace(e, rank=i) for i, e in enumerate(feasible, start=1)]
     return ranked + [dataclasses.replace(e, rank=None) for e in evaluations if not e.feasible]
 
 
-def _rank_key(evaluation: MotorEvaluation) -> tuple[bool, float, float, float, str]:
+def _rank_key(evaluation: MotorEvaluation, by: str = "righting_time") -> tuple[bool, float, float, float, float, str]:
     mass, decided = evaluation.motor.mass, evaluation.worst_decided_time
+    first = {
+        "righting_time": evaluation.worst_righting_time,
+        "settle_time": evaluation.worst_settle_time,
+        "battery_energy": evaluation.worst_battery_energy,
+    }[by]
     return (
         not evaluation.meets_safety_factor,
+        math.inf if first is None else first,
         evaluation.worst_righting_time or math.inf,
         math.inf if decided is None else decided,  # None for every motor under the paper's rule: no effect
         math.inf if mass is None else mass,
@@ -537,11 +565,11 @@ def size_motors(
     requirements = surface_requirements(robot, surfaces)
     catalog_rows = [evaluate_motor(robot, m, surfaces, requirements, options, "catalog") for m in motors]
     family_rows = [evaluate_motor(robot, m, surfaces, requirements, options, "family") for m in family]
-    ranked_family = rank(family_rows)
+    ranked_family = rank(family_rows, options.rank_by)
     return MotorSizing(
         robot=robot.name,
         requirements=tuple(requirements),
-        catalog=tuple(rank(catalog_rows)),
+        catalog=tuple(rank(catalog_rows, options.rank_by)),
         family=tuple(sorted(ranked_family, key=lambda e: float(e.motor.gear_ratio or 0.0))),
         family_line=family_line if family else None,
         family_base=family_base_name if family else None,

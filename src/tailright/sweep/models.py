@@ -228,8 +228,18 @@ _PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("impacts", "int64"),
     ("impact_loss_J", "float64"),
     ("lock_loss_J", "float64"),
+    ("attempts", "int64"),
+    ("hold_time_ms", "float64"),
+    ("hold_work_J", "float64"),
+    ("battery_energy_J", "float64"),
+    ("joule_loss_J", "float64"),
+    ("gearbox_loss_J", "float64"),
+    ("electrical_residual_J", "float64"),
+    ("peak_current_A", "float64"),
+    ("min_terminal_voltage_V", "float64"),
 )
-"""The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``)."""
+"""The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``), the
+tail drive's last (issue 12; null on the ideal torque law)."""
 
 
 def _is_physical(options: Mapping[str, Any]) -> bool:
@@ -354,6 +364,7 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
             "impacts": results[:, col["impacts"]].astype(np.int64).tolist(),
             "impact_loss_J": impact_loss,
             "lock_loss_J": lock_loss,
+            **_drive_columns(results, col, column),
         }
 
     entry_cache: dict[tuple[int, int, int, int], str] = {}
@@ -412,6 +423,26 @@ def _compiled_rows(parameters: list[Any], simulation: Any) -> list[Row]:
             row.update({key: extra[key][k] for key, _ in _PHYSICAL_OUTPUTS})
         rows.append(row)
     return rows
+
+
+def _drive_columns(results: Any, col: Mapping[str, int], column: Callable[..., list[Any]]) -> dict[str, list[Any]]:
+    """The tail drive's columns of a compiled batch (``RightingResult.to_dict``'s keys)."""
+    battery, joule, drivetrain = column("battery_energy"), column("joule_loss"), column("drivetrain_loss")
+    motor = results[:, col["motor_work"]].tolist()
+    residual = [
+        None if b is None else b - j - d - m for b, j, d, m in zip(battery, joule, drivetrain, motor, strict=True)
+    ]
+    return {
+        "attempts": results[:, col["attempts"]].astype("int64").tolist(),
+        "hold_time_ms": column("hold_time", 1e3),
+        "hold_work_J": column("hold_work"),
+        "battery_energy_J": battery,
+        "joule_loss_J": joule,
+        "gearbox_loss_J": drivetrain,
+        "electrical_residual_J": residual,
+        "peak_current_A": column("peak_current"),
+        "min_terminal_voltage_V": column("min_terminal_voltage"),
+    }
 
 
 def _terrestrial_point_seconds(options: Mapping[str, Any]) -> float:
