@@ -47,6 +47,9 @@ CAPTIONS: dict[str, str] = {
     "self-righting with an inertial tail of varying mass and length [...]",
     "fig6b": "Fig. 6. [...] and (b) terrestrial righting with a low-mass tail of varying length on surfaces with "
     "varying coefficient of friction μ = μ_b = μ_t.",
+    "fig8": "Fig. 8. Robot telemetry for ten repeated trials of open-loop tail-assisted self-righting on wood. The "
+    "vertical dotted black lines mark the start of righting, the end of the period of tail work, and the end of "
+    "righting. The dashed black line is the dynamic simulation result.",
 }
 """The paper's captions, quoted (``[...]`` marks the part that belongs to the other panel)."""
 
@@ -355,11 +358,217 @@ def compute_checks(tables: Mapping[str, Any], robot: Any, wood: Any) -> list[Che
     ]
 
 
+TABLE_II_EXPERIMENT: tuple[tuple[str, float, float, int], ...] = (
+    ("wood", 274, 7.71, 10),
+    ("polystyrene", 264, 15.8, 10),
+    ("tile", 336, 51.7, 10),
+    ("low-pile-carpet", 259, 41.3, 10),
+    ("high-pile-carpet", 256, 35.0, 10),
+    ("fixed-rocks", 292, 65.8, 9),
+    ("loose-rocks", 358, 138, 8),
+)
+"""Table II's experiments: surface, measured righting time mean and standard deviation (ms), successes of 10."""
+
+UNIFORM_SURFACES: tuple[str, ...] = ("wood", "polystyrene", "low-pile-carpet")
+"""The surfaces on which the paper's simulation "consistently underpredicts righting times by 39-47 ms"."""
+
+
+@dataclass(frozen=True)
+class ExperimentRow:
+    """One Table II surface: the experiment beside the simulations (times in ms; ``None``: not righted)."""
+
+    surface: str
+    mu: str
+    measured: float
+    spread: float
+    successes: int
+    paper_rule: float | None
+    paper_rule_swing: float | None
+    physical: float | None
+    physical_swing: float | None
+    swing_outcome: str
+
+    @property
+    def gap(self) -> float | None:
+        """Experiment minus the paper-rule simulation (the paper's 39-47 ms on the uniform surfaces)."""
+        return None if self.paper_rule is None else self.measured - self.paper_rule
+
+    @property
+    def actuation_paper_rule(self) -> float | None:
+        """What the swing PID from the LiPo adds to the paper-rule righting time."""
+        if self.paper_rule is None or self.paper_rule_swing is None:
+            return None
+        return self.paper_rule_swing - self.paper_rule
+
+    @property
+    def actuation_physical(self) -> float | None:
+        """What the swing PID from the LiPo adds to the physical maneuver's righting time."""
+        if self.physical is None or self.physical_swing is None:
+            return None
+        return self.physical_swing - self.physical
+
+
+def experiment_rows(table2: Any, robot: Any) -> list[ExperimentRow]:
+    """Table II's measurements beside the paper-rule simulation (the committed ``table2`` sweep), the same rule
+    with the ``swing`` controller from its battery, and the physical maneuver without and with it; the initial
+    slip of each surface is the table's (the paper's 12.5 cm/s on the starred rows)."""
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.profiles.load import load_controller, load_surface
+    from tailright.profiles.schema import with_component
+
+    swing = with_component(robot, "controller", load_controller("swing"))
+    rows = {str(r["surface"]): r for r in table2.to_dict("records")}
+    out = []
+    for name, measured, spread, successes in TABLE_II_EXPERIMENT:
+        surface = load_surface(name)
+        slip = float(rows[name].get("initial_slip_cm_s") or 0.0) / 100 if name in rows else 0.0
+
+        def run(candidate: Any, flight: str, surface: Any = surface, slip: float = slip) -> Any:
+            return simulate_righting(candidate, surface, SimulationOptions(flight=flight, initial_slip=slip))
+
+        def ms(result: Any) -> float | None:
+            ok = result.outcome == "righted" if result.outcome is not None else result.righted
+            return result.righting_time * 1e3 if ok and result.righting_time is not None else None
+
+        table = rows.get(name, {})
+        paper = float(table["righting_time_ms"]) if table.get("righted") else None
+        physical_swing = run(swing, "physical")
+        out.append(ExperimentRow(
+            name, f"{surface.mu_body:g}/{surface.mu_tail:g}", measured, spread, successes, paper,
+            ms(run(swing, "paper")), ms(run(robot, "physical")), ms(physical_swing),
+            physical_swing.outcome or "",
+        ))
+    return out
+
+
+def _sensitivity(robot: Any) -> list[tuple[float, float, float, float]]:
+    """Wood with the swing controller: (R_b ohm, i_s A, paper-rule ms, physical ms) over the two unsourced values."""
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.profiles.load import load_controller, load_surface
+    from tailright.profiles.schema import with_component, with_parameters
+
+    wood = load_surface("wood")
+    swing = with_component(robot, "controller", load_controller("swing"))
+    out = []
+    for resistance in (0.0, 0.3, 0.6):
+        # the least stall current the figures allow (4 x peak power / V), the profile's, the HP 6V line's at 6 V
+        for stall in (4 * robot.motor.peak_power / robot.motor.voltage, robot.motor.stall_current_in_use, 1.5):
+            candidate, _ = with_parameters(
+                swing, wood, {"battery.internal_resistance": resistance, "motor.stall_current": stall}
+            )
+            paper = simulate_righting(candidate, wood, SimulationOptions(flight="paper")).righting_time
+            physical = simulate_righting(candidate, wood, SimulationOptions(flight="physical")).righting_time
+            out.append((resistance, stall, paper * 1e3, physical * 1e3))
+    return out
+
+
+def experiment_section(rows: Sequence[ExperimentRow], sensitivity: Sequence[tuple[float, float, float, float]],
+                       reflex: Any, assumed: tuple[float, float]) -> str:
+    """The report's "Simulation vs experiment" section (Markdown), from :func:`experiment_rows`; ``assumed``:
+    the swing controller's battery resistance (ohm) and the motor's assumed stall current (A)."""
+
+    def ms(value: float | None, sign: bool = False) -> str:
+        return "—" if value is None else _fixed(value, 1, sign=sign)
+
+    lines = [
+        "## Simulation vs experiment", "",
+        "Table II's measured righting times (mean ± standard deviation of ten trials, and the successes) beside "
+        "the paper-rule simulation (`sweeps/table2.parquet`, the reproduction above), the same rule with the "
+        "tail driven as in the experiments — the `swing` controller: a PID step of 180° clockwise from the "
+        "single-cell 300 mAh LiPo (`configs/controllers/swing.yaml`, `configs/batteries/lipo-1s-300mah.yaml`), "
+        "one set of gains and inputs for every surface — and the physical maneuver (`--flight physical`) "
+        "without and with it. Times in ms; *actuation* is what the swing controller and battery add.", "",
+        "| surface | μ_b/μ_t | experiment | successes | paper rule | paper rule, swing | experiment − paper rule "
+        "| actuation (paper rule) | physical | physical, swing | outcome (swing) | actuation (physical) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append("| " + " | ".join(_cell(v) for v in (
+            r.surface.replace("-", " "), r.mu, f"{r.measured:g} ± {r.spread:g}", f"{r.successes}/10",
+            ms(r.paper_rule), ms(r.paper_rule_swing), ms(r.gap, True), ms(r.actuation_paper_rule, True),
+            ms(r.physical), ms(r.physical_swing), r.swing_outcome, ms(r.actuation_physical, True),
+        )) + " |")
+    uniform = [r for r in rows if r.surface in UNIFORM_SURFACES]
+    gaps = [r.gap for r in uniform if r.gap is not None]
+    adds = [r.actuation_paper_rule for r in uniform if r.actuation_paper_rule is not None]
+    shares = [a / g for a, g in zip(adds, gaps, strict=True) if g]
+    ideal = next(((paper, phys) for res, _, paper, phys in sensitivity if res == 0.0), (math.nan, math.nan))
+    base = next((r for r in rows if r.surface == "wood"), None)
+    lines += ["", (
+        f"**How much of the gap the actuation explains.** On the uniform surfaces (wood, polystyrene, low-pile "
+        f"carpet) the paper's simulation is {min(gaps):.0f}–{max(gaps):.0f} ms faster than the experiments (the "
+        f"paper's 39–47 ms). Driving the tail as the experiments did adds {min(adds):.0f}–{max(adds):.0f} ms under "
+        f"the paper's rule, {min(shares):.0%}–{max(shares):.0%} of the gap, with one set of inputs for all surfaces."
+        if gaps and adds else "**How much of the gap the actuation explains**: not computed."
+    ), "", (
+        f"Almost all of it is the battery's and driver's series resistance, not the controller: with no "
+        f"resistance the PID swing rights wood in {ideal[0]:.1f} ms under the paper's rule, exactly the ideal "
+        f"torque law's time (the PID stays saturated while the tail pushes), and in the physical maneuver its "
+        f"braking of the tail near the target costs "
+        f"{(ideal[1] - (base.physical or math.nan)) if base else math.nan:.1f} ms against the ideal lock."
+    ), "", (
+        f"That resistance (cell, leads, connector, the driver's switches) is published nowhere; {assumed[0]:g} Ω is "
+        "assumed (`lipo-1s-300mah.yaml` says why), and so is the paper motor's stall current at 3.7 V "
+        f"({assumed[1]:.3g} A, the HP 6V line's 1.5 A scaled; `pololu-hp-30.yaml`). The righting time on wood "
+        "depends on both (swing controller; "
+        "the smallest i_s is the least stall current the motor's figures allow, 4 × peak power / V):"
+    ), ""]
+    stalls = sorted({stall for _, stall, *_ in sensitivity})
+    lines += [
+        "| series resistance R_b | " + " | ".join(f"i_s {stall:.3g} A: paper rule | physical" for stall in stalls)
+        + " |",
+        "|---" * (1 + 2 * len(stalls)) + "|",
+    ]
+    for resistance in sorted({res for res, *_ in sensitivity}):
+        cells = [f"{resistance:g} Ω"]
+        for res, _stall, paper, phys in sensitivity:
+            if res == resistance:
+                cells += [f"{paper:.1f}", f"{phys:.1f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    high = max(sensitivity, key=lambda row: (row[0], row[1] == assumed[1]))
+    lines += ["", (
+        f"So the actuation can explain anything from nothing (an ideal supply) to the whole gap ({high[0]:g} Ω in "
+        f"series with the assumed stall current gives {high[2]:.1f} ms on wood under the paper's rule, against the "
+        f"measured {base.measured if base else math.nan:g} ms), and the simulation cannot tell which without a "
+        "measured resistance; tailright does not fit it. Other unmodelled effects the paper names — the tail's "
+        "pitch and yaw out of the roll plane — remain. The physical maneuver is faster than the paper's rule on "
+        "every surface (after the shell "
+        "lifts the tail keeps pushing, pole-vault fashion, where the paper's rule holds the rates constant), so it "
+        "widens the gap rather than closing it; the rough surfaces' (tile, rocks) larger and more scattered "
+        "times come from a roughness neither model has."
+    )]
+    if reflex is not None:
+        lines += ["", (
+            f"The autonomous reflex (`--controller reflex`, Figs. 10–11: period 0.4 s, ±120° about the vertical) "
+            f"rights wood on its first swing ({reflex[0]}); a weaker motor (22 mN·m) fails its first swing and "
+            f"rights on attempt {reflex[1]}, the paper's \"the robot could still swing its tail again\"."
+        )]
+    return "\n".join(lines)
+
+
+def _reflex_note(robot: Any) -> tuple[str, int] | None:
+    """(the reflex's wood result as text, the attempts a 22 mN·m motor needs) for the report."""
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.profiles.load import load_controller, load_surface
+    from tailright.profiles.schema import with_component, with_parameters
+
+    wood = load_surface("wood")
+    reflex = with_component(robot, "controller", load_controller("reflex"))
+    first = simulate_righting(reflex, wood, SimulationOptions(flight="physical"))
+    weak, _ = with_parameters(reflex, wood, {"motor.stall_torque": 0.022})
+    retry = simulate_righting(weak, wood, SimulationOptions(flight="physical"))
+    if first.righting_time is None or retry.outcome != "righted":
+        return None
+    return f"180° at {first.righting_time * 1e3:.1f} ms, {first.attempts} swing", retry.attempts
+
+
 def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-def markdown(checks: Sequence[Check], figures: Sequence[tuple[str, str, str]], *, inputs: str) -> str:
+def markdown(
+    checks: Sequence[Check], figures: Sequence[tuple[str, str, str]], *, inputs: str, sections: Sequence[str] = ()
+) -> str:
     """The report's README.md: summary, the table, the known failures, the figures with the paper's captions."""
     passed = sum(c.passed for c in checks)
     known = [c for c in checks if not c.passed and c.expected_failure]
@@ -390,6 +599,8 @@ def markdown(checks: Sequence[Check], figures: Sequence[tuple[str, str, str]], *
         lines += ["", "## What tailright does not reproduce", ""]
         for c in known:
             lines.append(f"- **{c.source}, {c.quantity}** (`{c.key}`): {EXPECTED_FAILURES[c.key]}")
+    for section in sections:
+        lines += ["", section]
     lines += ["", "## Figures", "",
               "The paper's captions are quoted; below each, what the tailright figure shows.", ""]
     for file_name, caption, comment in figures:
@@ -465,6 +676,38 @@ def wood_maneuver(robot: Any) -> Any:
     return simulate_righting(robot, wood, SimulationOptions(trajectory=True))
 
 
+def swing_telemetry(robot: Any) -> Any:
+    """The wood maneuver of Fig. 8 as the experiments ran it: the physical maneuver with the ``swing`` controller
+    from its LiPo, with its trajectory."""
+    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.profiles.load import load_controller, load_surface
+    from tailright.profiles.schema import with_component
+
+    swing = with_component(robot, "controller", load_controller("swing"))
+    options = SimulationOptions(flight="physical", trajectory=True, max_time=0.4)
+    return simulate_righting(swing, load_surface("wood"), options)
+
+
+def _telemetry_spec(result: Any, rows: Sequence[ExperimentRow]) -> tuple[str, Callable[[], Any], str, str]:
+    from tailright import plots
+
+    wood = next(r for r in rows if r.surface == "wood")
+    t_r = result.righting_time * 1e3 if result.righting_time is not None else math.nan
+    return (
+        "fig8.png",
+        lambda: plots.telemetry_figure(
+            result.trajectory.to_pandas(), targets_deg=[180.0], experiment_ms=wood.measured,
+            title="Wood: the swing PID from the 1S LiPo (physical maneuver, first 0.4 s)",
+        ),
+        CAPTIONS["fig8"],
+        f"tailright: one run (the model is deterministic) of the `swing` controller; the body reaches 180° at "
+        f"{t_r:.1f} ms against the experiments' {wood.measured:g} ± {wood.spread:g} ms (dash-dot); the paper-rule "
+        f"simulation, the paper's dashed line, reaches it at {wood.paper_rule or math.nan:.1f} ms. The battery "
+        "sags from 3.7 V at the stall current, the PID holds full voltage until the tail is within about 5° of "
+        "its 180° target and then brakes it; the shaded interval is the robot inverted.",
+    )
+
+
 @dataclass(frozen=True)
 class Report:
     """What :func:`write_report` wrote."""
@@ -494,12 +737,20 @@ def write_report(out: str | Path, tables: Mapping[str, Any], robot: Any, *, inpu
     wood = wood_maneuver(robot)
     checks = compute_checks(tables, robot, wood)
     specs = figure_specs(tables, robot, wood)
+    rows = experiment_rows(tables["table2"], robot)
+    telemetry = swing_telemetry(robot)
+    specs.append(_telemetry_spec(telemetry, rows))
+    from tailright.profiles.load import load_controller
+
+    battery = load_controller("swing").battery
+    assumed = (battery.internal_resistance if battery else 0.0, robot.motor.stall_current_in_use or math.nan)
+    section = experiment_section(rows, _sensitivity(robot), _reflex_note(robot), assumed)
     written: list[Path] = []
     if figures:
         plots.require_matplotlib()
         for file_name, make, _caption, _comment in specs:
             written.append(plots.save_figure(make(), folder / file_name))
-    text = markdown(checks, [(f, cap, com) for f, _m, cap, com in specs], inputs=inputs)
+    text = markdown(checks, [(f, cap, com) for f, _m, cap, com in specs], inputs=inputs, sections=[section])
     readme = folder / "README.md"
     tmp = readme.with_name(".README.md.tmp")
     tmp.write_text(text, encoding="utf-8")

@@ -23,6 +23,7 @@ pandas' own key and the same ``tailright`` key as a sweep table
 from __future__ import annotations
 
 import dataclasses
+import types
 import typing
 from collections.abc import Mapping, Sequence
 from datetime import UTC
@@ -147,6 +148,8 @@ def _build(cls: type, data: Mapping[str, Any], where: str) -> Any:
         if f.name not in data:
             continue
         value, kind = data[f.name], hints.get(f.name)
+        if typing.get_origin(kind) in (typing.Union, types.UnionType):  # ``Controller | None``: the dataclass
+            kind = next((a for a in typing.get_args(kind) if dataclasses.is_dataclass(a)), kind)
         if dataclasses.is_dataclass(kind) and isinstance(value, Mapping):
             value = _build(kind, value, f"{where}.{f.name}")
         elif isinstance(value, list) and typing.get_origin(kind) is tuple:

@@ -82,6 +82,9 @@ def maneuver_frame(
     profiles: list[Path] | None,
     flight: Flight,
     initial_slip: str,
+    *,
+    controller: str | None = None,
+    battery: str | None = None,
 ) -> tuple[Any, Any, Any, str, list[Any]]:
     """``(frame, robot, surface, title, marks)``: the trajectory DataFrame read from ``trajectory`` or simulated.
 
@@ -103,9 +106,11 @@ def maneuver_frame(
         return frame, robot_profile, surface_profile, title, maneuver_marks((metadata or {}).get("result"))
 
     robot_profile, surface_profile = resolve_inputs(
-        robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles
+        robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles, controller=controller, battery=battery
     )
-    from tailright.cli.simulate import parse_initial_slip
+    from tailright.cli.simulate import check_controller_flight, parse_initial_slip
+
+    check_controller_flight(robot_profile, flight.value)
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 
     slip = parse_initial_slip(initial_slip)

@@ -15,13 +15,15 @@ from tailright.cli._maneuver import (
     ManeuverSurfaceOpt,
     TrajectoryOpt,
 )
-from tailright.cli.common import ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.common import BatteryOpt, ControllerOpt, ProfilesOpt, RobotOpt, SetOpt
 
 EPILOG = """Examples:
 
   tailright plot trajectory --surface wood --out fig5.png
 
   tailright plot trajectory --trajectory traj.parquet --out fig5.svg
+
+  tailright plot telemetry --controller reflex --out fig11.png
 
   tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png
 
@@ -40,6 +42,11 @@ EXAMPLES = {
         "tailright plot trajectory --trajectory traj.parquet --out fig5.svg      (the robot the file records)",
         "tailright plot trajectory -s polystyrene --set tail.length=12cm --out poly.png --size 10x8",
         "tailright plot trajectory --flight physical --out physical.png      (impacts, tail lock, landing marked)",
+    ),
+    "telemetry": _examples(
+        "tailright plot telemetry --out telemetry.png      (the swing PID on wood, from the 1S LiPo)",
+        "tailright plot telemetry --controller reflex --set motor.stall_torque=22mN*m --out reflex.png",
+        "tailright plot telemetry --trajectory traj.parquet --out telemetry.svg      (a simulate --out file)",
     ),
     "fig4a": _examples(
         "tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png",
@@ -66,7 +73,8 @@ DpiOpt = Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch
 
 app = typer.Typer(
     name="plot",
-    help="Plot the paper's figures: a maneuver (Fig. 5) or a sweep table (Fig. 4a/4b, 6a/6b, any heatmap).",
+    help="Plot the paper's figures: a maneuver (Fig. 5), the tail drive's telemetry (Figs. 8, 11) or a sweep "
+    "table (Fig. 4a/4b, 6a/6b, any heatmap).",
     epilog=EPILOG,
     no_args_is_help=True,
     rich_markup_mode="rich",
@@ -132,6 +140,45 @@ def trajectory_cmd(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
     _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize, marks=marks), out, dpi)
+
+
+@app.command("telemetry", epilog=EXAMPLES["telemetry"])
+def telemetry_cmd(
+    out: OutOpt,
+    trajectory: TrajectoryOpt = None,
+    robot: ManeuverRobotOpt = None,
+    surface: ManeuverSurfaceOpt = None,
+    sets: SetOpt = None,
+    profiles: ProfilesOpt = None,
+    controller: ControllerOpt = "swing",
+    battery: BatteryOpt = None,
+    flight: FlightOpt = Flight.physical,
+    initial_slip: InitialSlipOpt = "0 m/s",
+    size: SizeOpt = "8x9",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Figs. 8 and 11 layout: tail angle with its reference and targets, body angle, voltages and currents vs time,
+    the inverted intervals shaded (the physical maneuver with a controller: swing by default)."""
+    import math
+
+    from tailright.cli._maneuver import maneuver_frame, parse_size
+    from tailright.plots import telemetry_figure
+
+    _check_out(out)
+    figsize = parse_size(size)
+    frame, robot_profile, surface_profile, title, marks = maneuver_frame(
+        trajectory, robot, surface, sets, profiles, flight, initial_slip, controller=controller, battery=battery
+    )
+    targets: list[float] = []
+    ctrl = robot_profile.controller
+    if ctrl is not None and ctrl.kind == "reflex":
+        targets = [math.degrees((ctrl.centre or 0) + side * (ctrl.amplitude or 0)) for side in (-1, 1)]
+    elif ctrl is not None and ctrl.kind == "swing":
+        targets = [180.0]  # the experiments' step (the file or --swing-angle of simulate may differ)
+    figure = telemetry_figure(
+        frame, slope=surface_profile.slope, targets_deg=targets, title=title, size=figsize, marks=marks
+    )
+    _save(figure, out, dpi)
 
 
 @app.command("fig4a", epilog=EXAMPLES["fig4a"])
