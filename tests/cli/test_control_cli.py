@@ -127,3 +127,48 @@ def test_profiles_list_shows_controllers_and_batteries() -> None:
     rows = {r["path"]: r for r in json.loads(shown.stdout)["parameters"]}
     assert rows["battery.internal_resistance"]["provenance"] == "assumed"
     assert rows["battery.capacity"]["provenance"] == "published"
+
+
+def test_plot_telemetry_from_a_run_and_from_a_trajectory_file(tmp_path: Path) -> None:
+    from PIL import Image
+
+    out = tmp_path / "swing.png"
+    proc = run("plot", "telemetry", "--out", str(out), "--size", "6x7", "--dpi", "50")
+    assert proc.returncode == 0, proc.stderr
+    with Image.open(out) as image:
+        assert image.size == (300, 350)
+    traj = tmp_path / "reflex.parquet"
+    sim = run("simulate", "-s", "wood", "--flight", "physical", "--controller", "reflex", "--max-time", "0.5s",
+              "--out", str(traj), "--json")
+    assert sim.returncode == 0, sim.stderr
+    import pandas as pd
+
+    frame = pd.read_parquet(traj)
+    for column in ("voltage_V", "current_A", "terminal_voltage_V", "battery_current_A", "reference_deg"):
+        assert column in frame.columns, column
+    assert frame["terminal_voltage_V"].min() < 3.7 <= frame["terminal_voltage_V"].max() + 1e-9
+    from_file = tmp_path / "file.png"
+    proc = run("plot", "telemetry", "--trajectory", str(traj), "--out", str(from_file))
+    assert proc.returncode == 0, proc.stderr
+    assert from_file.stat().st_size > 20_000
+
+
+def test_plot_telemetry_needs_the_electrical_model(tmp_path: Path) -> None:
+    traj = tmp_path / "ideal.parquet"
+    assert run("simulate", "-s", "wood", "--out", str(traj)).returncode == 0
+    assert_input_error(
+        run("plot", "telemetry", "--trajectory", str(traj), "--out", str(tmp_path / "x.png")), "electrical model"
+    )
+
+
+def test_motor_size_with_the_swing_controller_ranks_by_battery_energy() -> None:
+    proc = run("motor-size", "-s", "wood", "--controller", "swing", "--rank-by", "battery_energy", "--json")
+    assert proc.returncode == 0, proc.stderr
+    ranked = sorted((m for m in json.loads(proc.stdout)["motors"] if m["rank"]), key=lambda m: m["rank"])
+    energies = [m["worst_battery_energy_J"] for m in ranked]
+    assert len(ranked) >= 5 and all(e is not None and e > 0 for e in energies)
+    met = [m["worst_battery_energy_J"] for m in ranked if m["meets_safety_factor"]]
+    below = [m["worst_battery_energy_J"] for m in ranked if not m["meets_safety_factor"]]
+    assert met == sorted(met) and below == sorted(below), "safety factor first, then by battery energy"
+    plain = run("motor-size", "-s", "wood", "--json")
+    assert all(m["worst_battery_energy_J"] is None for m in json.loads(plain.stdout)["motors"])

@@ -37,7 +37,8 @@ def _robot(controller: str | None = None, battery: str | None = None, **values: 
 def _physical(robot, surface: str, solver: str = "fast", **options):
     s = load_surface(surface)
     slip = 0.125 if s.mu_tail >= 1 else 0.0  # the paper's starred rows
-    return simulate_righting(robot, s, SimulationOptions(flight="physical", solver=solver, initial_slip=slip, **options))
+    options = SimulationOptions(flight="physical", solver=solver, initial_slip=slip, **options)
+    return simulate_righting(robot, s, options)
 
 
 # ------------------------------------------------------------------------------ motor and battery
@@ -131,7 +132,8 @@ def test_battery_sag_and_current_limit() -> None:
     assert sol[kernels.S_TERMINAL_VOLTAGE] == pytest.approx(3.7 - 0.3 * stall, rel=1e-14)
     assert -torque == pytest.approx(0.0295 * c.armature_resistance / (c.armature_resistance + 0.3), rel=1e-14)
     limited = dataclasses.replace(robot.controller, current_limit=0.5)
-    prm = parameter_vector(Parameters.from_profiles(dataclasses.replace(robot, controller=limited), load_surface("wood")))
+    limited_robot = dataclasses.replace(robot, controller=limited)
+    prm = parameter_vector(Parameters.from_profiles(limited_robot, load_surface("wood")))
     for w in (0.0, -20.0, 10.0):
         _, sol = _drive_torque(prm, w)
         assert abs(sol[kernels.S_CURRENT]) <= 0.5 * (1 + 1e-12)

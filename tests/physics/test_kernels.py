@@ -9,7 +9,6 @@ states and parameters (slope and tail-pivot offset included) are compared with t
 from __future__ import annotations
 
 import dataclasses
-
 import itertools
 
 import numpy as np
