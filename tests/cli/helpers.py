@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
+import sys
+from pathlib import Path
 
 
 def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str) -> None:
@@ -13,3 +16,12 @@ def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str
     assert len(lines) == 1 and lines[0].startswith("error:"), result.stderr
     for fragment in fragments:
         assert fragment in lines[0], (fragment, lines[0])
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    """``python -m tailright ARGS`` on a wide terminal, without the user's TAILRIGHT_PROFILES."""
+    env = {**os.environ, "COLUMNS": "200"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    return subprocess.run(
+        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=600
+    )

@@ -4,14 +4,12 @@ and bad controller and battery files (one line naming the file and the key, exit
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from tests.cli.helpers import assert_input_error
+from tests.cli.helpers import run_cli as run
 
 DRIVE_KEYS = (
     "attempts",
@@ -24,14 +22,6 @@ DRIVE_KEYS = (
     "hold_time_ms",
     "hold_work_J",
 )
-
-
-def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=600
-    )
 
 
 def _json(*args: str) -> dict:

@@ -1056,6 +1056,35 @@ def drive_derivative(sol: np.ndarray, dz: np.ndarray) -> None:
     dz[Z_CLOCK] = 1.0
 
 
+@njit(cache=True, inline="always")
+def _right_hand_side(
+    prm: np.ndarray,
+    table: np.ndarray,
+    modes: np.ndarray,
+    z: np.ndarray,
+    hs: np.ndarray,
+    kin: np.ndarray,
+    sol: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    dz: np.ndarray,
+    electrical: bool,
+) -> bool:
+    """:func:`evaluate`'s body: kinematics, (with the electrical model the drive first, its torque to the mode
+    solve, its state entries' rates last) mode solution, dz/dt; ``electrical`` is a compile-time constant."""
+    rpx, rpy = pivot_offset(prm, z[2])
+    ct = math.cos(z[3])
+    st = math.sin(z[3])
+    _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
+    if electrical:
+        sol[S_TORQUE] = electrical_drive(prm, z, hs, sol)
+    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
+    state_derivative(modes, z, kin, sol, dz)
+    if electrical:
+        drive_derivative(sol, dz)
+    return ok
+
+
 @njit(cache=True)
 def evaluate(
     prm: np.ndarray,
@@ -1071,17 +1100,13 @@ def evaluate(
 ) -> bool:
     """The right-hand side of a mode: kinematics, mode solution and dz/dt at ``z``.
 
-    ``hs`` is the supervisor's state (layout.HYBRID): the segment's shell region and the tail lock.
+    ``hs`` is the supervisor's state (layout.HYBRID): the segment's shell region and the tail lock. The
+    electrical model runs in :func:`evaluate_electrical`, called out of line from the top: an inline branch
+    for it cost the paper rule's right-hand side 10 %.
     """
-    if prm[P_ELECTRICAL] != 0.0:  # out of line: the paper rule's right-hand side is compiled as before
+    if prm[P_ELECTRICAL] != 0.0:
         return evaluate_electrical(prm, table, modes, z, hs, kin, sol, a, b, dz)
-    rpx, rpy = pivot_offset(prm, z[2])
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
-    _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
-    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
-    state_derivative(modes, z, kin, sol, dz)
-    return ok
+    return _right_hand_side(prm, table, modes, z, hs, kin, sol, a, b, dz, False)
 
 
 @njit(cache=True)
@@ -1097,17 +1122,8 @@ def evaluate_electrical(
     b: np.ndarray,
     dz: np.ndarray,
 ) -> bool:
-    """:func:`evaluate` with the electrical model: the drive (:func:`electrical_drive`) first, its torque to
-    the mode solve, and its state entries' rates (:func:`drive_derivative`)."""
-    rpx, rpy = pivot_offset(prm, z[2])
-    ct = math.cos(z[3])
-    st = math.sin(z[3])
-    _contact_kinematics(prm, table, z, int(hs[H_EDGE]), ct, st, rpx, rpy, kin)
-    sol[S_TORQUE] = electrical_drive(prm, z, hs, sol)
-    ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
-    state_derivative(modes, z, kin, sol, dz)
-    drive_derivative(sol, dz)
-    return ok
+    """:func:`evaluate` with the electrical model (:func:`electrical_drive`, :func:`drive_derivative`)."""
+    return _right_hand_side(prm, table, modes, z, hs, kin, sol, a, b, dz, True)
 
 
 # ---------------------------------------------------------------------------- mode consistency and events
