@@ -304,3 +304,44 @@ def test_reflex_runs_out_of_attempts_when_no_swing_can_right() -> None:
 def test_reflex_needs_the_physical_maneuver() -> None:
     with pytest.raises(ValueError, match="physical"):
         simulate_righting(_robot("reflex"), load_surface("wood"), SimulationOptions(flight="paper"))
+
+
+def test_hold_and_withdraw_events() -> None:
+    """With a PID the swing's end slot is the hold (e^2 - tol^2 entering, its negative leaving), and once decided
+    with the tail held (not locked) the decision slot watches the energy coming back over a barrier."""
+    robot = _robot("swing")
+    prm = parameter_vector(Parameters.from_profiles(robot, load_surface("wood")))
+    table = np.zeros((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
+    kernels.contact_table(prm, True, table)
+    z = np.zeros(kernels.N_STATE)
+    kernels.initial_state(prm, 0.0, z)
+    hs = np.zeros(kernels.N_HYBRID)
+    hs[kernels.H_REGION_LO], hs[kernels.H_REGION_HI] = -1.0, 1.0
+    hs[kernels.H_SWING_TARGET] = np.inf
+    tol = robot.controller.tolerance
+    hs[kernels.H_REFERENCE] = (z[3] - z[2]) - 2 * tol  # the tail 2 tol short of its target
+    modes = np.full(kernels.N_CONTACTS, kernels.OFF, dtype=np.int64)
+    kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
+    sol = np.zeros(kernels.N_SOLUTION)
+    kernels.contact_kinematics(prm, table, z, 0, kin)
+    out = np.ones(kernels.N_EVENTS)
+    kinds = np.zeros(3 * kernels.N_CONTACTS, dtype=np.int64)
+    opt = np.zeros(kernels.N_OPTIONS)
+
+    def values() -> np.ndarray:
+        kernels.event_values(prm, table, modes, z, kin, sol, hs, opt, out, kinds)
+        return out.copy()
+
+    assert values()[kernels.EV_SWING_END] == pytest.approx(3.0)  # (e^2 - tol^2) / tol^2, e = 2 tol: fires entering
+    hs[kernels.H_REFERENCE] = (z[3] - z[2]) - 0.5 * tol  # inside, e = tol / 2
+    hs[kernels.H_HOLDING] = 1.0
+    assert values()[kernels.EV_SWING_END] == pytest.approx(0.75)  # (tol^2 - e^2) / tol^2: fires leaving
+    energy = kernels.mechanical_energy(prm, z)
+    hs[kernels.H_NEAR_BARRIER], hs[kernels.H_FAR_BARRIER] = energy + 1e-3, energy + 2e-3
+    scale = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY] * prm[kernels.P_TAIL_LENGTH]
+    assert values()[kernels.EV_DECIDED] == pytest.approx(-1e-3 / scale)  # held, E below both: decided now
+    hs[kernels.H_DECISION] = 1.0
+    hs[kernels.H_BASINS] = 1.0
+    assert values()[kernels.EV_DECIDED] == pytest.approx(1e-3 / scale)  # decided: fires if E climbs back over
+    hs[kernels.H_LOCKED] = 1.0  # the open-loop lock: the motor does no work, nothing to watch
+    assert values()[kernels.EV_DECIDED] == 1.0

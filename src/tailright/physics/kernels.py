@@ -1489,7 +1489,7 @@ def control_events(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, out: np.ndarr
         error = (z[3] - z[2]) - hs[H_REFERENCE]
         excess = (error * error - tol2) / tol2
         out[EV_SWING_END] = -excess if hs[H_HOLDING] != 0.0 else excess
-    if hs[H_DECISION] != 0.0 and hs[H_BASINS] != 0.0:
+    if hs[H_DECISION] != 0.0 and hs[H_BASINS] != 0.0 and hs[H_LOCKED] == 0.0:
         scale = (prm[P_BODY_MASS] + prm[P_TAIL_MASS]) * prm[P_GRAVITY] * prm[P_TAIL_LENGTH]
         out[EV_DECIDED] = (min(hs[H_NEAR_BARRIER], hs[H_FAR_BARRIER]) - mechanical_energy(prm, z)) / scale
     if reflex:
