@@ -105,7 +105,7 @@ def simulate(
             "--swing-angle",
             metavar="ANGLE",
             help="--flight physical: how far the tail swings relative to the body before it locks "
-            "(the experiments' open-loop command: 180 deg).",
+            "(the experiments' open-loop command: 180 deg); with --controller swing, the PID's step.",
         ),
     ] = "180 deg",
     out: Annotated[
