@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 from pathlib import Path
 
@@ -48,7 +49,10 @@ COLUMNS = ["#", "source", "quantity", "paper", "tailright", "deviation", "tolera
 
 
 def parse_table(text: str) -> list[dict[str, str]]:
-    lines = [ln for ln in text.splitlines() if ln.startswith("| ")]
+    """The checks table: the first run of table lines (the report's later sections have tables of their own)."""
+    all_lines = text.splitlines()
+    first = next(i for i, ln in enumerate(all_lines) if ln.startswith("| "))
+    lines = [ln for ln in itertools.takewhile(lambda ln: ln.startswith("|"), all_lines[first:]) if ln.startswith("| ")]
     header = [c.strip() for c in lines[0].strip("|").split(" | ")]
     assert header == COLUMNS
     rows = []

@@ -100,10 +100,10 @@ def test_reproduce_from_the_committed_tables(tmp_path: Path) -> None:
     result = invoke("reproduce", "--out", str(out), "--tables", str(SWEEPS))
     assert "36 rows" in result.output and "0 unexpected" in result.output
     assert sorted(p.name for p in out.iterdir()) == ["README.md", "fig4a.png", "fig4b.png", "fig5.png", "fig6a.png",
-                                                     "fig6b.png"]
+                                                     "fig6b.png", "fig8.png"]
     for png in out.glob("*.png"):
         with Image.open(png) as image:
-            assert image.size in ((800, 500), (800, 800)), png.name
+            assert image.size in ((800, 500), (800, 800), (800, 900)), png.name  # fig8: the telemetry layout
 
 
 def test_cli_import_stays_light() -> None:

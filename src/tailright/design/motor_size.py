@@ -167,7 +167,7 @@ class SurfaceRun:
             outcome=outcome,
             decided_time=result.decided_time,
             settle_time=result.settle_time,
-            battery_energy=result.battery_energy,
+            battery_energy=getattr(result, "battery_energy", None),
         )
 
 
