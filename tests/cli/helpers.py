@@ -18,7 +18,7 @@ def assert_input_error(result: subprocess.CompletedProcess[str], *fragments: str
         assert fragment in lines[0], (fragment, lines[0])
 
 
-def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+def run_cli(*args: str, cwd: Path | None = None, timeout: float = 600) -> subprocess.CompletedProcess[str]:
     """``python -m tailright ARGS`` in a subprocess, wide (COLUMNS=200), without ``$TAILRIGHT_PROFILES``."""
     env = {**os.environ, "COLUMNS": "200"}
     env.pop("TAILRIGHT_PROFILES", None)

@@ -233,8 +233,18 @@ _PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("impacts", "int64"),
     ("impact_loss_J", "float64"),
     ("lock_loss_J", "float64"),
+    ("attempts", "int64"),
+    ("hold_time_ms", "float64"),
+    ("hold_work_J", "float64"),
+    ("battery_energy_J", "float64"),
+    ("joule_loss_J", "float64"),
+    ("gearbox_loss_J", "float64"),
+    ("electrical_residual_J", "float64"),
+    ("peak_current_A", "float64"),
+    ("min_terminal_voltage_V", "float64"),
 )
-"""The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``)."""
+"""The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``), the
+tail drive's last (issue 12; null on the ideal torque law)."""
 
 
 def _is_physical(options: Mapping[str, Any]) -> bool:
@@ -412,8 +422,28 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
             "impacts": value("impacts").astype(np.int64),
             "impact_loss_J": value("impact_loss"),
             "lock_loss_J": value("lock_loss"),
+            **_drive_columns(value),
         })
     return columns
+
+
+def _drive_columns(value: Callable[[str], Any]) -> Columns:
+    """The tail drive's columns of a compiled batch (``RightingResult.to_dict``'s keys), from the result
+    vectors' columns (``value(name)``; non-finite values are nulls)."""
+    import numpy as np
+
+    battery, joule, drivetrain = value("battery_energy"), value("joule_loss"), value("drivetrain_loss")
+    return {
+        "attempts": value("attempts").astype(np.int64),
+        "hold_time_ms": value("hold_time") * 1e3,
+        "hold_work_J": value("hold_work"),
+        "battery_energy_J": battery,
+        "joule_loss_J": joule,
+        "gearbox_loss_J": drivetrain,
+        "electrical_residual_J": battery - joule - drivetrain - value("motor_work"),
+        "peak_current_A": value("peak_current"),
+        "min_terminal_voltage_V": value("min_terminal_voltage"),
+    }
 
 
 def _terrestrial_point_seconds(options: Mapping[str, Any]) -> float:
