@@ -97,9 +97,9 @@ BAD_SPECS = [
     ("variables: {motor: {choice: [pololu-hp-6v-30, pololu-hp-6v-33]}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.motor.choice[1]", "unknown motor profile 'pololu-hp-6v-33'"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
-     "objectives[0].minimize", "motor electrics model"),
+     "objectives[0].minimize", "not an optimisation output yet"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: peak_current_A}]\n",
-     "objectives[0].minimize", "motor electrics model"),
+     "objectives[0].minimize", "not an optimisation output yet"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: success_probability}]\n",
      "objectives[0].maximize", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
@@ -107,7 +107,7 @@ BAD_SPECS = [
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "uncertain", "Monte-Carlo"),
     ("variables: {controller.kp: {from: 1, to: 2}}\nobjectives: [{minimize: added_mass_g}]\n",
-     "variables.controller.kp", "controller model"),
+     "variables.controller.kp", "not optimisation variables yet"),
     ("flight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
      "objectives: [{minimize: worst.settle_time_ms}]\n",
      "objectives[0].minimize", "flight: physical"),

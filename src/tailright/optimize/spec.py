@@ -68,10 +68,11 @@ CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell")
 
 MONTE_CARLO_NOTE = "needs the Monte-Carlo uncertainty model (an `uncertain:` block), which this version does not have"
 ELECTRICS_NOTE = (
-    "needs the motor electrics model (battery energy and current), which this version does not have; "
-    "the energy ledger's motor work is here: worst.motor_work_J or mean.motor_work_J"
+    "is not an optimisation output yet: the motor electrics model gives it per maneuver (sweep tables, "
+    "flight: physical, with a battery) but the optimiser does not aggregate it; the energy ledger's motor "
+    "work is here: worst.motor_work_J or mean.motor_work_J"
 )
-CONTROLLER_NOTE = "controller gains need the controller model, which this version does not have"
+CONTROLLER_NOTE = "controller gains are not optimisation variables yet (the controllers exist: set: {controller: swing})"
 
 
 # --------------------------------------------------------------------------------------

@@ -103,11 +103,7 @@ def simultaneous_cause(values: np.ndarray, start: np.ndarray, shift: np.ndarray,
     just left the ground with zero normal velocity). Naming such a slot would hide the event that did
     fire: the supervisor handles only the reported slot, so the real one (the body passing 180 deg as a
     leg lands upright, both at zero together) stays pending and fires again at once in every following
-    segment, a zero-progress loop ending ``too_many_switches``. And only contact slots stand in for
-    each other: a global event (180 deg, the swing's end, the decision) is what the supervisor must act
-    on, even when a contact's condition happens to be at zero too."""
-    if fired >= EVENT_SLOTS_PER_CONTACT * N_CONTACTS:
-        return fired
+    segment, a zero-progress loop ending ``too_many_switches``."""
     for i in range(fired):
         if values[i] - shift[i] <= SIMULTANEOUS and start[i] - shift[i] > SIMULTANEOUS:
             return i
