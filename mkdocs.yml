@@ -59,6 +59,7 @@ nav:
       - Command reference: guide/cli.md
       - "Flight rules: the paper's and the physical maneuver": guide/flight-rules.md
       - Terrain, legs and tail pivot: guide/terrain.md
+      - "Tail drive: motor, battery, controllers": guide/drive.md
       - Quasi-static, aerial and compare: guide/quasi-static-aerial.md
       - Motor sizing: guide/motor-sizing.md
       - Sweep spec reference: guide/sweep-spec.md
