@@ -72,7 +72,9 @@ ELECTRICS_NOTE = (
     "flight: physical, with a battery) but the optimiser does not aggregate it; the energy ledger's motor "
     "work is here: worst.motor_work_J or mean.motor_work_J"
 )
-CONTROLLER_NOTE = "controller gains are not optimisation variables yet (the controllers exist: set: {controller: swing})"
+CONTROLLER_NOTE = (
+    "controller gains are not optimisation variables yet (the controllers exist: set: {controller: swing})"
+)
 
 
 # --------------------------------------------------------------------------------------
