@@ -222,6 +222,58 @@ def test_ctrl_c_is_one_line_with_the_resume_command_and_no_joblib_warning(tmp_pa
     assert resumed.returncode == 0 and f"{saved} from checkpoints" in resumed.stdout, resumed.stderr
 
 
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (from /proc)."""
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to find the worker processes")
+def test_the_workers_leave_ctrl_c_to_the_parent(tmp_path: Path) -> None:
+    """SIGINT sent to the loky workers alone (as a Ctrl-C reaches them between tasks) stops nothing:
+    the workers ignore it, the parent alone handles Ctrl-C, and the sweep ends as if untouched."""
+    (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
+    env = {**os.environ, "COLUMNS": "300"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
+    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    parts = tmp_path / "t.parquet.parts"
+    try:
+        deadline = time.monotonic() + 120
+        while not list(parts.glob("chunk-*.parquet")):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "no checkpoint after 120 s"
+            time.sleep(0.02)
+        workers = _children(proc.pid)
+        assert workers, "no worker processes found"
+        for _ in range(3):
+            for pid in workers:
+                try:
+                    os.kill(pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+            time.sleep(0.1)
+        _, stderr = proc.communicate(timeout=120)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    assert proc.returncode == 0, stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+    table = pq.read_table(tmp_path / "t.parquet")
+    assert table.num_rows == 40 and set(table.column("status").to_pylist()) == {"ok"}
+
+
 def test_table_info_and_check(tmp_path: Path) -> None:
     spec = tmp_path / "s.yaml"
     spec.write_text("model: quasi-static\naxes:\n  tail.length: [7 cm, 9 cm, 11 cm]\n")

@@ -238,6 +238,20 @@ def _task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[
 _GC_FROZEN = False
 
 
+def _ignore_interrupts() -> None:
+    """A local loky worker's initializer: Ctrl-C is the parent's to handle.
+
+    A terminal's Ctrl-C reaches the whole process group. Inside a task loky would hand the worker's
+    ``KeyboardInterrupt`` back quietly, but between tasks (loky's memory check after the first one)
+    the worker died printing a traceback under the parent's one-line "interrupted" message. The
+    parent stops its workers itself (closing the joblib generator terminates them), so the
+    workers ignore SIGINT from their start.
+    """
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _loky_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
     """:func:`_task` in a local loky worker: its first chunk with the collector paused
     (:func:`_collector_paused`), then ``gc.freeze()`` once.
@@ -542,7 +556,7 @@ def _execute(
     from joblib import Parallel, delayed, parallel_config
 
     local = (delayed(_loky_task)(resolver, c, spec.batch(start, stop)) for c, start, stop in todo)
-    with parallel_config(backend="loky", n_jobs=jobs):
+    with parallel_config(backend="loky", n_jobs=jobs, initializer=_ignore_interrupts):
         outputs = Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
         with contextlib.closing(outputs):
             for chunk, rows in outputs:
