@@ -141,12 +141,23 @@ def parts_dir(out: Path) -> Path:
 
 def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
     """The table's ``(column, type)`` list: ids, swept inputs, model outputs, status."""
+    from tailright.sweep.montecarlo import SUCCESS_COLUMN, TRIAL_COLUMNS
+
     columns: list[tuple[str, str]] = list(ID_COLUMNS)
+    if spec.trials is not None:
+        columns += list(TRIAL_COLUMNS)
     columns += [(axis.column, axis.column_type) for axis in spec.axis_paths]
     taken = {name for name, _ in columns}
     columns += [(name, kind) for name, kind in spec.model.table_outputs(option_sets(spec)) if name not in taken]
+    if spec.trials is not None:
+        columns.append(SUCCESS_COLUMN)
     columns += list(STATUS_COLUMNS)
     return columns
+
+
+def design_columns(spec: SweepSpec) -> list[tuple[str, str]]:
+    """A Monte-Carlo spec's design columns (the swept inputs but the uncertain ones)."""
+    return [(axis.column, axis.column_type) for axis in spec.design_spec.axis_paths]
 
 
 def option_sets(spec: SweepSpec) -> list[dict[str, Any]]:
@@ -186,7 +197,8 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
     model = MODELS[resolver.model_name]
     count = len(batch)
     columns: dict[str, Column] = {"point_id": batch.point_ids,
-                                  "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64)}
+                                  "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64),
+                                  **batch.trial_columns}
     for axis in resolver.axis_paths:
         columns[axis.column] = axis.display_column(batch.values[axis.path])
     status: list[str] = ["ok"] * count
@@ -213,6 +225,10 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
         outputs = scatter([(positions, outputs)], count)
     for name, column in outputs.items():
         columns.setdefault(name, column)  # (an output named like a swept input: the input column holds it)
+    if batch.trial_columns:
+        from tailright.sweep.montecarlo import success
+
+        columns["success"] = success(outputs, status)
     columns["status"], columns["error"] = status, error
     return columns
 
@@ -386,6 +402,10 @@ def run_sweep(
                 "pass --force to overwrite it",
                 source="--resume",
             )
+        if spec.trials is not None:
+            from tailright.sweep.montecarlo import write_summary
+
+            write_summary(out, design_columns(spec))
         return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
 
     manifest = {
@@ -482,6 +502,7 @@ def run_sweep(
         "point_count": spec.count,
         "input_columns": spec.input_columns,
         "axes": [[p.path for p in g.paths] for g in spec.groups],
+        **({"montecarlo": _montecarlo_metadata(spec, out)} if spec.trials is not None else {}),
         "profiles": {
             "robot_ref": spec.robot_ref,
             "surface_ref": spec.surface_ref,
@@ -504,10 +525,24 @@ def run_sweep(
     files = [_part_path(parts, c) for c, _, _ in all_chunks]
     rows = assemble(files, out, table_schema(column_types(spec), metadata), kept)
     shutil.rmtree(parts)
+    if spec.trials is not None:
+        from tailright.sweep.montecarlo import write_summary
+
+        write_summary(out, design_columns(spec))
     return SweepReport(
         out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
         compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
     )
+
+
+def _montecarlo_metadata(spec: SweepSpec, out: Path) -> dict[str, Any]:
+    """What the metadata says of a Monte-Carlo spec's trials."""
+    from tailright.sweep.montecarlo import summary_path
+
+    assert spec.trials is not None
+    return {**spec.trials.canonical(), "design_count": spec.design_spec.count,
+            "design_columns": [name for name, _ in design_columns(spec)],
+            "summary_table": summary_path(out).name}
 
 
 def _errors_in(part: Path) -> int:

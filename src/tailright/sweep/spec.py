@@ -35,6 +35,14 @@ For larger spaces, ``sampling: {method: sobol | lhs, n: 4096, seed: 1, bounds: {
 5 cm, high: 15 cm}}}`` draws ``n`` points (scipy.stats.qmc, scrambled and seeded); it is
 combined with any ``axes`` as one more group (the product of the grid and the sample).
 
+Monte-Carlo (:mod:`tailright.sweep.uncertain`): ``uncertain: {PATH: {dist: normal, mean: 1.2, std:
+0.12}, ...}`` with ``samples: N`` and ``seed: S`` makes every design point (a point of the groups
+above) ``N`` trials, the trials one more group, varying fastest: point ``d * N + k`` is trial ``k`` of
+design point ``d``. Its paths are parameter paths (any distribution), profile axes and model
+options (``choice``); each is claimed like an axis (a path is on one axis or uncertain, not both).
+The draws are made in the parent when the points are decoded, from one stream per path
+(:func:`tailright.sweep.uncertain.draw`), so a table is the same on any jobs or backend.
+
 ``set:`` takes the same parts as ``--set``: parameter paths, and ``motor``/``tail``/``shell``
 profiles (swapped into the spec's robot, and into every robot of a ``robot`` axis).
 
@@ -51,7 +59,7 @@ import itertools
 import json
 import math
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -68,6 +76,7 @@ from tailright.profiles.schema import (
     with_parameters,
 )
 from tailright.sweep.models import Model, OptionSpec, get_model, set_option
+from tailright.sweep.uncertain import Trials
 
 TOP_KEYS: tuple[str, ...] = (
     "model",
@@ -79,6 +88,9 @@ TOP_KEYS: tuple[str, ...] = (
     "options",
     "axes",
     "sampling",
+    "uncertain",
+    "samples",
+    "seed",
 )
 SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
 DEFAULT_ROBOT = "velociroach"
@@ -103,6 +115,8 @@ class AxisPath:
     dimension: str | None = None
     factor: float = 1.0
     option: OptionSpec | None = None
+    integer: bool = False
+    """Whole-number values (an ``integers`` distribution of ``uncertain:``): an ``int64`` column."""
 
     @property
     def profile(self) -> bool:
@@ -114,6 +128,8 @@ class AxisPath:
         """The table column's type (:func:`tailright.sweep.tables.arrow_type` names)."""
         if self.profile:
             return "string"
+        if self.integer:
+            return "int64"
         if self.option is not None:
             kinds = {"quantity": "float64", "number": "float64", "integer": "int64", "bool": "bool"}
             return kinds.get(self.option.kind, "string")
@@ -261,13 +277,21 @@ class Group:
     seed: int | None = None
     lows: tuple[float, ...] = ()
     highs: tuple[float, ...] = ()
+    trials: Trials | None = None
+    """The ``uncertain:`` block's trials (:mod:`tailright.sweep.uncertain`): position = trial number."""
 
     @property
     def size(self) -> int:
+        if self.trials is not None:
+            return self.trials.samples
         return self.n if self.method else len(self.values[0])
 
     def row(self, index: int) -> tuple[Any, ...]:
         """The values of this group's paths at position ``index``."""
+        if self.trials is not None:
+            import numpy as np
+
+            return tuple(column[0] for column in self.trials.columns(np.array([index])))
         if not self.method:
             return tuple(v[index] for v in self.values)
         unit = self._unit_sample[index]
@@ -275,6 +299,8 @@ class Group:
 
     def columns(self, positions: Any) -> list[list[Any]]:
         """The values of each of this group's paths at ``positions`` (an int array): :meth:`row`, by column."""
+        if self.trials is not None:
+            return self.trials.columns(positions)
         if not self.method:
             return [v.take(positions) for v in self.values]
         unit = self._unit_sample[positions]
@@ -323,6 +349,8 @@ class PointBatch:
     start: int
     point_ids: list[str]
     values: dict[str, list[Any]]
+    trial_columns: dict[str, Any] = field(default_factory=dict)
+    """A Monte-Carlo spec's ``design_id``, ``design_index`` and ``trial`` columns (else empty)."""
 
     def __len__(self) -> int:
         return len(self.point_ids)
@@ -486,6 +514,17 @@ class SweepSpec:
         return math.prod(g.size for g in self.groups)
 
     @property
+    def trials(self) -> Trials | None:
+        """The ``uncertain:`` block's trials (a Monte-Carlo spec: the last group), else ``None``."""
+        return self.groups[-1].trials if self.groups else None
+
+    @cached_property
+    def design_spec(self) -> SweepSpec:
+        """The spec without its ``uncertain:`` block: its points are the design points, and a trial's
+        ``design_id`` is its design point's id there."""
+        return replace(self, groups=[g for g in self.groups if g.trials is None])
+
+    @property
     def axis_paths(self) -> list[AxisPath]:
         """Every swept path, in application order."""
         return [p for g in self.groups for p in g.paths]
@@ -525,7 +564,17 @@ class SweepSpec:
         for group, position in zip(self.groups, reversed(positions), strict=True):
             for path, column in zip(group.paths, group.columns(position), strict=True):
                 values[path.path] = column
-        return PointBatch(start, self.point_ids(values, len(remainder)), values)
+        count = len(remainder)
+        if self.trials is None:
+            return PointBatch(start, self.point_ids(values, count), values)
+        trial = positions[0]  # (the last group's)
+        design = self.design_spec
+        trial_columns = {
+            "design_id": design.point_ids({p.path: values[p.path] for p in design.axis_paths}, count),
+            "design_index": np.arange(start, start + count, dtype=np.int64) // self.trials.samples,
+            "trial": trial.astype(np.int64),
+        }
+        return PointBatch(start, self.point_ids(values, count, trials=trial.tolist()), values, trial_columns)
 
     @cached_property
     def resolver(self) -> Resolver:
@@ -549,12 +598,14 @@ class SweepSpec:
         """Stable id: a hash of the canonical inputs (base profiles, point values, options) and model version."""
         return self.point_ids({path: [value] for path, value in values.items()}, 1)[0]
 
-    def point_ids(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+    def point_ids(self, values: Mapping[str, Sequence[Any]], count: int,
+                  trials: Sequence[int] | None = None) -> list[str]:
         """:meth:`point_id` of ``count`` points given by column (path -> one value per point).
 
         The hashed text is ``prefix|surface|sets|options`` (``|components`` with robot, motor, tail or
-        shell axes); the hash of its first two parts, the same for every point on a surface, is
-        computed once and copied.
+        shell axes; ``|trial=K`` with ``trials``, a Monte-Carlo spec's trial numbers, so two trials that
+        drew the same values keep apart); the hash of its first two parts, the same for every point
+        on a surface, is computed once and copied.
         """
         fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
         swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
@@ -575,6 +626,8 @@ class SweepSpec:
         if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
             tails = [tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])]
                                                    for kind in kinds]) for k, tail in enumerate(tails)]
+        if trials is not None:
+            tails = [f"{tail}|trial={k}" for tail, k in zip(tails, trials, strict=True)]
         heads = {name: hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
                  for name in dict.fromkeys(values.get("surface", [None]))}
         names = values.get("surface") or [None] * count
@@ -618,7 +671,9 @@ class SweepSpec:
         """Everything that defines the points and their results (comments and layout excluded)."""
         groups = []
         for g in self.groups:
-            if g.method:
+            if g.trials is not None:
+                groups.append({"paths": [p.path for p in g.paths], "uncertain": g.trials.canonical()})
+            elif g.method:
                 groups.append(
                     {
                         "paths": [p.path for p in g.paths],
@@ -823,6 +878,8 @@ def parse_spec(
             groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
     if "sampling" in data:
         groups.append(_sampling_group(data["sampling"], model, source, seen))
+    if "uncertain" in data or "samples" in data or "seed" in data:
+        groups.append(_uncertain_group(data, model, source, seen, robot, surface, fixed))
 
     surfaces: dict[str, Surface] = {}
     components: dict[str, dict[str, Any]] = {}
@@ -831,10 +888,13 @@ def parse_spec(
             if not axis.profile:
                 continue
             table: dict[str, Any] = surfaces if axis.kind == "surface" else components.setdefault(axis.kind, {})
-            for j in range(len(group.values[i])):
-                name = group.values[i][j]
+            if group.trials is not None:
+                names, where = list(group.trials.distributions[i].values), f"uncertain.{axis.kind}.values"
+            else:
+                names, where = [group.values[i][j] for j in range(len(group.values[i]))], f"axes.{axis.kind}"
+            for j, name in enumerate(names):
                 if name not in table:
-                    key = f"axes.{axis.kind}[{j}]"
+                    key = f"{where}[{j}]"
                     table[name] = load(axis.kind, name, key)
                     if axis.kind == "robot":
                         table[name] = with_set(table[name], key)
@@ -990,6 +1050,115 @@ def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str])
     return Group(tuple(paths), method=method, n=n, seed=seed, lows=tuple(lows), highs=tuple(highs))
 
 
+TERRAIN_SEED = "surface.terrain_seed"
+"""The rough ground's seed: with ``uncertain:``, each trial draws its own unless the spec sets it."""
+TERRAIN_SEED_DISTRIBUTION: dict[str, Any] = {"dist": "integers", "low": 0, "high": 2**31 - 1}
+"""What a trial's terrain seed is drawn from when the spec does not set it (:data:`TERRAIN_SEED`)."""
+
+
+def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: dict[str, str], robot: Robot,
+                     surface: Surface, fixed: Mapping[str, float]) -> Group:
+    """The ``uncertain:`` block with ``samples:`` and ``seed:``: one group, the trials, varying fastest.
+
+    Each distribution's ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are checked on the
+    spec's base profiles: a distribution that draws non-physical values (a friction coefficient below
+    zero) with a probability above :data:`~tailright.sweep.uncertain.TAIL_PROBABILITY` is refused, never
+    clipped. When the model knows :data:`TERRAIN_SEED` and the spec does not set it, every trial draws
+    its own (:data:`TERRAIN_SEED_DISTRIBUTION`).
+    """
+    from tailright.sweep.uncertain import parse_distribution, parse_samples, parse_seed
+
+    raw = data.get("uncertain")
+    if raw is None:
+        key = "samples" if "samples" in data else "seed"
+        raise TailrightInputError("samples: and seed: go with an uncertain: block (the distributions to draw)",
+                                  source=source, key=key)
+    if not isinstance(raw, Mapping) or not raw:
+        raise TailrightInputError("expected a mapping of parameter paths to distributions", source=source,
+                                  key="uncertain")
+    if "righted" not in dict(model.outputs):
+        raise TailrightInputError(f"the {model.name} model has no righting outcome to count successes of; "
+                                  "uncertain: needs the terrestrial or aerial model", source=source, key="uncertain")
+    for key in ("samples", "seed"):
+        if key not in data:
+            what = "trials per design point" if key == "samples" else "seed of the draws (a whole number)"
+            raise TailrightInputError(f"missing key: the {what}", source=source, key=key)
+    samples = parse_samples(data["samples"], source=source)
+    seed = parse_seed(data["seed"], source=source)
+    entries = dict(raw)
+    if TERRAIN_SEED in PARAMETER_PATHS and TERRAIN_SEED not in seen and TERRAIN_SEED not in entries:
+        entries[TERRAIN_SEED] = TERRAIN_SEED_DISTRIBUTION
+    axes, distributions = [], []
+    for path, spec in entries.items():
+        key = f"uncertain.{path}"
+        axis = axis_path(str(path), model, source=source, key=key)
+        _claim(axis.path, key, seen, source)
+        kind = spec.get("dist") if isinstance(spec, Mapping) else None
+        if axis.kind == "option" and kind not in (None, "choice"):
+            raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
+                                      source=source, key=f"{key}.dist")
+        if kind == "integers" and axis.dimension is not None:
+            raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
+                                      f"{axis.dimension}", source=source, key=f"{key}.dist")
+        distribution = parse_distribution(
+            spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
+            numeric=axis.kind == "parameter",
+            integer_only=axis.option is not None and axis.option.kind == "integer",
+            source=source, key=key,
+        )
+        if distribution.integer:
+            axis = replace(axis, integer=True)
+        if axis.kind == "parameter":
+            _check_physical(axis.path, distribution, robot, surface, fixed, source, key)
+        axes.append(axis)
+        distributions.append(distribution)
+    trials = Trials(tuple(a.path for a in axes), tuple(distributions), samples, seed)
+    return Group(tuple(axes), trials=trials)
+
+
+def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float],
+                    source: str, key: str) -> None:
+    """Refuse a distribution whose ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are not
+    physical on the base profiles (:func:`~tailright.profiles.schema.validate`), saying how likely such a
+    draw is (for normal and lognormal, found by bisection on the quantile)."""
+    from tailright.errors import ProfileError
+    from tailright.profiles.schema import validate
+
+    def problem(value: Any) -> str | None:
+        try:
+            validate(*with_parameters(robot, surface, {**fixed, path: value}, check=False))
+        except ProfileError as exc:
+            return exc.message
+        return None
+
+    ends = distribution.ends()
+    labels = ("low", "high") if distribution.kind != "choice" else ("value",) * len(ends)
+    for end, value in zip(labels, ends, strict=True):
+        message = problem(value)
+        if message is None:
+            continue
+        if distribution.kind not in ("normal", "lognormal"):
+            which = "a value" if distribution.kind == "choice" else end
+            raise TailrightInputError(f"{which} of the distribution is not physical: {message}", source=source,
+                                      key=key)
+        inside, outside = 0.5, (0.0 if end == "low" else 1.0)
+        if problem(distribution.ppf([inside])[0]) is not None:
+            probability = 0.5
+        else:
+            for _ in range(60):
+                middle = 0.5 * (inside + outside)
+                if problem(distribution.ppf([middle])[0]) is None:
+                    inside = middle
+                else:
+                    outside = middle
+            probability = outside if end == "low" else 1.0 - outside
+        raise TailrightInputError(
+            f"{distribution.kind} draws non-physical values with probability {probability:.2g} ({message}); "
+            "draws are never clipped: narrow it, or use truncnormal with low and high inside the physical range",
+            source=source, key=key,
+        )
+
+
 def chunks(count: int, chunk_size: int) -> Iterator[tuple[int, int, int]]:
     """``(chunk_index, start, stop)`` covering ``range(count)`` in chunks of ``chunk_size``."""
     for index in itertools.count():
@@ -1000,6 +1169,7 @@ def chunks(count: int, chunk_size: int) -> Iterator[tuple[int, int, int]]:
 
 
 __all__ = [
+    "TERRAIN_SEED",
     "AxisPath",
     "Group",
     "Point",
