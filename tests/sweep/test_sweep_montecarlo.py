@@ -119,7 +119,7 @@ def test_surface_choice_loads_its_profiles(tmp_path: Path) -> None:
              "samples: 40\nseed: 3\n")
     names = s.batch(0, 40).values["surface"]
     assert set(names) == {"wood", "tile"} and set(s.surfaces) == {"wood", "tile"}
-    robot, surface, _ = s.resolve(s.point(0).values)
+    _, surface, _ = s.resolve(s.point(0).values)
     assert surface.name.lower().startswith(names[0])
 
 
@@ -197,8 +197,9 @@ def test_resume_after_an_interruption_gives_the_same_tables(tmp_path: Path) -> N
 
 
 def test_an_error_trial_is_counted_apart() -> None:
-    from tailright.sweep.montecarlo import summarize
     import pyarrow as pa
+
+    from tailright.sweep.montecarlo import summarize
 
     trials = pa.table({"design_id": ["a"] * 4, "design_index": [0] * 4, "status": ["ok", "ok", "ok", "error"],
                        "success": [True, False, True, None], "righting_time_ms": [100.0, None, 120.0, None]})
