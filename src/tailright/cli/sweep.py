@@ -209,6 +209,9 @@ def sweep(
         "points_per_second": round(report.rate, 2) if report.computed else None,
         "already_complete": report.already_complete,
     }
+    summary_table = _summary_table(loaded, report.out)
+    if summary_table is not None:
+        data["summary_table"] = str(summary_table)
     if backend == "dask":
         data["dask_workers"] = list(report.dask_workers)
     if as_json:
@@ -223,6 +226,18 @@ def sweep(
         f"wrote [bold]{report.out}[/]: {counted(report.points, 'point')}{reused}{errors} in {report.seconds:.1f} s"
         + (f" ({report.rate:.1f} points/s, {_ran_on(report)})" if report.computed else "")
     )
+    if summary_table is not None:
+        out_console.print(f"wrote [bold]{summary_table}[/]: success probability of "
+                          f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each")
+
+
+def _summary_table(spec: Any, out: Path) -> Path | None:
+    """A Monte-Carlo sweep's summary table (``T.summary.parquet``), else ``None``."""
+    if spec.trials is None:
+        return None
+    from tailright.sweep.montecarlo import summary_path
+
+    return summary_path(out)
 
 
 def counted(n: int, noun: str, plural: str | None = None) -> str:
@@ -287,6 +302,8 @@ def _summary(spec: Any, target: Path) -> dict[str, Any]:
         "axes": [[p.path for p in g.paths] for g in spec.groups],
         "columns": spec.input_columns,
         "out": str(target),
+        **({"design_points": spec.design_spec.count, "samples": spec.trials.samples,
+            "summary_table": str(_summary_table(spec, target))} if spec.trials is not None else {}),
     }
 
 

@@ -86,6 +86,15 @@ def info(
     if meta.get("kind") == "trajectory":
         _trajectory_info(summary, meta, parquet.metadata.num_rows, libs)
         return
+    if meta.get("kind") == "montecarlo-summary":
+        trials = meta.get("montecarlo", {})
+        summary.add_row("kind", f"Monte-Carlo summary of {meta.get('trial_table')}: one row per design point, "
+                                f"{trials.get('samples')} trials each (seed {trials.get('seed')})")
+    elif meta.get("montecarlo"):
+        trials = meta["montecarlo"]
+        summary.add_row("kind", f"Monte-Carlo trials: {trials.get('design_count')} design points x "
+                                f"{trials.get('samples')} trials (seed {trials.get('seed')}); summary in "
+                                f"{trials.get('summary_table')}")
     for key, value in (
         ("rows", f"{parquet.metadata.num_rows:,} ({counted(meta.get('error_count', 0), 'error row')})"),
         ("model", f"{meta.get('model')} ({meta.get('model_version')})"),

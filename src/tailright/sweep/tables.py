@@ -489,13 +489,14 @@ class Comparison:
         return not self.differences and not self.problems
 
 
-_SKIP_COLUMNS = {"point_index"}
+_SKIP_COLUMNS = {"point_index", "design_index"}
 
 
 def compare_tables(
     fresh: str | Path, reference: str | Path, tolerances: Mapping[str, Tolerance] | None = None
 ) -> Comparison:
-    """Compare ``fresh`` with ``reference`` row by row (matched on ``point_id``), column by column."""
+    """Compare ``fresh`` with ``reference`` row by row (matched on ``point_id``, or the metadata's ``row_key``:
+    a Monte-Carlo summary's ``design_id``), column by column."""
     import pyarrow.parquet as pq
 
     result = Comparison(str(fresh), str(reference))
@@ -509,8 +510,9 @@ def compare_tables(
     for name in sorted(fresh_cols - ref_cols):
         result.problems.append(f"column {name!r} is new (not in the reference)")
     input_columns = reference_meta.get("input_columns", [])
-    fresh_rows = {r["point_id"]: r for r in fresh_table.to_pylist()}
-    ref_rows = {r["point_id"]: r for r in reference_table.to_pylist()}
+    key = reference_meta.get("row_key", "point_id")  # (a Monte-Carlo summary: design_id)
+    fresh_rows = {r.get(key): r for r in fresh_table.to_pylist()}
+    ref_rows = {r[key]: r for r in reference_table.to_pylist()}
     result.rows = len(ref_rows)
     for pid, ref in ref_rows.items():
         inputs = {c: ref.get(c) for c in input_columns}
