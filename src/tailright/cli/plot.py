@@ -69,6 +69,14 @@ EXAMPLES = {
         "tailright plot slope -s wood -s polystyrene -s fixed-rocks --from -10deg --to 25deg --out slope.svg",
         "tailright plot slope my-slope-sweep.parquet --out slope.png      (a quasi-static sweep over surface.slope)",
     ),
+    "success": _examples(
+        "tailright plot success montecarlo.summary.parquet --out success.png      (one design axis: CI error bars)",
+        "tailright plot success mc.summary.parquet --x tail_length_cm --y mu_body --out success-map.png",
+    ),
+    "histogram": _examples(
+        "tailright plot histogram montecarlo.parquet --design 0 --out times.png      (design_index 0)",
+        "tailright plot histogram montecarlo.parquet --design 76d6b07e7cca51b1 --column settle_time_ms --out s.png",
+    ),
     "heatmap": _examples(
         "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
         "--out map.png",
@@ -292,6 +300,65 @@ def heatmap_cmd(
     _check_out(out)
     figsize = parse_size(size)
     _save(heatmap_figure(_table(table), x=x, y=y, z=z, title=title, size=figsize), out, dpi)
+
+
+@app.command("success", epilog=EXAMPLES["success"])
+def success_cmd(
+    table: Annotated[Path, typer.Argument(metavar="T.summary.parquet",
+                                          help="A Monte-Carlo summary table (tailright sweep with uncertain:).")],
+    out: OutOpt,
+    x: Annotated[str | None, typer.Option("--x", metavar="COLUMN",
+                                          help="Design column along the horizontal axis \\[default: the first "
+                                               "that varies].")] = None,
+    y: Annotated[str | None, typer.Option("--y", metavar="COLUMN",
+                                          help="Design column along the vertical axis (a heatmap) \\[default: "
+                                               "the second that varies; none: error bars].")] = None,
+    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Success probability per design point: a heatmap over two design axes, or one axis with Wilson 95 % bars."""
+    from tailright.cli._maneuver import parse_size
+    from tailright.plots import success_figure
+
+    _check_out(out)
+    _save(success_figure(_table(table), x=x, y=y, title=title, size=parse_size(size)), out, dpi)
+
+
+@app.command("histogram", epilog=EXAMPLES["histogram"])
+def histogram_cmd(
+    table: Annotated[Path, typer.Argument(metavar="T.parquet", help="A Monte-Carlo trial table.")],
+    out: OutOpt,
+    design: Annotated[str, typer.Option("--design", metavar="ID",
+                                        help="The design point: its design_id, or its design_index.")],
+    column: Annotated[str, typer.Option("--column", metavar="COLUMN",
+                                        help="The trial column to histogram (successful trials only).")
+                      ] = "righting_time_ms",
+    bins: Annotated[int, typer.Option("--bins", metavar="N", help="Histogram bins.", min=1)] = 20,
+    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    size: SizeOpt = "8x5",
+    dpi: DpiOpt = 100,
+) -> None:
+    """Histogram of the righting time (or another column) over one design point's successful trials."""
+    from tailright.cli._maneuver import parse_size
+    from tailright.plots import histogram_figure
+
+    _check_out(out)
+    frame = _table(table)
+    figure = histogram_figure(frame, design=design, column=column, bins=bins, title=title, size=parse_size(size),
+                              design_columns=_design_columns(table))
+    _save(figure, out, dpi)
+
+
+def _design_columns(path: Path) -> list[str]:
+    """A Monte-Carlo trial table's design columns, from its metadata (none without it)."""
+    import pyarrow.parquet as pq
+
+    from tailright.sweep.tables import METADATA_KEY, read_metadata
+
+    if METADATA_KEY not in (pq.read_schema(path).metadata or {}):
+        return []
+    return list(read_metadata(path).get("montecarlo", {}).get("design_columns", []))
 
 
 @app.command("pareto", epilog=EXAMPLES["pareto"])
