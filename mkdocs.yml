@@ -50,6 +50,7 @@ nav:
       - Size a motor for your own robot: tutorials/size-a-motor.md
       - Sweep tail length × friction and plot it: tutorials/sweep-and-plot.md
       - Run a sweep on a Dask cluster: tutorials/dask-cluster.md
+      - "Monte-Carlo: how likely is a design to right?": tutorials/monte-carlo.md
       - Optimise a design: tutorials/optimize-a-design.md
   - User guide:
       - guide/index.md

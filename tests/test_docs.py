@@ -392,6 +392,18 @@ def test_every_model_column_option_and_reason_is_documented() -> None:
     assert not _mentions("flight-rules.md", reasons), "failure reasons missing from flight-rules.md"
 
 
+def test_every_spec_key_distribution_and_monte_carlo_column_is_documented() -> None:
+    from tailright.sweep.montecarlo import SUCCESS_COLUMN, TRIAL_COLUMNS, summary_columns
+    from tailright.sweep.spec import TOP_KEYS
+    from tailright.sweep.uncertain import DISTRIBUTIONS
+
+    keys = [*TOP_KEYS, *DISTRIBUTIONS, *(k for required, optional in DISTRIBUTIONS.values() for k in
+                                         (*required, *optional))]
+    assert not _mentions("sweep-spec.md", keys), "spec keys or distributions missing from sweep-spec.md"
+    columns = [name for name, _ in (*TRIAL_COLUMNS, SUCCESS_COLUMN, *summary_columns([]))]
+    assert not _mentions("outputs.md", columns), "Monte-Carlo columns missing from outputs.md"
+
+
 def _keys(data: Any) -> set[str]:
     """The keys of a command's JSON: top-level, and one level into objects and lists of objects.
 
