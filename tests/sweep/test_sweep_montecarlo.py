@@ -123,6 +123,16 @@ def test_surface_choice_loads_its_profiles(tmp_path: Path) -> None:
     assert surface.name.lower().startswith(names[0])
 
 
+def test_an_option_choice_gives_the_columns_of_every_option_it_can_draw() -> None:
+    from tailright.sweep.run import column_types
+
+    s = spec("model: terrestrial\nuncertain:\n  options.flight: {dist: choice, values: [paper, physical]}\n"
+             "samples: 4\nseed: 2\n")
+    names = [name for name, _ in column_types(s)]
+    assert "flight" in names and "outcome" in names and "settle_time_ms" in names
+    assert set(s.batch(0, 4).values["options.flight"]) <= {"paper", "physical"}
+
+
 def test_each_trial_draws_its_terrain_seed_when_the_model_knows_the_path(monkeypatch: pytest.MonkeyPatch) -> None:
     # the rough-ground branch's path, as it will be: a dimensionless parameter the surface profile takes
     import tailright.sweep.spec as spec_module

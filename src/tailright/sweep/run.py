@@ -167,9 +167,11 @@ def option_sets(spec: SweepSpec) -> list[dict[str, Any]]:
 
     sets = [dict(spec.options)]
     for group in spec.groups:
-        for path, values in zip(group.paths, group.values, strict=False):
-            if path.kind == "option" and path.option is not None and values.items is not None:
-                sets += [set_option(spec.model, spec.options, path.option.name, item) for item in values.items]
+        listed = ([d.values for d in group.trials.distributions] if group.trials is not None
+                  else [values.items for values in group.values])  # (a choice of uncertain: lists its values too)
+        for path, items in zip(group.paths, listed, strict=False):
+            if path.kind == "option" and path.option is not None and items is not None:
+                sets += [set_option(spec.model, spec.options, path.option.name, item) for item in items]
     return sets
 
 
