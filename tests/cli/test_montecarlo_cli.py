@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
+import pytest
 from PIL import Image
 
 from .helpers import assert_input_error, run_cli
@@ -55,3 +61,52 @@ def test_bad_uncertain_block_is_exit_2_one_line_before_any_evaluation(tmp_path: 
     result = run_cli("sweep", "bad.yaml", "--out", "bad.parquet", cwd=tmp_path)
     assert_input_error(result, "bad.yaml", "uncertain.surface.mu_tail.std", "std must be positive")
     assert not (tmp_path / "bad.parquet").exists() and not (tmp_path / "bad.parquet.parts").exists()
+
+
+SIGINT_SPEC = """
+model: terrestrial
+options: {solver: reference}
+axes:
+  tail.length: [7 cm, 9 cm, 12 cm, 15 cm]
+uncertain:
+  surface.mu_tail: {dist: uniform, low: 0.2, high: 0.8}
+  surface.mu_body: {dist: lognormal, median: 0.4, sigma: 0.2}
+samples: 6
+seed: 11
+"""
+"""24 trials of the reference solver (about 0.1 s each): chunks of one, seconds of work."""
+
+
+@pytest.mark.slow
+def test_ctrl_c_then_resume_gives_the_tables_of_an_uninterrupted_run(tmp_path: Path) -> None:
+    (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
+    env = {**os.environ, "COLUMNS": "300"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
+    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    parts = tmp_path / "t.parquet.parts"
+    try:
+        deadline = time.monotonic() + 120
+        while not list(parts.glob("chunk-*.parquet")):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "no checkpoint after 120 s"
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C
+        proc.communicate(timeout=60)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    assert proc.returncode == 130 and not (tmp_path / "t.summary.parquet").exists()
+    resumed = run_cli(*args, "--resume", cwd=tmp_path)
+    assert resumed.returncode == 0 and "from checkpoints" in resumed.stdout, resumed.stderr
+    full = run_cli("sweep", "s.yaml", "--out", "full.parquet", "--jobs", "1", cwd=tmp_path)
+    assert full.returncode == 0, full.stderr
+    for a, b in (("t.parquet", "full.parquet"), ("t.summary.parquet", "full.summary.parquet")):
+        assert data(tmp_path / a).equals(data(tmp_path / b)), f"{a} differs from the uninterrupted run"
+
+
+def data(path: Path):
+    return pq.read_table(path).replace_schema_metadata(None)
