@@ -4,7 +4,11 @@
 * :mod:`tailright.sweep.models` is the registry of models (one function per model);
 * :mod:`tailright.sweep.run` runs the points in chunks (joblib: loky or dask), checkpoints
   and resumes;
-* :mod:`tailright.sweep.tables` writes, describes and compares the tables.
+* :mod:`tailright.sweep.tables` writes, describes and compares the tables;
+* :mod:`tailright.sweep.uncertain` parses and draws the distributions of a spec's ``uncertain:``
+  block (pure; seeded per path and trial);
+* :mod:`tailright.sweep.montecarlo` defines a trial's success and derives a Monte-Carlo sweep's
+  per-design summary table.
 """
 
 from __future__ import annotations
