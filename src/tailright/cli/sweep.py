@@ -20,6 +20,8 @@ EPILOG = """Examples:
   tailright sweep big.yaml --out big.parquet --backend dask --scheduler tcp://10.0.0.5:8786
 
   tailright sweep sweeps/fig4a.yaml --dry-run                          (count the points, run nothing)
+
+  tailright sweep examples/montecarlo.yaml --out mc.parquet            (uncertain: every trial, and mc.summary.parquet)
 """
 EPILOG += (
     "\nExit status: 0 done; 2 bad input (one error line); 75 the Dask cluster was lost (its scheduler, or "
