@@ -91,6 +91,8 @@ BAD = [
     ("samples: 4\nseed: 1\n", "samples", "go with an uncertain: block"),
     ("uncertain:\n  surface.mu_tail: {dist: normal, mean: 0.3, std: 0.2}\nsamples: 4\nseed: 1\n",
      "uncertain.surface.mu_tail", "non-physical values with probability 0.067"),
+    ("uncertain:\n  tail.length: {dist: normal, mean: 9 cm, std: 4 cm}\nsamples: 4\nseed: 1\n",
+     "uncertain.tail.length", r"probability 0.085 \(the tail \(3.5 cm\) is too short"),
     ("uncertain:\n  tail.length: {dist: uniform, low: 0 cm, high: 9 cm}\nsamples: 4\nseed: 1\n",
      "uncertain.tail.length", "low of the distribution is not physical"),
     ("uncertain:\n  tail.length: {dist: integers, low: 1, high: 9}\nsamples: 4\nseed: 1\n",

@@ -1144,13 +1144,16 @@ def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface
         inside, outside = 0.5, (0.0 if end == "low" else 1.0)
         if problem(distribution.ppf([inside])[0]) is not None:
             probability = 0.5
-        else:
+        else:  # the quantile where the draws stop being physical; its message is the check that binds
             for _ in range(60):
                 middle = 0.5 * (inside + outside)
-                if problem(distribution.ppf([middle])[0]) is None:
+                found = problem(distribution.ppf([middle])[0])
+                if found is None:
                     inside = middle
+                elif found.split(", got")[0] == message.split(", got")[0]:
+                    outside = middle  # (the same check as at the end: its message there reads better)
                 else:
-                    outside = middle
+                    outside, message = middle, found
             probability = outside if end == "low" else 1.0 - outside
         raise TailrightInputError(
             f"{distribution.kind} draws non-physical values with probability {probability:.2g} ({message}); "
