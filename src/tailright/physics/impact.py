@@ -246,16 +246,25 @@ def plastic_impact(
     return IMPACT_INCONSISTENT
 
 
+IMPACT_RELATIVE_TOL = 1e-9
+"""An impact's velocity and impulse zero thresholds, relative to its contact-velocity and momentum scales."""
+SPEED_FLOOR = 1e-12
+"""The smallest velocity scale (m/s or rad/s) an impact's tolerances are taken relative to (a robot at rest)."""
+MOMENTUM_FLOOR = 1e-300
+"""The smallest momentum scale (keeps the impulse tolerance positive)."""
+
+
 def impact_tolerances(
     mass_matrix: np.ndarray, velocity: np.ndarray, normal_rows: np.ndarray, tangent_rows: np.ndarray
 ) -> tuple[float, float]:
-    """Default ``(velocity_tol, impulse_tol)``: 1e-9 of the contact-velocity and momentum scales."""
+    """Default ``(velocity_tol, impulse_tol)``: :data:`IMPACT_RELATIVE_TOL` of the contact-velocity and
+    momentum scales."""
     contact_speed = 0.0
     if normal_rows.size:
         contact_speed = float(max(np.max(np.abs(normal_rows @ velocity)), np.max(np.abs(tangent_rows @ velocity))))
-    speed_scale = max(contact_speed, float(np.max(np.abs(velocity))) if velocity.size else 0.0, 1e-12)
+    speed_scale = max(contact_speed, float(np.max(np.abs(velocity))) if velocity.size else 0.0, SPEED_FLOOR)
     momentum_scale = float(np.max(np.abs(mass_matrix))) * speed_scale
-    return 1e-9 * speed_scale, 1e-9 * max(momentum_scale, 1e-300)
+    return IMPACT_RELATIVE_TOL * speed_scale, IMPACT_RELATIVE_TOL * max(momentum_scale, MOMENTUM_FLOOR)
 
 
 @dataclass(frozen=True)

@@ -86,6 +86,33 @@ FIRST_STEP = 1e-4
 
 STATUS_EVENT, STATUS_TIMEOUT, STATUS_FAILED = 0, 1, 2
 
+# Step-size control (Hairer, Norsett & Wanner, Solving ODEs I, II.4: the standard controller of DOPRI5)
+STEP_SAFETY = 0.9
+"""Safety factor on the optimal step ``h (1/err)^(1/5)``."""
+ERROR_EXPONENT = -0.2
+"""-1/5: the error estimate is of order 4, so the optimal step scales as err^(-1/5)."""
+STEP_FACTOR_MIN = 0.2
+"""A step shrinks by at most this factor at a time."""
+STEP_FACTOR_MAX = 10.0
+"""A step grows by at most this factor at a time."""
+REJECTED_ERROR = 1e10
+"""The error norm given to a step whose right-hand side failed or was not finite: rejected, shrunk the most."""
+MIN_STEP = 1e-14
+"""A step below this (s) fails the segment (the integrator cannot advance)."""
+
+# Event location on the dense output
+ON_BOUNDARY = 1e-9
+"""An event function at most this at a step's start (scaled values, as :data:`SIMULTANEOUS`) started on its
+boundary: its first crossing after it was positive is bracketed by sampling."""
+BRACKET_SAMPLES = 8
+"""Samples of the step that bracket the first crossing of a function that started on its boundary."""
+BRACKET_HALVINGS = 40
+"""At most this many halvings towards the step's start when even the first sample is not positive."""
+ROOT_ITERATIONS = 60
+"""Illinois (modified regula falsi) iterations at most per root."""
+ROOT_TIME_TOL = 1e-14
+"""A root's bracket narrower than this (s) is converged."""
+
 SIMULTANEOUS = 1e-9
 """An event function within this of zero at another event's root has fired with it (values are scaled:
 gaps by the tail length, forces by the weight, slips by sqrt(g l_t), angles in rad)."""
@@ -255,10 +282,10 @@ def _integrate_segment_borrowed(
             err += r * r
         err = math.sqrt(err / n_active)
         if not ok or not (err == err):
-            err = 1e10
+            err = REJECTED_ERROR
         if err > 1.0:
-            h *= max(0.2, 0.9 * err**-0.2)
-            if h < 1e-14:
+            h *= max(STEP_FACTOR_MIN, STEP_SAFETY * err**ERROR_EXPONENT)
+            if h < MIN_STEP:
                 return STATUS_FAILED, -1, t, h, steps
             continue
         steps += 1
@@ -281,11 +308,11 @@ def _integrate_segment_borrowed(
             f_lo = g_old[i]
             a_hi = 1.0
             f_hi = gn
-            if f_lo <= 1e-9:
+            if f_lo <= ON_BOUNDARY:
                 # started on its boundary: bracket the first crossing after it was positive
-                for k in range(1, 9):
-                    th = k / 8.0
-                    if k < 8:
+                for k in range(1, BRACKET_SAMPLES + 1):
+                    th = k / BRACKET_SAMPLES
+                    if k < BRACKET_SAMPLES:
                         _dense(z, h, q, th, z_root, n_active)
                         evaluate_with_events(
                             prm, table, modes, z_root, hs, opt, kin, sol_mid, a, b, dz_ws, g_tmp, kinds
@@ -308,7 +335,7 @@ def _integrate_segment_borrowed(
                     # end, the root finder lands on that rounding noise next to the start -- a touchdown
                     # with the leg still rising -- instead of where the leg comes back down.
                     th = a_hi
-                    for _ in range(40):
+                    for _ in range(BRACKET_HALVINGS):
                         th *= 0.5
                         _dense(z, h, q, th, z_root, n_active)
                         evaluate_with_events(
@@ -323,7 +350,7 @@ def _integrate_segment_borrowed(
                         f_hi = fk
             side = 0
             th = 1.0
-            for _ in range(60):  # Illinois
+            for _ in range(ROOT_ITERATIONS):  # Illinois
                 if f_lo == f_hi:
                     th = a_hi
                     break
@@ -346,7 +373,7 @@ def _integrate_segment_borrowed(
                 else:
                     a_hi = th
                     break
-                if (a_hi - a_lo) * h < 1e-14:
+                if (a_hi - a_lo) * h < ROOT_TIME_TOL:
                     break
             th = a_hi
             if th < earliest:
@@ -382,7 +409,10 @@ def _integrate_segment_borrowed(
             k_stages[0, i] = k_stages[6, i]
         for i in range(n_events):
             g_old[i] = g_new[i] - shift[i]
-        factor = 10.0 if err == 0.0 else min(10.0, max(0.2, 0.9 * err**-0.2))
+        if err == 0.0:
+            factor = STEP_FACTOR_MAX
+        else:
+            factor = min(STEP_FACTOR_MAX, max(STEP_FACTOR_MIN, STEP_SAFETY * err**ERROR_EXPONENT))
         h *= factor
 
 

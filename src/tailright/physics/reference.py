@@ -26,7 +26,13 @@ from typing import Any
 import numpy as np
 
 from tailright.physics import hybrid, kernels, layout
-from tailright.physics.integrate import STATUS_EVENT, STATUS_FAILED, STATUS_TIMEOUT, simultaneous_cause
+from tailright.physics.integrate import (
+    ON_BOUNDARY,
+    STATUS_EVENT,
+    STATUS_FAILED,
+    STATUS_TIMEOUT,
+    simultaneous_cause,
+)
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.results import RightingResult, Trajectory
 from tailright.physics.terrestrial import SimulationOptions, decode, event_log_rows, label, option_vector
@@ -35,6 +41,10 @@ FIRST_STEP = 1e-6
 """First step of every segment (s)."""
 MIN_FIRST_STEP = 1e-13
 """Smallest first step tried when an event that starts on its boundary fires at the start (s)."""
+FIRST_STEP_REDUCTION = 1e-2
+"""The factor on the first step of a segment retried because an event on its boundary fired at its start."""
+ROOT_XTOL = 1e-15
+"""Absolute time tolerance (s) of the root of an event scipy missed inside a step."""
 
 
 class _Evaluator:
@@ -163,7 +173,7 @@ def _segment(
         if not fired_events:
             break
         t_first, i_first = min(fired_events)
-        at_start = t_first <= t0 and start_values[i_first] <= 1e-9
+        at_start = t_first <= t0 and start_values[i_first] <= ON_BOUNDARY
         if first is None:
             first = (sol, fired_events)
         if not at_start:
@@ -171,7 +181,7 @@ def _segment(
         if first_step <= MIN_FIRST_STEP:
             sol, fired_events = first
             break
-        first_step *= 1e-2
+        first_step *= FIRST_STEP_REDUCTION
     if fired_events:
         t_end, fired = min(fired_events)
         z[:n] = sol.y_events[fired][0]
@@ -237,7 +247,7 @@ def _double_crossing(
                 for i in crossed:
                     root = brentq(
                         lambda t, _i=i: float(evaluator.events(sol.sol(t))[_i] - shift[_i]), previous_t, tk,
-                        xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                        xtol=ROOT_XTOL, rtol=4 * np.finfo(float).eps,
                     )  # fmt: skip
                     roots.append((root, i))
                 return min(roots)
