@@ -5,8 +5,14 @@ from __future__ import annotations
 import builtins
 
 import pytest
+from hypothesis import settings
 
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
+
+# No per-example deadline: a property test asserts a property, not a speed (speed lives in `make bench`);
+# on a loaded machine hypothesis's default 200 ms deadline failed examples that were right.
+settings.register_profile("tailright", deadline=None)
+settings.load_profile("tailright")
 
 
 def table_i_robot() -> Robot:

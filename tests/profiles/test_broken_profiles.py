@@ -112,7 +112,7 @@ def test_libyaml_and_the_python_parser_read_every_shipped_file_alike() -> None:
     """read_yaml parses with libyaml when PyYAML has it: the same data as yaml.safe_load, every file."""
     import yaml
 
-    from tailright.profiles.load import compose_yaml
+    from tailright.profiles.files import compose_yaml
 
     root = Path(__file__).resolve().parents[2]
     files = sorted([*root.glob("configs/**/*.yaml"), *root.glob("sweeps/*.yaml")])
