@@ -1,7 +1,7 @@
 # tailright — the two-command quick start is `make demo` and `make test`.
 #
 # Every target that needs Python creates (or updates) the virtualenv $(VENV) itself,
-# from python3.11 or python3 on PATH, and installs tailright with its dev, dask, plot and optimize extras.
+# from python3.11 or python3 on PATH, and installs tailright with its dev, dask, plot, optimize and sensitivity extras.
 # The install is redone only when pyproject.toml or setup.py changes (stamp file).
 # Override the venv location with `make test VENV=/tmp/venv-check`.
 
@@ -21,7 +21,7 @@ $(PY):
 
 $(STAMP): pyproject.toml setup.py | $(PY)
 	$(PY) -m pip install $(PIP_FLAGS) --upgrade pip
-	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize]"
+	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize,sensitivity]"
 	@touch $(STAMP)
 
 ## demo: the main job: the paper's Fig. 6b sweep (terrestrial righting time vs tail length and mu)
