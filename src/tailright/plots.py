@@ -770,3 +770,43 @@ def telemetry_figure(
     amp_ax.legend(loc="lower right", fontsize=8)
     return figure
 
+
+
+def sensitivity_figure(result: Mapping[str, Any], *, size: tuple[float, float] | None = None) -> Any:
+    """Sobol' indices (``tailright sensitivity --json``'s document): one panel per output, a pair of bars
+    per parameter path (first-order ``S1`` and total ``ST``, their confidence half-widths as error bars),
+    paths ranked by ``ST``. An output with undefined indices (constant over the design) says so."""
+    outputs = result.get("outputs") if isinstance(result, Mapping) else None
+    if not isinstance(outputs, Mapping) or not outputs:
+        raise TailrightInputError('expected {"outputs": {OUTPUT: {PATH: {"S1", "S1_conf", "ST", "ST_conf"}}}}',
+                                  source="RESULT.json")
+    figure, axes = _new_figure(size or (DEFAULT_SIZE[0], 3.2 * len(outputs)), nrows=len(outputs), squeeze=False)
+    for ax, (output, paths) in zip(axes[:, 0], outputs.items(), strict=True):
+        def value(item: tuple[str, Mapping[str, Any]], key: str) -> float:
+            number = item[1].get(key)
+            return float(number) if isinstance(number, Real) else math.nan
+
+        ranked = sorted(paths.items(), key=lambda item: -value(item, "ST") if math.isfinite(value(item, "ST"))
+                        else math.inf)
+        names = [path for path, _ in ranked]
+        positions = list(range(len(names)))
+        if all(not math.isfinite(value(item, "ST")) for item in ranked):
+            ax.text(0.5, 0.5, f"{output}: constant over the design, no indices", ha="center", va="center",
+                    transform=ax.transAxes)
+            ax.set_title(output)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
+        for offset, key, color in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
+            heights = [value(item, key) for item in ranked]
+            errors = [value(item, f"{key}_conf") for item in ranked]
+            ax.bar([p + offset for p in positions], [0.0 if math.isnan(h) else h for h in heights], width=0.4,
+                   yerr=[0.0 if math.isnan(e) else e for e in errors], capsize=3, color=color,
+                   label="first order $S_1$" if key == "S1" else "total $S_T$")
+        ax.set_xticks(positions, names)
+        ax.axhline(0.0, color="0.3", linewidth=0.8)
+        ax.set_ylabel("Sobol' index")
+        ax.set_title(f"{output}: {column_label(output)}" if output in _LABELS else output)
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend()
+    return figure

@@ -39,6 +39,7 @@ COMMAND_MODULES: list[str] = [
     "compare",
     "motor_size",
     "optimize",
+    "sensitivity",
     "plot",
     "animate",
     "reproduce",

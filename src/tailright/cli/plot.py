@@ -30,6 +30,8 @@ EPILOG = """Examples:
   tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms --out map.png
 
   tailright plot slope -s wood -s fixed-rocks --out slope.png
+
+  tailright plot sensitivity sobol.json --out sobol.png
 """
 
 
@@ -68,6 +70,9 @@ EXAMPLES = {
         "tailright plot slope --out slope.png      (the robot on wood, -20 to +30 deg)",
         "tailright plot slope -s wood -s polystyrene -s fixed-rocks --from -10deg --to 25deg --out slope.svg",
         "tailright plot slope my-slope-sweep.parquet --out slope.png      (a quasi-static sweep over surface.slope)",
+    ),
+    "sensitivity": _examples(
+        "tailright plot sensitivity sobol.json --out sobol.png      (sobol.json: tailright sensitivity ... --json)",
     ),
     "heatmap": _examples(
         "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
@@ -317,6 +322,38 @@ def pareto_cmd(
     if read_metadata(table).get("kind") != "optimize" or not objectives:
         raise TailrightInputError("not a trial table of `tailright optimize`", source=f"RESULTS.parquet {table}")
     _save(pareto_figure(frame, objectives, x=x, y=y, size=parse_size(size)), out, dpi)
+
+
+@app.command("sensitivity", epilog=EXAMPLES["sensitivity"])
+def sensitivity_cmd(
+    result: Annotated[Path, typer.Argument(metavar="RESULT.json", help="The indices: tailright sensitivity --json.")],
+    out: OutOpt,
+    size: Annotated[str | None, typer.Option("--size", metavar="WxH", help="Figure size in inches "
+                                             "\\[default: 8 wide, 3.2 per output].")] = None,
+    dpi: DpiOpt = 100,
+) -> None:
+    """Sobol' indices as bars: one panel per output, S1 and ST per parameter path with their intervals,
+    ranked by ST."""
+    import json
+
+    from tailright.cli._maneuver import parse_size
+    from tailright.errors import TailrightInputError
+    from tailright.plots import sensitivity_figure
+
+    _check_out(out)
+    figsize = parse_size(size) if size is not None else None
+    where = f"RESULT.json {result}"
+    if not result.is_file():
+        raise TailrightInputError("no such file", source=where)
+    try:
+        data = json.loads(result.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise TailrightInputError(f"not a JSON document: {exc}", source=where) from None
+    try:
+        figure = sensitivity_figure(data, size=figsize)
+    except TailrightInputError as exc:
+        raise TailrightInputError(exc.message, source=where) from None
+    _save(figure, out, dpi)
 
 
 @app.command("slope", epilog=EXAMPLES["slope"])
