@@ -159,7 +159,8 @@ def sensitivity(
         return
     done = "re-read" if report.already_complete else f"{report.computed:,} computed in {report.seconds:.1f} s"
     out_console.print(f"{counted(loaded.count, 'point')} ({loaded.samples} x {per}) in [bold]{report.out}[/] "
-                      f"({done}); Sobol' indices ± 95 % bootstrap half-widths, ranked by ST")
+                      f"({done})", soft_wrap=True)
+    out_console.print("Sobol' indices ± 95 % bootstrap half-widths, ranked by ST")
     for found in result.outputs.values():
         _print_output(found, loaded.second_order)
 
