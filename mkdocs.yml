@@ -51,6 +51,7 @@ nav:
       - Sweep tail length × friction and plot it: tutorials/sweep-and-plot.md
       - Run a sweep on a Dask cluster: tutorials/dask-cluster.md
       - Optimise a design: tutorials/optimize-a-design.md
+      - Rank the inputs that decide the righting time: tutorials/sensitivity.md
   - User guide:
       - guide/index.md
       - Profiles and units: guide/profiles.md
@@ -65,6 +66,7 @@ nav:
       - Sweep spec reference: guide/sweep-spec.md
       - Running sweeps: guide/running-sweeps.md
       - Optimisation: guide/optimization.md
+      - Global sensitivity: guide/sensitivity.md
       - Outputs: guide/outputs.md
       - Plots and animation: guide/plots.md
       - Reproduction report: guide/reproduction.md

@@ -445,7 +445,12 @@ def test_every_json_key_of_every_command_is_documented(tmp_path: Path) -> None:
         ("profiles", "list"),
         ("profiles", "show", "velociroach"),
         ("reproduce", "--out", "report", "--tables", "sweeps", "--no-figures"),
+        ("sensitivity", "sens.yaml", "--dry-run"),
+        ("sensitivity", "sens.yaml", "--output", "righting_time_ms", "--output", "success"),
     ]
+    (tmp_path / "sens.yaml").write_text(
+        "model: terrestrial\naxes:\n  tail.length: {from: 8 cm, to: 10 cm}\n  surface.mu_body: {from: 0.3, to: 0.5}\n"
+        "samples: 8\n", encoding="utf-8")
     keys: set[str] = set()
     for args in runs:
         keys |= _keys(_json(*args, folder=tmp_path))
