@@ -168,3 +168,26 @@ def test_heatmap_ticks_have_sensible_significant_digits() -> None:
     ax = plots.heatmap_figure(table, x="tail_length_cm", y="mu_body", z="righting_time_ms").axes[0]
     ticks = [t.get_text() for t in ax.get_xticklabels()]
     assert ticks[:3] == ["5", "6.11", "7.22"], ticks
+
+
+def test_sensitivity_bars_are_ranked_by_total_index_with_their_intervals(tmp_path: Path) -> None:
+    def entry(s1: float | None, st: float | None) -> dict[str, float | None]:
+        return {"S1": s1, "S1_conf": None if s1 is None else 0.05, "ST": st, "ST_conf": None if st is None else 0.04}
+
+    result = {"outputs": {
+        "righting_time_ms": {"tail.length": entry(0.02, 0.03), "motor.stall_torque": entry(0.8, 0.83)},
+        "success": {"tail.length": entry(None, None), "motor.stall_torque": entry(None, None)},
+    }}
+    figure = plots.sensitivity_figure(result)
+    times, success = figure.axes
+    assert [t.get_text() for t in times.get_xticklabels()] == ["motor.stall_torque", "tail.length"]
+    from matplotlib.container import BarContainer
+
+    s1_bars, st_bars = [c for c in times.containers if isinstance(c, BarContainer)]
+    assert [round(b.get_height(), 3) for b in s1_bars.patches] == [0.8, 0.02]
+    assert [round(b.get_height(), 3) for b in st_bars.patches] == [0.83, 0.03]
+    assert "constant over the design" in success.texts[0].get_text()
+    assert tuple(figure.get_size_inches()) == (8.0, 6.4)  # 3.2 inches per output
+    plots.save_figure(figure, tmp_path / "bars.png")
+    with pytest.raises(TailrightInputError, match="expected"):
+        plots.sensitivity_figure({"indices": {}})

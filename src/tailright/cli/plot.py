@@ -72,7 +72,8 @@ EXAMPLES = {
         "tailright plot slope my-slope-sweep.parquet --out slope.png      (a quasi-static sweep over surface.slope)",
     ),
     "sensitivity": _examples(
-        "tailright plot sensitivity sobol.json --out sobol.png      (sobol.json: tailright sensitivity ... --json)",
+        "tailright plot sensitivity sobol.json --out sobol.png      (sobol.json: what sensitivity --json printed)",
+        "tailright plot sensitivity sobol.json --out sobol.svg --size 8x10",
     ),
     "heatmap": _examples(
         "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
