@@ -106,7 +106,7 @@ def test_failed_points_are_an_error_listing_their_ids(tmp_path: Path) -> None:
         (("samples: 64", "samples: 100"), (), ("sens.yaml: samples: expected a power of two",)),
         (("{from: 7 cm, to: 11 cm}", "{from: 7 cm}"), (), ("sens.yaml: axes.tail.length.to: missing range key",)),
         (("", ""), ("--output", "righting_tim_ms"), ("--output: unknown output", "did you mean 'righting_time_ms'")),
-        (("", ""), ("--output", "settle_time_ms"), ("--output", "physical maneuver")),
+        (("", ""), ("--output", "settle_time_ms"), ("--output: ", "needs options: {flight: physical}")),
         (("", ""), ("--plot", "bars.pdf"), ("--plot: expected a .png or .svg",)),
     ],
 )

@@ -70,12 +70,11 @@ class SensitivityResult:
 
 def output_names(spec: SensitivitySpec) -> list[str]:
     """Every output a spec's design can be analysed for: its table's numeric outputs, and ``success``."""
-    from tailright.sweep.run import column_types
+    from tailright.sweep.run import option_sets
 
-    taken = set(spec.base.input_columns) | {"point_index"}
-    columns = dict(column_types(spec.base))
-    names = [name for name, kind in spec.base.model.table_outputs([spec.base.options])
-             if kind in NUMERIC_TYPES and name not in taken and name in columns]
+    taken = set(spec.base.input_columns)  # (an output named like a swept input: the column holds the input)
+    names = [name for name, kind in spec.base.model.table_outputs(option_sets(spec.base))
+             if kind in NUMERIC_TYPES and name not in taken]
     return [*names, SUCCESS] if "righted" in names else names
 
 
@@ -97,10 +96,11 @@ def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[st
     chosen = []
     for name in names:
         if name not in available:
-            physical = spec.base.model.conditional_outputs
-            if name in dict(physical):
-                raise TailrightInputError(f"{name!r} is an output of the physical maneuver: set options: "
-                                          "{flight: physical} in the spec", source="--output")
+            if name in dict(spec.base.model.conditional_outputs):
+                needs = ("options: {flight: physical} in the spec" if spec.base.model.name == "terrestrial"
+                         else "the model options that select it in the spec (the sweep spec reference)")
+                raise TailrightInputError(f"{name!r} is not an output of this spec: it needs {needs}",
+                                          source="--output")
             close = difflib.get_close_matches(name, available, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise TailrightInputError(f"unknown output {name!r}{hint}; outputs: {', '.join(available)}",
@@ -113,7 +113,9 @@ def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[st
 def needed_columns(spec: SensitivitySpec, outputs: Sequence[str]) -> list[str]:
     """The table columns :func:`analyze` reads for ``outputs``."""
     columns = ["point_id", "point_index", "status", "error"]
-    table = dict(spec.base.model.table_outputs([spec.base.options]))
+    from tailright.sweep.run import option_sets
+
+    table = dict(spec.base.model.table_outputs(option_sets(spec.base)))
     verdicts = [c for c in ("righted", "outcome", "reason") if c in table]
     return list(dict.fromkeys([*columns, *verdicts, *(o for o in outputs if o != SUCCESS)]))
 
