@@ -52,6 +52,7 @@ nav:
       - Run a sweep on a Dask cluster: tutorials/dask-cluster.md
       - "Monte-Carlo: how likely is a design to right?": tutorials/monte-carlo.md
       - Optimise a design: tutorials/optimize-a-design.md
+      - Rank the inputs that decide the righting time: tutorials/sensitivity.md
   - User guide:
       - guide/index.md
       - Profiles and units: guide/profiles.md
@@ -66,6 +67,7 @@ nav:
       - Sweep spec reference: guide/sweep-spec.md
       - Running sweeps: guide/running-sweeps.md
       - Optimisation: guide/optimization.md
+      - Global sensitivity: guide/sensitivity.md
       - Outputs: guide/outputs.md
       - Plots and animation: guide/plots.md
       - Reproduction report: guide/reproduction.md
