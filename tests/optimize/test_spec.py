@@ -97,17 +97,42 @@ BAD_SPECS = [
     ("variables: {motor: {choice: [pololu-hp-6v-30, pololu-hp-6v-33]}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.motor.choice[1]", "unknown motor profile 'pololu-hp-6v-33'"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
-     "objectives[0].minimize", "not an optimisation output yet"),
-    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: peak_current_A}]\n",
-     "objectives[0].minimize", "not an optimisation output yet"),
+     "objectives[0].minimize", "output of the electrical drive: name a battery or a PID controller"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "constraints: [{worst.peak_current_A: {max: 2}}]\n", "constraints[0]", "output of the electrical drive"),
+    ("controller: open-loop\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: mean.battery_energy_J}]\n", "objectives[0].minimize", "output of the electrical drive"),
+    ("controller: swing\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: peak_current_A}]\n", "objectives[0].minimize", "write worst.peak_current_A"),
+    ("controller: swing\nflight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: worst.battery_energy_J}]\n", "objectives[0].minimize", "flight: physical"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: success_probability}]\n",
      "objectives[0].maximize", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "constraints: [{success_probability: 0.9}]\n", "constraints[0]", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "uncertain", "Monte-Carlo"),
-    ("variables: {controller.kp: {from: 1, to: 2}}\nobjectives: [{minimize: added_mass_g}]\n",
-     "variables.controller.kp", "not optimisation variables yet"),
+    ("variables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.controller.kp", "no controller for controller.kp to set: name one (controller: swing)"),
+    ("controller: open-loop\nvariables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp",
+     "the open-loop controller does not use kp (a variable it does not use changes nothing)"),
+    ("controller: swing\nvariables: {controller.period: {from: 0.2 s, to: 0.6 s}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.period", "the swing controller does not use"),
+    ("variables: {controller: {choice: [swing, open-loop]}, controller.kd: {from: 0.1 V*s/rad, to: 0.5 V*s/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kd", "with controller open-loop: "),
+    ("controller: swing\nvariables: {controller.kpp: {from: 10 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kpp", "did you mean 'controller.kp'"),
+    ("controller: swing\nvariables: {controller.kp: {from: 0 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp", "needs a positive value"),
+    ("controller: swing\nvariables: {controller.kp: {from: 10, to: 100}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp.from", "unit"),
+    ("variables: {battery.internal_resistance: {from: 0 ohm, to: 1 ohm}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.battery.internal_resistance", "no battery (the ideal source)"),
+    ("controller: pid\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "controller", "unknown controller profile 'pid'"),
+    ("controller: swing\nset: {controller: reflex}\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "controller", "named twice"),
     ("flight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
      "objectives: [{minimize: worst.settle_time_ms}]\n",
      "objectives[0].minimize", "flight: physical"),

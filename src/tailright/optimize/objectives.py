@@ -16,6 +16,9 @@ Metrics (:func:`tailright.optimize.spec.metric_names`):
 * ``added_mass_g`` = tail mass + motor mass, ``tail_mass_g``, ``motor_mass_g``;
   ``righted_surfaces``; ``quasi_static_margin`` = stall torque over the largest quasi-static
   required torque (``motor-size``'s margin); ``peak_power_W``.
+* with the electrical drive (a battery or a PID controller on every design), ``worst.`` / ``mean.``
+  ``battery_energy_J`` (drawn from the battery over the maneuver) and ``peak_current_A`` (the
+  motor's): the sweep's columns of the same names, defined on every surface, righted or not.
 
 Constraint values are violations (feasible when <= 0, Optuna's convention). A design whose
 objective is undefined violates the ``undefined_objectives`` constraint (the count of its undefined
@@ -32,7 +35,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from tailright.design.motor_size import surface_column
-from tailright.optimize.spec import PER_SURFACE, Constraint, OptimizeSpec, metric_column
+from tailright.optimize.spec import DRIVE_OUTPUTS, PER_SURFACE, Constraint, OptimizeSpec, metric_column
 from tailright.sweep.spec import PointBatch
 
 UNDEFINED_OBJECTIVES = "undefined_objectives"
@@ -96,7 +99,7 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
     metrics: dict[str, float | None] = {}
     physical = spec.flight == "physical"
     for quantity, needs_physical in PER_SURFACE.items():
-        if needs_physical and not physical:
+        if (needs_physical and not physical) or (quantity in DRIVE_OUTPUTS and not spec.drive):
             continue
         per = [surface_value(row, quantity) for row in rows]
         defined = [v for v in per if v is not None]
@@ -178,7 +181,10 @@ def metric_columns(spec: OptimizeSpec) -> list[str]:
     names = [o.metric for o in spec.objectives]
     names += [c.metric for c in spec.constraints if c.metric is not None]
     physical = spec.flight == "physical"
-    for quantity in ("settle_time_ms", "righting_time_ms", "decided_time_ms", "motor_work_J"):
+    quantities = ["settle_time_ms", "righting_time_ms", "decided_time_ms", "motor_work_J"]
+    if spec.drive:
+        quantities += DRIVE_OUTPUTS
+    for quantity in quantities:
         if PER_SURFACE[quantity] and not physical:
             continue
         names += [f"worst.{quantity}", f"mean.{quantity}"]

@@ -15,6 +15,13 @@ A spec (``examples/optimize.yaml``)::
     trials: 200
     seed: 1
 
+The tail drive (issue 12): ``controller: swing`` (or ``reflex``, ``open-loop``, a file) and ``battery:
+lipo-1s-300mah`` name its parts, as ``set: {controller: swing}`` does; ``controller.kp`` and the other
+``controller.*`` / ``battery.*`` parameter paths are variables like any other, checked up front on
+every controller a design can have (the open-loop controller has no gains); ``controller`` and
+``battery`` can be choices too. The drive's outputs ``worst.`` / ``mean.`` ``battery_energy_J`` and
+``peak_current_A`` need it (a battery or a PID controller on every design) and ``flight: physical``.
+
 Other keys: ``profiles`` (folders), ``set`` (parameter paths and parts held fixed, as in sweeps),
 ``options`` (the terrestrial model's options: ``initial_slip``, ``max_time``, ...), ``sampler``
 (``tpe``, ``nsga2`` or ``random``, or ``{name: nsga2, population_size: 20}``), ``description``.
@@ -47,6 +54,8 @@ TOP_KEYS: tuple[str, ...] = (
     "robot",
     "surfaces",
     "flight",
+    "controller",
+    "battery",
     "profiles",
     "description",
     "set",
@@ -63,17 +72,15 @@ FLIGHTS: tuple[str, ...] = ("paper", "ballistic", "physical")
 DEFAULT_FLIGHT = "physical"
 DEFAULT_TRIALS = 100
 SAMPLERS: tuple[str, ...] = ("tpe", "nsga2", "random")
-CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell")
+CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell", "controller", "battery")
 """Variables whose values are profiles (a choice, ``{choice: [...]}``); ``motor`` also takes ``catalog``."""
+DRIVE_PARTS: tuple[str, ...] = ("controller", "battery")
+"""Top-level keys naming the tail drive's parts (as ``set: {controller: swing}`` does)."""
 
 MONTE_CARLO_NOTE = "needs the Monte-Carlo uncertainty model (an `uncertain:` block), which this version does not have"
-ELECTRICS_NOTE = (
-    "is not an optimisation output yet: the motor electrics model gives it per maneuver (sweep tables, "
-    "flight: physical, with a battery) but the optimiser does not aggregate it; the energy ledger's motor "
-    "work is here: worst.motor_work_J or mean.motor_work_J"
-)
-CONTROLLER_NOTE = (
-    "controller gains are not optimisation variables yet (the controllers exist: set: {controller: swing})"
+DRIVE_NOTE = (
+    "is an output of the electrical drive: name a battery or a PID controller "
+    "(controller: swing, battery: lipo-1s-300mah)"
 )
 
 
@@ -88,9 +95,14 @@ PER_SURFACE: dict[str, bool] = {
     "friction_work_J": False,
     "impact_loss_J": True,
     "lock_loss_J": True,
+    "battery_energy_J": True,
+    "peak_current_A": True,
 }
-"""Per-surface outputs of the terrestrial model that ``worst.X`` / ``mean.X`` aggregate; the value says
-whether the output needs ``flight: physical``. ``worst`` is the largest over the surfaces."""
+"""Per-surface outputs of the terrestrial model (sweep columns) that ``worst.X`` / ``mean.X`` aggregate;
+the value says whether the output needs ``flight: physical``. ``worst`` is the largest over the surfaces."""
+DRIVE_OUTPUTS: tuple[str, ...] = ("battery_energy_J", "peak_current_A")
+"""Per-surface outputs of the electrical drive (issue 12: null on the ideal torque law): they need a
+battery or a PID controller on every design (:attr:`tailright.profiles.schema.Robot.has_drive`)."""
 AGGREGATES: tuple[str, ...] = ("worst", "mean")
 DESIGN_METRICS: dict[str, str] = {
     "added_mass_g": "tail mass + motor mass (g): what the righting system adds to the robot",
@@ -101,17 +113,16 @@ DESIGN_METRICS: dict[str, str] = {
     "peak_power_W": "the motor's peak mechanical power tau_s omega_nl / 4 (W)",
 }
 PENDING_METRICS: dict[str, str] = {
-    "battery_energy_J": ELECTRICS_NOTE,
-    "peak_current_A": ELECTRICS_NOTE,
     "success_probability": MONTE_CARLO_NOTE,
 }
-"""Names the issue lists whose models do not exist yet: an objective or constraint on them is a
-one-line error that says which model they need."""
+"""Names the issue lists whose models the optimiser does not have yet: an objective or constraint on
+them is a one-line error that says which model they need."""
 
 
-def metric_names(physical: bool = True) -> list[str]:
+def metric_names(physical: bool = True, drive: bool = True) -> list[str]:
     """Every metric a trial can report (``worst.settle_time_ms``, ``added_mass_g``, ...)."""
-    names = [f"{a}.{q}" for q, needs_physical in PER_SURFACE.items() if physical or not needs_physical
+    names = [f"{a}.{q}" for q, needs_physical in PER_SURFACE.items()
+             if (physical or not needs_physical) and (drive or q not in DRIVE_OUTPUTS)
              for a in AGGREGATES]
     return names + list(DESIGN_METRICS)
 
@@ -121,8 +132,10 @@ def metric_column(name: str) -> str:
     return name.replace(".", "_")
 
 
-def check_metric(name: Any, *, flight: str, source: str, key: str) -> str:
-    """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion)."""
+def check_metric(name: Any, *, flight: str, source: str, key: str, drive: bool = False) -> str:
+    """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion).
+
+    ``drive``: whether every design runs the electrical drive (the drive's outputs need it)."""
     if not isinstance(name, str) or not name.strip():
         raise TailrightInputError(f"expected an output name such as worst.settle_time_ms, got {name!r}",
                                   source=source, key=key)
@@ -130,16 +143,23 @@ def check_metric(name: Any, *, flight: str, source: str, key: str) -> str:
     base = name.split(".", 1)[1] if name.startswith(tuple(f"{a}." for a in AGGREGATES)) else name
     if base in PENDING_METRICS:
         raise TailrightInputError(f"{name!r} {PENDING_METRICS[base]}", source=source, key=key)
+    if name in PER_SURFACE:
+        raise TailrightInputError(
+            f"{name!r} is per surface: write worst.{name} (the largest over the surfaces) or mean.{name}",
+            source=source, key=key,
+        )
     physical = flight == "physical"
-    if name in metric_names(physical):
+    if name in metric_names(physical, drive):
         return name
-    if name in metric_names(True):
+    if name in metric_names(True, drive):
         raise TailrightInputError(f"{name!r} is an output of the physical maneuver: set flight: physical",
                                   source=source, key=key)
-    close = difflib.get_close_matches(name, metric_names(physical), n=1)
+    if name in metric_names(True, True):
+        raise TailrightInputError(f"{name!r} {DRIVE_NOTE}", source=source, key=key)
+    close = difflib.get_close_matches(name, metric_names(physical, drive), n=1)
     hint = f" (did you mean {close[0]!r}?)" if close else ""
     raise TailrightInputError(
-        f"no output {name!r}{hint}; outputs: {', '.join(metric_names(physical))}", source=source, key=key
+        f"no output {name!r}{hint}; outputs: {', '.join(metric_names(physical, drive))}", source=source, key=key
     )
 
 
@@ -246,6 +266,9 @@ class OptimizeSpec:
     sampler: str
     sampler_options: dict[str, Any] = field(default_factory=dict)
     description: str = ""
+    drive: bool = False
+    """Whether every design runs the electrical drive (a battery or a PID controller): the drive's
+    outputs (:data:`DRIVE_OUTPUTS`) are defined."""
 
     @property
     def flight(self) -> str:
@@ -340,8 +363,6 @@ def parse_optimize_spec(
     for raw_path, raw in raw_variables.items():
         path = str(raw_path)
         key = f"variables.{path}"
-        if path.startswith("controller."):
-            raise TailrightInputError(CONTROLLER_NOTE, source=source, key=key)
         if path in ("surface", "robot"):
             raise TailrightInputError(
                 f"{path!r} is not a design variable: the robot is the spec's robot:, the surfaces its surfaces:",
@@ -371,14 +392,19 @@ def parse_optimize_spec(
     for key in ("profiles", "set", "description"):
         if key in data:
             sweep_data[key] = data[key]
+    sweep_data["set"] = _with_drive_parts(data, source)
+    choice_keys.update({f"set.{part}": part for part in DRIVE_PARTS if part in data})
     try:
         sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
     except TailrightInputError as exc:
         raise _renamed(exc, choice_keys) from None
     _check_profiles(sweep, variables, source)
+    drive_robots = _drive_robots(sweep)
+    _check_drive_variables(sweep, variables, drive_robots, source)
+    drive = all(robot.has_drive for _, robot in drive_robots)
 
-    objectives = _objectives(data.get("objectives"), flight, source)
-    constraints = _constraints(data.get("constraints"), flight, source)
+    objectives = _objectives(data.get("objectives"), flight, drive, source)
+    constraints = _constraints(data.get("constraints"), flight, drive, source)
     if any(o.metric in ("added_mass_g", "motor_mass_g") for o in objectives) or any(
         c.kind == "mass_budget" or c.metric in ("added_mass_g", "motor_mass_g") for c in constraints
     ):
@@ -405,6 +431,7 @@ def parse_optimize_spec(
         sampler=sampler,
         sampler_options=sampler_options,
         description=str(data.get("description") or ""),
+        drive=drive,
     )
 
 
@@ -575,6 +602,67 @@ def _check_profiles(sweep: SweepSpec, variables: Sequence[Variable], source: str
             )
 
 
+def _with_drive_parts(data: Mapping[str, Any], source: str) -> dict[str, Any]:
+    """The ``set:`` block with the top-level ``controller:`` / ``battery:`` parts added (named once)."""
+    raw_set = data.get("set") or {}
+    if not isinstance(raw_set, Mapping):
+        return raw_set  # the sweep parser says what is wrong with it
+    fixed = dict(raw_set)
+    for part in DRIVE_PARTS:
+        if part not in data:
+            continue
+        if part in fixed:
+            raise TailrightInputError(f"the {part} is named twice: here and in set:", source=source, key=part)
+        if part in (data.get("variables") or {}):
+            raise TailrightInputError(f"the {part} is named twice: here and in variables:", source=source,
+                                      key=part)
+        fixed[part] = data[part]
+    return fixed
+
+
+def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
+    """``(label, robot)`` for every controller and battery a design can have: the spec's robot (with
+    its ``set:`` parts) with each choice of a ``controller`` / ``battery`` variable swapped in."""
+    from tailright.profiles.schema import with_component
+
+    robots: list[tuple[list[str], Any]] = [([], sweep.robot)]
+    for part in DRIVE_PARTS:
+        choices = sweep.components.get(part)
+        if choices:
+            robots = [([*label, f"{part} {name}"], with_component(robot, part, profile))
+                      for label, robot in robots for name, profile in choices.items()]
+    return [(f"with {', '.join(label)}: " if label else "", robot) for label, robot in robots]
+
+
+def _check_drive_variables(
+    sweep: SweepSpec, variables: Sequence[Variable], robots: Sequence[tuple[str, Any]], source: str
+) -> None:
+    """A ``controller.*`` / ``battery.*`` variable needs the part it sets on every design, and must be a
+    value that part uses: the open-loop controller has no gains (a gain variable would change nothing),
+    only the reflex has a period. Checked by setting the range's ends on each robot as a design would."""
+    from tailright.errors import ProfileError
+    from tailright.profiles.schema import validate, with_parameters
+
+    for variable in variables:
+        part = variable.path.split(".", 1)[0]
+        if part not in DRIVE_PARTS or variable.axis.kind != "parameter":
+            continue
+        key = f"variables.{variable.path}"
+        values = variable.choices if variable.is_choice else (variable.low, variable.high)
+        for label, robot in robots:
+            if (robot.controller if part == "controller" else robot.supply) is None:
+                example = "controller: swing" if part == "controller" else "battery: lipo-1s-300mah"
+                what = "no controller" if part == "controller" else "no battery (the ideal source)"
+                raise TailrightInputError(f"{label}the robot has {what} for {variable.path} to set: "
+                                          f"name one ({example})", source=source, key=key)
+            for value in values:
+                try:
+                    validate(with_parameters(robot, sweep.surface, {variable.path: float(value)}, check=False)[0])
+                except ProfileError as exc:
+                    useless = " (a variable it does not use changes nothing)" if "does not use" in exc.message else ""
+                    raise TailrightInputError(f"{label}{exc.message}{useless}", source=source, key=key) from None
+
+
 def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
     motors = sweep.components.get("motor") or {"": sweep.robot.motor}
     for name, motor in motors.items():
@@ -585,7 +673,7 @@ def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source:
             )
 
 
-def _objectives(raw: Any, flight: str, source: str) -> list[Objective]:
+def _objectives(raw: Any, flight: str, drive: bool, source: str) -> list[Objective]:
     if not isinstance(raw, list) or not raw:
         raise TailrightInputError("expected a list of objectives such as [{minimize: worst.settle_time_ms}]",
                                   source=source, key="objectives")
@@ -606,7 +694,7 @@ def _objectives(raw: Any, flight: str, source: str) -> list[Objective]:
                 source=source, key=key,
             )
         direction = directions[0]
-        metric = check_metric(item[direction], flight=flight, source=source, key=f"{key}.{direction}")
+        metric = check_metric(item[direction], flight=flight, drive=drive, source=source, key=f"{key}.{direction}")
         if any(o.metric == metric for o in objectives):
             raise TailrightInputError(f"{metric!r} is already an objective", source=source, key=key)
         objectives.append(Objective(metric, direction))
@@ -616,7 +704,7 @@ def _objectives(raw: Any, flight: str, source: str) -> list[Objective]:
 NAMED_CONSTRAINTS: tuple[str, ...] = ("righted_all", "mass_budget", "quasi_static_margin", "success_probability")
 
 
-def _constraints(raw: Any, flight: str, source: str) -> list[Constraint]:
+def _constraints(raw: Any, flight: str, drive: bool, source: str) -> list[Constraint]:
     if raw is None:
         return []
     if not isinstance(raw, list):
@@ -625,14 +713,14 @@ def _constraints(raw: Any, flight: str, source: str) -> list[Constraint]:
     constraints: list[Constraint] = []
     for i, item in enumerate(raw):
         key = f"constraints[{i}]"
-        constraint = _constraint(item, flight, source, key)
+        constraint = _constraint(item, flight, drive, source, key)
         if any(c.name == constraint.name for c in constraints):
             raise TailrightInputError(f"{constraint.name!r} is constrained twice", source=source, key=key)
         constraints.append(constraint)
     return constraints
 
 
-def _constraint(item: Any, flight: str, source: str, key: str) -> Constraint:
+def _constraint(item: Any, flight: str, drive: bool, source: str, key: str) -> Constraint:
     from tailright.units import parse_quantity
 
     if item == "righted_all":
@@ -667,7 +755,7 @@ def _constraint(item: Any, flight: str, source: str, key: str) -> Constraint:
                                       key=f"{key}.quasi_static_margin")
         return Constraint("quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin",
                           limit=float(value), sense="min")
-    metric = check_metric(name, flight=flight, source=source, key=key)
+    metric = check_metric(name, flight=flight, drive=drive, source=source, key=key)
     if not isinstance(value, Mapping) or len(value) != 1 or next(iter(value)) not in ("max", "min"):
         raise TailrightInputError(f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
                                   source=source, key=f"{key}.{metric}")
