@@ -101,6 +101,14 @@ def test_a_rerun_needs_resume_or_force(tmp_path: Path):
          "constraints: [{worst.stall_time_ms: {max: 3}}]\n", ("constraints[0]", "no output")),
         ("variables: {motor: {choice: [pololu-hp-6v-31]}}\nobjectives: [{minimize: added_mass_g}]\n",
          ("variables.motor.choice[0]", "unknown motor profile")),
+        ("controller: open-loop\nvariables: {controller.kd: {from: 0.1 V*s/rad, to: 0.5 V*s/rad}}\n"
+         "objectives: [{minimize: worst.settle_time_ms}]\n",
+         ("variables.controller.kd", "the open-loop controller does not use kd")),
+        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
+         ("objectives[0].minimize", "output of the electrical drive", "controller: swing")),
+        ("controller: swing\nvariables: {controller.gain: {from: 10 V/rad, to: 100 V/rad}}\n"
+         "objectives: [{minimize: worst.settle_time_ms}]\n",
+         ("variables.controller.gain", "unknown axis path 'controller.gain'")),
     ],
 )
 def test_bad_specs_exit_2_with_one_line_before_any_evaluation(tmp_path: Path, body: str, words: tuple[str, ...]):

@@ -129,6 +129,8 @@ BAD_SPECS = [
      "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp.from", "unit"),
     ("variables: {battery.internal_resistance: {from: 0 ohm, to: 1 ohm}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.battery.internal_resistance", "no battery (the ideal source)"),
+    ("controller: reflex\nflight: ballistic\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "controller", "the reflex controller needs flight: physical"),
     ("controller: pid\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
      "controller", "unknown controller profile 'pid'"),
     ("controller: swing\nset: {controller: reflex}\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"

@@ -46,6 +46,23 @@ def test_one_worker_and_a_seed_reproduce_the_trial_table(tmp_path: Path):
     assert len({(r["tail_length_cm"], r["motor"]) for r in first}) > 1  # it did explore
 
 
+def test_a_drive_study_with_gain_variables_is_reproducible_with_one_worker_and_a_seed(tmp_path: Path):
+    text = (
+        "surfaces: [wood, tile]\ncontroller: swing\n"
+        "variables:\n  tail.length: {from: 6 cm, to: 14 cm}\n  controller.kp: {from: 10 V/rad, to: 100 V/rad}\n"
+        "objectives: [{minimize: worst.battery_energy_J}, {minimize: worst.peak_current_A}]\n"
+        "constraints: [righted_all]\ntrials: 8\nseed: 3\n"
+    )
+    spec = parse_optimize_spec(yaml.safe_load(text), source="spec.yaml", text=text)
+    first = run(spec, f"sqlite:///{tmp_path / 'a.db'}")
+    second = run(spec, f"sqlite:///{tmp_path / 'b.db'}")
+    assert all(r["state"] == "complete" for r in first) and design_table(first) == design_table(second)
+    assert len({r["controller_kp_V_rad"] for r in first}) == 8  # the gain is a variable the sampler draws
+    energies = [r["worst_battery_energy_J"] for r in first]
+    assert all(e > 0 for e in energies) and len(set(energies)) == 8
+    assert any(r["pareto"] for r in first)
+
+
 def test_two_workers_fill_one_study_to_the_exact_budget(tmp_path: Path):
     spec = small_spec(trials=16)
     rows = run(spec, f"sqlite:///{tmp_path / 'two.db'}", jobs=2)

@@ -400,7 +400,7 @@ def parse_optimize_spec(
         raise _renamed(exc, choice_keys) from None
     _check_profiles(sweep, variables, source)
     drive_robots = _drive_robots(sweep)
-    _check_drive_variables(sweep, variables, drive_robots, source)
+    _check_drive(sweep, variables, drive_robots, flight, source)
     drive = all(robot.has_drive for _, robot in drive_robots)
 
     objectives = _objectives(data.get("objectives"), flight, drive, source)
@@ -634,15 +634,22 @@ def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
     return [(f"with {', '.join(label)}: " if label else "", robot) for label, robot in robots]
 
 
-def _check_drive_variables(
-    sweep: SweepSpec, variables: Sequence[Variable], robots: Sequence[tuple[str, Any]], source: str
+def _check_drive(
+    sweep: SweepSpec, variables: Sequence[Variable], robots: Sequence[tuple[str, Any]], flight: str, source: str
 ) -> None:
-    """A ``controller.*`` / ``battery.*`` variable needs the part it sets on every design, and must be a
-    value that part uses: the open-loop controller has no gains (a gain variable would change nothing),
-    only the reflex has a period. Checked by setting the range's ends on each robot as a design would."""
+    """Checks of the tail drive that every trial would otherwise fail on. The reflex needs the physical
+    maneuver (:func:`tailright.physics.terrestrial.check_parameters`). A ``controller.*`` / ``battery.*``
+    variable needs the part it sets on every design, and must be a value that part uses: the open-loop
+    controller has no gains (a gain variable would change nothing), only the reflex has a period.
+    Checked by setting the range's ends on each robot as a design would."""
     from tailright.errors import ProfileError
     from tailright.profiles.schema import validate, with_parameters
 
+    for label, robot in robots:
+        if robot.controller is not None and robot.controller.kind == "reflex" and flight != "physical":
+            key = "variables.controller.choice" if "controller" in sweep.components else "controller"
+            raise TailrightInputError(f"{label}the reflex controller needs flight: physical (it swings until "
+                                      "the robot is upright)", source=source, key=key)
     for variable in variables:
         part = variable.path.split(".", 1)[0]
         if part not in DRIVE_PARTS or variable.axis.kind != "parameter":
