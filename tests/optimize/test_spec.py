@@ -183,3 +183,24 @@ def test_fingerprint_follows_the_spec_but_not_the_budget():
     assert parse(base + "trials: 10\n").fingerprint() == parse(base + "trials: 99\n").fingerprint()
     assert parse(base).fingerprint() != parse(base + "seed: 2\n").fingerprint()
     assert parse(base).fingerprint() != parse(base.replace("15 cm", "14 cm")).fingerprint()
+
+
+def test_the_drive_example_names_the_swing_controller_the_lipo_and_the_gains():
+    spec = load_optimize_spec(ROOT / "examples" / "optimize-drive.yaml")
+    assert spec.drive and spec.flight == "physical"
+    robot = spec.sweep.robot
+    assert (robot.controller.kind, robot.supply.name) == ("swing", "lipo-1s-300mah")
+    assert [v.path for v in spec.variables] == ["tail.length", "motor", "controller.kp", "controller.kd"]
+    kp = spec.variables[2]
+    assert (kp.low, kp.high, kp.column) == (10.0, 100.0, "controller_kp_V_rad")
+    assert [o.metric for o in spec.objectives] == ["worst.settle_time_ms", "worst.battery_energy_J"]
+    assert [c.name for c in spec.constraints] == ["righted_all", "worst.peak_current_A.max"]
+
+
+def test_the_drive_parts_go_in_set_or_at_the_top_alike():
+    body = ("variables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\n"
+            "objectives: [{minimize: worst.battery_energy_J}]\n")
+    top = parse("controller: swing\nbattery: ideal\n" + body)
+    inside = parse("set: {controller: swing, battery: ideal}\n" + body)
+    assert top.sweep.robot == inside.sweep.robot and top.drive and inside.drive
+    assert top.fingerprint() == inside.fingerprint()  # the same evaluation space
