@@ -131,6 +131,10 @@ BAD_SPECS = [
      "variables.battery.internal_resistance", "no battery (the ideal source)"),
     ("controller: reflex\nflight: ballistic\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
      "objectives: [{minimize: added_mass_g}]\n", "controller", "the reflex controller needs flight: physical"),
+    ("set: {controller: reflex}\nflight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "set.controller", "the reflex controller needs flight: physical"),
+    ("flight: paper\nvariables: {controller: {choice: [swing, reflex]}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.controller.choice", "with controller reflex: the reflex controller needs flight: physical"),
     ("controller: pid\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
      "controller", "unknown controller profile 'pid'"),
     ("controller: swing\nset: {controller: reflex}\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"

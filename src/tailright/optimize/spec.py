@@ -400,7 +400,12 @@ def parse_optimize_spec(
         raise _renamed(exc, choice_keys) from None
     _check_profiles(sweep, variables, source)
     drive_robots = _drive_robots(sweep)
-    _check_drive(sweep, variables, drive_robots, flight, source)
+    raw_set = data.get("set")
+    controller_key = ("variables.controller.choice" if "controller" in sweep.components
+                      else "controller" if "controller" in data
+                      else "set.controller" if isinstance(raw_set, Mapping) and "controller" in raw_set
+                      else "robot")  # where the spec names its controller (the robot file's own: robot)
+    _check_drive(sweep, variables, drive_robots, flight, source, controller_key)
     drive = all(robot.has_drive for _, robot in drive_robots)
 
     objectives = _objectives(data.get("objectives"), flight, drive, source)
@@ -635,7 +640,12 @@ def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
 
 
 def _check_drive(
-    sweep: SweepSpec, variables: Sequence[Variable], robots: Sequence[tuple[str, Any]], flight: str, source: str
+    sweep: SweepSpec,
+    variables: Sequence[Variable],
+    robots: Sequence[tuple[str, Any]],
+    flight: str,
+    source: str,
+    controller_key: str,
 ) -> None:
     """Checks of the tail drive that every trial would otherwise fail on. The reflex needs the physical
     maneuver (:func:`tailright.physics.terrestrial.check_parameters`). A ``controller.*`` / ``battery.*``
@@ -647,9 +657,8 @@ def _check_drive(
 
     for label, robot in robots:
         if robot.controller is not None and robot.controller.kind == "reflex" and flight != "physical":
-            key = "variables.controller.choice" if "controller" in sweep.components else "controller"
             raise TailrightInputError(f"{label}the reflex controller needs flight: physical (it swings until "
-                                      "the robot is upright)", source=source, key=key)
+                                      "the robot is upright)", source=source, key=controller_key)
     for variable in variables:
         part = variable.path.split(".", 1)[0]
         if part not in DRIVE_PARTS or variable.axis.kind != "parameter":
