@@ -97,17 +97,48 @@ BAD_SPECS = [
     ("variables: {motor: {choice: [pololu-hp-6v-30, pololu-hp-6v-33]}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.motor.choice[1]", "unknown motor profile 'pololu-hp-6v-33'"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
-     "objectives[0].minimize", "not an optimisation output yet"),
-    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: peak_current_A}]\n",
-     "objectives[0].minimize", "not an optimisation output yet"),
+     "objectives[0].minimize", "output of the electrical drive: name a battery or a PID controller"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "constraints: [{worst.peak_current_A: {max: 2}}]\n", "constraints[0]", "output of the electrical drive"),
+    ("controller: open-loop\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: mean.battery_energy_J}]\n", "objectives[0].minimize", "output of the electrical drive"),
+    ("controller: swing\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: peak_current_A}]\n", "objectives[0].minimize", "write worst.peak_current_A"),
+    ("controller: swing\nflight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: worst.battery_energy_J}]\n", "objectives[0].minimize", "flight: physical"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: success_probability}]\n",
      "objectives[0].maximize", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "constraints: [{success_probability: 0.9}]\n", "constraints[0]", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "uncertain", "Monte-Carlo"),
-    ("variables: {controller.kp: {from: 1, to: 2}}\nobjectives: [{minimize: added_mass_g}]\n",
-     "variables.controller.kp", "not optimisation variables yet"),
+    ("variables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.controller.kp", "no controller for controller.kp to set: name one (controller: swing)"),
+    ("controller: open-loop\nvariables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp",
+     "the open-loop controller does not use kp (a variable it does not use changes nothing)"),
+    ("controller: swing\nvariables: {controller.period: {from: 0.2 s, to: 0.6 s}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.period", "the swing controller does not use"),
+    ("variables: {controller: {choice: [swing, open-loop]}, controller.kd: {from: 0.1 V*s/rad, to: 0.5 V*s/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kd", "with controller open-loop: "),
+    ("controller: swing\nvariables: {controller.kpp: {from: 10 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kpp", "did you mean 'controller.kp'"),
+    ("controller: swing\nvariables: {controller.kp: {from: 0 V/rad, to: 100 V/rad}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp", "needs a positive value"),
+    ("controller: swing\nvariables: {controller.kp: {from: 10, to: 100}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "variables.controller.kp.from", "unit"),
+    ("variables: {battery.internal_resistance: {from: 0 ohm, to: 1 ohm}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.battery.internal_resistance", "no battery (the ideal source)"),
+    ("controller: reflex\nflight: ballistic\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "controller", "the reflex controller needs flight: physical"),
+    ("set: {controller: reflex}\nflight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "set.controller", "the reflex controller needs flight: physical"),
+    ("flight: paper\nvariables: {controller: {choice: [swing, reflex]}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "variables.controller.choice", "with controller reflex: the reflex controller needs flight: physical"),
+    ("controller: pid\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
+     "controller", "unknown controller profile 'pid'"),
+    ("controller: swing\nset: {controller: reflex}\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
+     "objectives: [{minimize: added_mass_g}]\n", "controller", "named twice"),
     ("flight: paper\nvariables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
      "objectives: [{minimize: worst.settle_time_ms}]\n",
      "objectives[0].minimize", "flight: physical"),
@@ -156,3 +187,24 @@ def test_fingerprint_follows_the_spec_but_not_the_budget():
     assert parse(base + "trials: 10\n").fingerprint() == parse(base + "trials: 99\n").fingerprint()
     assert parse(base).fingerprint() != parse(base + "seed: 2\n").fingerprint()
     assert parse(base).fingerprint() != parse(base.replace("15 cm", "14 cm")).fingerprint()
+
+
+def test_the_drive_example_names_the_swing_controller_the_lipo_and_the_gains():
+    spec = load_optimize_spec(ROOT / "examples" / "optimize-drive.yaml")
+    assert spec.drive and spec.flight == "physical"
+    robot = spec.sweep.robot
+    assert (robot.controller.kind, robot.supply.name) == ("swing", "lipo-1s-300mah")
+    assert [v.path for v in spec.variables] == ["tail.length", "motor", "controller.kp", "controller.kd"]
+    kp = spec.variables[2]
+    assert (kp.low, kp.high, kp.column) == (10.0, 100.0, "controller_kp_V_rad")
+    assert [o.metric for o in spec.objectives] == ["worst.settle_time_ms", "worst.battery_energy_J"]
+    assert [c.name for c in spec.constraints] == ["righted_all", "worst.peak_current_A.max"]
+
+
+def test_the_drive_parts_go_in_set_or_at_the_top_alike():
+    body = ("variables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\n"
+            "objectives: [{minimize: worst.battery_energy_J}]\n")
+    top = parse("controller: swing\nbattery: ideal\n" + body)
+    inside = parse("set: {controller: swing, battery: ideal}\n" + body)
+    assert top.sweep.robot == inside.sweep.robot and top.drive and inside.drive
+    assert top.fingerprint() == inside.fingerprint()  # the same evaluation space
