@@ -279,6 +279,26 @@ def test_fuzz_integrators_agree_energy_never_grows_nothing_crashes(case: tuple[R
         assert abs(fast.righting_time - ref.righting_time) <= 1e-4
 
 
+def test_a_tail_stalled_on_the_motor_kink_while_the_robot_slides_to_rest_is_no_zeno() -> None:
+    """Found by the fuzz test above: a weak motor (15 mN m) whose tail stalls at zero relative speed --
+    the kink of eq. (19) -- with the relative acceleration zero while the legs and the tail slide to
+    rest. The kink event, oriented by rounding, fired again at the same instant until the compiled
+    integrator ran out of switches (``too_many_switches``) while the reference escaped to ``stalled``.
+    With the kink's hysteresis (:func:`~tailright.physics.kernels.motor_kink_offset`) both stall."""
+    robot = with_parts(load_robot("velociroach"), motor__stall_torque=0.015, motor__no_load_speed=30.0,
+                       tail__length=0.07)
+    surface = Surface(name="fuzz", mu_body=0.953125, mu_tail=0.2734375, slope=0.0625)
+    fast = simulate_righting(robot, surface, physical("fast"))
+    ref = simulate_righting(robot, surface, physical("reference"))
+    for result in (fast, ref):
+        assert (result.outcome, result.reason) == ("not_righted", "stalled")
+        assert result.switches < 0.5 * physical().max_switches
+        stuck = [e for e in result.events if e.cause == "motor_kink"]
+        times = [e.time for e in stuck]
+        assert len(times) - len(set(times)) <= 2, "motor-kink events without progress"
+    assert fast.final_time == pytest.approx(ref.final_time, abs=1e-6)
+
+
 # ----------------------------------------------------------------------------- impacts in the supervisor
 
 

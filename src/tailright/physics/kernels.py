@@ -243,7 +243,8 @@ H_TARGET = 40
 H_INVERTED = 41
 H_HOLD_TIME = 42
 H_HOLD_START_WORK = 43
-N_HYBRID = 44
+H_KINK_OFFSET = 44
+N_HYBRID = 45
 # force statistics (layout.STATS)
 ST_BODY_NORMAL_PEAK = 0
 ST_BODY_NORMAL_PEAK_TIME = 1
@@ -1439,6 +1440,27 @@ def motor_kink_sign(z: np.ndarray, sol: np.ndarray, at_kink: bool) -> float:
 
 
 @njit(cache=True)
+def motor_kink_offset(prm: np.ndarray, opt: np.ndarray, sol: np.ndarray, at_kink: bool) -> float:
+    """Hysteresis of the motor-kink event for a segment that starts on the kink *tangentially*.
+
+    eq. (19) is continuous at zero relative speed (only its slope changes), so the kink event serves
+    the accuracy of the step, not the physics. When a segment starts on the kink with the relative
+    acceleration zero within the rest tolerance (the tail stalled against its load while the robot
+    slides to rest), the relative speed stays on zero to within rounding, and the event, oriented by
+    noise, fires again without progress, segment after segment, until the switch budget runs out
+    (``too_many_switches``) -- or not, by the integrator's rounding. There the event fires again only
+    once the speed has left the kink by the velocity tolerance; a transversal crossing (every other
+    case) keeps the exact event (offset 0).
+    """
+    if not at_kink:
+        return 0.0
+    scale = prm[P_GRAVITY] / prm[P_TAIL_LENGTH]
+    if abs(sol[3] - sol[2]) <= opt[O_TOL_ACCELERATION] * scale:
+        return opt[O_TOL_VELOCITY]
+    return 0.0
+
+
+@njit(cache=True)
 def event_values(
     prm: np.ndarray,
     table: np.ndarray,
@@ -1463,7 +1485,10 @@ def event_values(
     out[EV_BODY_90] = min(z[2] - hs[H_REGION_LO], hs[H_REGION_HI] - z[2])
     out[EV_RIGHTED] = math.pi - z[2] if hs[H_RIGHTING_OPEN] != 0.0 else 1.0
     locked = hs[H_LOCKED] != 0.0
-    out[EV_MOTOR_KINK] = 1.0 if (locked or prm[P_ELECTRICAL] != 0.0) else hs[H_KINK_SIGN] * (z[7] - z[6])
+    if locked or prm[P_ELECTRICAL] != 0.0:
+        out[EV_MOTOR_KINK] = 1.0
+    else:
+        out[EV_MOTOR_KINK] = hs[H_KINK_SIGN] * (z[7] - z[6]) + hs[H_KINK_OFFSET]
     target = hs[H_SWING_TARGET]
     out[EV_SWING_END] = (z[3] - z[2]) - target if (not locked and math.isfinite(target)) else 1.0
     holding = hs[H_HOLDING] != 0.0

@@ -346,6 +346,7 @@ HYBRID: tuple[str, ...] = (
     "inverted",
     "hold_time",
     "hold_start_work",
+    "kink_offset",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
 force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
