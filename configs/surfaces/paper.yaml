@@ -38,11 +38,25 @@ surfaces:
     mu_body: 0.35
     mu_tail: 1
     description: high-pile carpet (paper simulated with 12.5 cm/s initial slip)
+  # Rough ground (issue 13): the paper gives no profile, only "centimeter-scale rocks either fixed
+  # in a single layer or loosely packed in multiple layers" (section IV). The roughness (RMS height)
+  # and roughness_length (correlation length) below are ASSUMED from that sentence, not measured:
+  # a single layer of ~2 cm rocks, sigma ~ 0.4 cm over ~1 cm; several loose layers, higher and
+  # longer bumps, 0.6 cm over 1.5 cm. `assumed:` lists them, as a motor's `published:` lists its
+  # datasheet figures. Only the physical maneuver (--flight physical) meets the profile; the paper's
+  # flight rule and the ballistic flight keep the flat mean plane the paper simulated, so Table II's
+  # simulation column and its sweep table (sweeps/table2.yaml) are unchanged.
   fixed-rocks:
     mu_body: 0.35
     mu_tail: 1.2
+    roughness: 0.4 cm
+    roughness_length: 1 cm
+    assumed: [roughness, roughness_length]
     description: rocks fixed in place (paper simulated with 12.5 cm/s initial slip)
   loose-rocks:
     mu_body: 0.35
     mu_tail: 1.2
+    roughness: 0.6 cm
+    roughness_length: 1.5 cm
+    assumed: [roughness, roughness_length]
     description: loose rocks (paper simulated with 12.5 cm/s initial slip)

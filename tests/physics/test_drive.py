@@ -314,7 +314,7 @@ def test_hold_and_withdraw_events() -> None:
     table = np.zeros((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
     kernels.contact_table(prm, True, table)
     z = np.zeros(kernels.N_STATE)
-    kernels.initial_state(prm, 0.0, z)
+    kernels.initial_state(prm, 0.0, False, z)
     hs = np.zeros(kernels.N_HYBRID)
     hs[kernels.H_REGION_LO], hs[kernels.H_REGION_HI] = -1.0, 1.0
     hs[kernels.H_SWING_TARGET] = np.inf

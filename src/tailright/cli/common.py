@@ -23,6 +23,7 @@ import math
 import sys
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -61,7 +62,8 @@ SetOpt = Annotated[
         help="Override a parameter, unit inside the value (repeatable): "
         "--set tail.length=12cm --set motor.stall_torque=20mN*m --set surface.mu_tail=0.8; "
         "geometry and terrain: body.leg_span, body.leg_height, tail.pivot_x, tail.pivot_y (lengths), "
-        "surface.slope=10deg (an angle, with its unit); the drive: controller.kp=40V/rad, controller.kd, "
+        "surface.slope=10deg (an angle, with its unit), surface.roughness=0.5cm, surface.roughness_length=1cm, "
+        "surface.terrain_seed=3 (rough ground, --flight physical); the drive: controller.kp=40V/rad, controller.kd, "
         "controller.ki, controller.tolerance, battery.internal_resistance=0.2ohm, motor.stall_current=1A; "
         "or swap a part for a profile name or file: --set motor=pololu-hp-6v-30 (also tail=, shell=, "
         "controller=, battery=).",
@@ -99,6 +101,56 @@ ProfilesOpt = Annotated[
     ),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout and nothing else.")]
+
+TerrainSeedOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--terrain-seed",
+        metavar="N",
+        min=0,
+        help="Seed of the rough ground's profile (a whole number; shorthand for --set surface.terrain_seed=N, "
+        "applied after the --set options). Only rough surfaces (surface.roughness > 0) under --flight physical "
+        "meet the profile; the same seed gives the same ground.",
+    ),
+]
+
+
+class Roll(StrEnum):
+    """Roll directions (:data:`tailright.physics.results.ROLLS`)."""
+
+    uphill = "uphill"
+    downhill = "downhill"
+    best = "best"
+
+
+RollOpt = Annotated[
+    Roll,
+    typer.Option(
+        "--roll",
+        help="Which way the robot rolls: uphill (the model's direction; on surface.slope > 0 the ground rises on "
+        "the side it tips over), downhill (the mirror image: slope negated, tail.pivot_x mirrored, the rough "
+        "profile read as h(-x)), or best (both; reports the one that rights first as roll_direction, and both "
+        "results).",
+    ),
+]
+
+
+def with_terrain_seed(sets: Sequence[str] | None, terrain_seed: int | None) -> list[str] | None:
+    """``--set`` with ``--terrain-seed N`` appended as ``surface.terrain_seed=N``."""
+    if terrain_seed is None:
+        return list(sets) if sets is not None else None
+    return [*(sets or []), f"surface.terrain_seed={terrain_seed}"]
+
+
+def terrain_note(surface: Surface, flight: str) -> None:
+    """A note on stderr when a rough surface runs under a flight model that keeps the mean plane."""
+    if surface.roughness > 0 and flight != "physical":
+        err_console.print(
+            f"[yellow]note[/]: surface {surface.name!r} is rough (roughness "
+            f"{surface.roughness * 100:g} cm), but --flight {flight} keeps the flat mean plane the paper simulated; "
+            "the rough profile acts under --flight physical",
+            soft_wrap=True,
+        )
 
 out_console = Console()
 """Console for data on stdout (tables)."""

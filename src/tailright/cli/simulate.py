@@ -15,8 +15,11 @@ from tailright.cli.common import (
     JsonOpt,
     ProfilesOpt,
     RobotOpt,
+    Roll,
+    RollOpt,
     SetOpt,
     SurfaceOpt,
+    TerrainSeedOpt,
     err_console,
     out_console,
 )
@@ -30,6 +33,10 @@ EPILOG = """Examples:
   tailright simulate -s wood --flight physical --json
 
   tailright simulate -s wood --flight physical --set surface.slope=-20deg --out traj.parquet
+
+  tailright simulate -s loose-rocks --flight physical --terrain-seed 3 --json      (rough ground, seed 3)
+
+  tailright simulate -s wood --flight physical --set surface.slope=10deg --roll best
 
   tailright simulate -s wood --flight physical --controller swing --json      (PID swing from the 1S LiPo)
 
@@ -121,17 +128,26 @@ def simulate(
     sample_step: Annotated[
         str, typer.Option("--sample-step", metavar="TIME", help="Trajectory sample spacing.")
     ] = "0.5 ms",
+    terrain_seed: TerrainSeedOpt = None,
+    roll: RollOpt = Roll.uphill,
     as_json: JsonOpt = False,
 ) -> None:
     """Simulate one righting maneuver and print a summary and the event sequence."""
-    from tailright.cli.common import parse_option_quantity, print_json, resolve_inputs
+    from tailright.cli.common import parse_option_quantity, print_json, resolve_inputs, terrain_note, with_terrain_seed
     from tailright.errors import TailrightInputError
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.terrestrial import SimulationOptions, simulate_roll
 
     robot_profile, surface_profile = resolve_inputs(
-        robot, surface, sets, profiles, controller=controller, battery=battery
+        robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
     )
     check_controller_flight(robot_profile, flight.value)
+    terrain_note(surface_profile, flight.value)
+    if out is not None and roll is not Roll.uphill:
+        raise TailrightInputError(
+            "a trajectory file draws the uphill roll only (a downhill run is computed as its mirror image); "
+            "drop --out or --roll",
+            source=f"--roll {roll.value}",
+        )
     slip = parse_initial_slip(initial_slip)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
@@ -160,7 +176,7 @@ def simulate(
         from tailright.cli.common import compile_notice
 
         with compile_notice():
-            result = simulate_righting(robot_profile, surface_profile, options)
+            rolled = simulate_roll(robot_profile, surface_profile, options, roll.value)
     else:
         if solver.value != solver_used:
             err_console.print(
@@ -168,8 +184,9 @@ def simulate(
                 f"this run (summary and file) uses --solver {solver_used}",
                 soft_wrap=True,
             )
-        result = simulate_righting(robot_profile, surface_profile, options)
-    data = result.to_dict()
+        rolled = simulate_roll(robot_profile, surface_profile, options, roll.value)
+    result = rolled.result
+    data = result.to_dict() if roll is Roll.uphill else rolled.to_dict()
     data["robot"] = robot_profile.name
     data["surface"] = surface_profile.name
     data["solver"] = solver_used
@@ -284,9 +301,22 @@ def _render(data: dict, robot_name: str, surface: object) -> None:
     slope = getattr(surface, "slope", 0.0)
     if slope:
         title += f", slope {math.degrees(slope):+g}°"
+    roughness = getattr(surface, "roughness", 0.0)
+    if roughness:
+        title += f", rough {roughness * 100:g} cm (seed {getattr(surface, 'terrain_seed', 0.0):.0f})"
     summary = Table(title=title, show_header=False, title_justify="left")
     summary.add_column("quantity")
     summary.add_column("value", justify="right")
+    if data.get("roll_direction") is not None:
+        rolls = data.get("rolls")
+        text = data["roll_direction"]
+        if rolls:
+            times = ", ".join(
+                f"{name} {_fmt(r.get('righting_time_ms'), '.1f', ' ms') if r['righted'] else 'not righted'}"
+                for name, r in rolls.items()
+            )
+            text += f" (best of: {times})"
+        summary.add_row("roll", text)
     if data.get("outcome") is not None:
         _outcome_rows(summary, data)
     elif data["righted"]:

@@ -51,26 +51,35 @@ P_MU_BODY = 11
 P_MU_TAIL = 12
 P_GRAVITY = 13
 P_SLOPE = 14
-P_PIVOT_X = 15
-P_PIVOT_Y = 16
-P_LEG_SPAN = 17
-P_LEG_HEIGHT = 18
-P_ELECTRICAL = 19
-P_CONTROLLER = 20
-P_SUPPLY_VOLTAGE = 21
-P_BATTERY_RESISTANCE = 22
-P_ARMATURE_RESISTANCE = 23
-P_TORQUE_CONSTANT = 24
-P_DRIVETRAIN_DAMPING = 25
-P_CURRENT_LIMIT = 26
-P_KP = 27
-P_KI = 28
-P_KD = 29
-P_TOLERANCE = 30
-P_REFLEX_PERIOD = 31
-P_REFLEX_AMPLITUDE = 32
-P_REFLEX_CENTRE = 33
-N_PARAMETERS = 34
+P_ROUGHNESS = 15
+P_ROUGHNESS_LENGTH = 16
+P_TERRAIN_SEED = 17
+P_TERRAIN_MIRROR = 18
+P_PIVOT_X = 19
+P_PIVOT_Y = 20
+P_LEG_SPAN = 21
+P_LEG_HEIGHT = 22
+P_ELECTRICAL = 23
+P_CONTROLLER = 24
+P_SUPPLY_VOLTAGE = 25
+P_BATTERY_RESISTANCE = 26
+P_ARMATURE_RESISTANCE = 27
+P_TORQUE_CONSTANT = 28
+P_DRIVETRAIN_DAMPING = 29
+P_CURRENT_LIMIT = 30
+P_KP = 31
+P_KI = 32
+P_KD = 33
+P_TOLERANCE = 34
+P_REFLEX_PERIOD = 35
+P_REFLEX_AMPLITUDE = 36
+P_REFLEX_CENTRE = 37
+N_PARAMETERS = 38
+# the rough ground's random Fourier features after the parameters (layout.TERRAIN_MODES)
+N_TERRAIN_MODES = 32
+P_TERRAIN_WAVENUMBERS = 38
+P_TERRAIN_PHASES = 70
+N_PARAMETER_VECTOR = 102
 # option vector (layout.OPTIONS)
 O_FLIGHT = 0
 O_INITIAL_SLIP = 1
@@ -183,7 +192,8 @@ C_KIND = 0
 C_MU = 1
 C_A = 2
 C_B = 3
-N_CONTACT_ROW = 4
+C_TERRAIN = 4
+N_CONTACT_ROW = 5
 # contact kinematics row (layout.KINEMATICS)
 KIN_POS_T = 0
 KIN_POS_N = 1
@@ -564,14 +574,107 @@ def initial_tail_angle(prm: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def initial_state(prm: np.ndarray, initial_slip: float, z: np.ndarray) -> None:
-    """t = 0: inverted on the shell, at rest but for the horizontal ``initial_slip``, tail tip down (eq. 6)."""
+def initial_state(prm: np.ndarray, initial_slip: float, terrain: bool, z: np.ndarray) -> None:
+    """t = 0: inverted on the shell, at rest but for the horizontal ``initial_slip``, tail tip down (eq. 6).
+
+    On rough ground (``terrain``, :func:`terrain_active`) the shell still rests on the mean plane and the
+    tail tip is put on the profile: :func:`terrain_tail_angle` turns the tail from eq. (6)'s angle until
+    the tip's gap is zero, whether eq. (6)'s tip was below the profile or above it.
+    """
     for i in range(N_STATE):
         z[i] = 0.0
     h, _, _ = support(prm, 0.0, 0)
     z[1] = h
     z[3] = initial_tail_angle(prm)
     z[4] = initial_slip
+    if terrain:
+        z[3] = terrain_tail_angle(prm, z)
+
+
+# ---------------------------------------------------------------------------- rough ground
+
+
+@njit(cache=True, inline="always")
+def terrain_active(prm: np.ndarray, physical: bool) -> bool:
+    """The point contacts meet the rough profile: roughness above 0, under the physical maneuver.
+
+    The paper's flight rule and the ballistic flight are the paper's flat-ground model; they keep the
+    mean plane whatever the surface's roughness (so Table II's rows stay the paper's)."""
+    return physical and prm[P_ROUGHNESS] > 0.0
+
+
+@njit(cache=True, inline="always")
+def terrain_profile(prm: np.ndarray, x: float) -> tuple[float, float, float]:
+    """Height h(x) of the rough ground above the mean plane and its derivatives h', h'' (m, 1, 1/m).
+
+    ``h(x) = sigma sqrt(2/M) sum_i cos(k_i x + phi_i)``, the random Fourier features of a Gaussian
+    covariance ``sigma^2 exp(-r^2 / (2 l^2))`` (:func:`tailright.physics.layout.terrain_coefficients`)."""
+    h = 0.0
+    dh = 0.0
+    d2h = 0.0
+    for i in range(N_TERRAIN_MODES):
+        k = prm[P_TERRAIN_WAVENUMBERS + i]
+        angle = k * x + prm[P_TERRAIN_PHASES + i]
+        c = math.cos(angle)
+        s = math.sin(angle)
+        h += c
+        dh -= k * s
+        d2h -= k * k * c
+    amplitude = prm[P_ROUGHNESS] * math.sqrt(2.0 / N_TERRAIN_MODES)
+    return amplitude * h, amplitude * dh, amplitude * d2h
+
+
+@njit(cache=True, inline="always")
+def _terrain_row(prm: np.ndarray, z: np.ndarray, kin: np.ndarray, c: int) -> None:
+    """Turn point contact ``c``'s mean-plane row into the rough ground's local frame at the point.
+
+    With ``s = sqrt(1 + h'^2)`` the normal is ``n = (-h', 1)/s`` and the tangent ``t = (1, h')/s``; the
+    gap is ``(y - h(x))/s`` (zero exactly on the profile, the normal distance to first order), the
+    Jacobian rows ``t J`` and ``n J``, and the rates the exact derivatives of ``t.v`` and ``n.v``:
+    ``t.(J_dot q_dot) + h'' v_x (n.v)/s^2`` and ``n.(J_dot q_dot) - h'' v_x (t.v)/s^2``; on the contact
+    (n.v = 0) the normal one is ``(J_dot_y q_dot - h' J_dot_x q_dot - h'' v_x^2)/s``, the curvature term.
+    """
+    x = kin[c, KIN_POS_T]
+    h, dh, d2h = terrain_profile(prm, x)
+    inv = 1.0 / math.sqrt(1.0 + dh * dh)
+    vx = _dot_t(kin, c, z, 4)
+    vy = _dot_n(kin, c, z, 4)
+    bx = kin[c, KIN_BIAS_T]
+    by = kin[c, KIN_BIAS_N]
+    kin[c, KIN_POS_N] = (kin[c, KIN_POS_N] - h) * inv
+    for i in range(N_Q):
+        jx = kin[c, KIN_JAC_T0 + i]
+        jy = kin[c, KIN_JAC_N0 + i]
+        kin[c, KIN_JAC_T0 + i] = (jx + dh * jy) * inv
+        kin[c, KIN_JAC_N0 + i] = (jy - dh * jx) * inv
+    curvature = d2h * vx * inv * inv
+    kin[c, KIN_BIAS_T] = (bx + dh * by) * inv + curvature * (vy - dh * vx) * inv
+    kin[c, KIN_BIAS_N] = (by - dh * bx) * inv - curvature * (vx + dh * vy) * inv
+
+
+@njit(cache=True)
+def terrain_tail_angle(prm: np.ndarray, z: np.ndarray) -> float:
+    """The tail angle near ``z[3]`` that puts the tail tip on the rough profile (Newton on its height).
+
+    ``f(theta) = y_p + l_t sin(theta) - h(x_p + l_t cos(theta))``, from eq. (6)'s angle; NaN when the
+    iteration does not converge (a profile the tail cannot reach)."""
+    rpx, rpy = pivot_offset(prm, z[2])
+    px = z[0] + rpx
+    py = z[1] + rpy
+    length = prm[P_TAIL_LENGTH]
+    angle = z[3]
+    for _ in range(60):
+        ca = math.cos(angle)
+        sa = math.sin(angle)
+        h, dh, _ = terrain_profile(prm, px + length * ca)
+        f = py + length * sa - h
+        if abs(f) <= 1e-14 * length:
+            return angle
+        slope = length * ca + dh * length * sa
+        if not slope > 0.0:
+            return np.nan
+        angle -= f / slope
+    return np.nan
 
 
 # ---------------------------------------------------------------------------- points and contacts
@@ -585,6 +688,8 @@ def contact_table(prm: np.ndarray, legs: bool, table: np.ndarray) -> None:
     with ``mu_tail`` (the paper measured it on the polyurethane C-legs); without ``legs`` (the paper's
     and the ballistic flight, which end at 180 deg before a leg can touch) their rows are disabled,
     so every loop skips them. Disabled rows are always the trailing ones: loops stop at the first.
+    Under the physical maneuver on rough ground the tail tip and the legs meet the profile
+    (``C_TERRAIN``, :func:`terrain_active`); the shell always rests on the mean plane.
     """
     table[CONTACT_BODY, C_KIND] = KIND_SHELL
     table[CONTACT_BODY, C_MU] = prm[P_MU_BODY]
@@ -594,11 +699,15 @@ def contact_table(prm: np.ndarray, legs: bool, table: np.ndarray) -> None:
     table[CONTACT_TAIL, C_MU] = prm[P_MU_TAIL]
     table[CONTACT_TAIL, C_A] = prm[P_TAIL_LENGTH]  # the tip: l_t along the tail
     table[CONTACT_TAIL, C_B] = 0.0
+    terrain = 1.0 if terrain_active(prm, legs) else 0.0
+    table[CONTACT_BODY, C_TERRAIN] = 0.0  # the shell stays on the mean plane
+    table[CONTACT_TAIL, C_TERRAIN] = terrain
     for c, side in ((CONTACT_LEG_MINUS, -0.5), (CONTACT_LEG_PLUS, 0.5)):
         table[c, C_KIND] = KIND_BODY_POINT if legs else KIND_DISABLED
         table[c, C_MU] = prm[P_MU_TAIL]
         table[c, C_A] = side * prm[P_LEG_SPAN]
         table[c, C_B] = prm[P_LEG_HEIGHT]
+        table[c, C_TERRAIN] = terrain
 
 
 @njit(cache=True, inline="always")
@@ -716,6 +825,8 @@ def _contact_kinematics(
             _body_point(z, table[c, C_A], table[c, C_B], kin, c)
         else:
             break  # disabled rows are the trailing ones (contact_table)
+        if table[c, C_TERRAIN] != 0.0:
+            _terrain_row(prm, z, kin, c)
 
 
 @njit(cache=True)

@@ -59,6 +59,14 @@ class Parameters:
     gravity: float = GRAVITY
     slope: float = 0.0
     """Ground slope alpha (rad): gravity in the ground frame is g (sin alpha, -cos alpha)."""
+    roughness: float = 0.0
+    """RMS height sigma of the rough ground under the point contacts (m; 0: the flat mean plane, the paper's)."""
+    roughness_length: float = 0.0
+    """Correlation length l of the rough ground (m): its covariance is sigma^2 exp(-r^2 / (2 l^2))."""
+    terrain_seed: float = 0.0
+    """Seed of the rough ground's profile (a whole number, :func:`terrain_coefficients`)."""
+    terrain_mirror: float = 0.0
+    """1: the profile mirrored, h(-x) (the downhill roll, :func:`tailright.physics.terrestrial.mirrored`)."""
     pivot_x: float = 0.0
     """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
     pivot_y: float = 0.0
@@ -121,6 +129,9 @@ class Parameters:
             mu_body=surface.mu_body,
             mu_tail=surface.mu_tail,
             slope=surface.slope,
+            roughness=surface.roughness,
+            roughness_length=surface.roughness_length,
+            terrain_seed=surface.terrain_seed,
             pivot_x=robot.tail.pivot_x,
             pivot_y=robot.tail.pivot_y,
             leg_span=robot.body.leg_tip_span,
@@ -139,7 +150,11 @@ class Parameters:
 
 
 PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Parameters))
-"""The parameter vector, in order."""
+"""The parameter vector, in order (then the rough ground's :data:`TERRAIN_MODES` wavenumbers and phases)."""
+
+TERRAIN_MODES = 32
+"""Random Fourier features of the rough ground's profile (:func:`terrain_coefficients`): the parameter
+vector ends with their wavenumbers, then their phases."""
 
 OPTIONS: tuple[str, ...] = (
     "flight",  # 0 paper, 1 ballistic, 2 physical (FLIGHT_MODELS order)
@@ -279,9 +294,10 @@ decided; once decided with a PID hold: back above one, the decision withdrawn), 
 balance angle (over-rotation), the reflex's next reference step (a time) and the robot turning
 upright or inverted (the reflex's switch between swinging and holding)."""
 
-CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b")
+CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b", "terrain")
 """A contact table row: geometry kind, friction coefficient, two geometry numbers (a body-frame
-offset for a body point; the distance along the tail for a tail point)."""
+offset for a body point; the distance along the tail for a tail point), and 1 when the point
+contact meets the rough ground's profile instead of the mean plane (``terrain``)."""
 
 KINEMATICS: tuple[str, ...] = (
     "pos_t",
@@ -409,6 +425,11 @@ def generated_constants() -> str:
         lines.append(f"{count} = {len(names)}")
 
     block("parameter vector (layout.Parameters)", "P_", PARAMETERS, "N_PARAMETERS")
+    lines.append("# the rough ground's random Fourier features after the parameters (layout.TERRAIN_MODES)")
+    lines.append(f"N_TERRAIN_MODES = {TERRAIN_MODES}")
+    lines.append(f"P_TERRAIN_WAVENUMBERS = {len(PARAMETERS)}")
+    lines.append(f"P_TERRAIN_PHASES = {len(PARAMETERS) + TERRAIN_MODES}")
+    lines.append(f"N_PARAMETER_VECTOR = {len(PARAMETERS) + 2 * TERRAIN_MODES}")
     block("option vector (layout.OPTIONS)", "O_", OPTIONS, "N_OPTIONS")
     lines.append("# flight models (layout.FLIGHT_MODELS)")
     for i, name in enumerate(FLIGHT_MODELS):
@@ -468,14 +489,41 @@ def generated_constants() -> str:
 # ------------------------------------------------------------------------------ packing
 
 
+def terrain_coefficients(p: Parameters) -> np.ndarray:
+    """The rough ground's wavenumbers (rad/m) then phases (rad), :data:`TERRAIN_MODES` each.
+
+    The profile is a random Fourier feature sample of a Gaussian-covariance process,
+    ``h(x) = sigma sqrt(2/M) sum_i cos(k_i x + phi_i)`` with ``k_i ~ N(0, 1/l^2)`` and
+    ``phi_i ~ U(0, 2 pi)``, drawn by ``numpy.random.default_rng(terrain_seed)`` (wavenumbers first,
+    then phases): the same seed, the same ground, on any machine and any number of jobs. Mirrored
+    (``terrain_mirror``) the wavenumbers change sign: ``h(-x)``, the same ground seen from the other
+    side. Flat ground (``roughness`` 0) has zeros, which the kernels never read.
+    """
+    out = np.zeros(2 * TERRAIN_MODES)
+    if p.roughness > 0.0:
+        rng = np.random.default_rng(int(p.terrain_seed))
+        out[:TERRAIN_MODES] = rng.standard_normal(TERRAIN_MODES) / p.roughness_length
+        out[TERRAIN_MODES:] = rng.uniform(0.0, 2.0 * math.pi, TERRAIN_MODES)
+        if p.terrain_mirror:
+            out[:TERRAIN_MODES] = -out[:TERRAIN_MODES]
+    return out
+
+
 def parameter_vector(p: Parameters) -> np.ndarray:
-    """The flat parameter vector of the kernels (order of :data:`PARAMETERS`)."""
-    return np.array([getattr(p, name) for name in PARAMETERS], dtype=np.float64)
+    """The flat parameter vector of the kernels (order of :data:`PARAMETERS`, then :func:`terrain_coefficients`)."""
+    return np.concatenate([np.array([getattr(p, name) for name in PARAMETERS], dtype=np.float64),
+                           terrain_coefficients(p)])
 
 
 def parameter_matrix(parameters: list[Parameters]) -> np.ndarray:
     """Parameter vectors of many runs as rows (the batch path's input)."""
-    return np.array([[getattr(p, name) for name in PARAMETERS] for p in parameters], dtype=np.float64)
+    matrix = np.zeros((len(parameters), len(PARAMETERS) + 2 * TERRAIN_MODES))
+    if parameters:
+        matrix[:, : len(PARAMETERS)] = [[getattr(p, name) for name in PARAMETERS] for p in parameters]
+    for k, p in enumerate(parameters):
+        if p.roughness > 0.0:
+            matrix[k, len(PARAMETERS) :] = terrain_coefficients(p)
+    return matrix
 
 
 def mode_code(states: tuple[int, ...]) -> int:

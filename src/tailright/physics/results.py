@@ -228,3 +228,37 @@ class RightingResult:
                 min_terminal_voltage_V=self.min_terminal_voltage,
             )
         return data
+
+
+ROLLS: tuple[str, ...] = ("uphill", "downhill", "best")
+"""Roll directions: ``uphill`` (the model's own direction; the ground rises on the side the robot tips
+over when ``slope > 0``), ``downhill`` (its mirror image), ``best`` (both, the one that rights first)."""
+
+
+def rights_first(uphill: RightingResult, downhill: RightingResult) -> str:
+    """``best``'s choice: the direction that rights, the sooner one when both do (uphill on a tie or
+    when neither rights)."""
+    if downhill.righted and (not uphill.righted or downhill.righting_time < uphill.righting_time):
+        return "downhill"
+    return "uphill"
+
+
+@dataclass(frozen=True)
+class RollResult:
+    """A maneuver in a chosen roll direction (issue 13): ``result`` is ``direction``'s; with ``roll="best"``
+    both directions' results are kept."""
+
+    roll: str
+    direction: str
+    result: RightingResult
+    uphill: RightingResult | None = None
+    downhill: RightingResult | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """``result``'s JSON with ``roll_direction``, and with ``best`` both directions under ``rolls``."""
+        data = self.result.to_dict()
+        data["roll_direction"] = self.direction
+        if self.roll == "best":
+            assert self.uphill is not None and self.downhill is not None
+            data["rolls"] = {"uphill": self.uphill.to_dict(), "downhill": self.downhill.to_dict()}
+        return data

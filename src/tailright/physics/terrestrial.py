@@ -38,6 +38,7 @@ Flight models (``SimulationOptions.flight``):
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from dataclasses import dataclass
@@ -47,7 +48,7 @@ import numpy as np
 from tailright.physics import layout
 from tailright.physics.layout import FLIGHT_MODELS, Parameters, parameter_vector
 from tailright.physics.modes import Mode, slip_directions
-from tailright.physics.results import Event, RightingResult
+from tailright.physics.results import ROLLS, Event, RightingResult, RollResult, rights_first
 from tailright.profiles.schema import CONTROLLER_KINDS, Robot, Surface
 
 SOLVERS = ("fast", "reference")
@@ -186,6 +187,38 @@ def simulate_righting(robot: Robot, surface: Surface, options: SimulationOptions
     that cannot reach the ground is an input error (``ValueError``).
     """
     return simulate_parameters(Parameters.from_profiles(robot, surface), options or SimulationOptions())
+
+
+def mirrored(p: Parameters) -> Parameters:
+    """The downhill roll as the model's own (uphill) direction: the mirror image x -> -x of robot and ground.
+
+    The slope changes sign, the pivot's body-frame x offset too, and the rough profile is read as
+    h(-x) (``terrain_mirror``: the same ground, seen from the other side). The legs are symmetric and
+    the shell too, so nothing else moves. ``initial_slip`` is not mirrored: it is taken in the rolling
+    robot's frame (the paper's numerical kick along its roll), so on level flat ground with a centred
+    pivot the two directions are the same run.
+    """
+    return dataclasses.replace(p, slope=-p.slope, pivot_x=-p.pivot_x, terrain_mirror=1.0 - p.terrain_mirror)
+
+
+def simulate_roll(robot: Robot, surface: Surface, options: SimulationOptions | None = None,
+                  roll: str = "uphill") -> RollResult:
+    """:func:`simulate_righting` in a roll direction (:data:`~tailright.physics.results.ROLLS`)."""
+    return simulate_roll_parameters(Parameters.from_profiles(robot, surface), options or SimulationOptions(), roll)
+
+
+def simulate_roll_parameters(p: Parameters, options: SimulationOptions, roll: str) -> RollResult:
+    """:func:`simulate_roll` on a flat parameter set: ``downhill`` runs :func:`mirrored`, ``best`` both."""
+    if roll not in ROLLS:
+        raise ValueError(f"roll must be one of {ROLLS}, got {roll!r}")
+    if roll == "uphill":
+        return RollResult(roll, "uphill", simulate_parameters(p, options))
+    downhill = simulate_parameters(mirrored(p), options)
+    if roll == "downhill":
+        return RollResult(roll, "downhill", downhill)
+    uphill = simulate_parameters(p, options)
+    direction = rights_first(uphill, downhill)
+    return RollResult(roll, direction, uphill if direction == "uphill" else downhill, uphill, downhill)
 
 
 def simulate_parameters(p: Parameters, options: SimulationOptions) -> RightingResult:

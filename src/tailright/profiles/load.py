@@ -55,6 +55,7 @@ from tailright.profiles.schema import (
     Surface,
     Tail,
     validate,
+    validate_terrain,
     with_component,
     with_parameters,
 )
@@ -370,7 +371,11 @@ _MOTOR_FIELDS = (
     ),
 )
 _MOTOR_REF_KEYS = (("profile",), ("name", "voltage", "gear_ratio", "gearbox_efficiency"))
-_SURFACE_KEYS = (("mu_body", "mu_tail"), ("slope", "name", "description", "source", "measurement"))
+_SURFACE_KEYS = (
+    ("mu_body", "mu_tail"),
+    ("slope", "roughness", "roughness_length", "terrain_seed", "assumed", "name", "description", "source",
+     "measurement"),
+)
 
 
 def build_shell(data: Any, ctx: _Ctx, default_name: str = "") -> Shell:
@@ -566,6 +571,9 @@ def _efficiency(data: dict[str, Any], ctx: _Ctx) -> float:
     return value
 
 
+_TERRAIN_KEYS = ("roughness", "roughness_length", "terrain_seed")
+
+
 def build_surface(data: Any, ctx: _Ctx, default_name: str = "") -> Surface:
     """A :class:`Surface` from a mapping (``mu_body``, ``mu_tail``: non-negative numbers; optional
     ``slope``, an angle with its unit, default 0)."""
@@ -583,11 +591,27 @@ def build_surface(data: Any, ctx: _Ctx, default_name: str = "") -> Surface:
                 source=ctx.source,
                 key=ctx.key("slope"),
             )
+    terrain = {
+        name: 0.0 if data.get(name) is None
+        else parse_parameter_quantity(f"surface.{name}", data[name], source=ctx.source, key=ctx.key(name))
+        for name in ("roughness", "roughness_length")
+    }
+    terrain["terrain_seed"] = 0.0 if data.get("terrain_seed") is None else _number(data, "terrain_seed", ctx)
+    validate_terrain(**terrain, source=ctx.source, prefix=ctx.key(""))
+    assumed = data.get("assumed") or []
+    if not (isinstance(assumed, list) and all(isinstance(a, str) and a in _TERRAIN_KEYS for a in assumed)):
+        raise ProfileError(
+            f"expected a list of the rough ground's keys ({', '.join(_TERRAIN_KEYS)}), got {assumed!r}",
+            source=ctx.source,
+            key=ctx.key("assumed"),
+        )
     return Surface(
         name=_text(data, "name", ctx, default_name),
         mu_body=_number(data, "mu_body", ctx),
         mu_tail=_number(data, "mu_tail", ctx),
         slope=slope,
+        **terrain,
+        assumed=tuple(assumed),
         description=_text(data, "description", ctx),
         source=source,
     )

@@ -28,6 +28,9 @@ Beyond Table I (issue 11's physical maneuver; each default is the paper's robot)
 ``Body.leg_height``        leg-tip height above the body C.o.M. (default: ``height / 2``, 2.25 cm)
 ``Tail.pivot_x/pivot_y``   tail pivot offset from the body C.o.M., body frame (default 0, 0)
 ``Surface.slope``          ground slope alpha (default 0; alpha > 0: the robot rights uphill)
+``Surface.roughness``      RMS height of the rough ground under the point contacts (default 0: flat)
+``Surface.roughness_length``  correlation length of the rough ground (default 0; > 0 when rough)
+``Surface.terrain_seed``   seed of the rough ground's profile (a whole number, default 0)
 =========================  ==========================================================
 
 Beyond the paper's model (issue 12, the tail's drive; each default is "not used", so a robot
@@ -59,6 +62,12 @@ _LATER = {"omitted_at_default": True}
 """Field metadata of the fields added after the paper's tables were made (legs, pivot, slope):
 :func:`profile_data` leaves them out at their default, so a sweep point's id (a hash of its
 profiles) is the same as before they existed."""
+
+_TERRAIN = {"omitted_at_default": True, "terrain": True}
+"""Field metadata of the rough ground's figures (issue 13): besides being left out at their default,
+:func:`profile_data` leaves them out when asked (``terrain=False``: the paper's and the ballistic flight,
+which keep the mean plane, so they cannot change those results), so the rocks' assumed roughness
+leaves the ids of Table II's rows as they were."""
 
 _ELECTRICAL = {"omitted_at_default": True, "electrical": True}
 """Field metadata of the motor figures only the electrical model reads (issue 12): besides being left
@@ -326,6 +335,15 @@ class Surface:
     slope: float = field(default=0.0, metadata=_LATER)
     """Ground slope alpha (rad): gravity in the ground frame is g (sin alpha, -cos alpha); alpha > 0 means
     the ground rises toward -E1, the side the robot tips over while righting (it rights uphill)."""
+    roughness: float = field(default=0.0, metadata=_TERRAIN)
+    """RMS height sigma of the rough ground under the point contacts (m); 0: the flat mean plane."""
+    roughness_length: float = field(default=0.0, metadata=_TERRAIN)
+    """Correlation length l of the rough ground (m): covariance sigma^2 exp(-r^2 / (2 l^2))."""
+    terrain_seed: float = field(default=0.0, metadata=_TERRAIN)
+    """Seed of the rough ground's profile (a whole number; :func:`tailright.physics.layout.terrain_coefficients`)."""
+    assumed: tuple[str, ...] = field(default=(), metadata=_TERRAIN)
+    """The rough ground's keys that are assumptions rather than measurements (``roughness``,
+    ``roughness_length``): the catalog's way of marking a figure, as a motor's ``published``."""
     description: str = ""
     source: str = ""
 
@@ -359,6 +377,9 @@ PARAMETER_PATHS: dict[str, tuple[str | None, str | None]] = {
     "surface.mu_body": (None, None),
     "surface.mu_tail": (None, None),
     "surface.slope": ("angle", "deg"),
+    "surface.roughness": ("length", "cm"),
+    "surface.roughness_length": ("length", "cm"),
+    "surface.terrain_seed": (None, None),
     "battery.voltage": ("voltage", "V"),
     "battery.internal_resistance": ("resistance", "ohm"),
     "battery.capacity": ("charge", "mA*h"),
@@ -441,14 +462,15 @@ _IN_USE: dict[str, str] = {"body.leg_span": "leg_tip_span", "body.leg_height": "
 """Parameter paths whose field may be ``None`` (a default), and the property that gives the value in use."""
 
 
-def profile_data(profile: Any, *, electrical: bool | None = None) -> Any:
+def profile_data(profile: Any, *, electrical: bool | None = None, terrain: bool = True) -> Any:
     """A profile (or a robot, with its parts) as plain data, like :func:`dataclasses.asdict`.
 
     The fields added after the paper's tables (:data:`_LATER`: legs, pivot, slope, controller,
     battery) are left out while they hold their default, so the data (and the sweep point ids hashed
     from it) of a profile that does not use them is what it was before they existed. The motor
     figures only the electrical model reads (:data:`_ELECTRICAL`) are also left out of a robot without
-    a drive (:attr:`Robot.has_drive`), whose results they cannot change.
+    a drive (:attr:`Robot.has_drive`), whose results they cannot change; the rough ground's figures
+    (:data:`_TERRAIN`) are left out with ``terrain=False`` (a flight model that keeps the mean plane).
     """
     if not dataclasses.is_dataclass(profile):
         return profile
@@ -461,8 +483,10 @@ def profile_data(profile: Any, *, electrical: bool | None = None) -> Any:
             continue
         if f.metadata.get("electrical") and electrical is False:
             continue
+        if f.metadata.get("terrain") and not terrain:
+            continue
         # the other values are floats, text, None and tuples of text
-        data[f.name] = profile_data(value, electrical=electrical)
+        data[f.name] = profile_data(value, electrical=electrical, terrain=terrain)
     return data
 
 
@@ -673,6 +697,46 @@ def validate_surface(surface: Surface, *, source: str | None = None) -> None:
             f"expected a slope between -90 deg and 90 deg, got {display_value('surface.slope', surface.slope)}",
             source=source,
             key="surface.slope",
+        )
+    validate_terrain(surface.roughness, surface.roughness_length, surface.terrain_seed, source=source)
+
+
+def validate_terrain(
+    roughness: float,
+    roughness_length: float,
+    terrain_seed: float,
+    *,
+    source: str | None = None,
+    prefix: str = "surface.",
+) -> None:
+    """The rough ground's figures: a non-negative roughness, a positive correlation length when rough, a
+    whole non-negative seed (keys ``prefix`` + the field: parameter paths, or a profile file's keys)."""
+    if not (math.isfinite(roughness) and roughness >= 0):
+        raise ProfileError(
+            f"expected a non-negative roughness, got {display_value('surface.roughness', roughness)}",
+            source=source,
+            key=prefix + "roughness",
+        )
+    if roughness > 0 and not (math.isfinite(roughness_length) and roughness_length > 0):
+        raise ProfileError(
+            "expected a positive roughness_length on rough ground (roughness > 0), got "
+            f"{display_value('surface.roughness_length', roughness_length)}",
+            source=source,
+            key=prefix + "roughness_length",
+        )
+    if not (math.isfinite(roughness_length) and roughness_length >= 0):
+        shown = display_value("surface.roughness_length", roughness_length)
+        raise ProfileError(
+            f"expected a non-negative roughness_length, got {shown}",
+            source=source,
+            key=prefix + "roughness_length",
+        )
+    if not (math.isfinite(terrain_seed) and terrain_seed >= 0 and terrain_seed == int(terrain_seed)
+            and terrain_seed < 2.0**63):
+        raise ProfileError(
+            f"expected a whole non-negative terrain seed, got {terrain_seed!r}",
+            source=source,
+            key=prefix + "terrain_seed",
         )
 
 

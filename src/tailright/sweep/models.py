@@ -140,6 +140,10 @@ class Model:
     conditional_when: Callable[[Mapping[str, Any]], bool] | None = None
     settings: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
     """Full solver settings for the table metadata (defaults included)."""
+    uses_terrain: Callable[[Mapping[str, Any]], bool] | None = None
+    """Whether points with these options meet the rough ground (``surface.roughness`` and its kin):
+    ``None`` or false leaves those figures out of point ids (:func:`~tailright.profiles.schema.profile_data`),
+    as results they cannot change."""
     point_seconds: Callable[[Mapping[str, Any]], float] | None = None
     """Rough cost of one point on one core (s) with these options: only for choosing how many
     workers a sweep is worth (``--jobs`` unset), never for results."""
@@ -652,6 +656,7 @@ MODELS: dict[str, Model] = {
         batch=terrestrial_batch,
         conditional_outputs=_PHYSICAL_OUTPUTS,
         conditional_when=_is_physical,
+        uses_terrain=_is_physical,
     ),
     "quasi-static": Model(
         name="quasi-static",

@@ -606,9 +606,18 @@ class SweepSpec:
         )
 
     @cached_property
+    def _terrain(self) -> bool:
+        """Whether a point's results can depend on the rough ground's figures (:attr:`Model.uses_terrain`;
+        always with an option axis): else :func:`profile_data` leaves them out of ids and fingerprint."""
+        if self.model.uses_terrain is None:
+            return False
+        return any(p.kind == "option" for p in self.axis_paths) or self.model.uses_terrain(self.options)
+
+    @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
-        table = {None: _canonical_json(profile_data(self.surface))}
-        table.update({name: _canonical_json(profile_data(s)) for name, s in self.surfaces.items()})
+        table = {None: _canonical_json(profile_data(self.surface, terrain=self._terrain))}
+        table.update({name: _canonical_json(profile_data(s, terrain=self._terrain))
+                      for name, s in self.surfaces.items()})
         return table
 
     def _surface_json(self, name: str | None) -> str:
@@ -643,8 +652,8 @@ class SweepSpec:
             "model": self.model.name,
             "model_version": self.model.version,
             "robot": profile_data(self.robot),
-            "surface": profile_data(self.surface),
-            "surfaces": {name: profile_data(s) for name, s in self.surfaces.items()},
+            "surface": profile_data(self.surface, terrain=self._terrain),
+            "surfaces": {name: profile_data(s, terrain=self._terrain) for name, s in self.surfaces.items()},
             **({"components": self.components_dict()} if self.components else {}),
             "set": self.fixed,
             "options": self.model.canonical_options(self.options),
