@@ -235,10 +235,10 @@ ROLLS: tuple[str, ...] = ("uphill", "downhill", "best")
 over when ``slope > 0``), ``downhill`` (its mirror image), ``best`` (both, the one that rights first)."""
 
 
-def rights_first(uphill: RightingResult, downhill: RightingResult) -> str:
+def rights_first(uphill_righted: bool, uphill_time: float, downhill_righted: bool, downhill_time: float) -> str:
     """``best``'s choice: the direction that rights, the sooner one when both do (uphill on a tie or
     when neither rights)."""
-    if downhill.righted and (not uphill.righted or downhill.righting_time < uphill.righting_time):
+    if downhill_righted and (not uphill_righted or downhill_time < uphill_time):
         return "downhill"
     return "uphill"
 

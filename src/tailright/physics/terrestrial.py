@@ -217,7 +217,7 @@ def simulate_roll_parameters(p: Parameters, options: SimulationOptions, roll: st
     if roll == "downhill":
         return RollResult(roll, "downhill", downhill)
     uphill = simulate_parameters(p, options)
-    direction = rights_first(uphill, downhill)
+    direction = rights_first(uphill.righted, uphill.righting_time, downhill.righted, downhill.righting_time)
     return RollResult(roll, direction, uphill if direction == "uphill" else downhill, uphill, downhill)
 
 

@@ -134,10 +134,10 @@ class Model:
     option_paths: Mapping[str, str] = field(default_factory=dict)
     """Extra sweep-only axis paths that set an option (``aerial.end_mass`` -> ``end_mass``)."""
     batch: Batch | None = None
-    conditional_outputs: tuple[tuple[str, str], ...] = ()
-    """Columns added after :attr:`outputs` when some point's options select them (:attr:`conditional_when`):
-    the physical maneuver's outputs, so tables of the paper's flight keep their exact columns."""
-    conditional_when: Callable[[Mapping[str, Any]], bool] | None = None
+    conditional: tuple[tuple[Callable[[Mapping[str, Any]], bool], tuple[tuple[str, str], ...]], ...] = ()
+    """``(when, columns)``: columns added after :attr:`outputs`, in this order, when some point's options
+    select them (``when``): the physical maneuver's outputs, the roll's, so tables of the paper's flight
+    keep their exact columns."""
     settings: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
     """Full solver settings for the table metadata (defaults included)."""
     uses_terrain: Callable[[Mapping[str, Any]], bool] | None = None
@@ -166,10 +166,13 @@ class Model:
 
     def table_outputs(self, option_sets: Iterable[Mapping[str, Any]]) -> tuple[tuple[str, str], ...]:
         """The output columns of a table whose points take these (resolved) option sets: :attr:`outputs`,
-        then :attr:`conditional_outputs` if any set selects them."""
-        if self.conditional_when is not None and any(self.conditional_when(o) for o in option_sets):
-            return self.outputs + self.conditional_outputs
-        return self.outputs
+        then each group of :attr:`conditional` that some set selects."""
+        sets = list(option_sets)
+        columns = self.outputs
+        for when, extra in self.conditional:
+            if any(when(o) for o in sets):
+                columns += extra
+        return columns
 
     def evaluate_batch(self, points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]) -> Columns:
         """The outputs of many points by column (the model's own batch path when it has one)."""
@@ -251,8 +254,23 @@ _PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
 tail drive's last (issue 12; null on the ideal torque law)."""
 
 
+_ROLL_OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("roll_direction", "string"),
+    ("uphill_righted", "bool"),
+    ("uphill_righting_time_ms", "float64"),
+    ("downhill_righted", "bool"),
+    ("downhill_righting_time_ms", "float64"),
+)
+"""The roll's outputs (``options.roll`` downhill or best): the direction whose result the row holds, and
+each direction's verdict and time (null for a direction not run)."""
+
+
 def _is_physical(options: Mapping[str, Any]) -> bool:
     return options.get("flight") == "physical"
+
+
+def _is_rolled(options: Mapping[str, Any]) -> bool:
+    return options.get("roll", "uphill") != "uphill"
 
 
 def _simulation_options(options: Mapping[str, Any]) -> Any:
@@ -277,9 +295,20 @@ def terrestrial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> R
     The row is ``RightingResult.to_dict()`` (the JSON of ``tailright simulate --json``) with
     the slip-direction lists as text (``"+1,-1"``) and the events as a JSON string.
     """
-    from tailright.physics.terrestrial import simulate_righting
+    from tailright.physics.terrestrial import simulate_roll
 
-    return _terrestrial_row(simulate_righting(robot, surface, _simulation_options(options)))
+    roll = options.get("roll", "uphill")
+    rolled = simulate_roll(robot, surface, _simulation_options(options), roll)
+    row = _terrestrial_row(rolled.result)
+    if roll != "uphill":
+        up = rolled.uphill if roll == "best" else None
+        down = rolled.downhill if roll == "best" else rolled.result
+        row.update(roll_direction=rolled.direction)
+        for name, result in (("uphill", up), ("downhill", down)):
+            cells = None if result is None else _terrestrial_row(result)
+            row[f"{name}_righted"] = None if cells is None else cells["righted"]
+            row[f"{name}_righting_time_ms"] = None if cells is None else cells["righting_time_ms"]
+    return row
 
 
 def _terrestrial_row(result: Any) -> Row:
@@ -299,7 +328,6 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
     the others one by one.
     """
     from tailright.physics.layout import Parameters
-    from tailright.physics.terrestrial import simulate_righting
     from tailright.sweep.tables import rows_to_columns, scatter
 
     by_object: dict[int, tuple[Mapping[str, Any], list[int]]] = {}
@@ -312,15 +340,51 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
     for indices in groups.values():
         indices.sort()
         simulation = _simulation_options(points[indices[0]][2])
+        roll = points[indices[0]][2].get("roll", "uphill")
         if simulation.uses_fast_path:
             parameters = [Parameters.from_profiles(points[k][0], points[k][1]) for k in indices]
-            parts.append((indices, _compiled_columns(parameters, simulation)))
+            columns = (_compiled_columns(parameters, simulation) if roll == "uphill"
+                       else _rolled_columns(parameters, simulation, roll))
+            parts.append((indices, columns))
         else:
-            rows = [_terrestrial_row(simulate_righting(points[k][0], points[k][1], simulation)) for k in indices]
+            rows = [terrestrial(points[k][0], points[k][1], points[k][2]) for k in indices]
             parts.append((indices, rows_to_columns(rows)))
     if len(parts) == 1:
         return parts[0][1]
     return scatter(parts, len(points))
+
+
+def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Columns:
+    """:func:`_compiled_columns` of the downhill roll (the mirrored parameters) or of the best of both,
+    with the roll's columns (:data:`_ROLL_OUTPUTS`), as :func:`terrestrial` gives them one by one."""
+    import numpy as np
+
+    from tailright.physics.results import rights_first
+    from tailright.physics.terrestrial import mirrored
+
+    count = len(parameters)
+    down = _compiled_columns([mirrored(p) for p in parameters], simulation)
+    nulls: list[Any] = [None] * count
+    if roll == "downhill":
+        return {**down, "roll_direction": ["downhill"] * count, "uphill_righted": nulls,
+                "uphill_righting_time_ms": nulls, "downhill_righted": down["righted"],
+                "downhill_righting_time_ms": down["righting_time_ms"]}
+    up = _compiled_columns(parameters, simulation)
+    directions = [rights_first(ur, ut, dr, dt) for ur, ut, dr, dt in zip(
+        up["righted"].tolist(), up["righting_time_ms"].tolist(), down["righted"].tolist(),
+        down["righting_time_ms"].tolist(), strict=True)]
+    pick = np.array([d == "downhill" for d in directions], dtype=bool)
+    columns: Columns = {}
+    for name, column in up.items():
+        other = down[name]
+        if isinstance(column, np.ndarray) and isinstance(other, np.ndarray):
+            columns[name] = np.where(pick, other, column)
+        else:
+            columns[name] = [b if k else a for a, b, k in zip(column, other, pick.tolist(), strict=True)]
+    columns.update({"roll_direction": directions, "uphill_righted": up["righted"],
+                    "uphill_righting_time_ms": up["righting_time_ms"], "downhill_righted": down["righted"],
+                    "downhill_righting_time_ms": down["righting_time_ms"]})
+    return columns
 
 
 def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
@@ -648,14 +712,19 @@ MODELS: dict[str, Model] = {
                 "tail swing relative to the body before it locks (physical flight only; the experiments' 180 deg)",
                 dimension="angle", unit="deg", factor=180.0 / math.pi, hashed_at_default=False,
             ),
+            "roll": OptionSpec(
+                "roll", "choice", "uphill",
+                "roll direction: uphill (the model's), downhill (its mirror image), best (both; the one that "
+                "rights first)",
+                choices=("uphill", "downhill", "best"), hashed_at_default=False,
+            ),
         },
         chunk_size=250,
         point_seconds=_terrestrial_point_seconds,
         description="terrestrial righting simulation (stick/slip hybrid model, eqs. 1-20)",
         settings=_terrestrial_settings,
         batch=terrestrial_batch,
-        conditional_outputs=_PHYSICAL_OUTPUTS,
-        conditional_when=_is_physical,
+        conditional=((_is_physical, _PHYSICAL_OUTPUTS), (_is_rolled, _ROLL_OUTPUTS)),
         uses_terrain=_is_physical,
     ),
     "quasi-static": Model(
@@ -675,8 +744,7 @@ MODELS: dict[str, Model] = {
         chunk_size=32,
         point_seconds=_quasi_static_point_seconds,
         description="quasi-static tail torque required for righting (section II.C, Fig. 4)",
-        conditional_outputs=_QUASI_STATIC_SLOPE_OUTPUTS,
-        conditional_when=_has_slope_limits,
+        conditional=((_has_slope_limits, _QUASI_STATIC_SLOPE_OUTPUTS),),
     ),
     "aerial": Model(
         name="aerial",
