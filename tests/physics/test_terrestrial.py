@@ -221,7 +221,28 @@ def _contact_state(label: str, contact: str) -> str:
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(case=robots_and_surfaces(), flight=st.sampled_from(["paper", "ballistic", "physical"]))
 def test_invariants_hold_on_random_robots(case: tuple[Robot, Surface], flight: str) -> None:
+    check_invariants(*case, flight)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    case=robots_and_surfaces(),
+    roughness=st.floats(0.001, 0.008),
+    length=st.floats(0.008, 0.03),
+    seed=st.integers(0, 2**31),
+)
+def test_invariants_hold_on_rough_ground(
+    case: tuple[Robot, Surface], roughness: float, length: float, seed: int
+) -> None:
+    """Energy balance, non-negative normal forces, friction cones and slip directions with the tail tip and
+    the legs on a rough profile (the forces in its local frame)."""
     robot, ground = case
+    rough = dataclasses.replace(ground, roughness=roughness, roughness_length=length, terrain_seed=float(seed))
+    check_invariants(robot, rough, "physical")
+
+
+def check_invariants(robot: Robot, ground: Surface, flight: str) -> None:
+    """The invariants of one maneuver, checked on its trajectory (the reference integrator)."""
     options = SimulationOptions(flight=flight, max_time=1.0, trajectory=True, sample_step=1e-3)
     result = simulate_righting(robot, ground, options)
     assert result.reason is None or result.reason in {

@@ -150,16 +150,8 @@ def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
 
 
 def option_sets(spec: SweepSpec) -> list[dict[str, Any]]:
-    """The option sets a sweep's points can take: the spec's options, and each listed value of an
-    option axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
-    from tailright.sweep.models import set_option
-
-    sets = [dict(spec.options)]
-    for group in spec.groups:
-        for path, values in zip(group.paths, group.values, strict=False):
-            if path.kind == "option" and path.option is not None and values.items is not None:
-                sets += [set_option(spec.model, spec.options, path.option.name, item) for item in values.items]
-    return sets
+    """:meth:`SweepSpec.option_sets` (what decides a model's conditional columns, e.g. ``flight: physical``)."""
+    return spec.option_sets()
 
 
 def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:

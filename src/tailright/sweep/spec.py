@@ -605,13 +605,26 @@ class SweepSpec:
             {"model": self.model.name, "version": self.model.version, "robot": profile_data(self.robot)}
         )
 
+    def option_sets(self) -> list[dict[str, Any]]:
+        """The option sets the points can take: the spec's options, and each listed value of an option
+        axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
+        sets = [dict(self.options)]
+        for group in self.groups:
+            for path, values in zip(group.paths, group.values, strict=False):
+                if path.kind == "option" and path.option is not None and values.items is not None:
+                    sets += [set_option(self.model, self.options, path.option.name, item) for item in values.items]
+        return sets
+
     @cached_property
     def _terrain(self) -> bool:
-        """Whether a point's results can depend on the rough ground's figures (:attr:`Model.uses_terrain`;
-        always with an option axis): else :func:`profile_data` leaves them out of ids and fingerprint."""
+        """Whether a point's results can depend on the rough ground's figures (:attr:`Model.uses_terrain`
+        for some option set; always with a ranged option axis): else :func:`profile_data` leaves them
+        out of ids and fingerprint."""
         if self.model.uses_terrain is None:
             return False
-        return any(p.kind == "option" for p in self.axis_paths) or self.model.uses_terrain(self.options)
+        ranged = any(path.kind == "option" and values.items is None
+                     for group in self.groups for path, values in zip(group.paths, group.values, strict=False))
+        return ranged or any(self.model.uses_terrain(o) for o in self.option_sets())
 
     @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
