@@ -9,7 +9,17 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from tailright.cli.common import BatteryOpt, ControllerOpt, JsonOpt, ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.common import (
+    BatteryOpt,
+    ControllerOpt,
+    JsonOpt,
+    ProfilesOpt,
+    RobotOpt,
+    Roll,
+    RollOpt,
+    SetOpt,
+    TerrainSeedOpt,
+)
 from tailright.cli.compare import PaperSlipOpt
 from tailright.cli.simulate import Flight
 from tailright.design.motor_size import DEFAULT_FLIGHT
@@ -146,10 +156,19 @@ def motor_size(
     battery: BatteryOpt = None,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
+    terrain_seed: TerrainSeedOpt = None,
+    roll: RollOpt = Roll.uphill,
     as_json: JsonOpt = False,
 ) -> None:
     """Rank motors for the robot's tail and show how a line's gear ratio trades torque for speed."""
-    from tailright.cli.common import err_console, print_json, resolve_inputs, warm_fast_solver
+    from tailright.cli.common import (
+        err_console,
+        print_json,
+        resolve_inputs,
+        terrain_note,
+        warm_fast_solver,
+        with_terrain_seed,
+    )
     from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
     from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
     from tailright.errors import TailrightInputError
@@ -165,6 +184,7 @@ def motor_size(
             )
     volts = _positive(voltage, "voltage", "--voltage")
     dirs = list(profiles) if profiles else None
+    sets = with_terrain_seed(sets, terrain_seed)
     loaded = [
         resolve_inputs(robot, name, sets, profiles, controller=controller, battery=battery)
         for name in (surfaces or PAPER_SURFACES)
@@ -200,10 +220,13 @@ def motor_size(
         initial_slip=dict(PAPER_INITIAL_SLIP) if paper_slip else {},
         flight=flight.value,
         rank_by=rank_by.value,
+        roll=roll.value,
     )
     from tailright.cli.simulate import check_controller_flight
 
     check_controller_flight(robot_profile, flight.value)
+    for surface_profile in surface_profiles:
+        terrain_note(surface_profile, flight.value)
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
     if options.solver == "fast":

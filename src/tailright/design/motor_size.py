@@ -101,7 +101,7 @@ class SizingOptions:
     ``safety_factor`` multiplies the quasi-static required torque; ``max_mass`` (kg) and
     ``max_stall_current`` (A) are optional limits; ``initial_slip`` maps a surface name to
     its initial horizontal body velocity (m/s, default 0: from rest); ``flight``,
-    ``solver`` and ``max_time`` (s) go to the terrestrial solver.
+    ``solver``, ``max_time`` (s) and ``roll`` go to the terrestrial solver.
     """
 
     safety_factor: float = SAFETY_FACTOR
@@ -113,12 +113,19 @@ class SizingOptions:
     max_time: float = 3.0
     rank_by: str = "righting_time"
     """The first ranking criterion after the safety factor (:data:`RANK_BY`)."""
+    roll: str = "uphill"
+    """Roll direction of every run (:data:`tailright.physics.results.ROLLS`; ``best``: per surface and motor,
+    the direction that rights first)."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.safety_factor) and self.safety_factor > 0):
             raise ValueError(f"safety_factor must be positive, got {self.safety_factor!r}")
         if self.rank_by not in RANK_BY:
             raise ValueError(f"rank_by must be one of {RANK_BY}, got {self.rank_by!r}")
+        from tailright.physics.results import ROLLS
+
+        if self.roll not in ROLLS:
+            raise ValueError(f"roll must be one of {ROLLS}, got {self.roll!r}")
 
 
 @dataclass(frozen=True)
@@ -366,6 +373,7 @@ class MotorSizing:
                 "max_stall_current_A": self.options.max_stall_current,
             },
             "flight_model": self.options.flight,
+            "roll": self.options.roll,
             "surfaces": [
                 {
                     "surface": req.surface,
@@ -454,7 +462,7 @@ def evaluate_motor(
     mass changes by the difference of the motor masses, and when it does the quasi-static
     requirements are computed again for the heavier or lighter robot.
     """
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.terrestrial import SimulationOptions, simulate_roll
 
     candidate = with_component(robot, "motor", motor)
     mass_change = motor_mass_change(robot, motor)
@@ -466,7 +474,8 @@ def evaluate_motor(
         simulation = SimulationOptions(
             flight=options.flight, initial_slip=slip, solver=options.solver, max_time=options.max_time
         )
-        runs.append(SurfaceRun.from_result(surface.name, simulate_righting(candidate, surface, simulation), slip))
+        result = simulate_roll(candidate, surface, simulation, options.roll).result
+        runs.append(SurfaceRun.from_result(surface.name, result, slip))
     worst_requirement = max(requirements, key=lambda req: req.required_torque)
     evaluation = MotorEvaluation(
         motor=motor,
