@@ -377,7 +377,8 @@ def test_every_model_column_option_and_reason_is_documented() -> None:
     from tailright.profiles.schema import PARAMETER_PATHS, column_name
     from tailright.sweep.models import MODELS
 
-    columns = [name for model in MODELS.values() for name, _ in (*model.outputs, *model.conditional_outputs)]
+    columns = [name for model in MODELS.values()
+               for name, _ in (*model.outputs, *(c for _, group in model.conditional for c in group))]
     columns += ["point_id", "point_index", "status", "error"]
     assert not _mentions("outputs.md", sorted(set(columns))), "sweep table columns missing from outputs.md"
     empty = np.zeros(0)

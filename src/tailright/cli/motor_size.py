@@ -89,6 +89,24 @@ def _positive(text: str | None, dimension: str, source: str) -> float | None:
     return value
 
 
+def mean_planes(surfaces: list[Any], flight: str) -> list[Any]:
+    """Without ``--terrain-seed``, rough surfaces are compared on their mean plane (a note says so): one random
+    profile would rank the motors by its luck; ``--terrain-seed N`` uses the profile of seed N on each."""
+    import dataclasses
+
+    from tailright.cli.common import err_console
+
+    rough = [s.name for s in surfaces if s.roughness > 0]
+    if rough and flight == "physical":
+        err_console.print(
+            f"[yellow]note[/]: {', '.join(rough)} compared on the mean plane (their roughness left out); "
+            "--terrain-seed N runs each on its rough profile of seed N",
+            soft_wrap=True,
+        )
+    return [dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
+            if s.roughness > 0 else s for s in surfaces]
+
+
 def motor_size(
     robot: RobotOpt = "velociroach",
     surfaces: Annotated[
@@ -191,6 +209,8 @@ def motor_size(
     ]
     robot_profile = loaded[0][0]
     surface_profiles = [surface for _, surface in loaded]
+    if terrain_seed is None:
+        surface_profiles = mean_planes(surface_profiles, flight.value)
     motors = catalog(dirs)
     if volts is not None:
         motors = [m.at_voltage(volts) for m in motors]
@@ -225,8 +245,9 @@ def motor_size(
     from tailright.cli.simulate import check_controller_flight
 
     check_controller_flight(robot_profile, flight.value)
-    for surface_profile in surface_profiles:
-        terrain_note(surface_profile, flight.value)
+    if terrain_seed is not None:
+        for surface_profile in surface_profiles:
+            terrain_note(surface_profile, flight.value)
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
     if options.solver == "fast":

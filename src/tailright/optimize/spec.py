@@ -371,6 +371,13 @@ def parse_optimize_spec(
     for key in ("profiles", "set", "description"):
         if key in data:
             sweep_data[key] = data[key]
+    fixed = sweep_data.get("set")
+    if flight == "physical" and (fixed is None or isinstance(fixed, Mapping)) and not any(
+        str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {})
+    ):
+        # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
+        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile
+        sweep_data["set"] = {**(fixed or {}), "surface.roughness": "0 m"}
     try:
         sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
     except TailrightInputError as exc:
