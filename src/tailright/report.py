@@ -534,8 +534,10 @@ def experiment_section(rows: Sequence[ExperimentRow], sensitivity: Sequence[tupl
         "pitch and yaw out of the roll plane — remain. The physical maneuver is faster than the paper's rule on "
         "every surface (after the shell "
         "lifts the tail keeps pushing, pole-vault fashion, where the paper's rule holds the rates constant), so it "
-        "widens the gap rather than closing it; the rough surfaces' (tile, rocks) larger and more scattered "
-        "times come from a roughness neither model has."
+        "widens the gap rather than closing it. On fixed and loose rocks the physical columns run on the rocks' "
+        "assumed rough profile (terrain seed 0, `configs/surfaces/paper.yaml`; the paper's rule keeps the flat "
+        "plane it simulated): one profile, not the spread of ten trials, which a Monte-Carlo sweep over "
+        "`surface.terrain_seed` gives; tile's millimetre roughness is not modelled."
     )]
     if reflex is not None:
         lines += ["", (

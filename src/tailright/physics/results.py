@@ -25,7 +25,8 @@ class Event:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Sampled trajectory (SI). Forces are world-frame components in newtons."""
+    """Sampled trajectory (SI). Forces are in newtons, along each contact's tangent and normal: the ground
+    frame's E1 and E2 on the mean plane; on rough ground a point contact's local profile frame."""
 
     time: np.ndarray
     x: np.ndarray
