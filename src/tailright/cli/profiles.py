@@ -64,6 +64,9 @@ _ROWS: dict[str, list[tuple[str, str, str | None, str | None]]] = {
         ("mu_body", "mu_b", None, None),
         ("mu_tail", "mu_t", None, None),
         ("slope", "alpha", "angle", "deg"),
+        ("roughness", "sigma", "length", "cm"),
+        ("roughness_length", "l", "length", "cm"),
+        ("terrain_seed", "", None, None),
     ],
 }
 
@@ -78,7 +81,8 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
     """Every parameter of a profile: path, paper symbol, value in the paper's unit and in SI, provenance.
 
     Provenance is ``--set`` for the ``overridden`` paths; for motor fields ``published``,
-    ``derived`` or ``unknown`` (:func:`tailright.profiles.catalog.provenance`).
+    ``derived`` or ``unknown`` (:func:`tailright.profiles.catalog.provenance`); ``assumed`` for the
+    surface keys its ``assumed:`` lists (the rocks' roughness).
     """
     from tailright.profiles.catalog import provenance
     from tailright.units import DIMENSIONS, convert
@@ -89,7 +93,8 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
     rows: list[dict[str, Any]] = []
     for part in parts:
         obj = _part(profile, part) if kind == "robot" else profile
-        origin = provenance(obj) if part == "motor" else _drive_provenance(obj) if part == "battery" else {}
+        origin = (provenance(obj) if part == "motor" else _drive_provenance(obj) if part == "battery"
+                  else {name: "assumed" for name in obj.assumed} if part == "surface" else {})
         for field, symbol, dimension, unit in _ROWS[part]:
             si = getattr(obj, field)
             note = "derived" if field == "peak_power" else origin.get(field, "")
