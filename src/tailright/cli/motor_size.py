@@ -89,11 +89,17 @@ def _positive(text: str | None, dimension: str, source: str) -> float | None:
     return value
 
 
-def mean_planes(surfaces: list[Any], flight: str) -> list[Any]:
-    """Without ``--terrain-seed``, rough surfaces are compared on their mean plane (a note says so): one random
-    profile would rank the motors by its luck; ``--terrain-seed N`` uses the profile of seed N on each."""
+def mean_planes(surfaces: list[Any]) -> list[Any]:
+    """Without ``--terrain-seed``, rough surfaces are compared on their mean plane (:func:`mean_plane_note` says
+    so): one random profile would rank the motors by its luck; ``--terrain-seed N`` uses the profile of seed N."""
     import dataclasses
 
+    return [dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
+            if s.roughness > 0 else s for s in surfaces]
+
+
+def mean_plane_note(surfaces: list[Any], flight: str) -> None:
+    """The note on stderr that :func:`mean_planes` left the rough surfaces' roughness out."""
     from tailright.cli.common import err_console
 
     rough = [s.name for s in surfaces if s.roughness > 0]
@@ -103,8 +109,6 @@ def mean_planes(surfaces: list[Any], flight: str) -> list[Any]:
             "--terrain-seed N runs each on its rough profile of seed N",
             soft_wrap=True,
         )
-    return [dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
-            if s.roughness > 0 else s for s in surfaces]
 
 
 def motor_size(
@@ -209,8 +213,9 @@ def motor_size(
     ]
     robot_profile = loaded[0][0]
     surface_profiles = [surface for _, surface in loaded]
+    rough_surfaces = surface_profiles
     if terrain_seed is None:
-        surface_profiles = mean_planes(surface_profiles, flight.value)
+        surface_profiles = mean_planes(surface_profiles)
     motors = catalog(dirs)
     if volts is not None:
         motors = [m.at_voltage(volts) for m in motors]
@@ -248,6 +253,8 @@ def motor_size(
     if terrain_seed is not None:
         for surface_profile in surface_profiles:
             terrain_note(surface_profile, flight.value)
+    else:
+        mean_plane_note(rough_surfaces, flight.value)
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
     if options.solver == "fast":
