@@ -78,3 +78,18 @@ def test_sweep_over_terrain_seeds_with_best_roll(tmp_path: Path) -> None:
                             "--solver", "fast", "--roll", "best")
         assert one["roll_direction"] == row["roll_direction"]
         assert one["rolls"]["downhill"]["righting_time_ms"] == row["downhill_righting_time_ms"]
+
+
+def test_motor_size_compares_on_the_mean_plane_unless_seeded() -> None:
+    def sizing(*args: str) -> tuple[dict, str]:
+        proc = run_cli("motor-size", "-s", "loose-rocks", "--paper-slip", *args, "--json")
+        assert proc.returncode == 0, proc.stderr
+        return json.loads(proc.stdout), " ".join(proc.stderr.split())
+
+    mean, note = sizing()
+    assert "compared on the mean plane" in note
+    flat, _ = sizing("--set", "surface.roughness=0cm")
+    seeded, _ = sizing("--terrain-seed", "3", "--roll", "best")
+    assert mean["motors"] == flat["motors"], "no seed: the mean plane"
+    assert seeded["roll"] == "best" and mean["roll"] == "uphill"
+    assert seeded["motors"] != mean["motors"], "a seed runs the rough profile"

@@ -29,9 +29,10 @@ def opt():
 
 
 def sweep_rows(tail_cm: float, motor: str):
-    """What ``tailright sweep`` computes for the same points (a sweep spec written by hand)."""
+    """What ``tailright sweep`` computes for the same points (a sweep spec written by hand; optimize runs the
+    rough surfaces on their mean plane unless its spec sets a terrain seed: ``surface.roughness: 0 m``)."""
     sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"},
+        "model": "terrestrial", "options": {"flight": "physical"}, "set": {"surface.roughness": "0 m"},
         "axes": {"surface": SURFACES, "motor": [motor], "tail.length": [f"{tail_cm} cm"]},
     })
     return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))

@@ -78,7 +78,13 @@ def test_paper_robot_rights_and_settles_on_every_table_ii_surface(robot: Robot, 
     assert any(e["after"] == "impact" for e in data["events"]) and any(e["after"] == "lock" for e in data["events"])
     assert data["events"][-1]["after"] == "settled"
     # the paper's righting time is the first time at 180 deg; until the lock the maneuver is the ballistic one
-    ballistic = simulate_righting(robot, load_surface(name), SimulationOptions(flight="ballistic"))
+    # (which keeps the mean plane: on the rough rocks compare the physical maneuver on their mean plane)
+    surface = load_surface(name)
+    if surface.roughness > 0:
+        flat = dataclasses.replace(surface, roughness=0.0, roughness_length=0.0, assumed=())
+        result = simulate_righting(robot, flat, physical())
+        assert result.outcome == "righted"
+    ballistic = simulate_righting(robot, surface, SimulationOptions(flight="ballistic"))
     assert ballistic.righted and ballistic.shell_liftoff_time == pytest.approx(result.shell_liftoff_time, abs=1e-9)
 
 

@@ -275,3 +275,15 @@ def test_best_reports_both_directions_and_picks_the_first_to_right(slope_deg: fl
     data = best.to_dict()
     assert data["roll_direction"] == best.direction and set(data["rolls"]) == {"uphill", "downhill"}
     assert data["rolls"]["downhill"] == down.to_dict()
+
+
+def test_rights_first_rule() -> None:
+    from tailright.physics.results import rights_first
+
+    assert rights_first(True, 0.2, True, 0.19) == "downhill"
+    assert rights_first(True, 0.2, True, 0.2) == "uphill", "a tie goes uphill"
+    assert rights_first(False, 0.1, True, 0.3) == "downhill", "righting beats not righting"
+    assert rights_first(False, 0.1, False, 0.05) == "uphill", "neither: uphill"
+    # righted without a time at 180 deg (landed upright short of it): a time never reached
+    assert rights_first(True, None, True, 0.3) == "downhill"
+    assert rights_first(True, 0.3, True, float("nan")) == "uphill"

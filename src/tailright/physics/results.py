@@ -236,10 +236,15 @@ ROLLS: tuple[str, ...] = ("uphill", "downhill", "best")
 over when ``slope > 0``), ``downhill`` (its mirror image), ``best`` (both, the one that rights first)."""
 
 
-def rights_first(uphill_righted: bool, uphill_time: float, downhill_righted: bool, downhill_time: float) -> str:
+def rights_first(
+    uphill_righted: bool, uphill_time: float | None, downhill_righted: bool, downhill_time: float | None
+) -> str:
     """``best``'s choice: the direction that rights, the sooner one when both do (uphill on a tie or
-    when neither rights)."""
-    if downhill_righted and (not uphill_righted or downhill_time < uphill_time):
+    when neither rights; an unknown time counts as never)."""
+    def time(value: float | None) -> float:
+        return math.inf if value is None or math.isnan(value) else value
+
+    if downhill_righted and (not uphill_righted or time(downhill_time) < time(uphill_time)):
         return "downhill"
     return "uphill"
 
