@@ -29,9 +29,10 @@ def opt():
 
 
 def sweep_rows(tail_cm: float, motor: str):
-    """What ``tailright sweep`` computes for the same points (a sweep spec written by hand)."""
+    """What ``tailright sweep`` computes for the same points (a sweep spec written by hand; optimize runs the
+    rough surfaces on their mean plane unless its spec sets a terrain seed: ``surface.roughness: 0 m``)."""
     sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"},
+        "model": "terrestrial", "options": {"flight": "physical"}, "set": {"surface.roughness": "0 m"},
         "axes": {"surface": SURFACES, "motor": [motor], "tail.length": [f"{tail_cm} cm"]},
     })
     return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))
@@ -94,9 +95,11 @@ def drive():
 
 
 def drive_sweep_rows(kp: str, kd: str):
-    """What ``tailright sweep`` computes for the same points: the swing controller from its LiPo."""
+    """What ``tailright sweep`` computes for the same points: the swing controller from its LiPo (on the mean
+    plane, as optimize runs rough surfaces unless told a terrain seed)."""
     sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"}, "set": {"controller": "swing"},
+        "model": "terrestrial", "options": {"flight": "physical"},
+        "set": {"controller": "swing", "surface.roughness": "0 m"},
         "axes": {"surface": SURFACES, "tail.length": ["9 cm"], "controller.kp": [kp], "controller.kd": [kd]},
     })
     return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))

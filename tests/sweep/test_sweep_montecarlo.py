@@ -46,8 +46,12 @@ def data(path: Path):
 def test_the_issue_example_parses_as_written() -> None:
     s = load_spec(ROOT / "examples" / "montecarlo.yaml")
     assert s.count == 3 * 64 and [g.size for g in s.groups] == [3, 64]
-    assert s.input_columns == ["tail_length_cm", "mu_tail", "mu_body"]
+    # the model knows surface.terrain_seed (rough ground) and the spec does not set it: a drawn seed per trial
+    assert s.input_columns == ["tail_length_cm", "mu_tail", "mu_body", "terrain_seed"]
     batch = s.batch(0, s.count)
+    seeds = np.array(batch.values["surface.terrain_seed"])
+    assert len(set(seeds[:64].tolist())) == 64 and seeds[:64].tolist() == seeds[64:128].tolist()
+    assert seeds.min() >= 0 and seeds.max() <= 2**31 - 1 and np.all(seeds == np.floor(seeds))
     mu_tail = np.array(batch.values["surface.mu_tail"])
     assert mu_tail[:64].tolist() == mu_tail[64:128].tolist(), "trial k draws the same for every design point"
     assert 0.6 < mu_tail.min() and mu_tail.max() < 1.8 and abs(mu_tail.mean() - 1.2) < 0.05

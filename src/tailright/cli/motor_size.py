@@ -9,7 +9,17 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from tailright.cli.common import BatteryOpt, ControllerOpt, JsonOpt, ProfilesOpt, RobotOpt, SetOpt
+from tailright.cli.common import (
+    BatteryOpt,
+    ControllerOpt,
+    JsonOpt,
+    ProfilesOpt,
+    RobotOpt,
+    Roll,
+    RollOpt,
+    SetOpt,
+    TerrainSeedOpt,
+)
 from tailright.cli.compare import PaperSlipOpt
 from tailright.cli.simulate import Flight
 from tailright.design.motor_size import DEFAULT_FLIGHT
@@ -79,6 +89,28 @@ def _positive(text: str | None, dimension: str, source: str) -> float | None:
     return value
 
 
+def mean_planes(surfaces: list[Any]) -> list[Any]:
+    """Without ``--terrain-seed``, rough surfaces are compared on their mean plane (:func:`mean_plane_note` says
+    so): one random profile would rank the motors by its luck; ``--terrain-seed N`` uses the profile of seed N."""
+    import dataclasses
+
+    return [dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
+            if s.roughness > 0 else s for s in surfaces]
+
+
+def mean_plane_note(surfaces: list[Any], flight: str) -> None:
+    """The note on stderr that :func:`mean_planes` left the rough surfaces' roughness out."""
+    from tailright.cli.common import err_console
+
+    rough = [s.name for s in surfaces if s.roughness > 0]
+    if rough and flight == "physical":
+        err_console.print(
+            f"[yellow]note[/]: {', '.join(rough)} compared on the mean plane (their roughness left out); "
+            "--terrain-seed N runs each on its rough profile of seed N",
+            soft_wrap=True,
+        )
+
+
 def motor_size(
     robot: RobotOpt = "velociroach",
     surfaces: Annotated[
@@ -146,10 +178,19 @@ def motor_size(
     battery: BatteryOpt = None,
     sets: SetOpt = None,
     profiles: ProfilesOpt = None,
+    terrain_seed: TerrainSeedOpt = None,
+    roll: RollOpt = Roll.uphill,
     as_json: JsonOpt = False,
 ) -> None:
     """Rank motors for the robot's tail and show how a line's gear ratio trades torque for speed."""
-    from tailright.cli.common import err_console, print_json, resolve_inputs, warm_fast_solver
+    from tailright.cli.common import (
+        err_console,
+        print_json,
+        resolve_inputs,
+        terrain_note,
+        warm_fast_solver,
+        with_terrain_seed,
+    )
     from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
     from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
     from tailright.errors import TailrightInputError
@@ -165,12 +206,16 @@ def motor_size(
             )
     volts = _positive(voltage, "voltage", "--voltage")
     dirs = list(profiles) if profiles else None
+    sets = with_terrain_seed(sets, terrain_seed)
     loaded = [
         resolve_inputs(robot, name, sets, profiles, controller=controller, battery=battery)
         for name in (surfaces or PAPER_SURFACES)
     ]
     robot_profile = loaded[0][0]
     surface_profiles = [surface for _, surface in loaded]
+    rough_surfaces = surface_profiles
+    if terrain_seed is None:
+        surface_profiles = mean_planes(surface_profiles)
     motors = catalog(dirs)
     if volts is not None:
         motors = [m.at_voltage(volts) for m in motors]
@@ -200,10 +245,16 @@ def motor_size(
         initial_slip=dict(PAPER_INITIAL_SLIP) if paper_slip else {},
         flight=flight.value,
         rank_by=rank_by.value,
+        roll=roll.value,
     )
     from tailright.cli.simulate import check_controller_flight
 
     check_controller_flight(robot_profile, flight.value)
+    if terrain_seed is not None:
+        for surface_profile in surface_profiles:
+            terrain_note(surface_profile, flight.value)
+    else:
+        mean_plane_note(rough_surfaces, flight.value)
     count = (len(motors) + len(family)) * len(surface_profiles)
     err_console.print(f"evaluating {len(motors) + len(family)} motors on {len(surface_profiles)} surfaces ...")
     if options.solver == "fast":

@@ -394,6 +394,13 @@ def parse_optimize_spec(
             sweep_data[key] = data[key]
     sweep_data["set"] = _with_drive_parts(data, source)
     choice_keys.update({f"set.{part}": part for part in DRIVE_PARTS if part in data})
+    fixed = sweep_data.get("set")
+    if flight == "physical" and (fixed is None or isinstance(fixed, Mapping)) and not any(
+        str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {})
+    ):
+        # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
+        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile
+        sweep_data["set"] = {**(fixed or {}), "surface.roughness": "0 m"}
     try:
         sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
     except TailrightInputError as exc:

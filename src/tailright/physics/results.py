@@ -25,7 +25,8 @@ class Event:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Sampled trajectory (SI). Forces are world-frame components in newtons."""
+    """Sampled trajectory (SI). Forces are in newtons, along each contact's tangent and normal: the ground
+    frame's E1 and E2 on the mean plane; on rough ground a point contact's local profile frame."""
 
     time: np.ndarray
     x: np.ndarray
@@ -227,4 +228,43 @@ class RightingResult:
                 peak_current_A=self.peak_current,
                 min_terminal_voltage_V=self.min_terminal_voltage,
             )
+        return data
+
+
+ROLLS: tuple[str, ...] = ("uphill", "downhill", "best")
+"""Roll directions: ``uphill`` (the model's own direction; the ground rises on the side the robot tips
+over when ``slope > 0``), ``downhill`` (its mirror image), ``best`` (both, the one that rights first)."""
+
+
+def rights_first(
+    uphill_righted: bool, uphill_time: float | None, downhill_righted: bool, downhill_time: float | None
+) -> str:
+    """``best``'s choice: the direction that rights, the sooner one when both do (uphill on a tie or
+    when neither rights; an unknown time counts as never)."""
+    def time(value: float | None) -> float:
+        return math.inf if value is None or math.isnan(value) else value
+
+    if downhill_righted and (not uphill_righted or time(downhill_time) < time(uphill_time)):
+        return "downhill"
+    return "uphill"
+
+
+@dataclass(frozen=True)
+class RollResult:
+    """A maneuver in a chosen roll direction (issue 13): ``result`` is ``direction``'s; with ``roll="best"``
+    both directions' results are kept."""
+
+    roll: str
+    direction: str
+    result: RightingResult
+    uphill: RightingResult | None = None
+    downhill: RightingResult | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """``result``'s JSON with ``roll_direction``, and with ``best`` both directions under ``rolls``."""
+        data = self.result.to_dict()
+        data["roll_direction"] = self.direction
+        if self.roll == "best":
+            assert self.uphill is not None and self.downhill is not None
+            data["rolls"] = {"uphill": self.uphill.to_dict(), "downhill": self.downhill.to_dict()}
         return data

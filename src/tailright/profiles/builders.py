@@ -23,7 +23,17 @@ from tailright.profiles.fields import (
     text_field,
 )
 from tailright.profiles.files import PathLike
-from tailright.profiles.schema import CONTROLLER_KINDS, Battery, Body, Controller, Motor, Shell, Surface, Tail
+from tailright.profiles.schema import (
+    CONTROLLER_KINDS,
+    Battery,
+    Body,
+    Controller,
+    Motor,
+    Shell,
+    Surface,
+    Tail,
+    validate_terrain,
+)
 
 # ------------------------------------------------------------------------------------
 # Builders: mapping -> dataclass
@@ -50,7 +60,12 @@ MOTOR_FIELDS = (
     ),
 )
 MOTOR_REF_KEYS = (("profile",), ("name", "voltage", "gear_ratio", "gearbox_efficiency"))
-SURFACE_KEYS = (("mu_body", "mu_tail"), ("slope", "name", "description", "source", "measurement"))
+SURFACE_KEYS = (
+    ("mu_body", "mu_tail"),
+    ("slope", "roughness", "roughness_length", "terrain_seed", "assumed", "name", "description", "source",
+     "measurement"),
+)
+TERRAIN_KEYS = ("roughness", "roughness_length", "terrain_seed")
 
 
 def build_shell(data: Any, ctx: FieldContext, default_name: str = "") -> Shell:
@@ -248,11 +263,27 @@ def build_surface(data: Any, ctx: FieldContext, default_name: str = "") -> Surfa
                 source=ctx.source,
                 key=ctx.key("slope"),
             )
+    terrain = {
+        name: 0.0 if data.get(name) is None
+        else parse_parameter_quantity(f"surface.{name}", data[name], source=ctx.source, key=ctx.key(name))
+        for name in ("roughness", "roughness_length")
+    }
+    terrain["terrain_seed"] = 0.0 if data.get("terrain_seed") is None else number_field(data, "terrain_seed", ctx)
+    validate_terrain(**terrain, source=ctx.source, prefix=ctx.key(""))
+    assumed = data.get("assumed") or []
+    if not (isinstance(assumed, list) and all(isinstance(a, str) and a in TERRAIN_KEYS for a in assumed)):
+        raise ProfileError(
+            f"expected a list of the rough ground's keys ({', '.join(TERRAIN_KEYS)}), got {assumed!r}",
+            source=ctx.source,
+            key=ctx.key("assumed"),
+        )
     return Surface(
         name=text_field(data, "name", ctx, default_name),
         mu_body=number_field(data, "mu_body", ctx),
         mu_tail=number_field(data, "mu_tail", ctx),
         slope=slope,
+        **terrain,
+        assumed=tuple(assumed),
         description=text_field(data, "description", ctx),
         source=source,
     )

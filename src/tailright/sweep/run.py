@@ -161,18 +161,8 @@ def design_columns(spec: SweepSpec) -> list[tuple[str, str]]:
 
 
 def option_sets(spec: SweepSpec) -> list[dict[str, Any]]:
-    """The option sets a sweep's points can take: the spec's options, and each listed value of an
-    option axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
-    from tailright.sweep.models import set_option
-
-    sets = [dict(spec.options)]
-    for group in spec.groups:
-        listed = ([d.values for d in group.trials.distributions] if group.trials is not None
-                  else [values.items for values in group.values])  # (a choice of uncertain: lists its values too)
-        for path, items in zip(group.paths, listed, strict=False):
-            if path.kind == "option" and path.option is not None and items is not None:
-                sets += [set_option(spec.model, spec.options, path.option.name, item) for item in items]
-    return sets
+    """:meth:`SweepSpec.option_sets` (what decides a model's conditional columns, e.g. ``flight: physical``)."""
+    return spec.option_sets()
 
 
 def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:

@@ -658,10 +658,34 @@ class SweepSpec:
             {"model": self.model.name, "version": self.model.version, "robot": profile_data(self.robot)}
         )
 
+    def option_sets(self) -> list[dict[str, Any]]:
+        """The option sets the points can take: the spec's options, and each listed value of an option
+        axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
+        sets = [dict(self.options)]
+        for group in self.groups:
+            listed = ([d.values for d in group.trials.distributions] if group.trials is not None
+                      else [values.items for values in group.values])  # (a choice of uncertain: lists its values too)
+            for path, items in zip(group.paths, listed, strict=False):
+                if path.kind == "option" and path.option is not None and items is not None:
+                    sets += [set_option(self.model, self.options, path.option.name, item) for item in items]
+        return sets
+
+    @cached_property
+    def _terrain(self) -> bool:
+        """Whether a point's results can depend on the rough ground's figures (:attr:`Model.uses_terrain`
+        for some option set; always with a ranged option axis): else :func:`profile_data` leaves them
+        out of ids and fingerprint."""
+        if self.model.uses_terrain is None:
+            return False
+        ranged = any(path.kind == "option" and values.items is None
+                     for group in self.groups for path, values in zip(group.paths, group.values, strict=False))
+        return ranged or any(self.model.uses_terrain(o) for o in self.option_sets())
+
     @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
-        table = {None: _canonical_json(profile_data(self.surface))}
-        table.update({name: _canonical_json(profile_data(s)) for name, s in self.surfaces.items()})
+        table = {None: _canonical_json(profile_data(self.surface, terrain=self._terrain))}
+        table.update({name: _canonical_json(profile_data(s, terrain=self._terrain))
+                      for name, s in self.surfaces.items()})
         return table
 
     def _surface_json(self, name: str | None) -> str:
@@ -698,8 +722,8 @@ class SweepSpec:
             "model": self.model.name,
             "model_version": self.model.version,
             "robot": profile_data(self.robot),
-            "surface": profile_data(self.surface),
-            "surfaces": {name: profile_data(s) for name, s in self.surfaces.items()},
+            "surface": profile_data(self.surface, terrain=self._terrain),
+            "surfaces": {name: profile_data(s, terrain=self._terrain) for name, s in self.surfaces.items()},
             **({"components": self.components_dict()} if self.components else {}),
             "set": self.fixed,
             "options": self.model.canonical_options(self.options),
