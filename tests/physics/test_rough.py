@@ -107,15 +107,31 @@ def _rows(prm: np.ndarray, z: np.ndarray) -> np.ndarray:
     return kin[kernels.CONTACT_TAIL]
 
 
+def _tip_gap(prm: np.ndarray, z: np.ndarray, angle: float) -> float:
+    zz = z.copy()
+    zz[3] = angle
+    return float(_rows(prm, zz)[kernels.KIN_POS_N])
+
+
+def _angle_on_profile(prm: np.ndarray, z: np.ndarray) -> float:
+    """The steepest-down tail angle from horizontal whose tip is on the profile (scan, then brentq)."""
+    from scipy.optimize import brentq
+
+    angles = np.linspace(0.0, -0.5 * math.pi, 721)
+    gaps = [_tip_gap(prm, z, a) for a in angles]
+    for i in range(720):
+        if gaps[i] > 0.0 >= gaps[i + 1]:
+            return float(brentq(lambda a: _tip_gap(prm, z, a), angles[i + 1], angles[i], xtol=1e-15))
+    raise AssertionError("the tail cannot reach the profile")
+
+
 def _on_profile_state(p: Parameters, prm: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """A state with the tail tip on the profile (the tail angle from the kernel's start rule) and random rates."""
     z = np.zeros(kernels.N_STATE)
     kernels.initial_state(prm, 0.0, True, z)
     z[0] += rng.uniform(-0.01, 0.01)
     z[2] = rng.uniform(-0.3, 0.3)
-    z[3] = kernels.initial_tail_angle(prm)
-    z[3] = kernels.terrain_tail_angle(prm, z)
-    assert math.isfinite(z[3])
+    z[3] = _angle_on_profile(prm, z)
     z[4:8] = rng.normal(0.0, 1.0, 4) * (0.1, 0.1, 3.0, 10.0)
     return z
 
@@ -176,15 +192,43 @@ def test_tail_rates_are_the_derivatives_of_the_row_velocities(seed: int) -> None
         assert row[base : base + 4] @ qdd + row[bias] == pytest.approx(rate, rel=1e-5, abs=1e-6)
 
 
-def test_tail_tip_starts_on_the_profile() -> None:
-    for seed in range(8):
+def test_tail_tip_starts_on_a_bump_or_over_a_dip() -> None:
+    """Eq. (6)'s tip inside a bump: the tail is turned up onto the profile (gap 0); over a dip the tail
+    keeps eq. (6)'s angle, its tip in the air (the swing brings it down). Both happen among 16 seeds."""
+    seen = set()
+    for seed in range(16):
         p = rough_parameters(seed=seed)
         prm = parameter_vector(p)
         z = np.zeros(kernels.N_STATE)
         kernels.initial_state(prm, 0.0, True, z)
-        row = _rows(prm, z)
-        assert row[kernels.KIN_POS_N] == pytest.approx(0.0, abs=1e-13), f"seed {seed}: the tip starts on h(x)"
         assert z[1] == kernels.support(prm, 0.0, 0)[0], "the shell rests on the mean plane"
+        angle_6 = kernels.initial_tail_angle(prm)
+        gap_6 = _tip_gap(prm, z, angle_6)
+        gap = float(_rows(prm, z)[kernels.KIN_POS_N])
+        if gap_6 < 0.0:
+            seen.add("bump")
+            assert gap == pytest.approx(0.0, abs=1e-13), f"seed {seed}: turned up onto h(x)"
+            assert angle_6 < z[3] < 0.0
+            assert all(_tip_gap(prm, z, a) < 0.0 for a in np.linspace(angle_6, z[3], 50)[:-1]), "the first angle"
+        else:
+            seen.add("dip")
+            assert z[3] == angle_6 and gap == gap_6 >= 0.0, f"seed {seed}: eq. (6)'s angle over a dip"
+    assert seen == {"bump", "dip"}
+
+
+def test_a_short_tail_over_a_deep_dip_starts_in_the_air_and_touches_down() -> None:
+    """A 4.5 cm tail on the rocks' profile of seed 654637821: eq. (6)'s tip is over a dip it could not reach
+    by turning (Newton found no start: the run failed with NaNs). It starts in the air and comes down."""
+    robot = dataclasses.replace(
+        load_robot("velociroach"), tail=dataclasses.replace(load_robot("velociroach").tail, length=0.045))
+    surface = dataclasses.replace(load_surface("fixed-rocks"), mu_tail=0.195739, mu_body=0.476224,
+                                  terrain_seed=654637821.0)
+    for solver in ("fast", "reference"):
+        result = simulate_righting(robot, surface, dataclasses.replace(PHYSICAL, solver=solver))
+        assert result.outcome in {"righted", "not_righted"}, (solver, result.reason)
+        assert "tail off" in result.events[0].after, "the tip starts in the air"
+        assert any(e.cause == "tail_touchdown" for e in result.events), "and comes down onto the profile"
+        assert abs(result.energy_residual) < 1e-9
 
 
 # ----------------------------------------------------------------------------- whole maneuvers

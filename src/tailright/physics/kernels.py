@@ -579,8 +579,8 @@ def initial_state(prm: np.ndarray, initial_slip: float, terrain: bool, z: np.nda
     """t = 0: inverted on the shell, at rest but for the horizontal ``initial_slip``, tail tip down (eq. 6).
 
     On rough ground (``terrain``, :func:`terrain_active`) the shell still rests on the mean plane and the
-    tail tip is put on the profile: :func:`terrain_tail_angle` turns the tail from eq. (6)'s angle until
-    the tip's gap is zero, whether eq. (6)'s tip was below the profile or above it.
+    tail keeps eq. (6)'s angle unless that puts its tip inside a bump: then it is turned up onto the
+    profile (:func:`terrain_tail_angle`); over a dip the tip starts in the air.
     """
     for i in range(N_STATE):
         z[i] = 0.0
@@ -593,6 +593,9 @@ def initial_state(prm: np.ndarray, initial_slip: float, terrain: bool, z: np.nda
 
 
 # ---------------------------------------------------------------------------- rough ground
+
+TERRAIN_START_ITERATIONS = 80
+"""Bisection steps at most for the start's tail angle on a bump (each halves the bracket; 80 reach rounding)."""
 
 
 @njit(cache=True, inline="always")
@@ -654,28 +657,44 @@ def _terrain_row(prm: np.ndarray, z: np.ndarray, kin: np.ndarray, c: int) -> Non
 
 
 @njit(cache=True)
-def terrain_tail_angle(prm: np.ndarray, z: np.ndarray) -> float:
-    """The tail angle near ``z[3]`` that puts the tail tip on the rough profile (Newton on its height).
+def _tip_height(prm: np.ndarray, px: float, py: float, angle: float) -> float:
+    """The tail tip's height above the rough profile at tail angle ``angle``, pivot at (px, py)."""
+    length = prm[P_TAIL_LENGTH]
+    h, _, _ = terrain_profile(prm, px + length * math.cos(angle))
+    return py + length * math.sin(angle) - h
 
-    ``f(theta) = y_p + l_t sin(theta) - h(x_p + l_t cos(theta))``, from eq. (6)'s angle; NaN when the
-    iteration does not converge (a profile the tail cannot reach)."""
+
+@njit(cache=True)
+def terrain_tail_angle(prm: np.ndarray, z: np.ndarray) -> float:
+    """The start's tail angle on rough ground, from eq. (6)'s ``z[3]`` (whose tip is on the mean plane).
+
+    With ``f(theta) = y_p + l_t sin(theta) - h(x_p + l_t cos(theta))``, the tip's height above the profile:
+
+    * ``f >= 0`` at eq. (6)'s angle (the tip over a dip, or on the profile): the angle stays; the tip is in
+      the air and the swing, clockwise, brings it down onto the profile (a touchdown through the impact law).
+    * ``f < 0`` (the tip inside a bump): the tail is turned up, counter-clockwise, to the first angle where
+      the tip is on the profile: bisection on ``[theta_6, 0]``, where ``f(0) > 0`` unless the bump stands
+      above the pivot (NaN: no start; unreachable for centimetre roughness under a 3.5 cm shell).
+    """
     rpx, rpy = pivot_offset(prm, z[2])
     px = z[0] + rpx
     py = z[1] + rpy
-    length = prm[P_TAIL_LENGTH]
-    angle = z[3]
-    for _ in range(60):
-        ca = math.cos(angle)
-        sa = math.sin(angle)
-        h, dh, _ = terrain_profile(prm, px + length * ca)
-        f = py + length * sa - h
-        if abs(f) <= 1e-14 * length:
-            return angle
-        slope = length * ca + dh * length * sa
-        if not slope > 0.0:
-            return np.nan
-        angle -= f / slope
-    return np.nan
+    lo = z[3]
+    f_lo = _tip_height(prm, px, py, lo)
+    if f_lo >= 0.0:
+        return lo
+    hi = 0.0
+    if not _tip_height(prm, px, py, hi) > 0.0:
+        return np.nan
+    for _ in range(TERRAIN_START_ITERATIONS):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        if _tip_height(prm, px, py, mid) < 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return hi
 
 
 # ---------------------------------------------------------------------------- points and contacts
