@@ -1,7 +1,7 @@
 """The documentation does not drift from the code.
 
 * **Tutorials run.** Every ``console`` block marked ``<!-- test -->`` in ``docs/`` and in the README
-  is executed: each ``$`` line with bash, in a temporary folder holding a copy of ``sweeps/``, the
+  is executed: each ``$`` line with bash, in a temporary folder holding copies of ``sweeps/`` and ``examples/``, the
   venv's ``tailright`` first on ``PATH``; it must exit 0, and the lines the page shows under it must
   appear in its output, in order (whitespace collapsed, ``…`` standing for any text). A block marked
   ``<!-- test: file -->`` is written to the file named by its ``title="..."``. The rules are on the
@@ -201,8 +201,10 @@ def _stop(process: subprocess.Popen[bytes]) -> None:
 
 
 def run_page(page: Page, folder: Path) -> None:
-    """Run every marked block of ``page`` in ``folder``, in order, as a user would."""
+    """Run every marked block of ``page`` in ``folder``, in order, as a user would (in a clone: ``sweeps/`` and
+    ``examples/`` are there)."""
     shutil.copytree(ROOT / "sweeps", folder / "sweeps")
+    shutil.copytree(ROOT / "examples", folder / "examples")
     substitutions: dict[str, str] = {}
     flags = list(page.flags)
     while flags:
