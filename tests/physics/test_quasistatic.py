@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 
 from tailright.physics.geometry import contact_offset_eq4, support_height
 from tailright.physics.quasistatic import (
@@ -17,7 +17,7 @@ from tailright.physics.quasistatic import (
     quasi_static_torque,
     tail_contact_angle,
 )
-from tailright.profiles.schema import GRAVITY, Robot, Surface
+from tailright.profiles.schema import GRAVITY, Body, Motor, Robot, Shell, Surface, Tail
 
 from .quasistatic_helpers import cross, robots_and_surfaces
 
@@ -216,10 +216,49 @@ def test_static_balance_holds_along_the_sweep(case):
     assert f_t[0] == pytest.approx(-surface.mu_tail * f_t[1] * np.sign(tip_motion), abs=1e-12 * scale_f)
 
 
+# Hypothesis's counterexample: the tail exactly as long as the shell's half-width (l_t = r_w) and a shell offset
+# of 1e-15 m. Near 90 deg the support height rounds to l_t, the tail is clamped vertical with its tip at the shell
+# contact, and x_G and the lever L both cross zero there at rounding level (~1e-16 m): a critical angle landing on
+# the far side of the crossing (x_G < 0) made F_t.E2 = W x_G / L = 1.06 W and F_b.E2 = -0.064 W.
+_TIP_AT_THE_SHELL_EDGE = (
+    Robot(
+        name="random",
+        body=Body(mass=0.25, inertia=0.0008818213114019042, width=0.07, height=0.04),
+        shell=Shell(major_radius=0.0625, minor_radius=0.03125, offset=1e-15),
+        tail=Tail(mass=0.015625, inertia=1e-05, length=0.0625, com_distance=0.0625),
+        motor=Motor(name="m", stall_torque=0.03, no_load_speed=77.0, voltage=3.7),
+    ),
+    Surface(name="s", mu_body=0.0, mu_tail=0.0),
+    0.0,
+)
+
+
 @settings(max_examples=40, deadline=None)
 @given(robots_and_surfaces())
+@example(_TIP_AT_THE_SHELL_EDGE)
 def test_normal_forces_push_and_cone_flag_matches_the_forces(case):
-    robot, surface, _ = case
+    _check_normal_forces_and_cone(*case[:2])
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e-15, 1e-12])
+def test_shell_keeps_pushing_at_the_critical_angle_with_the_tail_tip_at_the_shell_edge(offset):
+    """Regression: l_t = r_w puts the vertical tail's tip at the shell contact at 90 deg (the statics' lever
+    L -> 0 with x_G); the sweep's last sample is the critical angle from below (x_G >= 0), so 0 <= F_t.E2 <= W there."""
+    robot, surface, _ = _TIP_AT_THE_SHELL_EDGE
+    robot = dataclasses.replace(robot, shell=dataclasses.replace(robot.shell, offset=offset))
+    _check_normal_forces_and_cone(robot, surface)
+    result = quasi_static_torque(robot, surface, num_angles=81)
+    last = float(result.curve.body_angle[-1])
+    assert com_offset(robot, last) >= 0.0, "the last sample is not past the crossing of x_G"
+    assert result.critical_angle - 1e-13 <= last <= result.critical_angle, "the critical angle from below"
+    assert result.critical_angle == pytest.approx(math.pi / 2, abs=1e-9), "critical angle at the 90 deg kink"
+    weight = robot.weight
+    assert 0.0 <= result.curve.tail_force_normal[-1] <= weight, "0 <= F_t.E2 <= W at the critical angle"
+    assert result.curve.body_force_normal[-1] >= 0.0, "the shell pushes at the critical angle"
+    assert result.feasible
+
+
+def _check_normal_forces_and_cone(robot: Robot, surface: Surface) -> None:
     result = quasi_static_torque(robot, surface, num_angles=81)
     curve = result.curve
     slack = 1e-9 * robot.weight
@@ -275,3 +314,13 @@ def test_a_tail_as_long_as_the_shell_is_wide_stops_reaching_in_a_window_narrower
     h = support_height(reach, shell.major_radius, shell.minor_radius, shell.offset)[0]
     assert h == pytest.approx(robot.tail.length, abs=1e-15), "the tail stands vertical at the reach angle"
     assert (result.curve.tail_force_normal >= 0.0).all(), "no pulling tail from a tail that cannot reach"
+
+
+def test_coincident_contacts_without_a_moment_leave_the_tail_unloaded():
+    """``L = 0`` (tip at the shell contact): ``F_t.E2 L = W x_G`` is 0 = 0 with ``x_G = 0`` (the shell carries the
+    load, not ``inf``) and unsolvable otherwise."""
+    from tailright.physics.quasistatic import _unlevered_tail_normal
+
+    assert _unlevered_tail_normal(0.0) == 0.0
+    assert _unlevered_tail_normal(1e-18) == math.inf
+    assert _unlevered_tail_normal(-1e-18) == -math.inf

@@ -58,7 +58,21 @@ What must hold along the sweep, and is checked. The contacts only push: ``F_t.E2
 ``F_b.E2 >= 0``; otherwise the tail would have to pull, or the shell would lift and the robot
 tip back over its tail, and quasi-static righting is not feasible. On level ground with the
 paper's pivot this holds by construction before ``theta_b*``: ``x_G > 0`` implies ``L > 0``,
-hence ``F_t.E2 >= 0`` and ``F_b.E2 = W c (l_t - m_t l_G,t / m) / L >= 0``. On a slope or with
+hence ``F_t.E2 >= 0`` and ``F_b.E2 = W c (l_t - m_t l_G,t / m) / L >= 0``. This also holds in floating
+point (rounding is monotone, so the computed ``L >= x_G``, and ``0 <= F_t.E2 <= W``) as long as the sample has
+``x_G >= 0``. The sweep ends at the critical angle found by ``brentq`` (to 1e-14 rad, on either side of
+the crossing); just past the crossing the statics move by ``O(1e-14 W)`` where the lever is well
+conditioned, but an ill-conditioned lever amplifies the overshoot. So where a contact pulls at the root by
+more than the ``1e-12 W`` slack with ``x_G < 0`` there, the last sample is the critical angle's limit from
+below: the last angle before the root (bisected to 1e-14 rad) with ``x_G >= 0``. A genuine violation
+persists there; elsewhere the samples and the reported ``critical_angle`` (the root itself) are untouched,
+bit for bit. That matters where the tail stands vertical at the shell's
+90 deg kink with its tip at the shell contact (``l_t = r_w``): there ``x_G`` and ``L`` cross zero together
+at rounding level, and a last sample just past the crossing gave ``F_t.E2 = W x_G / L =
+W (-6.0e-17) / (-5.7e-17)`` (the shell pulling with ``-0.064 W``); from below the ratio of the two small
+numbers lies in ``[0, 1]``. Where
+``L = 0`` and ``x_G = 0`` exactly the load split between the coincident contacts is indeterminate and the
+shell carries it. On a slope or with
 a pivot offset it need not (uphill the tail carries more of the weight as ``alpha`` grows). The
 shell's static force should stay inside its friction cone (``|F_b.E1| <= mu_b F_b.E2``); if it
 does not, the shell would slide there and the rolling assumption does not hold (the result
@@ -328,7 +342,7 @@ def quasi_static_state(robot: Robot, surface: Surface, body_angle: float) -> Qua
     c, s = math.cos(tail_angle), math.sin(tail_angle)
     x_g = com_offset(robot, body_angle, surface.slope)
     lever = tail.length * c + dh + pivot_x  # tip minus shell contact, along the ground
-    tail_normal = weight * x_g / lever if lever != 0.0 else math.copysign(math.inf, x_g)
+    tail_normal = weight * x_g / lever if lever != 0.0 else _unlevered_tail_normal(x_g)
     direction = tail_slip_direction(robot, body_angle)
     tail_horizontal = -surface.mu_tail * tail_normal * direction
     torque = -tail.length * (c * tail_normal - s * tail_horizontal) + tail.mass * GRAVITY * tail.com_distance * (
@@ -369,6 +383,13 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
     end = critical if reaches else float(reach)  # type: ignore[arg-type]
     angles = np.linspace(start, end, num_angles)
     states = _states_array(robot, surface, angles)
+    slack = 1e-12 * robot.weight
+    if reaches and end > start and min(states["tail_force_normal"][-1], states["body_force_normal"][-1]) < -slack:
+        below = _critical_from_below(robot, slope, float(angles[-2]), critical)
+        if below != critical:
+            angles[-1] = below
+            for key, value in _states_array(robot, surface, angles[-1:]).items():
+                states[key][-1] = value[0]
     torque = states["torque"]
     body_horizontal = states["body_force_horizontal"]
     body_normal = states["body_force_normal"]
@@ -387,7 +408,6 @@ def quasi_static_torque(robot: Robot, surface: Surface, *, num_angles: int = 721
         if -refined.fun > required:
             peak_angle, required = float(refined.x), float(-refined.fun)
 
-    slack = 1e-12 * robot.weight
     outside = (np.abs(body_horizontal) > surface.mu_body * body_normal + slack) | (body_normal < -slack)
     exit_angle = float(angles[int(np.argmax(outside))]) if outside.any() else None
     pulls = tail_normal < -slack
@@ -602,7 +622,9 @@ def _states_array(robot: Robot, surface: Surface, angles: np.ndarray) -> dict[st
     lever = tail.length * c + dh + pivot_x
     with np.errstate(divide="ignore", invalid="ignore"):
         tail_normal = np.where(
-            lever != 0.0, weight * x_g / np.where(lever != 0.0, lever, 1.0), np.copysign(np.inf, x_g)
+            lever != 0.0,
+            weight * x_g / np.where(lever != 0.0, lever, 1.0),
+            np.where(x_g == 0.0, 0.0, np.copysign(np.inf, x_g)),
         )
     direction = -np.sign((h + pivot_y) * lever)
     tail_horizontal = -surface.mu_tail * tail_normal * direction
@@ -617,6 +639,13 @@ def _states_array(robot: Robot, surface: Surface, angles: np.ndarray) -> dict[st
         "tail_force_horizontal": tail_horizontal,
         "tail_force_normal": tail_normal,
     }
+
+
+def _unlevered_tail_normal(x_g: float) -> float:
+    """``F_t.E2`` when the tip sits at the shell contact (``L = 0``): the moment balance ``F_t.E2 L = W x_G`` has
+    no solution unless ``x_G = 0`` (the tail would have to hold an infinite force); with ``x_G = 0`` the split of
+    the load between the two coincident contacts is indeterminate and the shell takes it all (``F_t.E2 = 0``)."""
+    return 0.0 if x_g == 0.0 else math.copysign(math.inf, x_g)
 
 
 def _support(robot: Robot, body_angle: float) -> tuple[float, float, float]:
@@ -658,6 +687,39 @@ def _first_crossing(
             return float(brentq(func, previous_angle, float(angle), xtol=1e-14))
         previous_angle, previous_value = float(angle), value
     return math.pi
+
+
+def _critical_from_below(robot: Robot, slope: float, before: float, critical: float) -> float:
+    """The critical angle from below: ``critical`` if ``x_G >= 0`` there, else the last angle before it (within
+    1e-14 rad) where ``x_G >= 0`` (the root finder may put it just past the crossing, where the statics of the
+    module docstring no longer guarantee pushing contacts); ``before``: the previous sample."""
+    def offset(angle: float) -> float:
+        return com_offset(robot, angle, slope)
+
+    if offset(critical) >= 0.0 or offset(before) < 0.0:
+        return critical
+    return _before_crossing(offset, before, critical, strict=True)
+
+
+def _before_crossing(func: Callable[[float], float], before: float, root: float, *, strict: bool) -> float:
+    """``root`` if ``func`` has not crossed there yet, else the uncrossed end of a bisection of ``[before, root]``
+    (``func(before)`` not crossed) down to 1e-14 rad or adjacent floats."""
+    def crossed(angle: float) -> bool:
+        value = func(angle)
+        return value < 0.0 if strict else value <= 0.0
+
+    if not crossed(root):
+        return root
+    lo, hi = before, root
+    while hi - lo > 1e-14:
+        middle = 0.5 * (lo + hi)
+        if middle in (lo, hi):
+            break
+        if crossed(middle):
+            hi = middle
+        else:
+            lo = middle
+    return lo
 
 
 def _first_narrow_dip(func: Callable[[float], float], vectorised: Callable[[np.ndarray], np.ndarray]) -> float:
