@@ -84,6 +84,13 @@ def default_outputs(spec: SensitivitySpec) -> list[str]:
     return [name for name in DEFAULT_OUTPUTS.get(spec.base.model.name, ()) if name in available]
 
 
+_SELECTED_BY = {
+    "_is_physical": "options: {flight: physical} in the spec",
+    "_is_rolled": "options: {roll: downhill} or {roll: best} in the spec",
+}
+"""What selects a conditional output group of the terrestrial model (:attr:`Model.conditional`), in words."""
+
+
 def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[str]:
     """The outputs to analyse (``names``, or the defaults), each checked; an unknown one is an error."""
     if not names:
@@ -96,9 +103,10 @@ def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[st
     chosen = []
     for name in names:
         if name not in available:
-            if name in dict(spec.base.model.conditional_outputs):
-                needs = ("options: {flight: physical} in the spec" if spec.base.model.name == "terrestrial"
-                         else "the model options that select it in the spec (the sweep spec reference)")
+            selector = next((when for when, extra in spec.base.model.conditional if name in dict(extra)), None)
+            if selector is not None:
+                needs = _SELECTED_BY.get(getattr(selector, "__name__", ""),
+                                         "the model options that select it in the spec (the sweep spec reference)")
                 raise TailrightInputError(f"{name!r} is not an output of this spec: it needs {needs}",
                                           source="--output")
             close = difflib.get_close_matches(name, available, n=1)
