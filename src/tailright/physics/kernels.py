@@ -85,7 +85,8 @@ O_TOL_GAP = 9
 O_TOL_ACCELERATION = 10
 O_TOL_LOOKAHEAD = 11
 O_SWING_ANGLE = 12
-N_OPTIONS = 13
+O_MAX_STEPS = 13
+N_OPTIONS = 14
 # flight models (layout.FLIGHT_MODELS)
 FLIGHT_PAPER = 0
 FLIGHT_BALLISTIC = 1
@@ -150,6 +151,7 @@ REASON_OVER_ROTATED = 11
 REASON_FELL_BACK = 12
 REASON_INCONSISTENT_IMPACT = 13
 REASON_OUT_OF_ATTEMPTS = 14
+REASON_TOO_MANY_STEPS = 15
 # special event-log labels (layout.LABELS)
 LABEL_RIGHTED = -1
 LABEL_IMPACT = -2
@@ -243,7 +245,9 @@ H_TARGET = 40
 H_INVERTED = 41
 H_HOLD_TIME = 42
 H_HOLD_START_WORK = 43
-N_HYBRID = 44
+H_WINDUP = 44
+H_WINDUP_SIDE = 45
+N_HYBRID = 46
 # force statistics (layout.STATS)
 ST_BODY_NORMAL_PEAK = 0
 ST_BODY_NORMAL_PEAK_TIME = 1
@@ -306,7 +310,8 @@ EV_DECIDED = 16
 EV_FAR_BALANCE = 17
 EV_REFERENCE_STEP = 18
 EV_ORIENTATION = 19
-N_EVENTS = 20
+EV_WINDUP = 20
+N_EVENTS = 21
 N_MODES = 256
 # --- END GENERATED
 
@@ -513,17 +518,13 @@ def electrical_drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.nda
     omega = z[6] - z[7]
     emf = k * omega
     command, error = pid_command(prm, z, hs)
-    if rb == 0.0:
-        hi = vb
-        lo = -vb
-    else:
-        hi = (r * vb + rb * emf) / (r + rb)
-        lo = -(r * vb - rb * emf) / (r + rb)
-    limit = prm[P_CURRENT_LIMIT]
-    if limit < np.inf:
-        hi = min(hi, emf + r * limit)
-        lo = max(lo, emf - r * limit)
+    lo, hi = drive_limits(prm, emf)
     u = min(max(command, lo), hi)
+    pinned = hs[H_WINDUP]
+    if pinned > 0.0:  # the integral slides on the anti-windup surface: the output stays at the limit
+        u = hi
+    elif pinned < 0.0:
+        u = lo
     i = (u - emf) / r
     friction = prm[P_DRIVETRAIN_DAMPING] * omega
     power = u * i
@@ -538,11 +539,67 @@ def electrical_drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.nda
     sol[S_DRIVETRAIN_POWER] = friction * omega
     # anti-windup by clamping: the integral is frozen while the output is held at a limit in the direction
     # the error pushes it (it would only wind up); otherwise it integrates the error
+    # (on the surface command = limit itself, pinned, the rate is the sliding mode's equivalent one,
+    # windup_rate, written after the mode solve: it needs the accelerations)
     rate = error
     if prm[P_KI] == 0.0 or (u < command and error > 0.0) or (u > command and error < 0.0):
         rate = 0.0
     sol[S_INTEGRAL_RATE] = rate
     return friction - k * i
+
+
+@njit(cache=True, inline="always")
+def drive_limits(prm: np.ndarray, emf: float) -> tuple[float, float]:
+    """The driver's output range ``(u_min, u_max)`` at back-emf ``k omega`` (:func:`electrical_drive`): the
+    terminal voltage at full duty either way, and the current limit ``|u - k omega| <= R i_max``."""
+    vb = prm[P_SUPPLY_VOLTAGE]
+    r = prm[P_ARMATURE_RESISTANCE]
+    rb = prm[P_BATTERY_RESISTANCE]
+    if rb == 0.0:
+        hi = vb
+        lo = -vb
+    else:
+        hi = (r * vb + rb * emf) / (r + rb)
+        lo = -(r * vb - rb * emf) / (r + rb)
+    limit = prm[P_CURRENT_LIMIT]
+    if limit < np.inf:
+        hi = min(hi, emf + r * limit)
+        lo = max(lo, emf - r * limit)
+    return lo, hi
+
+
+@njit(cache=True)
+def windup_margin(prm: np.ndarray, z: np.ndarray, hs: np.ndarray) -> tuple[float, float]:
+    """The PID command's distance to the saturation limits, ``min(u_max - u_c, u_c - u_min) / V_b`` (>= 0
+    inside the range), and which limit is the nearer (+1 upper, -1 lower): the anti-windup switching
+    surface is where the margin is zero."""
+    lo, hi = drive_limits(prm, prm[P_TORQUE_CONSTANT] * (z[6] - z[7]))
+    command, _ = pid_command(prm, z, hs)
+    if hi - command <= command - lo:
+        return (hi - command) / prm[P_SUPPLY_VOLTAGE], 1.0
+    return (command - lo) / prm[P_SUPPLY_VOLTAGE], -1.0
+
+
+@njit(cache=True)
+def windup_rate(prm: np.ndarray, z: np.ndarray, sol: np.ndarray, side: float) -> float:
+    """The PID integral's equivalent rate on the anti-windup surface ``u_c = u_lim`` (``side`` +1: the upper
+    limit, -1: the lower), the Filippov sliding mode's: the rate for which ``d(u_c - u_lim)/dt = 0``,
+    ``ki dI/dt = du_lim/dt - kp de/dt - kd d2e/dt2`` with ``de/dt = w``, ``d2e/dt2 = dw/dt`` (``w`` the
+    relative tail rate; ``sol``'s accelerations) and ``du_lim/dt`` from :func:`drive_limits`'s active
+    branch (``omega = -w``). The mode is consistent while the rate lies strictly between 0 (frozen, the
+    clamping rule above the limit) and ``e`` (integrating, below it)."""
+    k = prm[P_TORQUE_CONSTANT]
+    r = prm[P_ARMATURE_RESISTANCE]
+    rb = prm[P_BATTERY_RESISTANCE]
+    emf = k * (z[6] - z[7])
+    lo, hi = drive_limits(prm, emf)
+    omega_rate = sol[2] - sol[3]
+    limit = prm[P_CURRENT_LIMIT]
+    if limit < np.inf and ((side > 0.0 and hi == emf + r * limit) or (side < 0.0 and lo == emf - r * limit)):
+        limit_rate = k * omega_rate
+    else:
+        limit_rate = rb * k * omega_rate / (r + rb)
+    return (limit_rate - prm[P_KP] * (z[7] - z[6]) - prm[P_KD] * (sol[3] - sol[2])) / prm[P_KI]
 
 
 @njit(cache=True)
@@ -1081,6 +1138,8 @@ def _right_hand_side(
     ok = _solve_mode(prm, table, modes, z, kin, sol, a, b, ct, st, rpx, rpy, hs[H_LOCKED] != 0.0)
     state_derivative(modes, z, kin, sol, dz)
     if electrical:
+        if hs[H_WINDUP] != 0.0:
+            sol[S_INTEGRAL_RATE] = windup_rate(prm, z, sol, hs[H_WINDUP])
         drive_derivative(sol, dz)
     return ok
 
@@ -1476,18 +1535,22 @@ def event_values(
     out[EV_FAR_BALANCE] = hs[H_FAR_ANGLE] - z[2] if (basins and hs[H_PASSED_FAR] == 0.0) else 1.0
     out[EV_REFERENCE_STEP] = 1.0
     out[EV_ORIENTATION] = 1.0
+    out[EV_WINDUP] = 1.0
     if prm[P_CONTROLLER] != CONTROL_OPEN_LOOP:
-        control_events(prm, z, hs, out)
+        control_events(prm, z, hs, sol, out)
 
 
 @njit(cache=True)
-def control_events(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, out: np.ndarray) -> None:
+def control_events(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.ndarray, out: np.ndarray) -> None:
     """The PID controllers' events (:func:`event_values`), each positive inside the segment.
 
     The hold (the swing's end slot): the tail entering its target's tolerance, ``e^2 - tol^2``, and
     once holding leaving it; the decision once taken with the tail held, not locked: the energy back
     above a barrier (the hold's work undoes it); the reflex, while it swings: its next reference step
-    (``next_step - t``), and the robot turning upright or inverted, ``cos(theta_b - alpha)``.
+    (``next_step - t``), and the robot turning upright or inverted, ``cos(theta_b - alpha)``; with an
+    integral term and the electrical model, the anti-windup surface: off it, the command reaching a
+    saturation limit (:func:`windup_margin`, oriented by ``windup_side``); sliding on it, the mode's
+    consistency ``0 < dI/dt < e`` (:func:`windup_rate`; scaled by ``ki / V_b``).
     """
     reflex = prm[P_CONTROLLER] == CONTROL_REFLEX
     swinging = reflex and hs[H_SWINGING] != 0.0
@@ -1504,6 +1567,15 @@ def control_events(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, out: np.ndarr
             out[EV_REFERENCE_STEP] = hs[H_NEXT_STEP] - z[Z_CLOCK]
         upward = math.cos(z[2] - prm[P_SLOPE])
         out[EV_ORIENTATION] = upward if hs[H_INVERTED] != 0.0 else -upward
+    if prm[P_ELECTRICAL] != 0.0 and prm[P_KI] != 0.0 and hs[H_LOCKED] == 0.0:
+        side = hs[H_WINDUP]
+        if side != 0.0:
+            rate = side * windup_rate(prm, z, sol, side)
+            error = side * ((z[3] - z[2]) - hs[H_REFERENCE])
+            out[EV_WINDUP] = min(rate, error - rate) * prm[P_KI] / prm[P_SUPPLY_VOLTAGE]
+        elif hs[H_WINDUP_SIDE] != 0.0:
+            margin, _ = windup_margin(prm, z, hs)
+            out[EV_WINDUP] = hs[H_WINDUP_SIDE] * margin
 
 
 @njit(cache=True)

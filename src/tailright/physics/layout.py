@@ -155,8 +155,10 @@ OPTIONS: tuple[str, ...] = (
     "tol_acceleration",
     "tol_lookahead",
     "swing_angle",
+    "max_steps",
 )
-"""The option vector, in order (``tol_*``: the zero thresholds of :class:`Tolerances`)."""
+"""The option vector, in order (``tol_*``: the zero thresholds of :class:`Tolerances`; ``max_steps``: the
+accepted integration steps of one maneuver at most, over all its segments)."""
 
 FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic", "physical")
 """``paper``: the contact phase ends when the shell lifts, then constant rates to 180 deg (the paper's
@@ -223,6 +225,7 @@ REASONS: tuple[str | None, ...] = (
     "fell_back",
     "inconsistent_impact",
     "out_of_attempts",
+    "too_many_steps",
 )
 """Reason codes (index = code); 0 is no failure."""
 
@@ -270,14 +273,17 @@ EVENT_SLOTS_PER_CONTACT = 3
 
 GLOBAL_EVENTS: tuple[str, ...] = (
     "body_90", "righted", "motor_kink", "swing_end", "decided", "far_balance", "reference_step", "orientation",
+    "windup",
 )
 """Events after the contact slots: the shell's lowest point changes (arc <-> edge at 90 deg; in the
 physical maneuver also edge <-> edge at 180 deg and edge <-> arc at 270 deg), body at 180 deg, motor
 torque-speed kink (zero relative speed), the tail's swing completed (the lock; with a PID: the tail
 entering or leaving its target's tolerance, the hold), the energy below both barriers (the outcome
 decided; once decided with a PID hold: back above one, the decision withdrawn), the body past the far
-balance angle (over-rotation), the reflex's next reference step (a time) and the robot turning
-upright or inverted (the reflex's switch between swinging and holding)."""
+balance angle (over-rotation), the reflex's next reference step (a time), the robot turning
+upright or inverted (the reflex's switch between swinging and holding), and the PID's anti-windup
+surface (the command reaching a saturation limit; once the integral slides on it, the sliding mode's
+consistency: docs/guide/drive.md)."""
 
 CONTACT_ROW: tuple[str, ...] = ("kind", "mu", "a", "b")
 """A contact table row: geometry kind, friction coefficient, two geometry numbers (a body-frame
@@ -346,6 +352,8 @@ HYBRID: tuple[str, ...] = (
     "inverted",
     "hold_time",
     "hold_start_work",
+    "windup",
+    "windup_side",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
 force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
@@ -357,7 +365,9 @@ target, the lock's part), ``basins`` (balance angles and barriers known: at the 
 ``reference`` (the PID's target, tail angle relative to the body), ``attempts`` (swings started), the
 reflex's ``swinging`` (1 while inverted), ``next_step`` (time of its next reference step), ``target``
 (0/1, which of its two targets) and ``inverted``, ``hold_time`` (when the hold began) and
-``hold_start_work`` (the motor work then: the hold's own work is the rest). The
+``hold_start_work`` (the motor work then: the hold's own work is the rest), ``windup`` (+1/-1: the PID's
+integral slides on the anti-windup surface at the upper/lower saturation limit, 0: it does not) and
+``windup_side`` (the side of that surface the segment lies on, the event's orientation). The
 kernels read the segment's fields (region, kink sign, lock, event targets, the reference) from this
 array."""
 

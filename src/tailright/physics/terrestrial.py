@@ -91,6 +91,7 @@ class SimulationOptions:
     max_step: float = 2e-3
     max_time: float = 3.0
     max_switches: int = 200
+    max_steps: int = 1_000_000
     sample_step: float = 2e-4
     trajectory: bool = False
     tolerances: Tolerances = Tolerances()
@@ -144,6 +145,7 @@ _OPTION_VALUES = {
     "tol_acceleration": lambda o: o.tolerances.acceleration,
     "tol_lookahead": lambda o: o.tolerances.lookahead,
     "swing_angle": lambda o: o.swing_angle,
+    "max_steps": lambda o: float(o.max_steps),
 }
 
 
@@ -181,7 +183,7 @@ def simulate_righting(robot: Robot, surface: Surface, options: SimulationOptions
     Returns a :class:`RightingResult`; a failure to right is a result with a ``reason``
     (``stalled``, ``timeout``, ``inconsistent_contact``, ``ambiguous_contact``,
     ``too_many_switches``, ``shell_touchdown``, ``tail_touchdown``, ``lifted_without_rotation``,
-    ``impact``, ``integration_failed``; under ``flight="physical"`` also ``over_rotated``,
+    ``impact``, ``integration_failed``, ``too_many_steps``; under ``flight="physical"`` also ``over_rotated``,
     ``fell_back`` and ``inconsistent_impact``, with ``outcome`` set), never an exception. A tail
     that cannot reach the ground is an input error (``ValueError``).
     """
@@ -275,6 +277,8 @@ def detail_text(reason: str | None, options: SimulationOptions, consistent_mask:
         return f"not righted within {options.max_time:g} s"
     if reason == "too_many_switches":
         return f"more than {options.max_switches} mode switches"
+    if reason == "too_many_steps":
+        return f"more than {options.max_steps} integration steps (the step size collapsed?)"
     if reason in ("shell_touchdown", "tail_touchdown"):
         return f"the {reason.split('_')[0]} touched down (no impact model)"
     if reason == "lifted_without_rotation":
@@ -294,7 +298,7 @@ def integrated_modes(events: np.ndarray, n_events: int, reason: str | None) -> l
     """The modes that were integrated: every mode entered and followed by another event (or by the
     time limit or an integrator failure), as contact-state tuples."""
     after = events[:n_events, _E["after"]].astype(int).tolist()
-    open_end = reason in ("timeout", "integration_failed")
+    open_end = reason in ("timeout", "integration_failed", "too_many_steps")
     return [layout.mode_states(code) for k, code in enumerate(after) if code >= 0 and (k + 1 < n_events or open_end)]
 
 

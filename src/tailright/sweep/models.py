@@ -264,6 +264,7 @@ def _simulation_options(options: Mapping[str, Any]) -> Any:
         max_time=options["max_time"],
         max_switches=options["max_switches"],
         swing_angle=options["swing_angle"],
+        max_steps=options["max_steps"],
     )
 
 
@@ -639,6 +640,10 @@ MODELS: dict[str, Model] = {
                 "max_time", "quantity", 3.0, "give up after this long", dimension="time", unit="s", strict=True
             ),
             "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
+            "max_steps": OptionSpec(
+                "max_steps", "integer", 1_000_000, "most accepted integration steps of one maneuver", minimum=1,
+                hashed_at_default=False,
+            ),
             "swing_angle": OptionSpec(
                 "swing_angle", "quantity", math.pi,
                 "tail swing relative to the body before it locks (physical flight only; the experiments' 180 deg)",
