@@ -30,6 +30,7 @@ from tailright.physics.integrate import (
     ON_BOUNDARY,
     STATUS_EVENT,
     STATUS_FAILED,
+    STATUS_STEP_LIMIT,
     STATUS_TIMEOUT,
     simultaneous_cause,
 )
@@ -45,6 +46,13 @@ FIRST_STEP_REDUCTION = 1e-2
 """The factor on the first step of a segment retried because an event on its boundary fired at its start."""
 ROOT_XTOL = 1e-15
 """Absolute time tolerance (s) of the root of an event scipy missed inside a step."""
+CALLS_PER_STEP = 13
+"""Right-hand-side calls counted as one step against the option ``max_steps`` (DOP853: 12 stages and the
+error estimate's; scipy does not report its steps while it runs)."""
+
+
+class _StepBudget(Exception):
+    """The maneuver's right-hand-side calls reached ``CALLS_PER_STEP * max_steps``."""
 
 
 class _Evaluator:
@@ -80,7 +88,14 @@ class _Evaluator:
             )  # fmt: skip
             self._key = key
 
+    calls: list[int] | None = None
+    """The maneuver's right-hand-side calls left (shared by its segments), or None: no budget."""
+
     def rhs(self, _t: float, z: np.ndarray) -> np.ndarray:
+        if self.calls is not None:
+            self.calls[0] -= 1
+            if self.calls[0] < 0:
+                raise _StepBudget
         self._update(z)
         return self.dz[: self.n].copy()
 
@@ -131,13 +146,16 @@ def _segment(
     modes: np.ndarray,
     stats: np.ndarray,
     options: SimulationOptions,
+    calls: list[int] | None = None,
 ) -> tuple[int, int, float, _Segment | None]:
-    """One continuous phase with ``solve_ivp``; ``z`` is updated in place. (status, fired, t, segment)."""
+    """One continuous phase with ``solve_ivp``; ``z`` is updated in place. (status, fired, t, segment).
+    ``calls``: the maneuver's right-hand-side calls left (``STATUS_STEP_LIMIT`` when they run out)."""
     z_start = z.copy()
     from scipy.integrate import solve_ivp  # the fast path never needs scipy.integrate
 
     t0 = float(hs[kernels.H_TIME])
     evaluator = _Evaluator(prm, opt, table, modes.copy(), hs.copy(), z)
+    evaluator.calls = calls
     n = evaluator.n
     weight = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY]
     contact_phase = bool(np.any(modes != kernels.OFF))
@@ -147,18 +165,21 @@ def _segment(
     start_values = evaluator.events(z[:n]) - np.minimum(evaluator.events(z[:n]), 0.0)
     first: tuple[Any, list[tuple[float, int]]] | None = None
     while True:
-        sol = solve_ivp(
-            evaluator.rhs,
-            (t0, options.max_time),
-            z[:n].copy(),
-            method=options.method,
-            rtol=options.effective_rtol,
-            atol=options.effective_atol,
-            max_step=options.max_step,
-            first_step=first_step,
-            events=_event_functions(evaluator, z[:n]),
-            dense_output=True,
-        )
+        try:
+            sol = solve_ivp(
+                evaluator.rhs,
+                (t0, options.max_time),
+                z[:n].copy(),
+                method=options.method,
+                rtol=options.effective_rtol,
+                atol=options.effective_atol,
+                max_step=options.max_step,
+                first_step=first_step,
+                events=_event_functions(evaluator, z[:n]),
+                dense_output=True,
+            )
+        except _StepBudget:
+            return STATUS_STEP_LIMIT, -1, t0, None
         if sol.status == -1:
             return STATUS_FAILED, -1, t0, None
         fired_events = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
@@ -267,10 +288,11 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
     modes = np.zeros(kernels.N_CONTACTS, dtype=np.int64)
     events = np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
     segments: list[_Segment] = []
+    calls = [CALLS_PER_STEP * options.max_steps]
     hybrid.start(prm, opt, table, z, hs, stats)
     while hybrid.select(prm, opt, table, z, hs, modes, events) == hybrid.CONTINUE:
         z_start = z.copy()
-        status, fired, t, segment = _segment(prm, opt, table, z, hs, modes, stats, options)
+        status, fired, t, segment = _segment(prm, opt, table, z, hs, modes, stats, options, calls)
         if segment is not None:
             segments.append(segment)
         else:
