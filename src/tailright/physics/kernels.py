@@ -521,10 +521,15 @@ def electrical_drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.nda
     lo, hi = drive_limits(prm, emf)
     u = min(max(command, lo), hi)
     pinned = hs[H_WINDUP]
+    side = hs[H_WINDUP_SIDE]
     if pinned > 0.0:  # the integral slides on the anti-windup surface: the output stays at the limit
         u = hi
     elif pinned < 0.0:
         u = lo
+    elif side > 0.0:  # the segment lies inside the range: its branch, extended smoothly up to the event
+        u = command
+    elif side < 0.0:  # the segment is saturated: at the limit it started at, up to the event
+        u = hi if command >= 0.5 * (hi + lo) else lo
     i = (u - emf) / r
     friction = prm[P_DRIVETRAIN_DAMPING] * omega
     power = u * i
@@ -540,7 +545,8 @@ def electrical_drive(prm: np.ndarray, z: np.ndarray, hs: np.ndarray, sol: np.nda
     # anti-windup by clamping: the integral is frozen while the output is held at a limit in the direction
     # the error pushes it (it would only wind up); otherwise it integrates the error
     # (on the surface command = limit itself, pinned, the rate is the sliding mode's equivalent one,
-    # windup_rate, written after the mode solve: it needs the accelerations)
+    # windup_rate, written after the mode solve: it needs the accelerations; off it, ``windup_side`` holds
+    # the segment on one side's branch, so its right-hand side is smooth and the event finds the switch)
     rate = error
     if prm[P_KI] == 0.0 or (u < command and error > 0.0) or (u > command and error < 0.0):
         rate = 0.0
