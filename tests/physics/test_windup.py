@@ -131,3 +131,20 @@ def test_on_the_anti_windup_surface_the_equivalent_rate_keeps_the_command_at_the
     assert t == 0.8 and steps < 200, (t, steps)
     margin, _ = kernels.windup_margin(prm, z, hs)
     assert abs(margin) <= 1e-8, "the command slid on the limit to the end"
+
+
+def test_a_reflex_whose_command_grazes_its_lower_limit_finishes() -> None:
+    """Inside the range the segment keeps the unclamped branch up to the windup event: before, the
+    command grazing its lower limit while the shell slid put the clamp's switch inside the steps (1e-9 s)."""
+    surface = load_surface("wood")
+    robot = with_component(load_robot("velociroach"), "controller", load_controller("reflex"))
+    robot = with_component(robot, "motor", load_motor("pololu-lp-6v-50"))
+    values = {"tail.length": 0.100261, "controller.kp": 11.943, "controller.kd": 0.4862, "controller.ki": 300.0}
+    robot, _ = with_parameters(robot, surface, values)
+    options = SimulationOptions(flight="physical")
+    result = np.empty(kernels.N_RESULTS)
+    events = np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
+    prm = parameter_vector(Parameters.from_profiles(robot, surface))
+    hybrid.simulate_core(prm, option_vector(options), result, events)
+    assert result[kernels.R_STEPS] < 20_000, result[kernels.R_STEPS]
+    assert result[kernels.R_REASON] == kernels.REASON_OUT_OF_ATTEMPTS and result[kernels.R_FINAL_TIME] == 3.0
