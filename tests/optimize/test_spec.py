@@ -111,7 +111,25 @@ BAD_SPECS = [
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "constraints: [{success_probability: 0.9}]\n", "constraints[0]", "Monte-Carlo"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
-     "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "uncertain", "Monte-Carlo"),
+     "uncertain: {surface.mu_tail: {sd: 0.1}}\n", "samples", "missing key"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 4\n", "uncertain_seed",
+     "missing key"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "uncertain: {surface.mu_tail: {sd: 0.1}}\nsamples: 4\nuncertain_seed: 1\n", "uncertain.surface.mu_tail.dist",
+     "missing key dist"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "uncertain: {surface.mu_tail: {dist: normal, mean: 0.1, std: 0.1}}\nsamples: 4\nuncertain_seed: 1\n",
+     "uncertain.surface.mu_tail", "non-physical"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\nsamples: 4\n",
+     "samples", "go with an uncertain: block"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: success_probability}]\n"
+     "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 4\nuncertain_seed: 1\n",
+     "objectives[0].maximize", "worst.success_probability"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "constraints: [{success_probability: 1.5}]\n"
+     "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 4\nuncertain_seed: 1\n",
+     "constraints[0]", "0 < P <= 1"),
     ("variables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\nobjectives: [{minimize: added_mass_g}]\n",
      "variables.controller.kp", "no controller for controller.kp to set: name one (controller: swing)"),
     ("controller: open-loop\nvariables: {controller.kp: {from: 10 V/rad, to: 100 V/rad}}\n"

@@ -35,7 +35,15 @@ from dataclasses import dataclass
 from typing import Any
 
 from tailright.design.motor_size import surface_column
-from tailright.optimize.spec import DRIVE_OUTPUTS, PER_SURFACE, Constraint, OptimizeSpec, metric_column
+from tailright.optimize.spec import (
+    DRIVE_OUTPUTS,
+    MONTE_CARLO_METRICS,
+    PER_SURFACE,
+    Constraint,
+    OptimizeSpec,
+    metric_column,
+)
+from tailright.sweep.montecarlo import TIMES
 from tailright.sweep.spec import PointBatch
 
 UNDEFINED_OBJECTIVES = "undefined_objectives"
@@ -43,6 +51,8 @@ UNDEFINED_OBJECTIVES = "undefined_objectives"
 
 SURFACE_COLUMNS: tuple[str, ...] = ("outcome", "righting_time_ms", "settle_time_ms")
 """Per-surface table columns: ``outcome_<surface>`` (``righted`` or the reason), and the times."""
+MONTE_CARLO_SURFACE_COLUMNS: tuple[str, ...] = ("success_probability", "success_ci_low")
+"""Per-surface table columns of a Monte-Carlo evaluation (the sweep summary's, of that surface)."""
 
 
 @dataclass(frozen=True)
@@ -92,22 +102,31 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
     from tailright.sweep.run import chunk_rows
 
     sweep = spec.sweep
-    values = _on_each_surface(spec, design)
-    rows = chunk_rows(sweep.resolver, PointBatch(index * len(spec.surfaces),
-                                                 sweep.point_ids(values, len(spec.surfaces)), values))
-
     metrics: dict[str, float | None] = {}
     physical = spec.flight == "physical"
-    for quantity, needs_physical in PER_SURFACE.items():
-        if (needs_physical and not physical) or (quantity in DRIVE_OUTPUTS and not spec.drive):
-            continue
-        per = [surface_value(row, quantity) for row in rows]
-        defined = [v for v in per if v is not None]
-        complete = len(defined) == len(per) and bool(per)
-        metrics[f"worst.{quantity}"] = max(defined) if complete else None
-        metrics[f"mean.{quantity}"] = sum(defined) / len(defined) if complete else None
-    righted = [surface_righted(row) for row in rows]
-    metrics["righted_surfaces"] = float(sum(righted))
+    quantities = [q for q, needs_physical in PER_SURFACE.items()
+                  if (physical or not needs_physical) and (q not in DRIVE_OUTPUTS or spec.drive)]
+    summary: MonteCarloSummary | None = None
+    if spec.monte_carlo:
+        summary = monte_carlo_summary(spec, design, index=index)
+        rows = list(summary.rows)
+        per_surface = {q: summary.per_surface(q) for q in quantities}
+        probability = summary.success_probability
+        metrics["worst.success_probability"] = _aggregate(probability, min)
+        metrics["mean.success_probability"] = _aggregate(probability, None)
+        metrics["worst.success_ci_low"] = _aggregate(summary.success_ci_low, min)
+        righted = [surface_righted(row) for row in rows]  # every trial on every surface
+        metrics["righted_surfaces"] = float(sum(p == 1.0 for p in probability))
+    else:
+        values = _on_each_surface(spec, design)
+        rows = chunk_rows(sweep.resolver, PointBatch(index * len(spec.surfaces),
+                                                     sweep.point_ids(values, len(spec.surfaces)), values))
+        per_surface = {q: [surface_value(row, q) for row in rows] for q in quantities}
+        righted = [surface_righted(row) for row in rows]
+        metrics["righted_surfaces"] = float(sum(righted))
+    for quantity in quantities:
+        metrics[f"worst.{quantity}"] = _aggregate(per_surface[quantity], max)
+        metrics[f"mean.{quantity}"] = _aggregate(per_surface[quantity], None)
 
     robot = _resolved_robot(spec, design)
     if robot is None:  # the design itself is not physical (every row says why)
@@ -123,7 +142,88 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
 
     violations = {c.name: _violation(c, metrics, righted) for c in spec.constraints}
     violations[UNDEFINED_OBJECTIVES] = float(sum(metrics.get(o.metric) is None for o in spec.objectives))
-    return Evaluation(metrics, violations, tuple(rows), _table_row(spec, design, metrics, violations, rows))
+    return Evaluation(metrics, violations, tuple(rows), _table_row(spec, design, metrics, violations, rows, summary))
+
+
+def _aggregate(values: Sequence[float | None], worst: Any) -> float | None:
+    """``worst(values)`` (``max``, ``min``) or their mean (``None``); undefined unless every surface's value is."""
+    if not values or any(v is None for v in values):
+        return None
+    defined = [float(v) for v in values if v is not None]
+    return worst(defined) if worst is not None else sum(defined) / len(defined)
+
+
+@dataclass(frozen=True)
+class MonteCarloSummary:
+    """A design's Monte-Carlo evaluation: its trial rows (``samples`` per surface, surface by surface) and
+    the sweep's per-design summary (:func:`tailright.sweep.montecarlo.summarize`) with one design per surface."""
+
+    surfaces: tuple[str, ...]
+    rows: tuple[dict[str, Any], ...]
+    summary: dict[str, list[Any]]
+
+    def _column(self, name: str) -> list[float | None]:
+        return [None if v is None or not math.isfinite(float(v)) else float(v) for v in self.summary[name]]
+
+    @property
+    def success_probability(self) -> list[float | None]:
+        """Per surface: successes / trials that ran (``None`` when none ran)."""
+        return self._column("success_probability")
+
+    @property
+    def success_ci_low(self) -> list[float | None]:
+        return self._column("success_ci_low")
+
+    def trial_rows(self, surface: int) -> list[dict[str, Any]]:
+        return [row for row in self.rows if row["design_index"] == surface]
+
+    def per_surface(self, quantity: str) -> list[float | None]:
+        """Per surface: the mean of ``quantity`` over the trials where it is defined (:func:`surface_value`):
+        the righting and settle times over the successful trials (the summary's ``*_mean``), the other
+        outputs over the trials that ran; ``None`` where no trial defines it."""
+        if quantity in TIMES:
+            return self._column(f"{quantity}_mean")
+        result: list[float | None] = []
+        for k in range(len(self.surfaces)):
+            defined = [v for v in (surface_value(row, quantity) for row in self.trial_rows(k)) if v is not None]
+            result.append(sum(defined) / len(defined) if defined else None)
+        return result
+
+
+def monte_carlo_batch(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int = 0) -> PointBatch:
+    """The sweep points of ``design``'s Monte-Carlo evaluation: for each surface, trials ``0 .. samples-1``
+    of the ``uncertain:`` block, drawn as the sweep draws them (the same values for every design: common
+    random numbers), with the sweep's point ids; ``design_index`` is the surface's position."""
+    import numpy as np
+
+    sweep = spec.sweep
+    trials = sweep.trials
+    assert trials is not None
+    count = len(spec.surfaces) * trials.samples
+    trial = np.tile(np.arange(trials.samples, dtype=np.int64), len(spec.surfaces))
+    values: dict[str, list[Any]] = {path: [value] * count for path, value in design.items()}
+    values["surface"] = [s for s in spec.surfaces for _ in range(trials.samples)]
+    values.update(zip(trials.paths, trials.columns(trial), strict=True))
+    design_spec = sweep.design_spec
+    trial_columns = {
+        "design_id": design_spec.point_ids({p.path: values[p.path] for p in design_spec.axis_paths}, count),
+        "design_index": np.repeat(np.arange(len(spec.surfaces), dtype=np.int64), trials.samples),
+        "trial": trial,
+    }
+    return PointBatch(index * count, sweep.point_ids(values, count, trials=trial.tolist()), values, trial_columns)
+
+
+def monte_carlo_summary(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int = 0) -> MonteCarloSummary:
+    """Run :func:`monte_carlo_batch` through the sweep's chunk runner and summarise it per surface with the
+    sweep's own summary (the table ``tailright sweep`` writes as ``T.summary.parquet``)."""
+    from tailright.sweep.montecarlo import summarize
+    from tailright.sweep.run import column_types, run_chunk
+    from tailright.sweep.tables import columns_to_rows, columns_to_table, table_schema
+
+    batch = monte_carlo_batch(spec, design, index=index)
+    columns = run_chunk(spec.sweep.resolver, batch)
+    table = columns_to_table(columns, len(batch), table_schema(column_types(spec.sweep)))
+    return MonteCarloSummary(tuple(spec.surfaces), tuple(columns_to_rows(columns)), summarize(table, []))
 
 
 def _on_each_surface(spec: OptimizeSpec, design: Mapping[str, Any]) -> dict[str, list[Any]]:
@@ -136,7 +236,7 @@ def _resolved_robot(spec: OptimizeSpec, design: Mapping[str, Any]) -> Any:
     from tailright.errors import TailrightInputError
 
     try:
-        robot, _, _ = spec.sweep.resolve({**design, "surface": spec.surfaces[0]})
+        robot, _, _ = spec.sweep.design_spec.resolve({**design, "surface": spec.surfaces[0]})  # (nominal values)
     except TailrightInputError:
         return None
     return robot
@@ -154,7 +254,8 @@ def _quasi_static_margin(spec: OptimizeSpec, design: Mapping[str, Any], robot: A
         spec.sweep.resolver,
         model_name=model.name,
         options=model.resolve_options({}),
-        axis_paths=tuple(p for p in spec.sweep.resolver.axis_paths if p.kind != "option"),
+        axis_paths=tuple(p for p in spec.sweep.resolver.axis_paths  # (the nominal values: no uncertain path)
+                         if p.kind != "option" and (p.path in design or p.path == "surface")),
     )
     rows = chunk_rows(resolver, PointBatch(0, [""] * len(spec.surfaces), _on_each_surface(spec, design)))
     if any(row.get("status") != "ok" for row in rows):
@@ -188,6 +289,8 @@ def metric_columns(spec: OptimizeSpec) -> list[str]:
         if PER_SURFACE[quantity] and not physical:
             continue
         names += [f"worst.{quantity}", f"mean.{quantity}"]
+    if spec.monte_carlo:
+        names += list(MONTE_CARLO_METRICS)
     names += ["added_mass_g", "tail_mass_g", "motor_mass_g", "righted_surfaces", "peak_power_W"]
     if spec.needs_quasi_static:
         names.append("quasi_static_margin")
@@ -202,6 +305,8 @@ def violation_columns(spec: OptimizeSpec) -> list[tuple[str, str]]:
 def surface_columns(spec: OptimizeSpec) -> list[str]:
     """``outcome_wood``, ``righting_time_ms_wood``, ``settle_time_ms_wood``, ... (settle: physical only)."""
     quantities = [q for q in SURFACE_COLUMNS if q != "settle_time_ms" or spec.flight == "physical"]
+    if spec.monte_carlo:
+        quantities += list(MONTE_CARLO_SURFACE_COLUMNS)
     return [surface_column(s, q) for q in quantities for s in spec.surfaces]
 
 
@@ -211,6 +316,7 @@ def _table_row(
     metrics: Mapping[str, float | None],
     violations: Mapping[str, float],
     rows: Sequence[Mapping[str, Any]],
+    summary: MonteCarloSummary | None = None,
 ) -> dict[str, Any]:
     row: dict[str, Any] = {v.column: v.axis.display(design[v.path]) for v in spec.variables}
     for name in metric_columns(spec):
@@ -218,6 +324,8 @@ def _table_row(
     for name, column in violation_columns(spec):
         row[column] = violations[name]
     row["feasible"] = all(v <= 0 for v in violations.values())
+    if summary is not None:
+        return _monte_carlo_table_row(spec, row, summary)
     for surface, surface_row in zip(spec.surfaces, rows, strict=True):
         if surface_row.get("status") != "ok":
             outcome = "error"
@@ -234,11 +342,36 @@ def _table_row(
     return row
 
 
+def _monte_carlo_table_row(spec: OptimizeSpec, row: dict[str, Any], summary: MonteCarloSummary) -> dict[str, Any]:
+    """The per-surface columns of a Monte-Carlo design: ``outcome_<surface>`` is ``righted`` when every
+    trial righted, else ``K/N righted``; the times are means over the successful trials."""
+    probability, low = summary.success_probability, summary.success_ci_low
+    times = {q: summary.per_surface(q) for q in ("righting_time_ms", "settle_time_ms")}
+    errors = []
+    for k, surface in enumerate(spec.surfaces):
+        trials = summary.trial_rows(k)
+        wins = sum(surface_righted(r) for r in trials)
+        failed = [r for r in trials if r.get("status") != "ok"]
+        row[surface_column(surface, "outcome")] = "righted" if wins == len(trials) else f"{wins}/{len(trials)} righted"
+        row[surface_column(surface, "righting_time_ms")] = times["righting_time_ms"][k]
+        if spec.flight == "physical":
+            row[surface_column(surface, "settle_time_ms")] = times["settle_time_ms"][k]
+        row[surface_column(surface, "success_probability")] = probability[k]
+        row[surface_column(surface, "success_ci_low")] = low[k]
+        if failed:
+            errors.append(f"{surface}: {len(failed)} error trials ({failed[0].get('error')})")
+    row["error"] = "; ".join(errors) or None
+    return row
+
+
 __all__ = [
     "UNDEFINED_OBJECTIVES",
     "Evaluation",
+    "MonteCarloSummary",
     "evaluate_design",
     "metric_columns",
+    "monte_carlo_batch",
+    "monte_carlo_summary",
     "surface_columns",
     "surface_righted",
     "surface_value",

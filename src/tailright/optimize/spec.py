@@ -67,6 +67,8 @@ TOP_KEYS: tuple[str, ...] = (
     "seed",
     "sampler",
     "uncertain",
+    "samples",
+    "uncertain_seed",
 )
 FLIGHTS: tuple[str, ...] = ("paper", "ballistic", "physical")
 DEFAULT_FLIGHT = "physical"
@@ -77,7 +79,10 @@ CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell", "controller", "batter
 DRIVE_PARTS: tuple[str, ...] = ("controller", "battery")
 """Top-level keys naming the tail drive's parts (as ``set: {controller: swing}`` does)."""
 
-MONTE_CARLO_NOTE = "needs the Monte-Carlo uncertainty model (an `uncertain:` block), which this version does not have"
+MONTE_CARLO_NOTE = (
+    "is an output of the Monte-Carlo evaluation: add an uncertain: block with samples: and uncertain_seed: "
+    "(as in examples/optimize-robust.yaml)"
+)
 DRIVE_NOTE = (
     "is an output of the electrical drive: name a battery or a PID controller "
     "(controller: swing, battery: lipo-1s-300mah)"
@@ -112,18 +117,28 @@ DESIGN_METRICS: dict[str, str] = {
     "quasi_static_margin": "stall torque / the largest quasi-static required torque over the surfaces (section II.C)",
     "peak_power_W": "the motor's peak mechanical power tau_s omega_nl / 4 (W)",
 }
+MONTE_CARLO_METRICS: dict[str, str] = {
+    "worst.success_probability": "the smallest success probability over the surfaces",
+    "mean.success_probability": "the mean success probability over the surfaces",
+    "worst.success_ci_low": "the smallest Wilson 95 % lower bound of the success probability over the surfaces",
+}
+"""The outputs of a Monte-Carlo evaluation (an ``uncertain:`` block): ``worst`` is the worst case, here the
+smallest (of times, the largest)."""
 PENDING_METRICS: dict[str, str] = {
     "success_probability": MONTE_CARLO_NOTE,
+    "success_ci_low": MONTE_CARLO_NOTE,
 }
-"""Names the issue lists whose models the optimiser does not have yet: an objective or constraint on
-them is a one-line error that says which model they need."""
+"""Outputs that need a block the spec does not have: an objective or constraint on them is a one-line
+error that says which block to add."""
 
 
-def metric_names(physical: bool = True, drive: bool = True) -> list[str]:
+def metric_names(physical: bool = True, drive: bool = True, monte_carlo: bool = False) -> list[str]:
     """Every metric a trial can report (``worst.settle_time_ms``, ``added_mass_g``, ...)."""
     names = [f"{a}.{q}" for q, needs_physical in PER_SURFACE.items()
              if (physical or not needs_physical) and (drive or q not in DRIVE_OUTPUTS)
              for a in AGGREGATES]
+    if monte_carlo:
+        names += list(MONTE_CARLO_METRICS)
     return names + list(DESIGN_METRICS)
 
 
@@ -132,35 +147,39 @@ def metric_column(name: str) -> str:
     return name.replace(".", "_")
 
 
-def check_metric(name: Any, *, flight: str, source: str, key: str, drive: bool = False) -> str:
+def check_metric(name: Any, *, flight: str, source: str, key: str, drive: bool = False,
+                 monte_carlo: bool = False) -> str:
     """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion).
 
-    ``drive``: whether every design runs the electrical drive (the drive's outputs need it)."""
+    ``drive``: whether every design runs the electrical drive (the drive's outputs need it);
+    ``monte_carlo``: whether the spec has an ``uncertain:`` block (the success probability needs it)."""
     if not isinstance(name, str) or not name.strip():
         raise TailrightInputError(f"expected an output name such as worst.settle_time_ms, got {name!r}",
                                   source=source, key=key)
     name = name.strip()
     base = name.split(".", 1)[1] if name.startswith(tuple(f"{a}." for a in AGGREGATES)) else name
-    if base in PENDING_METRICS:
+    if base in PENDING_METRICS and not monte_carlo:
         raise TailrightInputError(f"{name!r} {PENDING_METRICS[base]}", source=source, key=key)
+    if base in PENDING_METRICS and name not in MONTE_CARLO_METRICS:
+        raise TailrightInputError(f"no output {name!r}; the success outputs: {', '.join(MONTE_CARLO_METRICS)}",
+                                  source=source, key=key)
     if name in PER_SURFACE:
         raise TailrightInputError(
             f"{name!r} is per surface: write worst.{name} (the largest over the surfaces) or mean.{name}",
             source=source, key=key,
         )
     physical = flight == "physical"
-    if name in metric_names(physical, drive):
+    if name in metric_names(physical, drive, monte_carlo):
         return name
     if name in metric_names(True, drive):
         raise TailrightInputError(f"{name!r} is an output of the physical maneuver: set flight: physical",
                                   source=source, key=key)
     if name in metric_names(True, True):
         raise TailrightInputError(f"{name!r} {DRIVE_NOTE}", source=source, key=key)
-    close = difflib.get_close_matches(name, metric_names(physical, drive), n=1)
+    known = metric_names(physical, drive, monte_carlo)
+    close = difflib.get_close_matches(name, known, n=1)
     hint = f" (did you mean {close[0]!r}?)" if close else ""
-    raise TailrightInputError(
-        f"no output {name!r}{hint}; outputs: {', '.join(metric_names(physical, drive))}", source=source, key=key
-    )
+    raise TailrightInputError(f"no output {name!r}{hint}; outputs: {', '.join(known)}", source=source, key=key)
 
 
 # --------------------------------------------------------------------------------------
@@ -271,6 +290,16 @@ class OptimizeSpec:
     outputs (:data:`DRIVE_OUTPUTS`) are defined."""
 
     @property
+    def monte_carlo(self) -> bool:
+        """Whether a design is evaluated by Monte-Carlo (an ``uncertain:`` block): ``samples`` trials per surface."""
+        return self.sweep.trials is not None
+
+    @property
+    def samples(self) -> int:
+        """Trials per surface of a design: the ``uncertain:`` block's ``samples``, else one."""
+        return self.sweep.trials.samples if self.sweep.trials is not None else 1
+
+    @property
     def flight(self) -> str:
         return str(self.sweep.options["flight"])
 
@@ -333,11 +362,10 @@ def parse_optimize_spec(
     from tailright.sweep.models import get_model
 
     check_top_keys(data, TOP_KEYS, source)
-    if data.get("uncertain") is not None:
-        raise TailrightInputError(
-            "Monte-Carlo evaluation needs the uncertainty model, which this version does not have",
-            source=source, key="uncertain",
-        )
+    monte_carlo = "uncertain" in data
+    if not monte_carlo and ("samples" in data or "uncertain_seed" in data):
+        raise TailrightInputError("samples: and uncertain_seed: go with an uncertain: block (the distributions "
+                                  "to draw)", source=source, key="samples" if "samples" in data else "uncertain_seed")
     model = get_model("terrestrial")
 
     flight = data.get("flight", DEFAULT_FLIGHT)
@@ -394,12 +422,19 @@ def parse_optimize_spec(
             sweep_data[key] = data[key]
     sweep_data["set"] = _with_drive_parts(data, source)
     choice_keys.update({f"set.{part}": part for part in DRIVE_PARTS if part in data})
+    if monte_carlo:  # the sweep's own block: the parser validates it (its seed: is our uncertain_seed:)
+        sweep_data["uncertain"] = data["uncertain"]
+        for key, sweep_key in (("samples", "samples"), ("uncertain_seed", "seed")):
+            if key in data:
+                sweep_data[sweep_key] = data[key]
+        choice_keys["seed"] = "uncertain_seed"
     fixed = sweep_data.get("set")
-    if flight == "physical" and (fixed is None or isinstance(fixed, Mapping)) and not any(
+    if flight == "physical" and not monte_carlo and (fixed is None or isinstance(fixed, Mapping)) and not any(
         str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {})
     ):
         # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
-        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile
+        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile. A Monte-Carlo
+        # evaluation runs them rough: every trial draws its terrain seed (the sweep's rule), the same for every design
         sweep_data["set"] = {**(fixed or {}), "surface.roughness": "0 m"}
     try:
         sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
@@ -415,8 +450,8 @@ def parse_optimize_spec(
     _check_drive(sweep, variables, drive_robots, flight, source, controller_key)
     drive = all(robot.has_drive for _, robot in drive_robots)
 
-    objectives = _objectives(data.get("objectives"), flight, drive, source)
-    constraints = _constraints(data.get("constraints"), flight, drive, source)
+    objectives = _objectives(data.get("objectives"), flight, drive, source, monte_carlo)
+    constraints = _constraints(data.get("constraints"), flight, drive, source, monte_carlo)
     if any(o.metric in ("added_mass_g", "motor_mass_g") for o in objectives) or any(
         c.kind == "mass_budget" or c.metric in ("added_mass_g", "motor_mass_g") for c in constraints
     ):
@@ -696,7 +731,7 @@ def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source:
             )
 
 
-def _objectives(raw: Any, flight: str, drive: bool, source: str) -> list[Objective]:
+def _objectives(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bool = False) -> list[Objective]:
     if not isinstance(raw, list) or not raw:
         raise TailrightInputError("expected a list of objectives such as [{minimize: worst.settle_time_ms}]",
                                   source=source, key="objectives")
@@ -717,7 +752,8 @@ def _objectives(raw: Any, flight: str, drive: bool, source: str) -> list[Objecti
                 source=source, key=key,
             )
         direction = directions[0]
-        metric = check_metric(item[direction], flight=flight, drive=drive, source=source, key=f"{key}.{direction}")
+        metric = check_metric(item[direction], flight=flight, drive=drive, monte_carlo=monte_carlo, source=source,
+                              key=f"{key}.{direction}")
         if any(o.metric == metric for o in objectives):
             raise TailrightInputError(f"{metric!r} is already an objective", source=source, key=key)
         objectives.append(Objective(metric, direction))
@@ -727,7 +763,7 @@ def _objectives(raw: Any, flight: str, drive: bool, source: str) -> list[Objecti
 NAMED_CONSTRAINTS: tuple[str, ...] = ("righted_all", "mass_budget", "quasi_static_margin", "success_probability")
 
 
-def _constraints(raw: Any, flight: str, drive: bool, source: str) -> list[Constraint]:
+def _constraints(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bool = False) -> list[Constraint]:
     if raw is None:
         return []
     if not isinstance(raw, list):
@@ -736,20 +772,29 @@ def _constraints(raw: Any, flight: str, drive: bool, source: str) -> list[Constr
     constraints: list[Constraint] = []
     for i, item in enumerate(raw):
         key = f"constraints[{i}]"
-        constraint = _constraint(item, flight, drive, source, key)
+        constraint = _constraint(item, flight, drive, source, key, monte_carlo)
         if any(c.name == constraint.name for c in constraints):
             raise TailrightInputError(f"{constraint.name!r} is constrained twice", source=source, key=key)
         constraints.append(constraint)
     return constraints
 
 
-def _constraint(item: Any, flight: str, drive: bool, source: str, key: str) -> Constraint:
+def _constraint(item: Any, flight: str, drive: bool, source: str, key: str, monte_carlo: bool = False) -> Constraint:
     from tailright.units import parse_quantity
 
     if item == "righted_all":
         return Constraint("righted_all", "righted_all")
     if item == "success_probability" or (isinstance(item, Mapping) and "success_probability" in item):
-        raise TailrightInputError(f"success_probability {MONTE_CARLO_NOTE}", source=source, key=key)
+        if not monte_carlo:
+            raise TailrightInputError(f"success_probability {MONTE_CARLO_NOTE}", source=source, key=key)
+        value = item.get("success_probability") if isinstance(item, Mapping) else None
+        if (not isinstance(item, Mapping) or len(item) != 1 or isinstance(value, bool)
+                or not isinstance(value, (int, float)) or not 0 < value <= 1):
+            raise TailrightInputError(
+                f"expected {{success_probability: P}} with 0 < P <= 1 (the smallest over the surfaces), got {item!r}",
+                source=source, key=key)
+        return Constraint("success_probability", "bound", metric="worst.success_probability", limit=float(value),
+                          sense="min")
     if isinstance(item, str):
         if item in ("mass_budget", "quasi_static_margin"):
             example = "{mass_budget: 12 g}" if item == "mass_budget" else "{quasi_static_margin: 1.5}"
@@ -758,7 +803,8 @@ def _constraint(item: Any, flight: str, drive: bool, source: str, key: str) -> C
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise TailrightInputError(
             f"unknown constraint {item!r}{hint}; constraints: righted_all, {{mass_budget: MASS}}, "
-            "{quasi_static_margin: FACTOR}, {OUTPUT: {max: VALUE}} or {OUTPUT: {min: VALUE}}",
+            "{quasi_static_margin: FACTOR}, {success_probability: P}, {OUTPUT: {max: VALUE}} or "
+            "{OUTPUT: {min: VALUE}}",
             source=source, key=key,
         )
     if not isinstance(item, Mapping) or len(item) != 1:
@@ -778,7 +824,7 @@ def _constraint(item: Any, flight: str, drive: bool, source: str, key: str) -> C
                                       key=f"{key}.quasi_static_margin")
         return Constraint("quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin",
                           limit=float(value), sense="min")
-    metric = check_metric(name, flight=flight, drive=drive, source=source, key=key)
+    metric = check_metric(name, flight=flight, drive=drive, monte_carlo=monte_carlo, source=source, key=key)
     if not isinstance(value, Mapping) or len(value) != 1 or next(iter(value)) not in ("max", "min"):
         raise TailrightInputError(f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
                                   source=source, key=f"{key}.{metric}")
