@@ -1,5 +1,6 @@
 # Robust design (issue 14): the tail length and motor most likely to right the robot on rocks whose
-# friction is uncertain, for the least added mass. Each design is a Monte-Carlo evaluation: 16 trials
+# friction is uncertain, against the fastest settle (the catalog's motors all weigh 10 g, so added
+# mass would not separate the designs). Each design is a Monte-Carlo evaluation: 16 trials
 # per surface, the friction coefficients (and the rough ground's terrain seed) drawn per trial, the
 # same draws for every design (common random numbers).
 #   tailright optimize examples/optimize-robust.yaml --out robust.parquet
@@ -11,7 +12,7 @@ variables:
   motor: {choice: catalog}
 objectives:
   - {maximize: worst.success_ci_low}
-  - {minimize: added_mass_g}
+  - {minimize: worst.settle_time_ms}     # the mean over the successful trials
 constraints:
   - {success_probability: 0.5}
 uncertain:
@@ -19,5 +20,5 @@ uncertain:
   surface.mu_body: {dist: uniform, low: 0.3, high: 0.4}
 samples: 16
 uncertain_seed: 7
-trials: 24
+trials: 40
 seed: 1

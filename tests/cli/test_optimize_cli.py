@@ -109,6 +109,14 @@ def test_a_rerun_needs_resume_or_force(tmp_path: Path):
         ("controller: swing\nvariables: {controller.gain: {from: 10 V/rad, to: 100 V/rad}}\n"
          "objectives: [{minimize: worst.settle_time_ms}]\n",
          ("variables.controller.gain", "unknown axis path 'controller.gain'")),
+        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n",
+         ("objectives[0].maximize", "add an uncertain: block with samples: and uncertain_seed:")),
+        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
+         "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: -1}}\nsamples: 8\nuncertain_seed: 1\n",
+         ("bad.yaml: uncertain.surface.mu_tail", "std")),
+        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
+         "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 8\n",
+         ("bad.yaml: uncertain_seed", "missing key")),
     ],
 )
 def test_bad_specs_exit_2_with_one_line_before_any_evaluation(tmp_path: Path, body: str, words: tuple[str, ...]):
