@@ -20,5 +20,5 @@ uncertain:
   surface.mu_body: {dist: uniform, low: 0.3, high: 0.4}
 samples: 16
 uncertain_seed: 7
-trials: 40
+trials: 80
 seed: 1

@@ -20,6 +20,13 @@ Metrics (:func:`tailright.optimize.spec.metric_names`):
   ``battery_energy_J`` (drawn from the battery over the maneuver) and ``peak_current_A`` (the
   motor's): the sweep's columns of the same names, defined on every surface, righted or not.
 
+With an ``uncertain:`` block (:func:`monte_carlo_summary`) a design's points are ``samples`` trials per
+surface, drawn as the Monte-Carlo sweep draws them, and each surface is summarised by the sweep's own
+summary (:func:`tailright.sweep.montecarlo.summarize`): ``worst.`` / ``mean.success_probability`` and
+``worst.success_ci_low`` over the surfaces (the worst case of a probability is the smallest); the times
+per surface are the means over the successful trials, the other outputs the means over the trials that
+ran; ``righted_all`` counts every trial that did not right.
+
 Constraint values are violations (feasible when <= 0, Optuna's convention). A design whose
 objective is undefined violates the ``undefined_objectives`` constraint (the count of its undefined
 objectives), which every study has: it is not a solution, whatever the samplers are told about its

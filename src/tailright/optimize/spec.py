@@ -22,6 +22,13 @@ every controller a design can have (the open-loop controller has no gains); ``co
 ``battery`` can be choices too. The drive's outputs ``worst.`` / ``mean.`` ``battery_energy_J`` and
 ``peak_current_A`` need it (a battery or a PID controller on every design) and ``flight: physical``.
 
+Monte-Carlo (``examples/optimize-robust.yaml``): ``uncertain:`` (the sweep's block, passed to the sweep
+parser unchanged: its distributions, checks and errors), ``samples:`` (trials per surface) and
+``uncertain_seed:`` (the draws' seed; ``seed:`` stays the sampler's) make every design ``samples`` trials
+per surface, with the outputs :data:`MONTE_CARLO_METRICS` (``worst.success_probability``, ...) and the
+constraint ``{success_probability: P}``. Every design gets the same draws (common random numbers), and
+the rough surfaces stay rough, a terrain seed drawn per trial.
+
 Other keys: ``profiles`` (folders), ``set`` (parameter paths and parts held fixed, as in sweeps),
 ``options`` (the terrestrial model's options: ``initial_slip``, ``max_time``, ...), ``sampler``
 (``tpe``, ``nsga2`` or ``random``, or ``{name: nsga2, population_size: 20}``), ``description``.
