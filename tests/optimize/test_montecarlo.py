@@ -77,14 +77,18 @@ def test_every_design_gets_the_same_draws():
 
 
 def test_a_probability_constraint_marks_unlikely_designs_infeasible():
-    spec = mc_spec("constraints: [{success_probability: 0.99}, {worst.success_ci_low: {min: 0.05}}]\n")
+    spec = mc_spec("constraints: [{success_probability: 0.99}, {worst.success_ci_low: {min: 0.05}}, righted_all]\n")
     evaluations = [evaluate_design(spec, {"tail.length": length, "motor": "pololu-hp-30"})
                    for length in (0.05, 0.09, 0.14)]
     for e in evaluations:
         worst = e.metrics["worst.success_probability"]
         assert e.violations["success_probability"] == pytest.approx(0.99 - worst)
         assert e.violations["worst.success_ci_low.min"] == pytest.approx(0.05 - e.metrics["worst.success_ci_low"])
-        assert e.feasible == (worst >= 0.99 and e.metrics["worst.success_ci_low"] >= 0.05)
+        failed = sum(r["outcome"] != "righted" or r["status"] != "ok" for r in e.rows)
+        assert e.violations["righted_all"] == failed  # every trial on every surface must right
+        assert e.metrics["righted_surfaces"] == sum(
+            all(r["outcome"] == "righted" for r in e.rows if r["surface"] == s) for s in SURFACES)
+        assert e.feasible == (worst >= 0.99 and e.metrics["worst.success_ci_low"] >= 0.05 and failed == 0)
         assert e.row["feasible"] == e.feasible
     assert {e.feasible for e in evaluations} == {True, False}, [e.metrics["worst.success_probability"]
                                                               for e in evaluations]

@@ -123,7 +123,8 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
         metrics["mean.success_probability"] = _aggregate(probability, None)
         metrics["worst.success_ci_low"] = _aggregate(summary.success_ci_low, min)
         righted = [surface_righted(row) for row in rows]  # every trial on every surface
-        metrics["righted_surfaces"] = float(sum(p == 1.0 for p in probability))
+        metrics["righted_surfaces"] = float(sum(all(surface_righted(row) for row in summary.trial_rows(k))
+                                                for k in range(len(spec.surfaces))))  # (an error trial did not right)
     else:
         values = _on_each_surface(spec, design)
         rows = chunk_rows(sweep.resolver, PointBatch(index * len(spec.surfaces),
