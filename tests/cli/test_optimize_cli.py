@@ -77,6 +77,22 @@ def test_the_issue_spec_runs_end_to_end_with_json_and_a_pareto_plot(tmp_path: Pa
     assert figure.stat().st_size > 10_000 and figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_a_monte_carlo_spec_runs_end_to_end(tmp_path: Path):
+    text = (ROOT / "examples" / "optimize-robust.yaml").read_text().replace("samples: 16", "samples: 4")
+    spec = tmp_path / "robust.yaml"
+    spec.write_text(text.replace("trials: 80", "trials: 3"))
+    out = tmp_path / "robust.parquet"
+    result = run_cli("optimize", str(spec), "--out", str(out), "--json")
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout)["complete"] == 3 and "best worst_success_ci_low" in result.stderr
+    frame = pq.read_table(out).to_pandas()
+    assert {"worst_success_probability", "mean_success_probability", "worst_success_ci_low",
+            "violation_success_probability", "success_probability_fixed_rocks",
+            "success_ci_low_loose_rocks"} <= set(frame.columns)
+    assert frame["success_probability_fixed_rocks"].isin([0, 0.25, 0.5, 0.75, 1]).all()  # of 4 trials
+    assert metadata(out)["study"]["uncertain"]["samples"] == 4
+
+
 def test_a_rerun_needs_resume_or_force(tmp_path: Path):
     out = tmp_path / "r.parquet"
     assert run_cli("optimize", str(EXAMPLE), "--out", str(out), "--trials", "3").returncode == 0

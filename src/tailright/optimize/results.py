@@ -59,7 +59,8 @@ def provenance(spec: OptimizeSpec, info: Any, run: Mapping[str, Any]) -> dict[st
         "solver_settings": sweep.model.solver_settings(sweep.options),
         "libraries": libraries,
         "study": {"storage": info.storage, "name": info.study_name, "sampler": spec.sampler,
-                  "sampler_options": spec.sampler_options, "seed": spec.seed},
+                  "sampler_options": spec.sampler_options, "seed": spec.seed,
+                  **({"uncertain": sweep.trials.canonical()} if sweep.trials is not None else {})},
         "run": dict(run),
         "finished_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }
