@@ -121,6 +121,9 @@ BAD_SPECS = [
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
      "uncertain: {surface.mu_tail: {dist: normal, mean: 0.1, std: 0.1}}\nsamples: 4\nuncertain_seed: 1\n",
      "uncertain.surface.mu_tail", "non-physical"),
+    ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+     "uncertain: {tail.length: {dist: normal, mean: 9 cm, std: 0.1 cm}}\nsamples: 4\nuncertain_seed: 1\n",
+     "uncertain.tail.length", "'tail.length' is already swept by variables.tail.length"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\nsamples: 4\n",
      "samples", "go with an uncertain: block"),
     ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: success_probability}]\n"

@@ -48,6 +48,7 @@ import difflib
 import hashlib
 import json
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -638,7 +639,10 @@ def _renamed(exc: TailrightInputError, keys: Mapping[str, str]) -> TailrightInpu
         if key == old or key.startswith((old + "[", old + ".")):
             key = new + key[len(old):]
             break
-    return type(exc)(exc.message, source=exc.source, key=key or None)
+    # the sweep's axes are this spec's surfaces and variables ("'tail.length' is already swept by axes.tail.length")
+    message = re.sub(r"\baxes\.surface\b", "surfaces", exc.message)
+    message = re.sub(r"\baxes\.", "variables.", message)
+    return type(exc)(message, source=exc.source, key=key or None)
 
 
 def _check_profiles(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
