@@ -20,6 +20,8 @@ EPILOG = """Examples:
 
   tailright optimize examples/optimize.yaml --jobs 2 --trials 400      (two workers, a bigger budget)
 
+  tailright optimize examples/optimize-robust.yaml      (uncertain: success probability over Monte-Carlo trials)
+
   tailright optimize big.yaml --storage postgresql://db/studies --study big      (the same on every machine)
 
   tailright plot pareto build/optimize.parquet --out pareto.png
