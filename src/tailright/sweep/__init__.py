@@ -1,6 +1,9 @@
 """Parameter sweeps: YAML spec -> points -> parallel model runs -> Parquet tables with provenance.
 
-* :mod:`tailright.sweep.spec` reads and validates a spec and generates its points lazily;
+* :mod:`tailright.sweep.spec` reads and validates a spec and generates its points lazily, from
+  :mod:`tailright.sweep.axes` (what an axis path means, its values, the groups of paths that move
+  together) and :mod:`tailright.sweep.points` (a point, a chunk of points by column, and their
+  resolution into profiles and options);
 * :mod:`tailright.sweep.models` is the registry of models (one function per model);
 * :mod:`tailright.sweep.run` runs the points in chunks (joblib: loky or dask), checkpoints
   and resumes;
