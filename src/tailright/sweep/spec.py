@@ -413,19 +413,56 @@ def parse_spec(
     base_dir: Path | None = None,
     profiles_dirs: Sequence[str | Path] | None = None,
 ) -> SweepSpec:
-    """Validate a spec mapping (see the module docstring)."""
-    from tailright.errors import ProfileError
-    from tailright.profiles.load import is_path_reference, load_profile_of_kind
-    from tailright.profiles.schema import validate
-
+    """Validate a spec mapping (see the module docstring), step by step: the top-level keys and the
+    model, the profile folders and base profiles, the ``set:`` block, the options, the axis groups
+    (``axes:``, ``sampling:``, ``uncertain:``), the profiles the groups name, then the
+    :class:`SweepSpec`. ``base_dir`` (default: the working directory) anchors the spec's relative
+    profile folders and paths; ``profiles_dirs`` are searched before the spec's ``profiles:``."""
     check_top_keys(data, TOP_KEYS, source)
+    model = _model(data, source)
+    base = base_dir or Path.cwd()
+    profiles = _Profiles(source, base, _profile_dirs(data, source, base, profiles_dirs))
+    robot_ref = data.get("robot", DEFAULT_ROBOT)
+    surface_ref = data.get("surface", DEFAULT_SURFACE)
+    robot = profiles.load("robot", robot_ref, "robot")
+    surface = profiles.load("surface", surface_ref, "surface")
+    fixed = _set_block(data, model, profiles)
+    robot = fixed.apply(robot, surface, "robot", source)
+    options = _options(data, model, source)
+    groups = _groups(data, model, profiles, robot, surface, fixed)
+    surfaces, components = _group_profiles(groups, profiles, fixed, surface)
+    _check_end_mass(model, options, groups, source)
+    return SweepSpec(
+        source=source,
+        text=text,
+        model=model,
+        robot_ref=str(robot_ref),
+        surface_ref=str(surface_ref),
+        robot=robot,
+        surface=surface,
+        options=options,
+        groups=groups,
+        profiles_dirs=profiles.dirs,
+        description=str(data.get("description") or ""),
+        surfaces=surfaces,
+        fixed=fixed.values,
+        components=components,
+    )
+
+
+def _model(data: Mapping[str, Any], source: str) -> Model:
+    """The spec's ``model:`` (required)."""
     if "model" not in data:
         raise TailrightInputError(
             "missing key: which model to run (terrestrial, quasi-static or aerial)", source=source, key="model"
         )
-    model = get_model(str(data["model"]), source=source)
-    base = base_dir or Path.cwd()
+    return get_model(str(data["model"]), source=source)
 
+
+def _profile_dirs(data: Mapping[str, Any], source: str, base: Path,
+                  profiles_dirs: Sequence[str | Path] | None) -> list[str]:
+    """The profile folders: ``profiles_dirs``, then the spec's ``profiles:`` (relative to ``base``), each
+    checked to exist."""
     dirs = [str(d) for d in (profiles_dirs or [])]
     raw_dirs = data.get("profiles") or []
     if isinstance(raw_dirs, str):
@@ -440,28 +477,69 @@ def parse_spec(
         if not folder.is_dir():
             raise TailrightInputError(f"profile folder {d!r} does not exist", source=source, key="profiles")
         dirs.append(str(folder))
+    return dirs
 
-    def ref(value: Any) -> str:
+
+@dataclass(frozen=True)
+class _Profiles:
+    """Loads the profiles a spec names (relative paths from ``base``, names from ``dirs`` then the
+    built-in ones); a missing or bad profile is an error naming the spec's key."""
+
+    source: str
+    base: Path
+    dirs: list[str]
+
+    def ref(self, value: Any) -> str:
+        """A profile name, or a path made absolute from :attr:`base`."""
+        from tailright.profiles.load import is_path_reference
+
         text_value = str(value).strip()
         if is_path_reference(text_value) and not Path(text_value).expanduser().is_absolute():
-            return str(base / text_value)
+            return str(self.base / text_value)
         return text_value
 
-    def load(kind: str, value: Any, key: str) -> Any:
+    def load(self, kind: str, value: Any, key: str) -> Any:
+        """The ``kind`` profile ``value`` names (spec key ``key``)."""
+        from tailright.errors import ProfileError
+        from tailright.profiles.load import load_profile_of_kind
+
         if not isinstance(value, str) or not value.strip():
-            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source, key=key)
+            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=self.source,
+                                      key=key)
         try:
-            return load_profile_of_kind(kind, ref(value), dirs or None)
+            return load_profile_of_kind(kind, self.ref(value), self.dirs or None)
         except ProfileError as exc:
             if exc.source is None or exc.source == "--profiles":
-                raise TailrightInputError(exc.message, source=source, key=key) from None
+                raise TailrightInputError(exc.message, source=self.source, key=key) from None
             raise
 
-    robot_ref = data.get("robot", DEFAULT_ROBOT)
-    surface_ref = data.get("surface", DEFAULT_SURFACE)
-    robot = load("robot", robot_ref, "robot")
-    surface = load("surface", surface_ref, "surface")
 
+@dataclass(frozen=True)
+class _SetBlock:
+    """The ``set:`` block: parameter paths held at one value (SI) and ``motor``/``tail``/``shell`` parts."""
+
+    values: dict[str, float]
+    parts: dict[str, Any]
+
+    def apply(self, base: Robot, surface: Surface, key: str, source: str) -> Robot:
+        """``base`` with the parts swapped in, checked with the parameter paths (on ``surface``); the
+        parameter paths themselves are applied per point (:class:`Resolver`)."""
+        from tailright.errors import ProfileError
+        from tailright.profiles.schema import validate
+
+        for kind, part in self.parts.items():
+            base = with_component(base, kind, part)
+        try:
+            validate(with_parameters(base, surface, self.values, check=False)[0], surface)
+        except ProfileError as exc:
+            where = f"set.{exc.key}" if key == "robot" else f"{key}: set.{exc.key}"
+            raise TailrightInputError(exc.message, source=source, key=where) from None
+        return base
+
+
+def _set_block(data: Mapping[str, Any], model: Model, profiles: _Profiles) -> _SetBlock:
+    """The spec's ``set:``: parameter paths (parsed like an axis value) and profile parts (loaded)."""
+    source = profiles.source
     raw_set = data.get("set") or {}
     if not isinstance(raw_set, Mapping):
         raise TailrightInputError(
@@ -471,7 +549,7 @@ def parse_spec(
     fixed_parts: dict[str, Any] = {}
     for path, value in raw_set.items():
         if str(path) in COMPONENTS:
-            fixed_parts[str(path)] = load(str(path), value, f"set.{path}")
+            fixed_parts[str(path)] = profiles.load(str(path), value, f"set.{path}")
             continue
         if str(path) not in PARAMETER_PATHS:
             known = [*COMPONENTS, *PARAMETER_PATHS]
@@ -479,20 +557,11 @@ def parse_spec(
             hint = f" (did you mean {close[0]!r}?)" if close else "; set takes parameter paths (options go in options:)"
             raise TailrightInputError(f"unknown parameter path{hint}", source=source, key=f"set.{path}")
         fixed[str(path)] = axis_path(str(path), model).parse(value, source=source, key=f"set.{path}")
+    return _SetBlock(fixed, fixed_parts)
 
-    def with_set(base: Robot, key: str) -> Robot:
-        """``base`` with the ``set:`` block's parts swapped in, checked with its parameter paths."""
-        for kind, part in fixed_parts.items():
-            base = with_component(base, kind, part)
-        try:
-            validate(with_parameters(base, surface, fixed, check=False)[0], surface)
-        except ProfileError as exc:
-            where = f"set.{exc.key}" if key == "robot" else f"{key}: set.{exc.key}"
-            raise TailrightInputError(exc.message, source=source, key=where) from None
-        return base
 
-    robot = with_set(robot, "robot")
-
+def _options(data: Mapping[str, Any], model: Model, source: str) -> dict[str, Any]:
+    """The spec's ``options:``, parsed, with the model's defaults for the others."""
     raw_options = data.get("options") or {}
     if not isinstance(raw_options, Mapping):
         raise TailrightInputError(
@@ -509,10 +578,16 @@ def parse_spec(
                 key=f"options.{name}",
             )
         given[str(name)] = model.options[name].parse(value, source=source, key=f"options.{name}")
-    options = model.resolve_options(given)
+    return model.resolve_options(given)
 
+
+def _groups(data: Mapping[str, Any], model: Model, profiles: _Profiles, robot: Robot, surface: Surface,
+            fixed: _SetBlock) -> list[Group]:
+    """The spec's groups in order: each ``axes:`` entry (a plain axis or a zip), the ``sampling:``
+    block, the ``uncertain:`` trials. A path is claimed once, by ``set:`` or one group."""
+    source = profiles.source
     groups: list[Group] = []
-    seen: dict[str, str] = {path: f"set.{path}" for path in [*fixed, *fixed_parts]}
+    seen: dict[str, str] = {path: f"set.{path}" for path in [*fixed.values, *fixed.parts]}
     raw_axes = data.get("axes") or {}
     if not isinstance(raw_axes, Mapping):
         raise TailrightInputError("expected a mapping of parameter paths to values", source=source, key="axes")
@@ -526,13 +601,19 @@ def parse_spec(
             if axis.kind == "motor" and value == "catalog":  # every catalog motor (user folders first)
                 from tailright.profiles.catalog import catalog
 
-                value = [m.name for m in catalog(dirs or None)]
+                value = [m.name for m in catalog(profiles.dirs or None)]
             groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
     if "sampling" in data:
         groups.append(_sampling_group(data["sampling"], model, source, seen))
     if "uncertain" in data or "samples" in data or "seed" in data:
-        groups.append(_uncertain_group(data, model, source, seen, robot, surface, fixed))
+        groups.append(_uncertain_group(data, model, source, seen, robot, surface, fixed.values))
+    return groups
 
+
+def _group_profiles(groups: list[Group], profiles: _Profiles, fixed: _SetBlock,
+                    surface: Surface) -> tuple[dict[str, Surface], dict[str, dict[str, Any]]]:
+    """The profiles the groups' profile axes name, loaded once each: the surfaces, and the robots, motors,
+    tails and shells by kind (a robot with the ``set:`` block's parts, checked on ``surface``)."""
     surfaces: dict[str, Surface] = {}
     components: dict[str, dict[str, Any]] = {}
     for group in groups:
@@ -547,10 +628,14 @@ def parse_spec(
             for j, name in enumerate(names):
                 if name not in table:
                     key = f"{where}[{j}]"
-                    table[name] = load(axis.kind, name, key)
+                    table[name] = profiles.load(axis.kind, name, key)
                     if axis.kind == "robot":
-                        table[name] = with_set(table[name], key)
+                        table[name] = fixed.apply(table[name], surface, key, profiles.source)
+    return surfaces, components
 
+
+def _check_end_mass(model: Model, options: Mapping[str, Any], groups: list[Group], source: str) -> None:
+    """The aerial model needs a tail end mass: an option, or a swept path that sets one."""
     if model.name == "aerial" and options.get("end_mass") is None and options.get("end_mass_fraction") is None:
         if not any(
             p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
@@ -563,23 +648,6 @@ def parse_spec(
                 source=source,
                 key="axes",
             )
-    description = data.get("description") or ""
-    return SweepSpec(
-        source=source,
-        text=text,
-        model=model,
-        robot_ref=str(robot_ref),
-        surface_ref=str(surface_ref),
-        robot=robot,
-        surface=surface,
-        options=options,
-        groups=groups,
-        profiles_dirs=dirs,
-        description=str(description),
-        surfaces=surfaces,
-        fixed=fixed,
-        components=components,
-    )
 
 
 def check_top_keys(data: Any, allowed: Sequence[str], source: str) -> None:
