@@ -31,7 +31,7 @@ import shutil
 import time
 import warnings
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -353,6 +353,10 @@ def run_sweep(
 ) -> SweepReport:
     """Run ``spec`` into the Parquet table ``out``.
 
+    The steps: check the arguments; clear (``force``), refuse or resume what is at ``out``; open
+    the checkpoints (:func:`_open_checkpoints`); compute the missing chunks (:func:`_compute`);
+    assemble the table with its metadata (:func:`_metadata`), and a Monte-Carlo spec's summary.
+
     ``on_progress(done_points, total_points)`` is called as chunks finish (and once, right
     before the compute phase starts, with the points already checkpointed). Raises
     :class:`SweepInterrupted` on Ctrl-C and :class:`SweepClusterLost` when the Dask scheduler
@@ -360,6 +364,45 @@ def run_sweep(
     checkpoints.
     """
     started = time.perf_counter()
+    size = _check_arguments(spec, out, backend=backend, scheduler=scheduler, max_points=max_points,
+                            chunk_size=chunk_size, worker_timeout=worker_timeout)
+    parts = parts_dir(out)
+    fingerprint = spec.fingerprint()
+    _clear_or_refuse(out, parts, force=force, resume=resume)
+    if resume and out.exists() and not parts.exists():
+        return _already_complete(spec, out, fingerprint)
+    new_parts = not parts.exists()
+    manifest = _open_checkpoints(spec, parts, fingerprint, size)
+
+    all_chunks = list(chunks(spec.count, size))
+    state = _Checkpoints.read(parts, all_chunks)
+    todo = [(c, start, stop) for c, start, stop in all_chunks if c not in state.done]
+    workers = _workers(spec, backend, jobs, spec.count - state.reused, len(todo))
+    run = _Run(spec, parts, all_chunks, backend=backend, scheduler=scheduler, worker_timeout=worker_timeout,
+               key_prefix=f"tailright-{spec.model.name}-{fingerprint}-{size}", new_parts=new_parts)
+    compute_seconds = _compute(run, state, todo, workers, on_progress)
+    dask_workers = tuple(state.computed_by[a] for a in sorted(state.computed_by))
+
+    metadata = _metadata(spec, out, fingerprint, manifest, errors=state.errors,
+                         run={"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size,
+                              "scheduler": scheduler,
+                              **({"dask_workers": list(dask_workers)} if backend == "dask" else {})})
+    files = [_part_path(parts, c) for c, _, _ in all_chunks]
+    rows = assemble(files, out, table_schema(column_types(spec), metadata), state.kept)
+    shutil.rmtree(parts)
+    if spec.trials is not None:
+        from tailright.sweep.montecarlo import write_summary
+
+        write_summary(out, design_columns(spec))
+    return SweepReport(
+        out, rows, spec.count - state.reused, state.reused, state.errors, time.perf_counter() - started,
+        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
+    )
+
+
+def _check_arguments(spec: SweepSpec, out: Path, *, backend: str, scheduler: str | None, max_points: int,
+                     chunk_size: int | None, worker_timeout: float) -> int:
+    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use."""
     check_size(spec, max_points)
     if backend not in BACKENDS:
         raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
@@ -373,9 +416,11 @@ def run_sweep(
     if not worker_timeout > 0:
         raise TailrightInputError(f"expected a positive number of seconds, got {worker_timeout}",
                                   source="--worker-timeout")
-    parts = parts_dir(out)
-    fingerprint = spec.fingerprint()
+    return size
 
+
+def _clear_or_refuse(out: Path, parts: Path, *, force: bool, resume: bool) -> None:
+    """``force``: remove the table and its checkpoints; else, without ``resume``, refuse to overwrite them."""
     if force:
         if parts.exists():
             shutil.rmtree(parts)
@@ -386,20 +431,26 @@ def run_sweep(
         raise TailrightInputError(
             f"{what} already exists; pass --resume to complete it or --force to overwrite it", source="--out"
         )
-    if resume and out.exists() and not parts.exists():
-        previous = read_metadata(out)
-        if previous.get("spec_fingerprint") != fingerprint:
-            raise TailrightInputError(
-                f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
-                "pass --force to overwrite it",
-                source="--resume",
-            )
-        if spec.trials is not None:
-            from tailright.sweep.montecarlo import write_summary
 
-            write_summary(out, design_columns(spec))
-        return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
 
+def _already_complete(spec: SweepSpec, out: Path, fingerprint: str) -> SweepReport:
+    """Resuming a finished table: nothing to do if it is this spec's (a Monte-Carlo summary is rewritten)."""
+    previous = read_metadata(out)
+    if previous.get("spec_fingerprint") != fingerprint:
+        raise TailrightInputError(
+            f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
+            "pass --force to overwrite it",
+            source="--resume",
+        )
+    if spec.trials is not None:
+        from tailright.sweep.montecarlo import write_summary
+
+        write_summary(out, design_columns(spec))
+    return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
+
+
+def _open_checkpoints(spec: SweepSpec, parts: Path, fingerprint: str, size: int) -> dict[str, Any]:
+    """Create the parts folder, or check that its checkpoints are this sweep's; its manifest, written."""
     manifest = {
         "spec_fingerprint": fingerprint,
         "chunk_size": size,
@@ -420,50 +471,99 @@ def run_sweep(
                 )
         manifest["started_at"] = old.get("started_at", manifest["started_at"])
         manifest["resumed_at"] = [*old.get("resumed_at", []), _now()]
-    new_parts = not parts.exists()
     parts.mkdir(parents=True, exist_ok=True)
     _write_json_atomically(manifest, parts / MANIFEST)
+    return manifest
 
-    all_chunks = list(chunks(spec.count, size))
-    done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
-    reused = sum(stop - start for c, start, stop in all_chunks if c in done)
-    todo = [(c, start, stop) for c, start, stop in all_chunks if c not in done]
-    schema = table_schema(column_types(spec))
-    workers: int | None = jobs  # dask: None is every worker of the cluster
+
+@dataclass
+class _Checkpoints:
+    """What the parts folder holds as a run goes: chunks done, points done and reused, error rows, the
+    Dask workers that computed chunks, and the tables of parts kept in memory for the assembly."""
+
+    done: set[int]
+    reused: int
+    completed: int
+    errors: int
+    computed_by: dict[str, dict[str, Any]] = field(default_factory=dict)
+    kept: dict[Path, Any] = field(default_factory=dict)
+    """The tables of parts written by this run, up to :data:`ASSEMBLY_MEMORY` bytes."""
+    kept_bytes: int = 0
+
+    @classmethod
+    def read(cls, parts: Path, all_chunks: list[tuple[int, int, int]]) -> _Checkpoints:
+        """The chunks already checkpointed in ``parts`` (a resumed run), with their error rows."""
+        done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
+        reused = sum(stop - start for c, start, stop in all_chunks if c in done)
+        errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
+        return cls(done, reused, reused, errors)
+
+    def add(self, part: Path, chunk: int, table: Any, columns: dict[str, Column], where: dict[str, Any] | None
+            ) -> None:
+        """Count the chunk just written to ``part`` (its ``table``, computed on the Dask worker ``where``)."""
+        if self.kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
+            self.kept[part] = table
+            self.kept_bytes += table.nbytes
+        self.done.add(chunk)
+        self.completed += len(columns["status"])
+        self.errors += columns["status"].count("error")
+        if where is not None:
+            self.computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
+
+
+def _workers(spec: SweepSpec, backend: str, jobs: int | None, points: int, chunk_count: int) -> int | None:
+    """The local worker processes for ``points`` points in ``chunk_count`` chunks (``jobs`` unset:
+    :func:`auto_jobs`; ``-1``: every core; never more than the chunks); with Dask ``jobs`` as given
+    (``None``: every worker of the cluster)."""
+    workers: int | None = jobs
     if backend == "loky":
         if jobs is None:
-            workers = auto_jobs(spec, spec.count - reused)
+            workers = auto_jobs(spec, points)
         elif jobs == -1:
             workers = os.cpu_count() or 1
-        workers = max(1, min(workers or 1, len(todo)))
-    completed = reused
-    errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
-    computed_by: dict[str, dict[str, Any]] = {}
-    key_prefix = f"tailright-{spec.model.name}-{fingerprint}-{size}"
+        workers = max(1, min(workers or 1, chunk_count))
+    return workers
+
+
+@dataclass(frozen=True)
+class _Run:
+    """How :func:`_compute` runs a sweep's chunks and where it checkpoints them."""
+
+    spec: SweepSpec
+    parts: Path
+    all_chunks: list[tuple[int, int, int]]
+    backend: str
+    scheduler: str | None
+    worker_timeout: float
+    key_prefix: str
+    new_parts: bool
+    """Whether this run created the parts folder (removed again when it fails before a checkpoint)."""
+
+
+def _compute(run: _Run, state: _Checkpoints, todo: list[tuple[int, int, int]], workers: int | None,
+             on_progress: Callable[[int, int], None] | None) -> float:
+    """Compute the chunks ``todo``, writing each as a part as it comes and counting it in ``state``; the
+    compute phase's seconds (from handing out the first chunk to writing the last one).
+
+    Ctrl-C raises :class:`SweepInterrupted`, a lost cluster :class:`SweepClusterLost`, both with the
+    checkpoints kept; an input error (an unreachable ``--scheduler``) removes a parts folder this run
+    created and left empty."""
+    spec, parts = run.spec, run.parts
+    schema = table_schema(column_types(spec))
     if on_progress:
-        on_progress(completed, spec.count)
-    kept: dict[Path, Any] = {}  # the tables of parts written by this run, up to ASSEMBLY_MEMORY bytes
-    kept_bytes = 0
+        on_progress(state.completed, spec.count)
     compute_started = last_written = time.perf_counter()
-    results = _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler, key_prefix=key_prefix,
-                       worker_timeout=worker_timeout)
+    results = _execute(spec, todo, jobs=workers, backend=run.backend, scheduler=run.scheduler,
+                       key_prefix=run.key_prefix, worker_timeout=run.worker_timeout)
     try:
-        with _quiet_cancellation(), _quiet_distributed(backend == "dask") as logs:
+        with _quiet_cancellation(), _quiet_distributed(run.backend == "dask") as logs:
             try:
                 for chunk, columns, where in results:
-                    rows = len(columns["status"])
-                    table = columns_to_table(columns, rows, schema)
+                    table = columns_to_table(columns, len(columns["status"]), schema)
                     write_atomically(table, _part_path(parts, chunk), **PART_OPTIONS)
-                    if kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
-                        kept[_part_path(parts, chunk)] = table
-                        kept_bytes += table.nbytes
-                    done.add(chunk)
-                    completed += rows
-                    errors += columns["status"].count("error")
-                    if where is not None:
-                        computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
+                    state.add(_part_path(parts, chunk), chunk, table, columns, where)
                     if on_progress:
-                        on_progress(completed, spec.count)
+                        on_progress(state.completed, spec.count)
                     last_written = time.perf_counter()
             except _ClusterGone:
                 logs.drop()  # distributed's own account of the loss: said in one line instead
@@ -471,17 +571,21 @@ def run_sweep(
             finally:
                 results.close()  # stop the workers (loky) or cancel the futures (Dask) here, quietly
     except KeyboardInterrupt:
-        raise SweepInterrupted(len(done), len(all_chunks), parts) from None
+        raise SweepInterrupted(len(state.done), len(run.all_chunks), parts) from None
     except _ClusterGone as exc:
-        raise SweepClusterLost(str(exc), len(done), len(all_chunks), parts) from None
+        raise SweepClusterLost(str(exc), len(state.done), len(run.all_chunks), parts) from None
     except TailrightInputError:  # (an unreachable --scheduler): leave no "interrupted run" behind
-        if new_parts and not any(parts.glob("chunk-*.parquet")):
+        if run.new_parts and not any(parts.glob("chunk-*.parquet")):
             shutil.rmtree(parts)
         raise
-    compute_seconds = last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
-    dask_workers = tuple(computed_by[a] for a in sorted(computed_by))
+    return last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
 
-    metadata = {
+
+def _metadata(spec: SweepSpec, out: Path, fingerprint: str, manifest: dict[str, Any], *, errors: int,
+              run: dict[str, Any]) -> dict[str, Any]:
+    """The table's provenance: versions, the spec and its profiles, options, solver settings,
+    libraries, how it ran (``run``), when, and its error rows."""
+    return {
         "tailright_version": _version(),
         "git_commit": git_commit(),
         "model": spec.model.name,
@@ -507,24 +611,12 @@ def run_sweep(
         "options": spec.options,
         "solver_settings": spec.model.solver_settings(spec.options),
         "libraries": library_versions(),
-        "run": {"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size, "scheduler": scheduler,
-                **({"dask_workers": list(dask_workers)} if backend == "dask" else {})},
+        "run": run,
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
         "finished_at": _now(),
         "error_count": errors,
     }
-    files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    rows = assemble(files, out, table_schema(column_types(spec), metadata), kept)
-    shutil.rmtree(parts)
-    if spec.trials is not None:
-        from tailright.sweep.montecarlo import write_summary
-
-        write_summary(out, design_columns(spec))
-    return SweepReport(
-        out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
-        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
-    )
 
 
 def _montecarlo_metadata(spec: SweepSpec, out: Path) -> dict[str, Any]:
@@ -630,19 +722,17 @@ def _execute_dask(
     One ``Client.submit`` per chunk of the pure task :func:`_dask_task` (key: the sweep's
     fingerprint, chunk size and chunk number), collected with ``as_completed``; more are
     submitted as they finish, so neither the client nor the scheduler holds a million-point
-    sweep's points at once. Every second the loop checks the cluster: the client's connection
-    (when it drops, distributed cancels every future with ``scheduler-connection-lost``) and
-    the worker count. Raises :class:`_ClusterGone` when the scheduler is lost, when the cluster
-    has had no worker for ``worker_timeout`` seconds, or when a chunk fails on the workers.
+    sweep's points at once. Every second the loop checks the cluster (:class:`_ClusterWatch`): the
+    client's connection (when it drops, distributed cancels every future with
+    ``scheduler-connection-lost``) and the worker count. Raises :class:`_ClusterGone` when the
+    scheduler is lost, when the cluster has had no worker for ``worker_timeout`` seconds, or when a
+    chunk fails on the workers (:func:`_chunk_failure`).
     """
-    from concurrent.futures import CancelledError  # (what distributed raises; not asyncio's)
-
-    from distributed import KilledWorker, as_completed
+    from distributed import as_completed
 
     resolver = spec.resolver
     client, cluster = _dask_client(scheduler, jobs)
-    where = scheduler or "of the local cluster"
-    lost = f"lost the Dask scheduler {where}"
+    watch = _ClusterWatch(client, scheduler or "of the local cluster", worker_timeout)
     waiting = iter(todo)
     running: dict[Any, int] = {}
     finished = as_completed(loop=client.loop, with_results=True, raise_errors=False)
@@ -654,68 +744,109 @@ def _execute_dask(
             running[future] = c
             finished.add(future)
 
-    def cluster_threads() -> tuple[int, int]:
-        """``(workers, threads)`` of the cluster now."""
-        if client.status != "running":
-            raise _ClusterGone(lost)
-        try:
-            info = client.scheduler_info(n_workers=0)
-        except (OSError, CancelledError):  # (the builtin TimeoutError is an OSError)
-            raise _ClusterGone(lost) from None
-        return int(info.get("n_workers", 0)), int(info.get("total_threads", 0))
-
     try:
-        workers, threads = cluster_threads()
-        had_workers = workers > 0
-        room = jobs or 2 * max(1, threads)
+        room = jobs or 2 * max(1, watch.start())
         submit(room)
-        next_check = time.monotonic() + _HEALTH_S
-        workerless_since = None if had_workers else time.monotonic()
         while running:
             batch = finished.next_batch(block=False)
             if not batch:
                 time.sleep(_POLL_S)
-                now = time.monotonic()
-                if now < next_check:
-                    continue
-                next_check = now + _HEALTH_S
-                workers, threads = cluster_threads()
-                if workers:
-                    had_workers, workerless_since = True, None
+                threads = watch.poll()
+                if threads is not None:
                     room = jobs or 2 * threads
                     submit(room - len(running))
-                elif workerless_since is None:
-                    workerless_since = now
-                elif now - workerless_since > worker_timeout:
-                    what = "lost its last worker" if had_workers else "has had no worker"
-                    raise _ClusterGone(f"the Dask cluster {where} {what} (none for {worker_timeout:g} s)")
                 continue
             for future, result in batch:
                 chunk = running.pop(future)
                 if future.status == "finished" or _is_chunk_result(result):
                     yield result  # (a result in hand stays good when its worker dies afterwards: status "lost")
                     continue
-                if future.status == "cancelled" or isinstance(result, CancelledError):
-                    reason = getattr(result, "reason", "scheduler-connection-lost")
-                    raise _ClusterGone(lost if reason == "scheduler-connection-lost"
-                                       else f"chunk {chunk} was cancelled on the Dask cluster ({reason})")
-                error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
-                if isinstance(error, KilledWorker):
-                    raise _ClusterGone(f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
-                                       "(each died while running it; see the workers' logs)")
-                raise _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): "
-                                   f"{_message(error)}")
+                raise _chunk_failure(chunk, future.status, result, watch.lost)
             submit(room - len(running))
     finally:
-        if running and client.status == "running":
-            with contextlib.suppress(Exception):
-                client.cancel(list(running), force=True)
-        running.clear()
+        _stop_dask(client, cluster, running)
+
+
+class _ClusterWatch:
+    """The health of a Dask sweep's cluster: the client's connection and the worker count, checked at
+    most every :data:`_HEALTH_S` seconds; raises :class:`_ClusterGone` when the scheduler is lost or
+    the cluster has had no worker for ``worker_timeout`` seconds."""
+
+    def __init__(self, client: Any, where: str, worker_timeout: float) -> None:
+        self.client, self.where, self.worker_timeout = client, where, worker_timeout
+        self.lost = f"lost the Dask scheduler {where}"
+        self.had_workers = False
+        self.workerless_since: float | None = None
+        self.next_check = 0.0
+
+    def threads(self) -> tuple[int, int]:
+        """``(workers, threads)`` of the cluster now."""
+        from concurrent.futures import CancelledError  # (what distributed raises; not asyncio's)
+
+        if self.client.status != "running":
+            raise _ClusterGone(self.lost)
+        try:
+            info = self.client.scheduler_info(n_workers=0)
+        except (OSError, CancelledError):  # (the builtin TimeoutError is an OSError)
+            raise _ClusterGone(self.lost) from None
+        return int(info.get("n_workers", 0)), int(info.get("total_threads", 0))
+
+    def start(self) -> int:
+        """The first check: the cluster's threads now (a cluster without workers yet starts the clock)."""
+        workers, threads = self.threads()
+        self.had_workers = workers > 0
+        self.next_check = time.monotonic() + _HEALTH_S
+        self.workerless_since = None if self.had_workers else time.monotonic()
+        return threads
+
+    def poll(self) -> int | None:
+        """When a check is due and the cluster has workers, its thread count; else ``None``."""
+        now = time.monotonic()
+        if now < self.next_check:
+            return None
+        self.next_check = now + _HEALTH_S
+        workers, threads = self.threads()
+        if workers:
+            self.had_workers, self.workerless_since = True, None
+            return threads
+        if self.workerless_since is None:
+            self.workerless_since = now
+        elif now - self.workerless_since > self.worker_timeout:
+            what = "lost its last worker" if self.had_workers else "has had no worker"
+            raise _ClusterGone(f"the Dask cluster {self.where} {what} (none for {self.worker_timeout:g} s)")
+        return None
+
+
+def _chunk_failure(chunk: int, status: str, result: Any, lost: str) -> _ClusterGone:
+    """What a chunk's future that did not bring its columns says (``status``: the future's): cancelled
+    (the scheduler's connection, or another reason), killed its workers, or raised ``TASK_RETRIES + 1``
+    times."""
+    from concurrent.futures import CancelledError
+
+    from distributed import KilledWorker
+
+    if status == "cancelled" or isinstance(result, CancelledError):
+        reason = getattr(result, "reason", "scheduler-connection-lost")
+        return _ClusterGone(lost if reason == "scheduler-connection-lost"
+                            else f"chunk {chunk} was cancelled on the Dask cluster ({reason})")
+    error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
+    if isinstance(error, KilledWorker):
+        return _ClusterGone(f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
+                            "(each died while running it; see the workers' logs)")
+    return _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): {_message(error)}")
+
+
+def _stop_dask(client: Any, cluster: Any, running: dict[Any, int]) -> None:
+    """Cancel the futures still running, close the client, and the local cluster if the sweep started one."""
+    if running and client.status == "running":
         with contextlib.suppress(Exception):
-            client.close(timeout=5)
-        if cluster is not None:
-            with contextlib.suppress(Exception):
-                cluster.close(timeout=10)
+            client.cancel(list(running), force=True)
+    running.clear()
+    with contextlib.suppress(Exception):
+        client.close(timeout=5)
+    if cluster is not None:
+        with contextlib.suppress(Exception):
+            cluster.close(timeout=10)
 
 
 def _is_chunk_result(result: Any) -> bool:
