@@ -61,8 +61,9 @@ class Resolver:
     """The profiles of the ``robot``, ``motor``, ``tail`` and ``shell`` axes: kind -> value -> profile."""
 
     def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
-        """The profiles and options of a point: robot, then motor/tail/shell, then surface,
-        then parameter paths, then options.
+        """The profiles and options of a point: the robot, its motor/tail/shell, then its parameter
+        paths (the ``set:`` block's, then the swept ones); the surface, then its ``surface.`` paths
+        (likewise); then the options.
 
         Raises :class:`~tailright.errors.ProfileError` when the point's parameters are not
         physical (a too-short tail); the sweep records that point as an error row.
@@ -80,59 +81,11 @@ class Resolver:
 
         A point's robot depends only on its robot-side values (the ``robot``, ``motor``, ``tail`` and
         ``shell`` axes and the parameter paths outside ``surface.``), its surface only on the surface-side
-        ones, and :func:`~tailright.profiles.schema.validate` checks the robot, then the surface; so each
-        distinct robot, surface and option set is built and checked once, as one point would be
-        (a 100 x 100 grid builds 100 robots and 100 surfaces instead of 10,000 of each).
+        ones (:meth:`_sides`), and :func:`~tailright.profiles.schema.validate` checks the robot, then the
+        surface; so each distinct robot, surface and option set is built and checked once, as one point
+        would be (a 100 x 100 grid builds 100 robots and 100 surfaces instead of 10,000 of each).
         """
-        from tailright.profiles.schema import validate, validate_surface
-        from tailright.sweep.models import MODELS
-
-        model = MODELS[self.model_name]
-        robot_side = [p for p in self.axis_paths if p.kind in ("robot", *COMPONENTS)
-                      or (p.kind == "parameter" and not p.path.startswith("surface."))]
-        surface_side = [p for p in self.axis_paths if p.kind == "surface"
-                        or (p.kind == "parameter" and p.path.startswith("surface."))]
-        option_side = [p for p in self.axis_paths if p.kind == "option"]
-        swapped = any(p.kind in COMPONENTS for p in self.axis_paths)
-        check = bool(self.fixed) or swapped or any(p.kind == "parameter" for p in self.axis_paths)
-        fixed_robot = {path: v for path, v in self.fixed.items() if not path.startswith("surface.")}
-        fixed_surface = {path: v for path, v in self.fixed.items() if path.startswith("surface.")}
-
-        def build_robot(k: int) -> Robot | Exception:
-            point = {p.path: values[p.path][k] for p in robot_side}
-            robot = self.components["robot"][point["robot"]] if "robot" in point else self.robot
-            for kind in COMPONENTS:
-                if kind in point:
-                    robot = with_component(robot, kind, self.components[kind][point[kind]])
-            parameters = {**fixed_robot, **{p.path: point[p.path] for p in robot_side if p.kind == "parameter"}}
-            try:
-                if parameters:
-                    robot = with_parameters(robot, self.surface, parameters, check=False)[0]
-                if check:  # a swapped tail or shell may not fit: validated like a parameter
-                    validate(robot)
-            except Exception as exc:
-                return exc
-            return robot
-
-        def build_surface(k: int) -> Surface | Exception:
-            point = {p.path: values[p.path][k] for p in surface_side}
-            surface = self.surfaces[point["surface"]] if "surface" in point else self.surface
-            parameters = {**fixed_surface, **{p.path: point[p.path] for p in surface_side if p.kind == "parameter"}}
-            try:
-                if parameters:
-                    surface = with_parameters(self.robot, surface, parameters, check=False)[1]
-                if check:
-                    validate_surface(surface)
-            except Exception as exc:
-                return exc
-            return surface
-
-        def build_options(k: int) -> dict[str, Any]:
-            options = dict(self.options)
-            for path in option_side:
-                assert path.option is not None
-                options = set_option(model, options, path.option.name, values[path.path][k])
-            return options
+        robot_side, surface_side, option_side = self._sides()
 
         def keys(paths: list[AxisPath]) -> list[tuple[Any, ...]]:
             return list(zip(*(_as_keys(values[p.path]) for p in paths), strict=True)) if paths else [()] * count
@@ -146,13 +99,13 @@ class Resolver:
         ):
             robot = robots.get(robot_key)
             if robot is None:
-                robot = robots[robot_key] = build_robot(k)
+                robot = robots[robot_key] = self._build_robot(robot_side, values, k)
             surface = surfaces.get(surface_key)
             if surface is None:
-                surface = surfaces[surface_key] = build_surface(k)
+                surface = surfaces[surface_key] = self._build_surface(surface_side, values, k)
             options = option_sets.get(option_key)
             if options is None:
-                options = option_sets[option_key] = build_options(k)
+                options = option_sets[option_key] = self._build_options(option_side, values, k)
             if isinstance(robot, Exception):
                 out.append(robot)
             elif isinstance(surface, Exception):
@@ -160,6 +113,73 @@ class Resolver:
             else:
                 out.append((robot, surface, options))
         return out
+
+    def _sides(self) -> tuple[list[AxisPath], list[AxisPath], list[AxisPath]]:
+        """The swept paths that decide a point's robot, its surface, and its options."""
+        robot_side = [p for p in self.axis_paths if p.kind in ("robot", *COMPONENTS)
+                      or (p.kind == "parameter" and not p.path.startswith("surface."))]
+        surface_side = [p for p in self.axis_paths if p.kind == "surface"
+                        or (p.kind == "parameter" and p.path.startswith("surface."))]
+        option_side = [p for p in self.axis_paths if p.kind == "option"]
+        return robot_side, surface_side, option_side
+
+    @property
+    def _validates(self) -> bool:
+        """Whether a point's profiles are validated: with a ``set:`` block, a swapped part or a swept
+        parameter (else they are the spec's, validated when it was read)."""
+        swapped = any(p.kind in COMPONENTS for p in self.axis_paths)
+        return bool(self.fixed) or swapped or any(p.kind == "parameter" for p in self.axis_paths)
+
+    def _build_robot(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int) -> Robot | Exception:
+        """The robot of point ``k`` from its robot-side ``paths``: its ``robot``, then its parts, then the
+        ``set:`` and swept parameter paths; validated (:attr:`_validates`). Not physical: the exception."""
+        from tailright.profiles.schema import validate
+
+        point = {p.path: values[p.path][k] for p in paths}
+        robot = self.components["robot"][point["robot"]] if "robot" in point else self.robot
+        for kind in COMPONENTS:
+            if kind in point:
+                robot = with_component(robot, kind, self.components[kind][point[kind]])
+        fixed_robot = {path: v for path, v in self.fixed.items() if not path.startswith("surface.")}
+        parameters = {**fixed_robot, **{p.path: point[p.path] for p in paths if p.kind == "parameter"}}
+        try:
+            if parameters:
+                robot = with_parameters(robot, self.surface, parameters, check=False)[0]
+            if self._validates:  # a swapped tail or shell may not fit: validated like a parameter
+                validate(robot)
+        except Exception as exc:
+            return exc
+        return robot
+
+    def _build_surface(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int
+                       ) -> Surface | Exception:
+        """The surface of point ``k`` from its surface-side ``paths``: its ``surface``, then the ``set:`` and
+        swept ``surface.`` paths; validated (:attr:`_validates`). Not physical: the exception."""
+        from tailright.profiles.schema import validate_surface
+
+        point = {p.path: values[p.path][k] for p in paths}
+        surface = self.surfaces[point["surface"]] if "surface" in point else self.surface
+        fixed_surface = {path: v for path, v in self.fixed.items() if path.startswith("surface.")}
+        parameters = {**fixed_surface, **{p.path: point[p.path] for p in paths if p.kind == "parameter"}}
+        try:
+            if parameters:
+                surface = with_parameters(self.robot, surface, parameters, check=False)[1]
+            if self._validates:
+                validate_surface(surface)
+        except Exception as exc:
+            return exc
+        return surface
+
+    def _build_options(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int) -> dict[str, Any]:
+        """The spec's options with point ``k``'s values of the option axes ``paths`` set."""
+        from tailright.sweep.models import MODELS
+
+        model = MODELS[self.model_name]
+        options = dict(self.options)
+        for path in paths:
+            assert path.option is not None
+            options = set_option(model, options, path.option.name, values[path.path][k])
+        return options
 
 
 def _as_keys(column: Sequence[Any]) -> Sequence[Any]:
