@@ -235,21 +235,8 @@ class SweepSpec:
         drew the same values keep apart); the hash of its first two parts, the same for every point
         on a surface, is computed once and copied.
         """
-        fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
-        swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
-        sets = [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)] if swept else [
-            f"[{','.join(fixed)}]"] * count
-        if self._fixed_options_json is not None:
-            tails = [f"{text}|{self._fixed_options_json}" for text in sets]
-        else:
-            option_paths = [p for p in self.axis_paths if p.kind == "option"]
-            tails = []
-            for k, text in enumerate(sets):
-                options = dict(self.options)
-                for p in option_paths:
-                    assert p.option is not None
-                    options = set_option(self.model, options, p.option.name, values[p.path][k])
-                tails.append(f"{text}|{_canonical_json(self.model.canonical_options(options))}")
+        tails = [f"{sets}|{options}" for sets, options in zip(self._sets_jsons(values, count),
+                                                              self._options_jsons(values, count), strict=True)]
         kinds = [kind for kind in self.components if kind in values]
         if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
             tails = [tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])]
@@ -265,6 +252,30 @@ class SweepSpec:
             digest.update(tail.encode())
             ids.append(digest.hexdigest()[:16])
         return ids
+
+    def _sets_jsons(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+        """The ``sets`` part of each point's hashed text: the ``set:`` block's and the swept parameter
+        paths' ``[path, value]`` pairs, as one JSON list."""
+        fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
+        swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
+        if not swept:
+            return [f"[{','.join(fixed)}]"] * count
+        return [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)]
+
+    def _options_jsons(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+        """The ``options`` part of each point's hashed text: its canonical options (the same for every
+        point without an option axis: :attr:`_fixed_options_json`)."""
+        if self._fixed_options_json is not None:
+            return [self._fixed_options_json] * count
+        option_paths = [p for p in self.axis_paths if p.kind == "option"]
+        jsons = []
+        for k in range(count):
+            options = dict(self.options)
+            for p in option_paths:
+                assert p.option is not None
+                options = set_option(self.model, options, p.option.name, values[p.path][k])
+            jsons.append(_canonical_json(self.model.canonical_options(options)))
+        return jsons
 
     @cached_property
     def _fixed_options_json(self) -> str | None:
