@@ -317,6 +317,26 @@ def _zip_group(name: str, value: Any, model: Model, source: str, seen: dict[str,
 
 
 def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
+    """The ``sampling:`` block: its settings (:func:`_sampling_settings`), then each bounded path,
+    claimed like an axis, with its ``{low, high}`` (:func:`_bounds`)."""
+    key = "sampling"
+    method, n, seed, bounds = _sampling_settings(value, source)
+    paths, lows, highs = [], [], []
+    for path, bound in bounds.items():
+        bkey = f"{key}.bounds.{path}"
+        axis = axis_path(str(path), model, source=source, key=bkey)
+        if not axis.numeric:
+            raise TailrightInputError(f"{axis.path!r} cannot be sampled (not a number)", source=source, key=bkey)
+        _claim(axis.path, bkey, seen, source)
+        low, high = _bounds(axis, bound, source, bkey)
+        paths.append(axis)
+        lows.append(low)
+        highs.append(high)
+    return Group(tuple(paths), method=method, n=n, seed=seed, lows=tuple(lows), highs=tuple(highs))
+
+
+def _sampling_settings(value: Any, source: str) -> tuple[str, int, int | None, Mapping[str, Any]]:
+    """The ``sampling:`` block's ``method``, ``n``, ``seed`` (optional) and ``bounds`` (unparsed), checked."""
     key = "sampling"
     allowed = ("method", "n", "seed", "bounds")
     if not isinstance(value, Mapping):
@@ -347,25 +367,20 @@ def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str])
         raise TailrightInputError(
             "expected a mapping of parameter paths to {low, high}", source=source, key=f"{key}.bounds"
         )
-    paths, lows, highs = [], [], []
-    for path, bound in bounds.items():
-        bkey = f"{key}.bounds.{path}"
-        axis = axis_path(str(path), model, source=source, key=bkey)
-        if not axis.numeric:
-            raise TailrightInputError(f"{axis.path!r} cannot be sampled (not a number)", source=source, key=bkey)
-        _claim(axis.path, bkey, seen, source)
-        if not isinstance(bound, Mapping) or set(bound) != {"low", "high"}:
-            raise TailrightInputError(f"expected {{low, high}}, got {bound!r}", source=source, key=bkey)
-        low = axis.parse(bound["low"], source=source, key=f"{bkey}.low")
-        high = axis.parse(bound["high"], source=source, key=f"{bkey}.high")
-        if not high > low:
-            raise TailrightInputError(
-                f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})", source=source, key=bkey
-            )
-        paths.append(axis)
-        lows.append(float(low))
-        highs.append(float(high))
-    return Group(tuple(paths), method=method, n=n, seed=seed, lows=tuple(lows), highs=tuple(highs))
+    return method, n, seed, bounds
+
+
+def _bounds(axis: AxisPath, bound: Any, source: str, key: str) -> tuple[float, float]:
+    """One path's ``{low, high}`` of the ``sampling:`` block, parsed (SI), ``high > low``."""
+    if not isinstance(bound, Mapping) or set(bound) != {"low", "high"}:
+        raise TailrightInputError(f"expected {{low, high}}, got {bound!r}", source=source, key=key)
+    low = axis.parse(bound["low"], source=source, key=f"{key}.low")
+    high = axis.parse(bound["high"], source=source, key=f"{key}.high")
+    if not high > low:
+        raise TailrightInputError(
+            f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})", source=source, key=key
+        )
+    return float(low), float(high)
 
 
 __all__ = [
