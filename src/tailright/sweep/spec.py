@@ -682,13 +682,34 @@ def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: d
                      surface: Surface, fixed: Mapping[str, float]) -> Group:
     """The ``uncertain:`` block with ``samples:`` and ``seed:``: one group, the trials, varying fastest.
 
-    Each distribution's ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are checked on the
+    Each path is claimed like an axis and its distribution parsed (:func:`_uncertain_axis`). Each
+    distribution's ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are checked on the
     spec's base profiles: a distribution that draws non-physical values (a friction coefficient below
     zero) with a probability above :data:`~tailright.sweep.uncertain.TAIL_PROBABILITY` is refused, never
     clipped. When the model knows :data:`TERRAIN_SEED` and the spec does not set it, every trial draws
     its own (:data:`TERRAIN_SEED_DISTRIBUTION`).
     """
-    from tailright.sweep.uncertain import parse_distribution, parse_samples, parse_seed
+    entries, samples, seed = _uncertain_settings(data, model, source)
+    if TERRAIN_SEED in PARAMETER_PATHS and TERRAIN_SEED not in seen and TERRAIN_SEED not in entries:
+        entries[TERRAIN_SEED] = TERRAIN_SEED_DISTRIBUTION
+    axes, distributions = [], []
+    for path, spec in entries.items():
+        key = f"uncertain.{path}"
+        axis = axis_path(str(path), model, source=source, key=key)
+        _claim(axis.path, key, seen, source)
+        axis, distribution = _uncertain_axis(axis, spec, source, key)
+        if axis.kind == "parameter":
+            _check_physical(axis.path, distribution, robot, surface, fixed, source, key)
+        axes.append(axis)
+        distributions.append(distribution)
+    trials = Trials(tuple(a.path for a in axes), tuple(distributions), samples, seed)
+    return Group(tuple(axes), trials=trials)
+
+
+def _uncertain_settings(data: Mapping[str, Any], model: Model, source: str) -> tuple[dict[Any, Any], int, int]:
+    """The ``uncertain:`` block's entries (unparsed), ``samples:`` and ``seed:``, checked: the three go
+    together, and the model must have a righting outcome to count successes of."""
+    from tailright.sweep.uncertain import parse_samples, parse_seed
 
     raw = data.get("uncertain")
     if raw is None:
@@ -707,35 +728,31 @@ def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: d
             raise TailrightInputError(f"missing key: the {what}", source=source, key=key)
     samples = parse_samples(data["samples"], source=source)
     seed = parse_seed(data["seed"], source=source)
-    entries = dict(raw)
-    if TERRAIN_SEED in PARAMETER_PATHS and TERRAIN_SEED not in seen and TERRAIN_SEED not in entries:
-        entries[TERRAIN_SEED] = TERRAIN_SEED_DISTRIBUTION
-    axes, distributions = [], []
-    for path, spec in entries.items():
-        key = f"uncertain.{path}"
-        axis = axis_path(str(path), model, source=source, key=key)
-        _claim(axis.path, key, seen, source)
-        kind = spec.get("dist") if isinstance(spec, Mapping) else None
-        if axis.kind == "option" and kind not in (None, "choice"):
-            raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
-                                      source=source, key=f"{key}.dist")
-        if kind == "integers" and axis.dimension is not None:
-            raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
-                                      f"{axis.dimension}", source=source, key=f"{key}.dist")
-        distribution = parse_distribution(
-            spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
-            numeric=axis.kind == "parameter",
-            integer_only=axis.option is not None and axis.option.kind == "integer",
-            source=source, key=key,
-        )
-        if distribution.integer:
-            axis = replace(axis, integer=True)
-        if axis.kind == "parameter":
-            _check_physical(axis.path, distribution, robot, surface, fixed, source, key)
-        axes.append(axis)
-        distributions.append(distribution)
-    trials = Trials(tuple(a.path for a in axes), tuple(distributions), samples, seed)
-    return Group(tuple(axes), trials=trials)
+    return dict(raw), samples, seed
+
+
+def _uncertain_axis(axis: AxisPath, spec: Any, source: str, key: str) -> tuple[AxisPath, Any]:
+    """One ``uncertain:`` entry's distribution (:func:`~tailright.sweep.uncertain.parse_distribution`)
+    for ``axis``: a model option takes only ``choice``, ``integers`` only a dimensionless path; an
+    ``integers`` draw makes the axis an integer column."""
+    from tailright.sweep.uncertain import parse_distribution
+
+    kind = spec.get("dist") if isinstance(spec, Mapping) else None
+    if axis.kind == "option" and kind not in (None, "choice"):
+        raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
+                                  source=source, key=f"{key}.dist")
+    if kind == "integers" and axis.dimension is not None:
+        raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
+                                  f"{axis.dimension}", source=source, key=f"{key}.dist")
+    distribution = parse_distribution(
+        spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
+        numeric=axis.kind == "parameter",
+        integer_only=axis.option is not None and axis.option.kind == "integer",
+        source=source, key=key,
+    )
+    if distribution.integer:
+        axis = replace(axis, integer=True)
+    return axis, distribution
 
 
 def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float],
