@@ -180,7 +180,7 @@ def test_losing_the_only_worker_is_one_line_after_the_worker_timeout(tmp_path: P
 def test_distributed_log_is_quiet_during_a_sweep_and_its_errors_are_kept() -> None:
     import logging
 
-    from tailright.sweep.run import _quiet_distributed
+    from tailright.sweep.cluster import _quiet_distributed
 
     seen: list[logging.LogRecord] = []
     collect = logging.Handler()
@@ -229,7 +229,7 @@ def test_an_unreachable_scheduler_is_an_input_error_that_leaves_nothing_behind(t
 def test_a_fetched_chunk_result_is_kept_whatever_its_future_says_later() -> None:
     """A chunk's result already in hand is good even once its worker has died (future status "lost");
     only a failed task's (type, exception, traceback) is an error."""
-    from tailright.sweep.run import _is_chunk_result
+    from tailright.sweep.cluster import _is_chunk_result
 
     assert _is_chunk_result((3, {"status": ["ok"]}, {"address": "tcp://w:1"}))
     try:

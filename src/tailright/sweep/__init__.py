@@ -5,8 +5,8 @@
   together) and :mod:`tailright.sweep.points` (a point, a chunk of points by column, and their
   resolution into profiles and options);
 * :mod:`tailright.sweep.models` is the registry of models (one function per model);
-* :mod:`tailright.sweep.run` runs the points in chunks (joblib: loky or dask), checkpoints
-  and resumes;
+* :mod:`tailright.sweep.run` runs the points in chunks (joblib's loky, or a Dask cluster:
+  :mod:`tailright.sweep.cluster`), checkpoints and resumes;
 * :mod:`tailright.sweep.tables` writes, describes and compares the tables;
 * :mod:`tailright.sweep.uncertain` parses and draws the distributions of a spec's ``uncertain:``
   block (pure; seeded per path and trial);

@@ -49,6 +49,10 @@ profiles (swapped into the spec's robot, and into every robot of a ``robot`` axi
 Errors are one line naming the spec file and the key (``fig6b.yaml: axes.zip: ...``).
 Nothing is materialised: the point count is the product of the group sizes, and
 :meth:`SweepSpec.point` decodes any index directly, so chunks can be cut anywhere.
+
+What an axis path means, its values and the groups live in :mod:`tailright.sweep.axes`, the points
+and their resolution into profiles in :mod:`tailright.sweep.points`; their names are importable from
+here too.
 """
 
 from __future__ import annotations
