@@ -11,11 +11,11 @@
   by column, and their ids); workers only compute and return its columns
   (:func:`run_chunk`); the parent process builds the tables and writes every file, so a dask
   cluster needs no shared filesystem.
-* ``backend="dask"`` drives dask.distributed directly (``Client.submit`` of one pure task per
-  chunk, ``as_completed``), never joblib's Dask backend, which runs the tasks in the calling
-  process when the cluster has a single thread. Every chunk runs on a worker of the cluster.
-  Losing the scheduler, or every worker for ``worker_timeout`` seconds, raises
-  :class:`SweepClusterLost` with the checkpoints kept.
+* ``backend="dask"`` drives dask.distributed directly (:mod:`tailright.sweep.cluster`:
+  ``Client.submit`` of one pure task per chunk, ``as_completed``), never joblib's Dask backend,
+  which runs the tasks in the calling process when the cluster has a single thread. Every chunk
+  runs on a worker of the cluster. Losing the scheduler, or every worker for ``worker_timeout``
+  seconds, raises :class:`SweepClusterLost` with the checkpoints kept.
 * When every chunk is there, the parts are streamed into the output (temporary file + rename)
   and the parts folder is removed.
 """
@@ -23,20 +23,19 @@
 from __future__ import annotations
 
 import contextlib
-import itertools
 import json
-import logging
 import os
 import shutil
 import time
 import warnings
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
+from tailright.sweep.cluster import _ClusterGone, _execute_dask, _quiet_distributed
 from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
 from tailright.sweep.tables import (
     ID_COLUMNS,
@@ -65,13 +64,6 @@ BACKENDS: tuple[str, ...] = ("loky", "dask")
 MANIFEST = "manifest.json"
 DEFAULT_WORKER_TIMEOUT = 60.0
 """Seconds a Dask sweep waits while the cluster has no worker before it gives up."""
-TASK_RETRIES = 2
-"""``retries=`` of each chunk's Dask task: reruns of a task that *raised* on a worker (a point's
-own error is an error row, so this is a worker-side failure such as a MemoryError). A worker
-that dies mid-task is a different matter: the scheduler reruns the task elsewhere by itself,
-up to ``distributed.scheduler.allowed-failures`` (3) deaths, then fails it with KilledWorker."""
-_POLL_S = 0.05
-_HEALTH_S = 1.0
 
 
 class SweepStopped(Exception):
@@ -95,10 +87,6 @@ class SweepClusterLost(SweepStopped):
     def __init__(self, reason: str, done: int, total: int, parts: Path):
         self.reason = reason
         super().__init__(done, total, parts, f"{reason}; {done} of {total} chunks saved in {parts}")
-
-
-class _ClusterGone(Exception):
-    """Raised inside :func:`_execute_dask`; :func:`run_sweep` adds the checkpoint counts."""
 
 
 @dataclass(frozen=True)
@@ -303,16 +291,6 @@ def _collector_paused() -> Iterator[None]:
             gc.enable()
 
 
-def _dask_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column], dict[str, Any]]:
-    """:func:`_task` on a Dask worker, with where it ran (worker address, host, pid) for the metadata."""
-    import socket
-
-    from distributed import get_worker
-
-    chunk, columns = _task(resolver, chunk, batch)
-    return chunk, columns, {"address": get_worker().address, "host": socket.gethostname(), "pid": os.getpid()}
-
-
 def _part_path(parts: Path, chunk: int) -> Path:
     return parts / f"chunk-{chunk:06d}.parquet"
 
@@ -353,6 +331,10 @@ def run_sweep(
 ) -> SweepReport:
     """Run ``spec`` into the Parquet table ``out``.
 
+    The steps: check the arguments; clear (``force``), refuse or resume what is at ``out``; open
+    the checkpoints (:func:`_open_checkpoints`); compute the missing chunks (:func:`_compute`);
+    assemble the table with its metadata (:func:`_metadata`), and a Monte-Carlo spec's summary.
+
     ``on_progress(done_points, total_points)`` is called as chunks finish (and once, right
     before the compute phase starts, with the points already checkpointed). Raises
     :class:`SweepInterrupted` on Ctrl-C and :class:`SweepClusterLost` when the Dask scheduler
@@ -360,6 +342,45 @@ def run_sweep(
     checkpoints.
     """
     started = time.perf_counter()
+    size = _check_arguments(spec, out, backend=backend, scheduler=scheduler, max_points=max_points,
+                            chunk_size=chunk_size, worker_timeout=worker_timeout)
+    parts = parts_dir(out)
+    fingerprint = spec.fingerprint()
+    _clear_or_refuse(out, parts, force=force, resume=resume)
+    if resume and out.exists() and not parts.exists():
+        return _already_complete(spec, out, fingerprint)
+    new_parts = not parts.exists()
+    manifest = _open_checkpoints(spec, parts, fingerprint, size)
+
+    all_chunks = list(chunks(spec.count, size))
+    state = _Checkpoints.read(parts, all_chunks)
+    todo = [(c, start, stop) for c, start, stop in all_chunks if c not in state.done]
+    workers = _workers(spec, backend, jobs, spec.count - state.reused, len(todo))
+    run = _Run(spec, parts, all_chunks, backend=backend, scheduler=scheduler, worker_timeout=worker_timeout,
+               key_prefix=f"tailright-{spec.model.name}-{fingerprint}-{size}", new_parts=new_parts)
+    compute_seconds = _compute(run, state, todo, workers, on_progress)
+    dask_workers = tuple(state.computed_by[a] for a in sorted(state.computed_by))
+
+    metadata = _metadata(spec, out, fingerprint, manifest, errors=state.errors,
+                         run={"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size,
+                              "scheduler": scheduler,
+                              **({"dask_workers": list(dask_workers)} if backend == "dask" else {})})
+    files = [_part_path(parts, c) for c, _, _ in all_chunks]
+    rows = assemble(files, out, table_schema(column_types(spec), metadata), state.kept)
+    shutil.rmtree(parts)
+    if spec.trials is not None:
+        from tailright.sweep.montecarlo import write_summary
+
+        write_summary(out, design_columns(spec))
+    return SweepReport(
+        out, rows, spec.count - state.reused, state.reused, state.errors, time.perf_counter() - started,
+        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
+    )
+
+
+def _check_arguments(spec: SweepSpec, out: Path, *, backend: str, scheduler: str | None, max_points: int,
+                     chunk_size: int | None, worker_timeout: float) -> int:
+    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use."""
     check_size(spec, max_points)
     if backend not in BACKENDS:
         raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
@@ -373,9 +394,11 @@ def run_sweep(
     if not worker_timeout > 0:
         raise TailrightInputError(f"expected a positive number of seconds, got {worker_timeout}",
                                   source="--worker-timeout")
-    parts = parts_dir(out)
-    fingerprint = spec.fingerprint()
+    return size
 
+
+def _clear_or_refuse(out: Path, parts: Path, *, force: bool, resume: bool) -> None:
+    """``force``: remove the table and its checkpoints; else, without ``resume``, refuse to overwrite them."""
     if force:
         if parts.exists():
             shutil.rmtree(parts)
@@ -386,20 +409,26 @@ def run_sweep(
         raise TailrightInputError(
             f"{what} already exists; pass --resume to complete it or --force to overwrite it", source="--out"
         )
-    if resume and out.exists() and not parts.exists():
-        previous = read_metadata(out)
-        if previous.get("spec_fingerprint") != fingerprint:
-            raise TailrightInputError(
-                f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
-                "pass --force to overwrite it",
-                source="--resume",
-            )
-        if spec.trials is not None:
-            from tailright.sweep.montecarlo import write_summary
 
-            write_summary(out, design_columns(spec))
-        return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
 
+def _already_complete(spec: SweepSpec, out: Path, fingerprint: str) -> SweepReport:
+    """Resuming a finished table: nothing to do if it is this spec's (a Monte-Carlo summary is rewritten)."""
+    previous = read_metadata(out)
+    if previous.get("spec_fingerprint") != fingerprint:
+        raise TailrightInputError(
+            f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
+            "pass --force to overwrite it",
+            source="--resume",
+        )
+    if spec.trials is not None:
+        from tailright.sweep.montecarlo import write_summary
+
+        write_summary(out, design_columns(spec))
+    return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
+
+
+def _open_checkpoints(spec: SweepSpec, parts: Path, fingerprint: str, size: int) -> dict[str, Any]:
+    """Create the parts folder, or check that its checkpoints are this sweep's; its manifest, written."""
     manifest = {
         "spec_fingerprint": fingerprint,
         "chunk_size": size,
@@ -420,50 +449,99 @@ def run_sweep(
                 )
         manifest["started_at"] = old.get("started_at", manifest["started_at"])
         manifest["resumed_at"] = [*old.get("resumed_at", []), _now()]
-    new_parts = not parts.exists()
     parts.mkdir(parents=True, exist_ok=True)
     _write_json_atomically(manifest, parts / MANIFEST)
+    return manifest
 
-    all_chunks = list(chunks(spec.count, size))
-    done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
-    reused = sum(stop - start for c, start, stop in all_chunks if c in done)
-    todo = [(c, start, stop) for c, start, stop in all_chunks if c not in done]
-    schema = table_schema(column_types(spec))
-    workers: int | None = jobs  # dask: None is every worker of the cluster
+
+@dataclass
+class _Checkpoints:
+    """What the parts folder holds as a run goes: chunks done, points done and reused, error rows, the
+    Dask workers that computed chunks, and the tables of parts kept in memory for the assembly."""
+
+    done: set[int]
+    reused: int
+    completed: int
+    errors: int
+    computed_by: dict[str, dict[str, Any]] = field(default_factory=dict)
+    kept: dict[Path, Any] = field(default_factory=dict)
+    """The tables of parts written by this run, up to :data:`ASSEMBLY_MEMORY` bytes."""
+    kept_bytes: int = 0
+
+    @classmethod
+    def read(cls, parts: Path, all_chunks: list[tuple[int, int, int]]) -> _Checkpoints:
+        """The chunks already checkpointed in ``parts`` (a resumed run), with their error rows."""
+        done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
+        reused = sum(stop - start for c, start, stop in all_chunks if c in done)
+        errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
+        return cls(done, reused, reused, errors)
+
+    def add(self, part: Path, chunk: int, table: Any, columns: dict[str, Column], where: dict[str, Any] | None
+            ) -> None:
+        """Count the chunk just written to ``part`` (its ``table``, computed on the Dask worker ``where``)."""
+        if self.kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
+            self.kept[part] = table
+            self.kept_bytes += table.nbytes
+        self.done.add(chunk)
+        self.completed += len(columns["status"])
+        self.errors += columns["status"].count("error")
+        if where is not None:
+            self.computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
+
+
+def _workers(spec: SweepSpec, backend: str, jobs: int | None, points: int, chunk_count: int) -> int | None:
+    """The local worker processes for ``points`` points in ``chunk_count`` chunks (``jobs`` unset:
+    :func:`auto_jobs`; ``-1``: every core; never more than the chunks); with Dask ``jobs`` as given
+    (``None``: every worker of the cluster)."""
+    workers: int | None = jobs
     if backend == "loky":
         if jobs is None:
-            workers = auto_jobs(spec, spec.count - reused)
+            workers = auto_jobs(spec, points)
         elif jobs == -1:
             workers = os.cpu_count() or 1
-        workers = max(1, min(workers or 1, len(todo)))
-    completed = reused
-    errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
-    computed_by: dict[str, dict[str, Any]] = {}
-    key_prefix = f"tailright-{spec.model.name}-{fingerprint}-{size}"
+        workers = max(1, min(workers or 1, chunk_count))
+    return workers
+
+
+@dataclass(frozen=True)
+class _Run:
+    """How :func:`_compute` runs a sweep's chunks and where it checkpoints them."""
+
+    spec: SweepSpec
+    parts: Path
+    all_chunks: list[tuple[int, int, int]]
+    backend: str
+    scheduler: str | None
+    worker_timeout: float
+    key_prefix: str
+    new_parts: bool
+    """Whether this run created the parts folder (removed again when it fails before a checkpoint)."""
+
+
+def _compute(run: _Run, state: _Checkpoints, todo: list[tuple[int, int, int]], workers: int | None,
+             on_progress: Callable[[int, int], None] | None) -> float:
+    """Compute the chunks ``todo``, writing each as a part as it comes and counting it in ``state``; the
+    compute phase's seconds (from handing out the first chunk to writing the last one).
+
+    Ctrl-C raises :class:`SweepInterrupted`, a lost cluster :class:`SweepClusterLost`, both with the
+    checkpoints kept; an input error (an unreachable ``--scheduler``) removes a parts folder this run
+    created and left empty."""
+    spec, parts = run.spec, run.parts
+    schema = table_schema(column_types(spec))
     if on_progress:
-        on_progress(completed, spec.count)
-    kept: dict[Path, Any] = {}  # the tables of parts written by this run, up to ASSEMBLY_MEMORY bytes
-    kept_bytes = 0
+        on_progress(state.completed, spec.count)
     compute_started = last_written = time.perf_counter()
-    results = _execute(spec, todo, jobs=workers, backend=backend, scheduler=scheduler, key_prefix=key_prefix,
-                       worker_timeout=worker_timeout)
+    results = _execute(spec, todo, jobs=workers, backend=run.backend, scheduler=run.scheduler,
+                       key_prefix=run.key_prefix, worker_timeout=run.worker_timeout)
     try:
-        with _quiet_cancellation(), _quiet_distributed(backend == "dask") as logs:
+        with _quiet_cancellation(), _quiet_distributed(run.backend == "dask") as logs:
             try:
                 for chunk, columns, where in results:
-                    rows = len(columns["status"])
-                    table = columns_to_table(columns, rows, schema)
+                    table = columns_to_table(columns, len(columns["status"]), schema)
                     write_atomically(table, _part_path(parts, chunk), **PART_OPTIONS)
-                    if kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
-                        kept[_part_path(parts, chunk)] = table
-                        kept_bytes += table.nbytes
-                    done.add(chunk)
-                    completed += rows
-                    errors += columns["status"].count("error")
-                    if where is not None:
-                        computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
+                    state.add(_part_path(parts, chunk), chunk, table, columns, where)
                     if on_progress:
-                        on_progress(completed, spec.count)
+                        on_progress(state.completed, spec.count)
                     last_written = time.perf_counter()
             except _ClusterGone:
                 logs.drop()  # distributed's own account of the loss: said in one line instead
@@ -471,17 +549,21 @@ def run_sweep(
             finally:
                 results.close()  # stop the workers (loky) or cancel the futures (Dask) here, quietly
     except KeyboardInterrupt:
-        raise SweepInterrupted(len(done), len(all_chunks), parts) from None
+        raise SweepInterrupted(len(state.done), len(run.all_chunks), parts) from None
     except _ClusterGone as exc:
-        raise SweepClusterLost(str(exc), len(done), len(all_chunks), parts) from None
+        raise SweepClusterLost(str(exc), len(state.done), len(run.all_chunks), parts) from None
     except TailrightInputError:  # (an unreachable --scheduler): leave no "interrupted run" behind
-        if new_parts and not any(parts.glob("chunk-*.parquet")):
+        if run.new_parts and not any(parts.glob("chunk-*.parquet")):
             shutil.rmtree(parts)
         raise
-    compute_seconds = last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
-    dask_workers = tuple(computed_by[a] for a in sorted(computed_by))
+    return last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
 
-    metadata = {
+
+def _metadata(spec: SweepSpec, out: Path, fingerprint: str, manifest: dict[str, Any], *, errors: int,
+              run: dict[str, Any]) -> dict[str, Any]:
+    """The table's provenance: versions, the spec and its profiles, options, solver settings,
+    libraries, how it ran (``run``), when, and its error rows."""
+    return {
         "tailright_version": _version(),
         "git_commit": git_commit(),
         "model": spec.model.name,
@@ -507,24 +589,12 @@ def run_sweep(
         "options": spec.options,
         "solver_settings": spec.model.solver_settings(spec.options),
         "libraries": library_versions(),
-        "run": {"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size, "scheduler": scheduler,
-                **({"dask_workers": list(dask_workers)} if backend == "dask" else {})},
+        "run": run,
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
         "finished_at": _now(),
         "error_count": errors,
     }
-    files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    rows = assemble(files, out, table_schema(column_types(spec), metadata), kept)
-    shutil.rmtree(parts)
-    if spec.trials is not None:
-        from tailright.sweep.montecarlo import write_summary
-
-        write_summary(out, design_columns(spec))
-    return SweepReport(
-        out, rows, spec.count - reused, reused, errors, time.perf_counter() - started,
-        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
-    )
 
 
 def _montecarlo_metadata(spec: SweepSpec, out: Path) -> dict[str, Any]:
@@ -616,160 +686,6 @@ def _in_process(
             gc.unfreeze()
 
 
-def _execute_dask(
-    spec: SweepSpec,
-    todo: list[tuple[int, int, int]],
-    *,
-    jobs: int | None,
-    scheduler: str | None,
-    key_prefix: str,
-    worker_timeout: float,
-) -> Iterator[tuple[int, dict[str, Column], dict[str, Any]]]:
-    """The chunks as Dask futures, at most ``jobs`` (unset: two per thread of the cluster) at a time.
-
-    One ``Client.submit`` per chunk of the pure task :func:`_dask_task` (key: the sweep's
-    fingerprint, chunk size and chunk number), collected with ``as_completed``; more are
-    submitted as they finish, so neither the client nor the scheduler holds a million-point
-    sweep's points at once. Every second the loop checks the cluster: the client's connection
-    (when it drops, distributed cancels every future with ``scheduler-connection-lost``) and
-    the worker count. Raises :class:`_ClusterGone` when the scheduler is lost, when the cluster
-    has had no worker for ``worker_timeout`` seconds, or when a chunk fails on the workers.
-    """
-    from concurrent.futures import CancelledError  # (what distributed raises; not asyncio's)
-
-    from distributed import KilledWorker, as_completed
-
-    resolver = spec.resolver
-    client, cluster = _dask_client(scheduler, jobs)
-    where = scheduler or "of the local cluster"
-    lost = f"lost the Dask scheduler {where}"
-    waiting = iter(todo)
-    running: dict[Any, int] = {}
-    finished = as_completed(loop=client.loop, with_results=True, raise_errors=False)
-
-    def submit(room: int) -> None:
-        for c, start, stop in itertools.islice(waiting, max(room, 0)):
-            future = client.submit(_dask_task, resolver, c, spec.batch(start, stop),
-                                   key=f"{key_prefix}-{c:06d}", retries=TASK_RETRIES)
-            running[future] = c
-            finished.add(future)
-
-    def cluster_threads() -> tuple[int, int]:
-        """``(workers, threads)`` of the cluster now."""
-        if client.status != "running":
-            raise _ClusterGone(lost)
-        try:
-            info = client.scheduler_info(n_workers=0)
-        except (OSError, CancelledError):  # (the builtin TimeoutError is an OSError)
-            raise _ClusterGone(lost) from None
-        return int(info.get("n_workers", 0)), int(info.get("total_threads", 0))
-
-    try:
-        workers, threads = cluster_threads()
-        had_workers = workers > 0
-        room = jobs or 2 * max(1, threads)
-        submit(room)
-        next_check = time.monotonic() + _HEALTH_S
-        workerless_since = None if had_workers else time.monotonic()
-        while running:
-            batch = finished.next_batch(block=False)
-            if not batch:
-                time.sleep(_POLL_S)
-                now = time.monotonic()
-                if now < next_check:
-                    continue
-                next_check = now + _HEALTH_S
-                workers, threads = cluster_threads()
-                if workers:
-                    had_workers, workerless_since = True, None
-                    room = jobs or 2 * threads
-                    submit(room - len(running))
-                elif workerless_since is None:
-                    workerless_since = now
-                elif now - workerless_since > worker_timeout:
-                    what = "lost its last worker" if had_workers else "has had no worker"
-                    raise _ClusterGone(f"the Dask cluster {where} {what} (none for {worker_timeout:g} s)")
-                continue
-            for future, result in batch:
-                chunk = running.pop(future)
-                if future.status == "finished" or _is_chunk_result(result):
-                    yield result  # (a result in hand stays good when its worker dies afterwards: status "lost")
-                    continue
-                if future.status == "cancelled" or isinstance(result, CancelledError):
-                    reason = getattr(result, "reason", "scheduler-connection-lost")
-                    raise _ClusterGone(lost if reason == "scheduler-connection-lost"
-                                       else f"chunk {chunk} was cancelled on the Dask cluster ({reason})")
-                error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
-                if isinstance(error, KilledWorker):
-                    raise _ClusterGone(f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
-                                       "(each died while running it; see the workers' logs)")
-                raise _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): "
-                                   f"{_message(error)}")
-            submit(room - len(running))
-    finally:
-        if running and client.status == "running":
-            with contextlib.suppress(Exception):
-                client.cancel(list(running), force=True)
-        running.clear()
-        with contextlib.suppress(Exception):
-            client.close(timeout=5)
-        if cluster is not None:
-            with contextlib.suppress(Exception):
-                cluster.close(timeout=10)
-
-
-def _is_chunk_result(result: Any) -> bool:
-    """Whether ``result`` is what :func:`_dask_task` returns, ``(chunk, columns, where)``, rather than the
-    ``(type, exception, traceback)`` of a failed task."""
-    return isinstance(result, tuple) and len(result) == 3 and isinstance(result[0], int) and isinstance(result[1], dict)
-
-
-class _HeldErrors(logging.Handler):
-    """Holds distributed's ERROR records while a sweep runs; drops the rest."""
-
-    def __init__(self) -> None:
-        super().__init__(logging.ERROR)
-        self.records: list[logging.LogRecord] = []
-
-    def emit(self, record: logging.LogRecord) -> None:
-        self.records.append(record)
-
-    def drop(self) -> None:
-        self.records.clear()
-
-
-@contextlib.contextmanager
-def _quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
-    """Silence distributed's log for the duration of a Dask sweep; keep its real errors.
-
-    distributed logs connection changes (``Connection to ... has been closed``, reconnects,
-    a client closing) at INFO and WARNING, which on a lost scheduler become dozens of lines
-    around the one that matters. While the sweep runs, the handlers of the ``distributed``
-    loggers are replaced by one that holds ERROR records and drops the rest; at the end the
-    held errors are logged as usual, unless the sweep stopped because the cluster was lost
-    (:meth:`_HeldErrors.drop`: the one-line message says that).
-    """
-    held = _HeldErrors()
-    if enabled:
-        with contextlib.suppress(ImportError):  # (no dask extra: _dask_client says so)
-            import distributed  # noqa: F401  (configures its loggers)
-    loggers = [
-        logger for name, logger in list(logging.root.manager.loggerDict.items())
-        if enabled and (name == "distributed" or name.startswith("distributed."))
-        and isinstance(logger, logging.Logger) and logger.handlers
-    ]
-    saved = [(logger, logger.handlers[:]) for logger in loggers]
-    for logger, _ in saved:
-        logger.handlers = [held]
-    try:
-        yield held
-    finally:
-        for logger, handlers in saved:
-            logger.handlers = handlers
-        for record in held.records:
-            logging.getLogger(record.name).handle(record)
-
-
 @contextlib.contextmanager
 def _quiet_cancellation() -> Iterator[None]:
     """No joblib warning that stopping early (Ctrl-C) cancelled or discarded tasks: the
@@ -781,25 +697,6 @@ def _quiet_cancellation() -> Iterator[None]:
             category=UserWarning,
         )
         yield
-
-
-def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
-    """A client of the scheduler at ``scheduler`` (or of a new local cluster of ``jobs`` workers)."""
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        raise TailrightInputError(
-            "the dask backend needs the dask extra: pip install 'tailright[dask]'", source="--backend"
-        ) from None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=jobs or os.cpu_count() or 1, threads_per_worker=1, processes=True)
-        return Client(cluster), cluster
-    try:
-        return Client(scheduler, timeout="10s"), None
-    except (OSError, TimeoutError) as exc:
-        raise TailrightInputError(
-            f"cannot reach the dask scheduler {scheduler!r}: {exc}", source="--scheduler"
-        ) from None
 
 
 __all__ = [

@@ -49,6 +49,10 @@ profiles (swapped into the spec's robot, and into every robot of a ``robot`` axi
 Errors are one line naming the spec file and the key (``fig6b.yaml: axes.zip: ...``).
 Nothing is materialised: the point count is the product of the group sizes, and
 :meth:`SweepSpec.point` decodes any index directly, so chunks can be cut anywhere.
+
+What an axis path means, its values and the groups live in :mod:`tailright.sweep.axes`, the points
+and their resolution into profiles in :mod:`tailright.sweep.points`; their names are importable from
+here too.
 """
 
 from __future__ import annotations
@@ -70,12 +74,25 @@ from tailright.profiles.schema import (
     PARAMETER_PATHS,
     Robot,
     Surface,
-    column_name,
     profile_data,
     with_component,
     with_parameters,
 )
-from tailright.sweep.models import Model, OptionSpec, get_model, set_option
+from tailright.sweep.axes import (
+    PROFILE_AXES,
+    SAMPLING_METHODS,
+    AxisPath,
+    Group,
+    Values,
+    _claim,
+    _sampling_group,
+    _values,
+    _zip_group,
+    axis_path,
+    unit_sample,
+)
+from tailright.sweep.models import Model, get_model, set_option
+from tailright.sweep.points import Point, PointBatch, Resolver
 from tailright.sweep.uncertain import Trials
 
 TOP_KEYS: tuple[str, ...] = (
@@ -92,397 +109,12 @@ TOP_KEYS: tuple[str, ...] = (
     "samples",
     "seed",
 )
-SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
 DEFAULT_ROBOT = "velociroach"
 DEFAULT_SURFACE = "wood"
-PROFILE_AXES: tuple[str, ...] = ("robot", "surface", *COMPONENTS)
-"""Axes whose values are profile names or paths; the table column is the axis name (``motor``)."""
-
-
-# --------------------------------------------------------------------------------------
-# What an axis path means
-
-
-@dataclass(frozen=True)
-class AxisPath:
-    """One sweepable path: what it sets, its dimension, and its table column."""
-
-    path: str
-    kind: str
-    """``parameter`` (a profile value), ``option`` (a model option), or a profile axis
-    (:data:`PROFILE_AXES`: ``surface``, ``robot``, ``motor``, ``tail``, ``shell``), named by its kind."""
-    column: str
-    dimension: str | None = None
-    factor: float = 1.0
-    option: OptionSpec | None = None
-    integer: bool = False
-    """Whole-number values (an ``integers`` distribution of ``uncertain:``): an ``int64`` column."""
-
-    @property
-    def profile(self) -> bool:
-        """Whether the values are profile names or paths (:data:`PROFILE_AXES`)."""
-        return self.kind in PROFILE_AXES
-
-    @property
-    def column_type(self) -> str:
-        """The table column's type (:func:`tailright.sweep.tables.arrow_type` names)."""
-        if self.profile:
-            return "string"
-        if self.integer:
-            return "int64"
-        if self.option is not None:
-            kinds = {"quantity": "float64", "number": "float64", "integer": "int64", "bool": "bool"}
-            return kinds.get(self.option.kind, "string")
-        return "float64"
-
-    @property
-    def numeric(self) -> bool:
-        """Whether the values are numbers (rangeable, sampleable)."""
-        if self.profile:
-            return False
-        if self.option is not None:
-            return self.option.kind in ("quantity", "number", "integer")
-        return True
-
-    def parse(self, value: Any, *, source: str | None, key: str) -> Any:
-        """One spec value -> SI float (or name)."""
-        if self.option is not None:
-            return self.option.parse(value, source=source, key=key)
-        if self.profile:
-            if not isinstance(value, str) or not value.strip():
-                raise TailrightInputError(
-                    f"expected a {self.kind} profile name or path, got {value!r}", source=source, key=key
-                )
-            return value.strip()
-        if self.dimension is None:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise TailrightInputError(
-                    f"expected a plain number (dimensionless), got {value!r}", source=source, key=key
-                )
-            number = float(value)
-        else:
-            from tailright.profiles.load import parse_parameter_quantity
-
-            number = parse_parameter_quantity(self.path, value, source=source, key=key)
-        if not math.isfinite(number):
-            raise TailrightInputError(f"expected a finite value, got {value!r}", source=source, key=key)
-        return number
-
-    def display(self, value: Any) -> Any:
-        """The table-column value (display units, rounded to 12 significant digits)."""
-        if self.option is not None:
-            return self.option.display(value)
-        if isinstance(value, float):
-            return float(f"{value * self.factor:.12g}")
-        return value
-
-    def display_column(self, values: Sequence[Any]) -> list[Any]:
-        """``[self.display(v) for v in values]``, each distinct value (a chunk repeats a few) shown once."""
-        shown: dict[Any, Any] = {}
-        out = []
-        for value in values:
-            key = value if value or type(value) is not float else (value, math.copysign(1.0, value))  # (-0.0)
-            if key not in shown:
-                shown[key] = self.display(value)
-            out.append(shown[key])
-        return out
-
-
-def axis_path(path: str, model: Model, *, source: str | None = None, key: str | None = None) -> AxisPath:
-    """What ``path`` means for ``model``; an unknown path is an input error with a suggestion."""
-    if path in PROFILE_AXES:
-        return AxisPath(path, path, path)
-    if path in PARAMETER_PATHS:
-        dimension, unit = PARAMETER_PATHS[path]
-        factor = 1.0
-        if unit is not None:
-            from tailright.units import convert
-
-            factor = convert(1.0, unit)
-        return AxisPath(path, "parameter", column_name(path), dimension, factor)
-    option_name = model.option_paths.get(path)
-    if option_name is None and path.startswith("options."):
-        option_name = path.split(".", 1)[1]
-        if option_name not in model.options:
-            close = difflib.get_close_matches(option_name, model.options, n=1)
-            hint = f" (did you mean 'options.{close[0]}'?)" if close else ""
-            raise TailrightInputError(
-                f"the {model.name} model has no option {option_name!r}{hint}; "
-                f"its options: {', '.join(model.options) or '(none)'}",
-                source=source,
-                key=key or path,
-            )
-    if option_name is not None:
-        option = model.options[option_name]
-        return AxisPath(path, "option", option.column, option.dimension, option.factor, option)
-    known = [*PROFILE_AXES, *PARAMETER_PATHS, *model.option_paths, *(f"options.{o}" for o in model.options)]
-    close = difflib.get_close_matches(path, known, n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    others = [m for m in _models_with_path(path) if m != model.name]
-    where = f"; it belongs to the {others[0]} model" if others else ""
-    raise TailrightInputError(f"unknown axis path {path!r}{hint}{where}", source=source, key=key or path)
-
-
-def _models_with_path(path: str) -> list[str]:
-    from tailright.sweep.models import MODELS
-
-    return [name for name, m in MODELS.items() if path in m.option_paths]
-
-
-# --------------------------------------------------------------------------------------
-# Value sequences and groups
-
-
-@dataclass(frozen=True)
-class Values:
-    """The values of one path in a grid group: a list, or an evenly spaced range (never materialised)."""
-
-    items: tuple[Any, ...] | None = None
-    start: float = 0.0
-    stop: float = 0.0
-    num: int = 0
-
-    def __len__(self) -> int:
-        return len(self.items) if self.items is not None else self.num
-
-    def __getitem__(self, index: int) -> Any:
-        if self.items is not None:
-            return self.items[index]
-        if index == self.num - 1:
-            return self.stop
-        return self.start + (self.stop - self.start) * index / (self.num - 1) if self.num > 1 else self.start
-
-    def take(self, positions: Any) -> list[Any]:
-        """``[self[i] for i in positions]`` (an int array), the range's arithmetic done by numpy in the
-        same order, so to the bit the same floats."""
-        if self.items is not None:
-            return [self.items[i] for i in positions.tolist()]
-        import numpy as np
-
-        values = np.full(len(positions), self.start)
-        if self.num > 1:
-            values = self.start + (self.stop - self.start) * positions / (self.num - 1)
-        values[positions == self.num - 1] = self.stop
-        return values.tolist()
-
-
-@dataclass(frozen=True)
-class Group:
-    """Paths that move together: a grid axis or zip (``values``), or a qmc sample (``sampling``)."""
-
-    paths: tuple[AxisPath, ...]
-    values: tuple[Values, ...] = ()
-    method: str = ""
-    n: int = 0
-    seed: int | None = None
-    lows: tuple[float, ...] = ()
-    highs: tuple[float, ...] = ()
-    trials: Trials | None = None
-    """The ``uncertain:`` block's trials (:mod:`tailright.sweep.uncertain`): position = trial number."""
-
-    @property
-    def size(self) -> int:
-        if self.trials is not None:
-            return self.trials.samples
-        return self.n if self.method else len(self.values[0])
-
-    def row(self, index: int) -> tuple[Any, ...]:
-        """The values of this group's paths at position ``index``."""
-        if self.trials is not None:
-            import numpy as np
-
-            return tuple(column[0] for column in self.trials.columns(np.array([index])))
-        if not self.method:
-            return tuple(v[index] for v in self.values)
-        unit = self._unit_sample[index]
-        return tuple(float(lo + (hi - lo) * u) for lo, hi, u in zip(self.lows, self.highs, unit.tolist(), strict=True))
-
-    def columns(self, positions: Any) -> list[list[Any]]:
-        """The values of each of this group's paths at ``positions`` (an int array): :meth:`row`, by column."""
-        if self.trials is not None:
-            return self.trials.columns(positions)
-        if not self.method:
-            return [v.take(positions) for v in self.values]
-        unit = self._unit_sample[positions]
-        return [(lo + (hi - lo) * unit[:, j]).tolist() for j, (lo, hi) in enumerate(zip(self.lows, self.highs,
-                                                                                        strict=True))]
-
-    @cached_property
-    def _unit_sample(self) -> Any:
-        return unit_sample(self.method, len(self.paths), self.n, self.seed)
-
-
-def unit_sample(method: str, dimensions: int, n: int, seed: int | None) -> Any:
-    """``n`` points in the unit cube ``[0, 1)^d``, scrambled Sobol' or Latin hypercube, seeded."""
-    import warnings
-
-    from scipy.stats import qmc
-
-    engine_cls = qmc.Sobol if method == "sobol" else qmc.LatinHypercube
-    try:
-        engine = engine_cls(dimensions, rng=seed)  # scipy >= 1.15
-    except TypeError:  # pragma: no cover - older scipy
-        engine = engine_cls(dimensions, seed=seed)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # Sobol' balance warning for n not a power of 2
-        return engine.random(n)
 
 
 # --------------------------------------------------------------------------------------
 # The spec
-
-
-@dataclass(frozen=True)
-class Point:
-    """One point of a sweep: its index in the spec's order, its values (path -> SI or name), its id."""
-
-    index: int
-    values: dict[str, Any]
-    point_id: str
-
-
-@dataclass(frozen=True)
-class PointBatch:
-    """Points ``start`` to ``start + len(point_ids)`` of a spec, by column: ``values`` maps each swept
-    path to one value per point (SI or a name), as :attr:`Point.values` holds them point by point."""
-
-    start: int
-    point_ids: list[str]
-    values: dict[str, list[Any]]
-    trial_columns: dict[str, Any] = field(default_factory=dict)
-    """A Monte-Carlo spec's ``design_id``, ``design_index`` and ``trial`` columns (else empty)."""
-
-    def __len__(self) -> int:
-        return len(self.point_ids)
-
-    def point_values(self, k: int) -> dict[str, Any]:
-        """The values of the batch's ``k``-th point (:attr:`Point.values`)."""
-        return {path: column[k] for path, column in self.values.items()}
-
-
-@dataclass(frozen=True)
-class Resolver:
-    """Base profiles, named surfaces, options and swept paths: enough to resolve any point."""
-
-    model_name: str
-    robot: Robot
-    surface: Surface
-    surfaces: Mapping[str, Surface]
-    options: Mapping[str, Any]
-    axis_paths: tuple[AxisPath, ...]
-    fixed: Mapping[str, float] = field(default_factory=dict)
-    """The spec's ``set:`` values (SI), applied before the swept parameters."""
-    components: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-    """The profiles of the ``robot``, ``motor``, ``tail`` and ``shell`` axes: kind -> value -> profile."""
-
-    def resolve(self, values: Mapping[str, Any]) -> tuple[Robot, Surface, dict[str, Any]]:
-        """The profiles and options of a point: robot, then motor/tail/shell, then surface,
-        then parameter paths, then options.
-
-        Raises :class:`~tailright.errors.ProfileError` when the point's parameters are not
-        physical (a too-short tail); the sweep records that point as an error row.
-        """
-        resolved = self.resolve_batch({path: [value] for path, value in values.items()}, 1)[0]
-        if isinstance(resolved, Exception):
-            raise resolved
-        return resolved
-
-    def resolve_batch(
-        self, values: Mapping[str, Sequence[Any]], count: int
-    ) -> list[tuple[Robot, Surface, dict[str, Any]] | Exception]:
-        """:meth:`resolve` of ``count`` points given by column (path -> one value per point); a point
-        that does not resolve is its exception.
-
-        A point's robot depends only on its robot-side values (the ``robot``, ``motor``, ``tail`` and
-        ``shell`` axes and the parameter paths outside ``surface.``), its surface only on the surface-side
-        ones, and :func:`~tailright.profiles.schema.validate` checks the robot, then the surface; so each
-        distinct robot, surface and option set is built and checked once, as one point would be
-        (a 100 x 100 grid builds 100 robots and 100 surfaces instead of 10,000 of each).
-        """
-        from tailright.profiles.schema import validate, validate_surface
-        from tailright.sweep.models import MODELS
-
-        model = MODELS[self.model_name]
-        robot_side = [p for p in self.axis_paths if p.kind in ("robot", *COMPONENTS)
-                      or (p.kind == "parameter" and not p.path.startswith("surface."))]
-        surface_side = [p for p in self.axis_paths if p.kind == "surface"
-                        or (p.kind == "parameter" and p.path.startswith("surface."))]
-        option_side = [p for p in self.axis_paths if p.kind == "option"]
-        swapped = any(p.kind in COMPONENTS for p in self.axis_paths)
-        check = bool(self.fixed) or swapped or any(p.kind == "parameter" for p in self.axis_paths)
-        fixed_robot = {path: v for path, v in self.fixed.items() if not path.startswith("surface.")}
-        fixed_surface = {path: v for path, v in self.fixed.items() if path.startswith("surface.")}
-
-        def build_robot(k: int) -> Robot | Exception:
-            point = {p.path: values[p.path][k] for p in robot_side}
-            robot = self.components["robot"][point["robot"]] if "robot" in point else self.robot
-            for kind in COMPONENTS:
-                if kind in point:
-                    robot = with_component(robot, kind, self.components[kind][point[kind]])
-            parameters = {**fixed_robot, **{p.path: point[p.path] for p in robot_side if p.kind == "parameter"}}
-            try:
-                if parameters:
-                    robot = with_parameters(robot, self.surface, parameters, check=False)[0]
-                if check:  # a swapped tail or shell may not fit: validated like a parameter
-                    validate(robot)
-            except Exception as exc:
-                return exc
-            return robot
-
-        def build_surface(k: int) -> Surface | Exception:
-            point = {p.path: values[p.path][k] for p in surface_side}
-            surface = self.surfaces[point["surface"]] if "surface" in point else self.surface
-            parameters = {**fixed_surface, **{p.path: point[p.path] for p in surface_side if p.kind == "parameter"}}
-            try:
-                if parameters:
-                    surface = with_parameters(self.robot, surface, parameters, check=False)[1]
-                if check:
-                    validate_surface(surface)
-            except Exception as exc:
-                return exc
-            return surface
-
-        def build_options(k: int) -> dict[str, Any]:
-            options = dict(self.options)
-            for path in option_side:
-                assert path.option is not None
-                options = set_option(model, options, path.option.name, values[path.path][k])
-            return options
-
-        def keys(paths: list[AxisPath]) -> list[tuple[Any, ...]]:
-            return list(zip(*(_as_keys(values[p.path]) for p in paths), strict=True)) if paths else [()] * count
-
-        robots: dict[tuple[Any, ...], Robot | Exception] = {}
-        surfaces: dict[tuple[Any, ...], Surface | Exception] = {}
-        option_sets: dict[tuple[Any, ...], dict[str, Any]] = {}
-        out: list[tuple[Robot, Surface, dict[str, Any]] | Exception] = []
-        for k, (robot_key, surface_key, option_key) in enumerate(
-            zip(keys(robot_side), keys(surface_side), keys(option_side), strict=True)
-        ):
-            robot = robots.get(robot_key)
-            if robot is None:
-                robot = robots[robot_key] = build_robot(k)
-            surface = surfaces.get(surface_key)
-            if surface is None:
-                surface = surfaces[surface_key] = build_surface(k)
-            options = option_sets.get(option_key)
-            if options is None:
-                options = option_sets[option_key] = build_options(k)
-            if isinstance(robot, Exception):
-                out.append(robot)
-            elif isinstance(surface, Exception):
-                out.append(surface)
-            else:
-                out.append((robot, surface, options))
-        return out
-
-
-def _as_keys(column: Sequence[Any]) -> Sequence[Any]:
-    """``column`` as dictionary keys: 0.0 and -0.0 are equal keys but not the same input, so a column
-    holding a -0.0 keeps its zeros apart."""
-    if any(type(v) is float and v == 0.0 and math.copysign(1.0, v) < 0 for v in column):
-        return [(v, math.copysign(1.0, v)) if type(v) is float and v == 0.0 else v for v in column]
-    return column
 
 
 @dataclass
@@ -607,21 +239,8 @@ class SweepSpec:
         drew the same values keep apart); the hash of its first two parts, the same for every point
         on a surface, is computed once and copied.
         """
-        fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
-        swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
-        sets = [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)] if swept else [
-            f"[{','.join(fixed)}]"] * count
-        if self._fixed_options_json is not None:
-            tails = [f"{text}|{self._fixed_options_json}" for text in sets]
-        else:
-            option_paths = [p for p in self.axis_paths if p.kind == "option"]
-            tails = []
-            for k, text in enumerate(sets):
-                options = dict(self.options)
-                for p in option_paths:
-                    assert p.option is not None
-                    options = set_option(self.model, options, p.option.name, values[p.path][k])
-                tails.append(f"{text}|{_canonical_json(self.model.canonical_options(options))}")
+        tails = [f"{sets}|{options}" for sets, options in zip(self._sets_jsons(values, count),
+                                                              self._options_jsons(values, count), strict=True)]
         kinds = [kind for kind in self.components if kind in values]
         if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
             tails = [tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])]
@@ -637,6 +256,30 @@ class SweepSpec:
             digest.update(tail.encode())
             ids.append(digest.hexdigest()[:16])
         return ids
+
+    def _sets_jsons(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+        """The ``sets`` part of each point's hashed text: the ``set:`` block's and the swept parameter
+        paths' ``[path, value]`` pairs, as one JSON list."""
+        fixed = [_canonical_json([path, value]) for path, value in self.fixed.items()]
+        swept = [_pairs_json(p.path, values[p.path]) for p in self.axis_paths if p.kind == "parameter"]
+        if not swept:
+            return [f"[{','.join(fixed)}]"] * count
+        return [f"[{','.join((*fixed, *pairs))}]" for pairs in zip(*swept, strict=True)]
+
+    def _options_jsons(self, values: Mapping[str, Sequence[Any]], count: int) -> list[str]:
+        """The ``options`` part of each point's hashed text: its canonical options (the same for every
+        point without an option axis: :attr:`_fixed_options_json`)."""
+        if self._fixed_options_json is not None:
+            return [self._fixed_options_json] * count
+        option_paths = [p for p in self.axis_paths if p.kind == "option"]
+        jsons = []
+        for k in range(count):
+            options = dict(self.options)
+            for p in option_paths:
+                assert p.option is not None
+                options = set_option(self.model, options, p.option.name, values[p.path][k])
+            jsons.append(_canonical_json(self.model.canonical_options(options)))
+        return jsons
 
     @cached_property
     def _fixed_options_json(self) -> str | None:
@@ -785,19 +428,56 @@ def parse_spec(
     base_dir: Path | None = None,
     profiles_dirs: Sequence[str | Path] | None = None,
 ) -> SweepSpec:
-    """Validate a spec mapping (see the module docstring)."""
-    from tailright.errors import ProfileError
-    from tailright.profiles.load import is_path_reference, load_profile_of_kind
-    from tailright.profiles.schema import validate
-
+    """Validate a spec mapping (see the module docstring), step by step: the top-level keys and the
+    model, the profile folders and base profiles, the ``set:`` block, the options, the axis groups
+    (``axes:``, ``sampling:``, ``uncertain:``), the profiles the groups name, then the
+    :class:`SweepSpec`. ``base_dir`` (default: the working directory) anchors the spec's relative
+    profile folders and paths; ``profiles_dirs`` are searched before the spec's ``profiles:``."""
     check_top_keys(data, TOP_KEYS, source)
+    model = _model(data, source)
+    base = base_dir or Path.cwd()
+    profiles = _Profiles(source, base, _profile_dirs(data, source, base, profiles_dirs))
+    robot_ref = data.get("robot", DEFAULT_ROBOT)
+    surface_ref = data.get("surface", DEFAULT_SURFACE)
+    robot = profiles.load("robot", robot_ref, "robot")
+    surface = profiles.load("surface", surface_ref, "surface")
+    fixed = _set_block(data, model, profiles)
+    robot = fixed.apply(robot, surface, "robot", source)
+    options = _options(data, model, source)
+    groups = _groups(data, model, profiles, robot, surface, fixed)
+    surfaces, components = _group_profiles(groups, profiles, fixed, surface)
+    _check_end_mass(model, options, groups, source)
+    return SweepSpec(
+        source=source,
+        text=text,
+        model=model,
+        robot_ref=str(robot_ref),
+        surface_ref=str(surface_ref),
+        robot=robot,
+        surface=surface,
+        options=options,
+        groups=groups,
+        profiles_dirs=profiles.dirs,
+        description=str(data.get("description") or ""),
+        surfaces=surfaces,
+        fixed=fixed.values,
+        components=components,
+    )
+
+
+def _model(data: Mapping[str, Any], source: str) -> Model:
+    """The spec's ``model:`` (required)."""
     if "model" not in data:
         raise TailrightInputError(
             "missing key: which model to run (terrestrial, quasi-static or aerial)", source=source, key="model"
         )
-    model = get_model(str(data["model"]), source=source)
-    base = base_dir or Path.cwd()
+    return get_model(str(data["model"]), source=source)
 
+
+def _profile_dirs(data: Mapping[str, Any], source: str, base: Path,
+                  profiles_dirs: Sequence[str | Path] | None) -> list[str]:
+    """The profile folders: ``profiles_dirs``, then the spec's ``profiles:`` (relative to ``base``), each
+    checked to exist."""
     dirs = [str(d) for d in (profiles_dirs or [])]
     raw_dirs = data.get("profiles") or []
     if isinstance(raw_dirs, str):
@@ -812,28 +492,69 @@ def parse_spec(
         if not folder.is_dir():
             raise TailrightInputError(f"profile folder {d!r} does not exist", source=source, key="profiles")
         dirs.append(str(folder))
+    return dirs
 
-    def ref(value: Any) -> str:
+
+@dataclass(frozen=True)
+class _Profiles:
+    """Loads the profiles a spec names (relative paths from ``base``, names from ``dirs`` then the
+    built-in ones); a missing or bad profile is an error naming the spec's key."""
+
+    source: str
+    base: Path
+    dirs: list[str]
+
+    def ref(self, value: Any) -> str:
+        """A profile name, or a path made absolute from :attr:`base`."""
+        from tailright.profiles.load import is_path_reference
+
         text_value = str(value).strip()
         if is_path_reference(text_value) and not Path(text_value).expanduser().is_absolute():
-            return str(base / text_value)
+            return str(self.base / text_value)
         return text_value
 
-    def load(kind: str, value: Any, key: str) -> Any:
+    def load(self, kind: str, value: Any, key: str) -> Any:
+        """The ``kind`` profile ``value`` names (spec key ``key``)."""
+        from tailright.errors import ProfileError
+        from tailright.profiles.load import load_profile_of_kind
+
         if not isinstance(value, str) or not value.strip():
-            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=source, key=key)
+            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=self.source,
+                                      key=key)
         try:
-            return load_profile_of_kind(kind, ref(value), dirs or None)
+            return load_profile_of_kind(kind, self.ref(value), self.dirs or None)
         except ProfileError as exc:
             if exc.source is None or exc.source == "--profiles":
-                raise TailrightInputError(exc.message, source=source, key=key) from None
+                raise TailrightInputError(exc.message, source=self.source, key=key) from None
             raise
 
-    robot_ref = data.get("robot", DEFAULT_ROBOT)
-    surface_ref = data.get("surface", DEFAULT_SURFACE)
-    robot = load("robot", robot_ref, "robot")
-    surface = load("surface", surface_ref, "surface")
 
+@dataclass(frozen=True)
+class _SetBlock:
+    """The ``set:`` block: parameter paths held at one value (SI) and ``motor``/``tail``/``shell`` parts."""
+
+    values: dict[str, float]
+    parts: dict[str, Any]
+
+    def apply(self, base: Robot, surface: Surface, key: str, source: str) -> Robot:
+        """``base`` with the parts swapped in, checked with the parameter paths (on ``surface``); the
+        parameter paths themselves are applied per point (:class:`Resolver`)."""
+        from tailright.errors import ProfileError
+        from tailright.profiles.schema import validate
+
+        for kind, part in self.parts.items():
+            base = with_component(base, kind, part)
+        try:
+            validate(with_parameters(base, surface, self.values, check=False)[0], surface)
+        except ProfileError as exc:
+            where = f"set.{exc.key}" if key == "robot" else f"{key}: set.{exc.key}"
+            raise TailrightInputError(exc.message, source=source, key=where) from None
+        return base
+
+
+def _set_block(data: Mapping[str, Any], model: Model, profiles: _Profiles) -> _SetBlock:
+    """The spec's ``set:``: parameter paths (parsed like an axis value) and profile parts (loaded)."""
+    source = profiles.source
     raw_set = data.get("set") or {}
     if not isinstance(raw_set, Mapping):
         raise TailrightInputError(
@@ -843,7 +564,7 @@ def parse_spec(
     fixed_parts: dict[str, Any] = {}
     for path, value in raw_set.items():
         if str(path) in COMPONENTS:
-            fixed_parts[str(path)] = load(str(path), value, f"set.{path}")
+            fixed_parts[str(path)] = profiles.load(str(path), value, f"set.{path}")
             continue
         if str(path) not in PARAMETER_PATHS:
             known = [*COMPONENTS, *PARAMETER_PATHS]
@@ -851,20 +572,11 @@ def parse_spec(
             hint = f" (did you mean {close[0]!r}?)" if close else "; set takes parameter paths (options go in options:)"
             raise TailrightInputError(f"unknown parameter path{hint}", source=source, key=f"set.{path}")
         fixed[str(path)] = axis_path(str(path), model).parse(value, source=source, key=f"set.{path}")
+    return _SetBlock(fixed, fixed_parts)
 
-    def with_set(base: Robot, key: str) -> Robot:
-        """``base`` with the ``set:`` block's parts swapped in, checked with its parameter paths."""
-        for kind, part in fixed_parts.items():
-            base = with_component(base, kind, part)
-        try:
-            validate(with_parameters(base, surface, fixed, check=False)[0], surface)
-        except ProfileError as exc:
-            where = f"set.{exc.key}" if key == "robot" else f"{key}: set.{exc.key}"
-            raise TailrightInputError(exc.message, source=source, key=where) from None
-        return base
 
-    robot = with_set(robot, "robot")
-
+def _options(data: Mapping[str, Any], model: Model, source: str) -> dict[str, Any]:
+    """The spec's ``options:``, parsed, with the model's defaults for the others."""
     raw_options = data.get("options") or {}
     if not isinstance(raw_options, Mapping):
         raise TailrightInputError(
@@ -881,10 +593,16 @@ def parse_spec(
                 key=f"options.{name}",
             )
         given[str(name)] = model.options[name].parse(value, source=source, key=f"options.{name}")
-    options = model.resolve_options(given)
+    return model.resolve_options(given)
 
+
+def _groups(data: Mapping[str, Any], model: Model, profiles: _Profiles, robot: Robot, surface: Surface,
+            fixed: _SetBlock) -> list[Group]:
+    """The spec's groups in order: each ``axes:`` entry (a plain axis or a zip), the ``sampling:``
+    block, the ``uncertain:`` trials. A path is claimed once, by ``set:`` or one group."""
+    source = profiles.source
     groups: list[Group] = []
-    seen: dict[str, str] = {path: f"set.{path}" for path in [*fixed, *fixed_parts]}
+    seen: dict[str, str] = {path: f"set.{path}" for path in [*fixed.values, *fixed.parts]}
     raw_axes = data.get("axes") or {}
     if not isinstance(raw_axes, Mapping):
         raise TailrightInputError("expected a mapping of parameter paths to values", source=source, key="axes")
@@ -898,13 +616,19 @@ def parse_spec(
             if axis.kind == "motor" and value == "catalog":  # every catalog motor (user folders first)
                 from tailright.profiles.catalog import catalog
 
-                value = [m.name for m in catalog(dirs or None)]
+                value = [m.name for m in catalog(profiles.dirs or None)]
             groups.append(Group((axis,), (_values(axis, value, source, f"axes.{name}"),)))
     if "sampling" in data:
         groups.append(_sampling_group(data["sampling"], model, source, seen))
     if "uncertain" in data or "samples" in data or "seed" in data:
-        groups.append(_uncertain_group(data, model, source, seen, robot, surface, fixed))
+        groups.append(_uncertain_group(data, model, source, seen, robot, surface, fixed.values))
+    return groups
 
+
+def _group_profiles(groups: list[Group], profiles: _Profiles, fixed: _SetBlock,
+                    surface: Surface) -> tuple[dict[str, Surface], dict[str, dict[str, Any]]]:
+    """The profiles the groups' profile axes name, loaded once each: the surfaces, and the robots, motors,
+    tails and shells by kind (a robot with the ``set:`` block's parts, checked on ``surface``)."""
     surfaces: dict[str, Surface] = {}
     components: dict[str, dict[str, Any]] = {}
     for group in groups:
@@ -919,10 +643,14 @@ def parse_spec(
             for j, name in enumerate(names):
                 if name not in table:
                     key = f"{where}[{j}]"
-                    table[name] = load(axis.kind, name, key)
+                    table[name] = profiles.load(axis.kind, name, key)
                     if axis.kind == "robot":
-                        table[name] = with_set(table[name], key)
+                        table[name] = fixed.apply(table[name], surface, key, profiles.source)
+    return surfaces, components
 
+
+def _check_end_mass(model: Model, options: Mapping[str, Any], groups: list[Group], source: str) -> None:
+    """The aerial model needs a tail end mass: an option, or a swept path that sets one."""
     if model.name == "aerial" and options.get("end_mass") is None and options.get("end_mass_fraction") is None:
         if not any(
             p.path.startswith("aerial.") or p.path in ("options.end_mass", "options.end_mass_fraction")
@@ -935,23 +663,6 @@ def parse_spec(
                 source=source,
                 key="axes",
             )
-    description = data.get("description") or ""
-    return SweepSpec(
-        source=source,
-        text=text,
-        model=model,
-        robot_ref=str(robot_ref),
-        surface_ref=str(surface_ref),
-        robot=robot,
-        surface=surface,
-        options=options,
-        groups=groups,
-        profiles_dirs=dirs,
-        description=str(description),
-        surfaces=surfaces,
-        fixed=fixed,
-        components=components,
-    )
 
 
 def check_top_keys(data: Any, allowed: Sequence[str], source: str) -> None:
@@ -965,115 +676,6 @@ def check_top_keys(data: Any, allowed: Sequence[str], source: str) -> None:
             raise TailrightInputError(f"unknown spec key{hint}", source=source, key=str(key))
 
 
-def _claim(path: str, key: str, seen: dict[str, str], source: str) -> None:
-    if path in seen:
-        raise TailrightInputError(f"{path!r} is already swept by {seen[path]}", source=source, key=key)
-    seen[path] = key
-
-
-def _values(axis: AxisPath, value: Any, source: str, key: str) -> Values:
-    """A list of values, a ``{from, to, num}`` range, or a single value."""
-    if isinstance(value, Mapping):
-        allowed = ("from", "to", "num")
-        for k in value:
-            if k not in allowed:
-                close = difflib.get_close_matches(str(k), allowed, n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TailrightInputError(
-                    f"unknown range key{hint}; a range is {{from, to, num}}", source=source, key=f"{key}.{k}"
-                )
-        for k in allowed:
-            if k not in value:
-                raise TailrightInputError(
-                    "missing range key; a range is {from, to, num}", source=source, key=f"{key}.{k}"
-                )
-        if not axis.numeric:
-            raise TailrightInputError(f"{axis.path!r} takes a list of values, not a range", source=source, key=key)
-        num = value["num"]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise TailrightInputError(f"expected a positive whole number, got {num!r}", source=source, key=f"{key}.num")
-        start = axis.parse(value["from"], source=source, key=f"{key}.from")
-        stop = axis.parse(value["to"], source=source, key=f"{key}.to")
-        if num == 1 and start != stop:
-            raise TailrightInputError("a range of 1 value needs from == to", source=source, key=f"{key}.num")
-        return Values(start=float(start), stop=float(stop), num=num)
-    items = value if isinstance(value, list) else [value]
-    if not items:
-        raise TailrightInputError("expected at least one value", source=source, key=key)
-    return Values(items=tuple(axis.parse(v, source=source, key=f"{key}[{i}]") for i, v in enumerate(items)))
-
-
-def _zip_group(name: str, value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
-    key = f"axes.{name}"
-    if not isinstance(value, Mapping) or not value:
-        raise TailrightInputError(
-            "expected a mapping of parameter paths to lists of equal length", source=source, key=key
-        )
-    paths, values = [], []
-    for path, raw in value.items():
-        axis = axis_path(str(path), model, source=source, key=f"{key}.{path}")
-        _claim(axis.path, f"{key}.{path}", seen, source)
-        paths.append(axis)
-        values.append(_values(axis, raw, source, f"{key}.{path}"))
-    lengths = {p.path: len(v) for p, v in zip(paths, values, strict=True)}
-    if len(set(lengths.values())) > 1:
-        listing = ", ".join(f"{p} has {n}" for p, n in lengths.items())
-        raise TailrightInputError(f"zipped paths need the same number of values: {listing}", source=source, key=key)
-    return Group(tuple(paths), tuple(values))
-
-
-def _sampling_group(value: Any, model: Model, source: str, seen: dict[str, str]) -> Group:
-    key = "sampling"
-    allowed = ("method", "n", "seed", "bounds")
-    if not isinstance(value, Mapping):
-        raise TailrightInputError("expected {method, n, seed, bounds}", source=source, key=key)
-    for k in value:
-        if k not in allowed:
-            close = difflib.get_close_matches(str(k), allowed, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; allowed keys: {', '.join(allowed)}"
-            raise TailrightInputError(f"unknown sampling key{hint}", source=source, key=f"{key}.{k}")
-    for k in ("method", "n", "bounds"):
-        if k not in value:
-            raise TailrightInputError("missing sampling key", source=source, key=f"{key}.{k}")
-    method = value["method"]
-    if method not in SAMPLING_METHODS:
-        raise TailrightInputError(
-            f"expected one of {', '.join(SAMPLING_METHODS)}, got {method!r}", source=source, key=f"{key}.method"
-        )
-    n = value["n"]
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise TailrightInputError(f"expected a positive whole number, got {n!r}", source=source, key=f"{key}.n")
-    seed = value.get("seed")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
-        raise TailrightInputError(
-            f"expected a non-negative whole number, got {seed!r}", source=source, key=f"{key}.seed"
-        )
-    bounds = value["bounds"]
-    if not isinstance(bounds, Mapping) or not bounds:
-        raise TailrightInputError(
-            "expected a mapping of parameter paths to {low, high}", source=source, key=f"{key}.bounds"
-        )
-    paths, lows, highs = [], [], []
-    for path, bound in bounds.items():
-        bkey = f"{key}.bounds.{path}"
-        axis = axis_path(str(path), model, source=source, key=bkey)
-        if not axis.numeric:
-            raise TailrightInputError(f"{axis.path!r} cannot be sampled (not a number)", source=source, key=bkey)
-        _claim(axis.path, bkey, seen, source)
-        if not isinstance(bound, Mapping) or set(bound) != {"low", "high"}:
-            raise TailrightInputError(f"expected {{low, high}}, got {bound!r}", source=source, key=bkey)
-        low = axis.parse(bound["low"], source=source, key=f"{bkey}.low")
-        high = axis.parse(bound["high"], source=source, key=f"{bkey}.high")
-        if not high > low:
-            raise TailrightInputError(
-                f"high must exceed low (got {bound['low']!r} .. {bound['high']!r})", source=source, key=bkey
-            )
-        paths.append(axis)
-        lows.append(float(low))
-        highs.append(float(high))
-    return Group(tuple(paths), method=method, n=n, seed=seed, lows=tuple(lows), highs=tuple(highs))
-
-
 TERRAIN_SEED = "surface.terrain_seed"
 """The rough ground's seed: with ``uncertain:``, each trial draws its own unless the spec sets it."""
 TERRAIN_SEED_DISTRIBUTION: dict[str, Any] = {"dist": "integers", "low": 0, "high": 2**31 - 1}
@@ -1084,13 +686,34 @@ def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: d
                      surface: Surface, fixed: Mapping[str, float]) -> Group:
     """The ``uncertain:`` block with ``samples:`` and ``seed:``: one group, the trials, varying fastest.
 
-    Each distribution's ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are checked on the
+    Each path is claimed like an axis and its distribution parsed (:func:`_uncertain_axis`). Each
+    distribution's ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are checked on the
     spec's base profiles: a distribution that draws non-physical values (a friction coefficient below
     zero) with a probability above :data:`~tailright.sweep.uncertain.TAIL_PROBABILITY` is refused, never
     clipped. When the model knows :data:`TERRAIN_SEED` and the spec does not set it, every trial draws
     its own (:data:`TERRAIN_SEED_DISTRIBUTION`).
     """
-    from tailright.sweep.uncertain import parse_distribution, parse_samples, parse_seed
+    entries, samples, seed = _uncertain_settings(data, model, source)
+    if TERRAIN_SEED in PARAMETER_PATHS and TERRAIN_SEED not in seen and TERRAIN_SEED not in entries:
+        entries[TERRAIN_SEED] = TERRAIN_SEED_DISTRIBUTION
+    axes, distributions = [], []
+    for path, spec in entries.items():
+        key = f"uncertain.{path}"
+        axis = axis_path(str(path), model, source=source, key=key)
+        _claim(axis.path, key, seen, source)
+        axis, distribution = _uncertain_axis(axis, spec, source, key)
+        if axis.kind == "parameter":
+            _check_physical(axis.path, distribution, robot, surface, fixed, source, key)
+        axes.append(axis)
+        distributions.append(distribution)
+    trials = Trials(tuple(a.path for a in axes), tuple(distributions), samples, seed)
+    return Group(tuple(axes), trials=trials)
+
+
+def _uncertain_settings(data: Mapping[str, Any], model: Model, source: str) -> tuple[dict[Any, Any], int, int]:
+    """The ``uncertain:`` block's entries (unparsed), ``samples:`` and ``seed:``, checked: the three go
+    together, and the model must have a righting outcome to count successes of."""
+    from tailright.sweep.uncertain import parse_samples, parse_seed
 
     raw = data.get("uncertain")
     if raw is None:
@@ -1109,35 +732,31 @@ def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: d
             raise TailrightInputError(f"missing key: the {what}", source=source, key=key)
     samples = parse_samples(data["samples"], source=source)
     seed = parse_seed(data["seed"], source=source)
-    entries = dict(raw)
-    if TERRAIN_SEED in PARAMETER_PATHS and TERRAIN_SEED not in seen and TERRAIN_SEED not in entries:
-        entries[TERRAIN_SEED] = TERRAIN_SEED_DISTRIBUTION
-    axes, distributions = [], []
-    for path, spec in entries.items():
-        key = f"uncertain.{path}"
-        axis = axis_path(str(path), model, source=source, key=key)
-        _claim(axis.path, key, seen, source)
-        kind = spec.get("dist") if isinstance(spec, Mapping) else None
-        if axis.kind == "option" and kind not in (None, "choice"):
-            raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
-                                      source=source, key=f"{key}.dist")
-        if kind == "integers" and axis.dimension is not None:
-            raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
-                                      f"{axis.dimension}", source=source, key=f"{key}.dist")
-        distribution = parse_distribution(
-            spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
-            numeric=axis.kind == "parameter",
-            integer_only=axis.option is not None and axis.option.kind == "integer",
-            source=source, key=key,
-        )
-        if distribution.integer:
-            axis = replace(axis, integer=True)
-        if axis.kind == "parameter":
-            _check_physical(axis.path, distribution, robot, surface, fixed, source, key)
-        axes.append(axis)
-        distributions.append(distribution)
-    trials = Trials(tuple(a.path for a in axes), tuple(distributions), samples, seed)
-    return Group(tuple(axes), trials=trials)
+    return dict(raw), samples, seed
+
+
+def _uncertain_axis(axis: AxisPath, spec: Any, source: str, key: str) -> tuple[AxisPath, Any]:
+    """One ``uncertain:`` entry's distribution (:func:`~tailright.sweep.uncertain.parse_distribution`)
+    for ``axis``: a model option takes only ``choice``, ``integers`` only a dimensionless path; an
+    ``integers`` draw makes the axis an integer column."""
+    from tailright.sweep.uncertain import parse_distribution
+
+    kind = spec.get("dist") if isinstance(spec, Mapping) else None
+    if axis.kind == "option" and kind not in (None, "choice"):
+        raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
+                                  source=source, key=f"{key}.dist")
+    if kind == "integers" and axis.dimension is not None:
+        raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
+                                  f"{axis.dimension}", source=source, key=f"{key}.dist")
+    distribution = parse_distribution(
+        spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
+        numeric=axis.kind == "parameter",
+        integer_only=axis.option is not None and axis.option.kind == "integer",
+        source=source, key=key,
+    )
+    if distribution.integer:
+        axis = replace(axis, integer=True)
+    return axis, distribution
 
 
 def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float],
@@ -1196,6 +815,8 @@ def chunks(count: int, chunk_size: int) -> Iterator[tuple[int, int, int]]:
 
 
 __all__ = [
+    "PROFILE_AXES",
+    "SAMPLING_METHODS",
     "TERRAIN_SEED",
     "AxisPath",
     "Group",
