@@ -33,9 +33,10 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest
 
-## lint: ruff over the sources and tests
+## lint: ruff over the sources, tests and benchmarks: the lint rules and the formatting (ruff format --check)
 lint: $(STAMP)
-	$(PY) -m ruff check src tests
+	$(PY) -m ruff check src tests benchmarks
+	$(PY) -m ruff format --check src tests benchmarks
 
 ## tables: regenerate the paper's tables from sweeps/*.yaml into $(TABLES_DIR) (TABLES_DIR=sweeps updates the committed ones)
 ##         and, from those tables, the reproduction report $(REPORT_DIR)/README.md + PNGs (fails on an unexpected `fail` row)

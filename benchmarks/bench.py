@@ -178,8 +178,9 @@ stderr line."""
 def _run_with_rss(args: list[str]) -> tuple[float, str, float, float]:
     """``tailright args``: wall time (s), stdout, and the peak RSS (MiB) of the process and of its largest child."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", _WITH_RSS, *args], capture_output=True, text=True, check=True,
-                          cwd=ROOT)
+    proc = subprocess.run(
+        [sys.executable, "-c", _WITH_RSS, *args], capture_output=True, text=True, check=True, cwd=ROOT
+    )
     wall = time.perf_counter() - start
     line = next(line for line in reversed(proc.stderr.splitlines()) if line.startswith("MAXRSS"))
     own, child = (int(v) / 1024 for v in line.split()[1:])
@@ -321,8 +322,13 @@ def sweep_cpu_split(folder: Path, side: int, repeats: int) -> dict[str, float]:
     spec = _grid_spec(folder, "split.yaml", side, side)
     runs = []
     for _ in range(repeats):
-        proc = subprocess.run([sys.executable, "-c", _KERNEL_SPLIT, str(spec), str(folder / "split.parquet")],
-                              capture_output=True, text=True, check=True, cwd=ROOT)
+        proc = subprocess.run(
+            [sys.executable, "-c", _KERNEL_SPLIT, str(spec), str(folder / "split.parquet")],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=ROOT,
+        )
         runs.append(json.loads(proc.stderr.strip().splitlines()[-1]))
     cpu = statistics.median(r["cpu"] for r in runs)
     kernel = statistics.median(r["kernel"] for r in runs)
@@ -411,8 +417,10 @@ def main() -> None:
                     folder, side=10 if quick else 100, large_mus=20 if quick else 1000, repeats=1 if quick else 3
                 ),
             ),
-            ("kernel / non-kernel CPU of the 10,000-point sweep",
-             lambda: sweep_cpu_split(folder, side=10 if quick else 100, repeats=1 if quick else 3)),
+            (
+                "kernel / non-kernel CPU of the 10,000-point sweep",
+                lambda: sweep_cpu_split(folder, side=10 if quick else 100, repeats=1 if quick else 3),
+            ),
             ("start-up breakdown", lambda: startup_breakdown(folder)),
             ("1,000,000-point stream", lambda: streaming_memory(folder, points=400 if quick else 1_000_000)),
             ("start-up", lambda: startup_times(repeats=1 if quick else 5)),

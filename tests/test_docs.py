@@ -379,8 +379,11 @@ def test_every_model_column_option_and_reason_is_documented() -> None:
     from tailright.profiles.schema import PARAMETER_PATHS, column_name
     from tailright.sweep.models import MODELS
 
-    columns = [name for model in MODELS.values()
-               for name, _ in (*model.outputs, *(c for _, group in model.conditional for c in group))]
+    columns = [
+        name
+        for model in MODELS.values()
+        for name, _ in (*model.outputs, *(c for _, group in model.conditional for c in group))
+    ]
     columns += ["point_id", "point_index", "status", "error"]
     assert not _mentions("outputs.md", sorted(set(columns))), "sweep table columns missing from outputs.md"
     empty = np.zeros(0)
@@ -400,8 +403,11 @@ def test_every_spec_key_distribution_and_monte_carlo_column_is_documented() -> N
     from tailright.sweep.spec import TOP_KEYS
     from tailright.sweep.uncertain import DISTRIBUTIONS
 
-    keys = [*TOP_KEYS, *DISTRIBUTIONS, *(k for required, optional in DISTRIBUTIONS.values() for k in
-                                         (*required, *optional))]
+    keys = [
+        *TOP_KEYS,
+        *DISTRIBUTIONS,
+        *(k for required, optional in DISTRIBUTIONS.values() for k in (*required, *optional)),
+    ]
     assert not _mentions("sweep-spec.md", keys), "spec keys or distributions missing from sweep-spec.md"
     columns = [name for name, _ in (*TRIAL_COLUMNS, SUCCESS_COLUMN, *summary_columns([]))]
     assert not _mentions("outputs.md", columns), "Monte-Carlo columns missing from outputs.md"
@@ -465,7 +471,9 @@ def test_every_json_key_of_every_command_is_documented(tmp_path: Path) -> None:
     ]
     (tmp_path / "sens.yaml").write_text(
         "model: terrestrial\naxes:\n  tail.length: {from: 8 cm, to: 10 cm}\n  surface.mu_body: {from: 0.3, to: 0.5}\n"
-        "samples: 8\n", encoding="utf-8")
+        "samples: 8\n",
+        encoding="utf-8",
+    )
     keys: set[str] = set()
     for args in runs:
         keys |= _keys(_json(*args, folder=tmp_path))

@@ -174,10 +174,12 @@ def test_sensitivity_bars_are_ranked_by_total_index_with_their_intervals(tmp_pat
     def entry(s1: float | None, st: float | None) -> dict[str, float | None]:
         return {"S1": s1, "S1_conf": None if s1 is None else 0.05, "ST": st, "ST_conf": None if st is None else 0.04}
 
-    result = {"outputs": {
-        "righting_time_ms": {"tail.length": entry(0.02, 0.03), "motor.stall_torque": entry(0.8, 0.83)},
-        "success": {"tail.length": entry(None, None), "motor.stall_torque": entry(None, None)},
-    }}
+    result = {
+        "outputs": {
+            "righting_time_ms": {"tail.length": entry(0.02, 0.03), "motor.stall_torque": entry(0.8, 0.83)},
+            "success": {"tail.length": entry(None, None), "motor.stall_torque": entry(None, None)},
+        }
+    }
     figure = plots.sensitivity_figure(result)
     times, success = figure.axes
     assert [t.get_text() for t in times.get_xticklabels()] == ["motor.stall_torque", "tail.length"]

@@ -45,7 +45,10 @@ def test_non_editable_install_ships_the_profiles(tmp_path: Path) -> None:
     target = tmp_path / "site"
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target), str(ROOT)],
-        check=True, capture_output=True, text=True, timeout=600,
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert (target / "tailright" / "configs" / "surfaces" / "paper.yaml").is_file()
     code = (
@@ -53,7 +56,8 @@ def test_non_editable_install_ships_the_profiles(tmp_path: Path) -> None:
         "print(tailright.__file__); print(shipped_configs_dir()); print(load_robot('velociroach').tail.length)"
     )
     env = {**os.environ, "PYTHONPATH": str(target)}
-    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
-                         check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out[0].startswith(str(target)) and out[1].startswith(str(target)), out
     assert float(out[2]) == pytest.approx(0.09)

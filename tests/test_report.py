@@ -105,8 +105,9 @@ def test_report_quotes_the_captions_and_embeds_the_figures() -> None:
 
 def test_committed_report_is_current(tmp_path: Path) -> None:
     """Regenerating the Markdown from the committed tables gives the committed bytes (no time stamps)."""
-    fresh = write_report(tmp_path, load_tables(ROOT / "sweeps"), load_robot("velociroach"),
-                         inputs=_inputs_line(), figures=False)
+    fresh = write_report(
+        tmp_path, load_tables(ROOT / "sweeps"), load_robot("velociroach"), inputs=_inputs_line(), figures=False
+    )
     assert fresh.readme.read_text(encoding="utf-8") == REPORT.read_text(encoding="utf-8"), (
         "report/README.md is stale: run `make tables`"
     )
@@ -114,7 +115,7 @@ def test_committed_report_is_current(tmp_path: Path) -> None:
 
 def _inputs_line() -> str:
     line = next(ln for ln in REPORT.read_text(encoding="utf-8").splitlines() if ln.startswith("Inputs: "))
-    return line[len("Inputs: "):]
+    return line[len("Inputs: ") :]
 
 
 def test_monte_carlo_beside_the_experiments_has_every_surface_with_its_interval(tmp_path: Path) -> None:

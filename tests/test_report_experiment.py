@@ -14,7 +14,7 @@ REPORT = Path(__file__).resolve().parents[1] / "report" / "README.md"
 @pytest.fixture(scope="module")
 def section() -> str:
     text = REPORT.read_text(encoding="utf-8")
-    return text[text.index("## Simulation vs experiment"): text.index("## Figures")]
+    return text[text.index("## Simulation vs experiment") : text.index("## Figures")]
 
 
 def _rows(section: str) -> dict[str, list[str]]:

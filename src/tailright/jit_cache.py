@@ -64,8 +64,11 @@ def fast_solver_cache_is_warm(
     if functions is not None:  # an index stamped for this very source is the one at the function's line
         names = list(functions)
         return bool(names) and all(
-            any(_index_is_fresh(index, version, stamps) for folder in folders
-                for index in folder.glob(index_name(source, name, "*")))
+            any(
+                _index_is_fresh(index, version, stamps)
+                for folder in folders
+                for index in folder.glob(index_name(source, name, "*"))
+            )
             for name in names
         )
     lines = cached_functions(text.decode("utf-8", errors="replace"))

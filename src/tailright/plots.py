@@ -150,12 +150,27 @@ def _line_plot(
         if ok_column is not None:
             bad = part[~part[ok_column].astype(bool)]
             if len(bad):
-                ax.plot(bad[x], bad[y], linestyle="none", marker="o", markerfacecolor="white",
-                        markeredgecolor=line.get_color(), markersize=8)
+                ax.plot(
+                    bad[x],
+                    bad[y],
+                    linestyle="none",
+                    marker="o",
+                    markerfacecolor="white",
+                    markeredgecolor=line.get_color(),
+                    markersize=8,
+                )
                 hollow_drawn = True
     if hollow_drawn and ok_column is not None:  # one legend entry for the hollow points, after the lines
-        ax.plot([], [], linestyle="none", marker="o", markerfacecolor="white", markeredgecolor="0.3", markersize=8,
-                label=f"not {ok_column.replace('_', ' ')} (excluded)")
+        ax.plot(
+            [],
+            [],
+            linestyle="none",
+            marker="o",
+            markerfacecolor="white",
+            markeredgecolor="0.3",
+            markersize=8,
+            label=f"not {ok_column.replace('_', ' ')} (excluded)",
+        )
     ax.set_xlabel(column_label(x))
     ax.set_ylabel(column_label(y))
     ax.set_title(title)
@@ -182,8 +197,13 @@ def fig4a_figure(
         ok_column="feasible" if "feasible" in table.columns else None,
     )
     if stall_torque_mNm is not None:
-        ax.axhline(stall_torque_mNm, color="black", linestyle="--", linewidth=1.5,
-                   label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m")
+        ax.axhline(
+            stall_torque_mNm,
+            color="black",
+            linestyle="--",
+            linewidth=1.5,
+            label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m",
+        )
     ax.set_ylim(bottom=0)
     ax.legend(loc="best")
     return figure
@@ -264,10 +284,19 @@ def slope_figure(
         slipping = ~rolling.copy()
         slipping[1:] |= ~rolling[:-1]
         slipping[:-1] |= ~rolling[1:]
-        (line,) = ax.plot(slopes, [t if r else math.nan for t, r in zip(torques, rolling, strict=True)],
-                          linewidth=2, label=str(name) or None)
-        ax.plot(slopes, [t if s else math.nan for t, s in zip(torques, slipping, strict=True)],
-                linewidth=2, linestyle="--", color=line.get_color())
+        (line,) = ax.plot(
+            slopes,
+            [t if r else math.nan for t, r in zip(torques, rolling, strict=True)],
+            linewidth=2,
+            label=str(name) or None,
+        )
+        ax.plot(
+            slopes,
+            [t if s else math.nan for t, s in zip(torques, slipping, strict=True)],
+            linewidth=2,
+            linestyle="--",
+            color=line.get_color(),
+        )
         for column, marker, label in marks:
             if column not in part.columns or part[column].isna().all() or not slopes.size:
                 continue
@@ -275,20 +304,39 @@ def slope_figure(
             if not slopes[0] <= limit <= slopes[-1]:
                 continue
             at = float(np.interp(limit, slopes, torques))
-            ax.plot([limit], [at], linestyle="none", marker=marker, markersize=8, color=line.get_color(),
-                    markeredgecolor="black")
+            ax.plot(
+                [limit],
+                [at],
+                linestyle="none",
+                marker=marker,
+                markersize=8,
+                color=line.get_color(),
+                markeredgecolor="black",
+            )
             marked.add(label)
-            ax.annotate(f"{limit:+.1f}°", xy=(limit, at), xytext=(5, -12), textcoords="offset points", fontsize=8,
-                        color=line.get_color())
+            ax.annotate(
+                f"{limit:+.1f}°",
+                xy=(limit, at),
+                xytext=(5, -12),
+                textcoords="offset points",
+                fontsize=8,
+                color=line.get_color(),
+            )
     ax.plot([], [], color="0.3", linewidth=2, label="shell rolls (inside its cone)")
     ax.plot([], [], color="0.3", linewidth=2, linestyle="--", label="shell slips")
     for _, marker, label in marks:
         if label in marked:
-            ax.plot([], [], linestyle="none", marker=marker, markersize=8, color="0.6", markeredgecolor="black",
-                    label=label)
+            ax.plot(
+                [], [], linestyle="none", marker=marker, markersize=8, color="0.6", markeredgecolor="black", label=label
+            )
     if stall_torque_mNm is not None:
-        ax.axhline(stall_torque_mNm, color="black", linestyle=":", linewidth=1.5,
-                   label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m")
+        ax.axhline(
+            stall_torque_mNm,
+            color="black",
+            linestyle=":",
+            linewidth=1.5,
+            label=f"{motor_label}: {stall_torque_mNm:.1f} mN·m",
+        )
     ax.axvline(0.0, color="0.6", linewidth=0.8)
     ax.set_xlabel(column_label(x))
     ax.set_ylabel(column_label(y))
@@ -434,7 +482,11 @@ def design_columns(summary: Any) -> list[str]:
 
 
 def success_figure(
-    summary: Any, *, x: str | None = None, y: str | None = None, title: str | None = None,
+    summary: Any,
+    *,
+    x: str | None = None,
+    y: str | None = None,
+    title: str | None = None,
     size: tuple[float, float] | None = None,
 ) -> Any:
     """Success probability of a Monte-Carlo summary (``T.summary.parquet``): a heatmap over two design
@@ -445,12 +497,19 @@ def success_figure(
     varying = [c for c in design_columns(summary) if summary[c].nunique() > 1]
     if x is None:
         if len(varying) > 2:
-            raise TailrightInputError(f"the designs vary over {', '.join(varying)}: choose --x (and --y)",
-                                      source="table")
+            raise TailrightInputError(
+                f"the designs vary over {', '.join(varying)}: choose --x (and --y)", source="table"
+            )
         x, y = [*varying, None, None][:2]
     if y is not None:
-        return heatmap_figure(summary, x=x, y=y, z="success_probability", size=size,
-                              title=title or f"success probability over {column_label(x)} and {column_label(y)}")
+        return heatmap_figure(
+            summary,
+            x=x,
+            y=y,
+            z="success_probability",
+            size=size,
+            title=title or f"success probability over {column_label(x)} and {column_label(y)}",
+        )
     figure, ax = _new_figure(size)
     rows = summary.sort_values(x) if x is not None else summary
     where = rows[x].to_numpy() if x is not None else range(len(rows))
@@ -467,8 +526,14 @@ def success_figure(
 
 
 def histogram_figure(
-    trials: Any, *, design: str, column: str = "righting_time_ms", bins: int = 20, title: str | None = None,
-    size: tuple[float, float] | None = None, design_columns: Sequence[str] = (),
+    trials: Any,
+    *,
+    design: str,
+    column: str = "righting_time_ms",
+    bins: int = 20,
+    title: str | None = None,
+    size: tuple[float, float] | None = None,
+    design_columns: Sequence[str] = (),
 ) -> Any:
     """A histogram of ``column`` over the successful trials of one design point of a Monte-Carlo trial
     table (``design``: its ``design_id``, or its ``design_index`` as a number); the title gives the
@@ -478,8 +543,11 @@ def histogram_figure(
     if chosen.empty and design.isdigit():
         chosen = trials[trials["design_index"] == int(design)]
     if chosen.empty:
-        raise TailrightInputError(f"no design point {design!r}: give a design_id or a design_index "
-                                  f"(0 to {int(trials['design_index'].max())})", source="--design")
+        raise TailrightInputError(
+            f"no design point {design!r}: give a design_id or a design_index "
+            f"(0 to {int(trials['design_index'].max())})",
+            source="--design",
+        )
     won = chosen[chosen["success"].fillna(False).astype(bool)]
     values = won[column].dropna().to_numpy(dtype=float)
     figure, ax = _new_figure(size)
@@ -487,11 +555,15 @@ def histogram_figure(
         ax.hist(values, bins=bins, color="tab:blue", edgecolor="white")
     ax.set_xlabel(column_label(column))
     ax.set_ylabel("trials")
-    inputs = ", ".join(f"{column_label(c)} {chosen[c].iloc[0]:g}" if isinstance(chosen[c].iloc[0], Real)
-                       else f"{c} {chosen[c].iloc[0]}" for c in design_columns if c in chosen.columns)
+    inputs = ", ".join(
+        f"{column_label(c)} {chosen[c].iloc[0]:g}"
+        if isinstance(chosen[c].iloc[0], Real)
+        else f"{c} {chosen[c].iloc[0]}"
+        for c in design_columns
+        if c in chosen.columns
+    )
     where = f" ({inputs})" if inputs else ""
-    ax.set_title(title or f"design {chosen['design_index'].iloc[0]}{where}: {len(won)} of {len(chosen)} "
-                 "trials righted")
+    ax.set_title(title or f"design {chosen['design_index'].iloc[0]}{where}: {len(won)} of {len(chosen)} trials righted")
     return figure
 
 
@@ -610,7 +682,11 @@ def trajectory_figure(
     import matplotlib.pyplot as plt
 
     figure, axes = plt.subplots(
-        4, 1, figsize=size or (8.0, 8.0), sharex=True, layout="constrained",
+        4,
+        1,
+        figsize=size or (8.0, 8.0),
+        sharex=True,
+        layout="constrained",
         gridspec_kw={"height_ratios": [0.55, 2, 2, 1.5]},
     )
     band_ax, angle_ax, force_ax, torque_ax = axes
@@ -646,8 +722,9 @@ def trajectory_figure(
     angle_ax.legend(loc="upper left", fontsize=9)
 
     for column, label, color, style in [*_FORCE_SERIES, *_extra_force_series(frame)]:
-        force_ax.plot(t, frame[column].to_numpy(dtype=float) / weight, label=label, color=color, linestyle=style,
-                      linewidth=1.8)
+        force_ax.plot(
+            t, frame[column].to_numpy(dtype=float) / weight, label=label, color=color, linestyle=style, linewidth=1.8
+        )
     force_ax.axhline(0, color="black", linewidth=0.8)
     force_ax.set_ylabel("contact force (× weight)")
     force_ax.legend(loc="upper right", fontsize=9, ncols=2)
@@ -657,14 +734,31 @@ def trajectory_figure(
     torque_ax.set_xlabel("time (ms)")
     if flights:
         start, end = flights[0]
-        torque_ax.text((start + end) / 2, 0.5, "no ground contact", transform=torque_ax.get_xaxis_transform(),
-                       ha="center", va="center", fontsize=9, color="0.35")
+        torque_ax.text(
+            (start + end) / 2,
+            0.5,
+            "no ground contact",
+            transform=torque_ax.get_xaxis_transform(),
+            ha="center",
+            va="center",
+            fontsize=9,
+            color="0.35",
+        )
     for mark in marks:
         color, style = _MARK_STYLE.get(mark.kind, ("0.45", "--"))
         for ax in (angle_ax, force_ax, torque_ax):
             ax.axvline(mark.t_ms, color=color, linestyle=style, linewidth=1.0, zorder=1)
-        angle_ax.text(mark.t_ms, 0.98, f" {mark.label}", transform=angle_ax.get_xaxis_transform(), rotation=90,
-                      ha="right", va="top", fontsize=7, color=color)
+        angle_ax.text(
+            mark.t_ms,
+            0.98,
+            f" {mark.label}",
+            transform=angle_ax.get_xaxis_transform(),
+            rotation=90,
+            ha="right",
+            va="top",
+            fontsize=7,
+            color=color,
+        )
     torque_ax.set_xlim(t[0], t[-1])
     return figure
 
@@ -741,8 +835,15 @@ def pareto_figure(
         ax.scatter(infeasible[x], infeasible[y], s=12, color="0.75", label=f"infeasible ({len(infeasible)})")
         ax.scatter(feasible[x], feasible[y], s=14, color="tab:blue", label=f"feasible ({len(feasible)})")
         ordered = front.sort_values(x)
-        ax.plot(ordered[x], ordered[y], "o-", color="tab:red", ms=6, drawstyle="steps-post",
-                label=f"Pareto front ({len(front)})")
+        ax.plot(
+            ordered[x],
+            ordered[y],
+            "o-",
+            color="tab:red",
+            ms=6,
+            drawstyle="steps-post",
+            label=f"Pareto front ({len(front)})",
+        )
         ax.set_xlabel(column_label(x))
         ax.set_ylabel(column_label(y))
         ax.set_title("trials of the study and their Pareto front")
@@ -784,8 +885,16 @@ def telemetry_figure(
     up, cos(theta_b - slope) > 0; the reflex swings only then) are shaded, as in Fig. 11. ``experiment_ms`` marks
     a measured righting time in the body-angle panel (Fig. 8: wood, 274 ms).
     """
-    needed = ["t_ms", "body_angle_deg", "tail_angle_deg", "voltage_V", "current_A", "terminal_voltage_V",
-              "battery_current_A", "reference_deg"]
+    needed = [
+        "t_ms",
+        "body_angle_deg",
+        "tail_angle_deg",
+        "voltage_V",
+        "current_A",
+        "terminal_voltage_V",
+        "battery_current_A",
+        "reference_deg",
+    ]
     missing = [c for c in needed if c not in frame.columns]
     if missing:
         raise TailrightInputError(
@@ -797,8 +906,14 @@ def telemetry_figure(
     import matplotlib.pyplot as plt
     import numpy as np
 
-    figure, axes = plt.subplots(4, 1, figsize=size or (8.0, 9.0), sharex=True, layout="constrained",
-                                gridspec_kw={"height_ratios": [2, 2, 1.3, 1.3]})
+    figure, axes = plt.subplots(
+        4,
+        1,
+        figsize=size or (8.0, 9.0),
+        sharex=True,
+        layout="constrained",
+        gridspec_kw={"height_ratios": [2, 2, 1.3, 1.3]},
+    )
     tail_ax, body_ax, volt_ax, amp_ax = axes
     t = frame["t_ms"].to_numpy(dtype=float)
     body = frame["body_angle_deg"].to_numpy(dtype=float)
@@ -827,8 +942,13 @@ def telemetry_figure(
     body_ax.plot(t, body, color="tab:green", linewidth=2, label=r"body $\theta_b$")
     body_ax.axhline(180, color="tab:green", linestyle="--", linewidth=0.8)
     if experiment_ms is not None:
-        body_ax.axvline(experiment_ms, color="tab:red", linestyle="-.", linewidth=1.2,
-                        label=f"experiment: 180° at {experiment_ms:g} ms")
+        body_ax.axvline(
+            experiment_ms,
+            color="tab:red",
+            linestyle="-.",
+            linewidth=1.2,
+            label=f"experiment: 180° at {experiment_ms:g} ms",
+        )
     body_ax.set_ylabel("body angle (°)")
     body_ax.legend(loc="lower right", fontsize=8)
     volt_ax.plot(t, frame["voltage_V"], color="tab:blue", label="motor voltage")
@@ -843,28 +963,36 @@ def telemetry_figure(
     return figure
 
 
-
 def sensitivity_figure(result: Mapping[str, Any], *, size: tuple[float, float] | None = None) -> Any:
     """Sobol' indices (``tailright sensitivity --json``'s document): one panel per output, a pair of bars
     per parameter path (first-order ``S1`` and total ``ST``, their confidence half-widths as error bars),
     paths ranked by ``ST``. An output with undefined indices (constant over the design) says so."""
     outputs = result.get("outputs") if isinstance(result, Mapping) else None
     if not isinstance(outputs, Mapping) or not outputs:
-        raise TailrightInputError('expected {"outputs": {OUTPUT: {PATH: {"S1", "S1_conf", "ST", "ST_conf"}}}}',
-                                  source="RESULT.json")
+        raise TailrightInputError(
+            'expected {"outputs": {OUTPUT: {PATH: {"S1", "S1_conf", "ST", "ST_conf"}}}}', source="RESULT.json"
+        )
     figure, axes = _new_figure(size or (DEFAULT_SIZE[0], 3.2 * len(outputs)), nrows=len(outputs), squeeze=False)
     for ax, (output, paths) in zip(axes[:, 0], outputs.items(), strict=True):
+
         def value(item: tuple[str, Mapping[str, Any]], key: str) -> float:
             number = item[1].get(key)
             return float(number) if isinstance(number, Real) else math.nan
 
-        ranked = sorted(paths.items(), key=lambda item: -value(item, "ST") if math.isfinite(value(item, "ST"))
-                        else math.inf)
+        ranked = sorted(
+            paths.items(), key=lambda item: -value(item, "ST") if math.isfinite(value(item, "ST")) else math.inf
+        )
         names = [path for path, _ in ranked]
         positions = list(range(len(names)))
         if all(not math.isfinite(value(item, "ST")) for item in ranked):
-            ax.text(0.5, 0.5, f"{output}: constant over the design, no indices", ha="center", va="center",
-                    transform=ax.transAxes)
+            ax.text(
+                0.5,
+                0.5,
+                f"{output}: constant over the design, no indices",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+            )
             ax.set_title(output)
             ax.set_xticks([])
             ax.set_yticks([])
@@ -872,9 +1000,15 @@ def sensitivity_figure(result: Mapping[str, Any], *, size: tuple[float, float] |
         for offset, key, color in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
             heights = [value(item, key) for item in ranked]
             errors = [value(item, f"{key}_conf") for item in ranked]
-            ax.bar([p + offset for p in positions], [0.0 if math.isnan(h) else h for h in heights], width=0.4,
-                   yerr=[0.0 if math.isnan(e) else e for e in errors], capsize=3, color=color,
-                   label="first order $S_1$" if key == "S1" else "total $S_T$")
+            ax.bar(
+                [p + offset for p in positions],
+                [0.0 if math.isnan(h) else h for h in heights],
+                width=0.4,
+                yerr=[0.0 if math.isnan(e) else e for e in errors],
+                capsize=3,
+                color=color,
+                label="first order $S_1$" if key == "S1" else "total $S_T$",
+            )
         ax.set_xticks(positions, names)
         ax.axhline(0.0, color="0.3", linewidth=0.8)
         ax.set_ylabel("Sobol' index")

@@ -17,7 +17,7 @@ from rich.console import Console
 from tailright.cli.common import compile_notice
 from tailright.jit_cache import cache_folders, cached_functions, fast_solver_cache_is_warm, index_name
 
-KERNEL = '''import numba
+KERNEL = """import numba
 
 
 @numba.njit(cache=True)
@@ -32,7 +32,7 @@ def never_called(x):
 
 def plain(x):
     return x
-'''
+"""
 
 
 def _console() -> tuple[Console, io.StringIO]:

@@ -62,8 +62,16 @@ def test_reflex_on_a_weak_motor_swings_again() -> None:
 
 def test_gains_and_battery_values_are_parameter_paths() -> None:
     data = _json(
-        "-s", "wood", "--flight", "physical", "--controller", "swing",
-        "--set", "controller.kp=20V/rad", "--set", "battery.internal_resistance=0ohm",
+        "-s",
+        "wood",
+        "--flight",
+        "physical",
+        "--controller",
+        "swing",
+        "--set",
+        "controller.kp=20V/rad",
+        "--set",
+        "battery.internal_resistance=0ohm",
     )
     assert data["outcome"] == "righted" and data["min_terminal_voltage_V"] == pytest.approx(3.7)
     ideal = _json("-s", "wood", "--flight", "physical", "--controller", "swing", "--battery", "ideal")
@@ -109,8 +117,13 @@ def test_profiles_list_shows_controllers_and_batteries() -> None:
     proc = run("profiles", "list", "--json")
     assert proc.returncode == 0, proc.stderr
     names = {(e["kind"], e["name"]) for e in json.loads(proc.stdout)}
-    for entry in (("controller", "open-loop"), ("controller", "swing"), ("controller", "reflex"),
-                  ("battery", "lipo-1s-300mah"), ("battery", "ideal")):
+    for entry in (
+        ("controller", "open-loop"),
+        ("controller", "swing"),
+        ("controller", "reflex"),
+        ("battery", "lipo-1s-300mah"),
+        ("battery", "ideal"),
+    ):
         assert entry in names
     shown = run("profiles", "show", "lipo-1s-300mah", "--json")
     assert shown.returncode == 0, shown.stderr
@@ -128,8 +141,20 @@ def test_plot_telemetry_from_a_run_and_from_a_trajectory_file(tmp_path: Path) ->
     with Image.open(out) as image:
         assert image.size == (300, 350)
     traj = tmp_path / "reflex.parquet"
-    sim = run("simulate", "-s", "wood", "--flight", "physical", "--controller", "reflex", "--max-time", "0.5s",
-              "--out", str(traj), "--json")
+    sim = run(
+        "simulate",
+        "-s",
+        "wood",
+        "--flight",
+        "physical",
+        "--controller",
+        "reflex",
+        "--max-time",
+        "0.5s",
+        "--out",
+        str(traj),
+        "--json",
+    )
     assert sim.returncode == 0, sim.stderr
     import pandas as pd
 

@@ -39,7 +39,7 @@ def test_help_has_no_debris_and_its_own_examples(path: tuple[str, ...]) -> None:
     debris = [line.strip(" │") for line in text.splitlines() if re.search(r" \.(\s|$)", line)]
     assert not debris, f"a stray ' .' (rich markup eaten, e.g. an unescaped '[default: ...]'): {debris}"
     assert re.search(r"^\s*Examples?:", text, re.MULTILINE), f"{' '.join(path)} --help has no Examples section"
-    examples = text[re.search(r"^\s*Examples?:", text, re.MULTILINE).start():]
+    examples = text[re.search(r"^\s*Examples?:", text, re.MULTILINE).start() :]
     lines = [line.strip() for line in examples.splitlines() if "tailright " in line]
     assert lines, "at least one example"
     own = " ".join(("tailright", *path))

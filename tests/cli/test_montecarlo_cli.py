@@ -44,16 +44,21 @@ def test_sweep_writes_both_tables_and_they_plot_and_check(tmp_path: Path) -> Non
     dry = json.loads(run_cli("sweep", "mc.yaml", "--dry-run", "--json", cwd=tmp_path).stdout)
     assert (dry["design_points"], dry["samples"]) == (4, 8)
     design = summary["design_id"].iloc[1]
-    for args in (["success", "mc.summary.parquet"],
-                 ["success", "mc.summary.parquet", "--x", "tail_length_cm"],
-                 ["histogram", "mc.parquet", "--design", "2"],
-                 ["histogram", "mc.parquet", "--design", design, "--column", "righting_time_ms", "--bins", "5"]):
+    for args in (
+        ["success", "mc.summary.parquet"],
+        ["success", "mc.summary.parquet", "--x", "tail_length_cm"],
+        ["histogram", "mc.parquet", "--design", "2"],
+        ["histogram", "mc.parquet", "--design", design, "--column", "righting_time_ms", "--bins", "5"],
+    ):
         plotted = run_cli("plot", *args, "--out", "p.png", "--size", "6x4", "--dpi", "50", cwd=tmp_path)
         assert plotted.returncode == 0, (args, plotted.stderr)
         with Image.open(tmp_path / "p.png") as image:
             assert image.size == (300, 200)
-    assert_input_error(run_cli("plot", "histogram", "mc.parquet", "--design", "99", "--out", "p.png", cwd=tmp_path),
-                       "--design", "0 to 3")
+    assert_input_error(
+        run_cli("plot", "histogram", "mc.parquet", "--design", "99", "--out", "p.png", cwd=tmp_path),
+        "--design",
+        "0 to 3",
+    )
 
 
 def test_bad_uncertain_block_is_exit_2_one_line_before_any_evaluation(tmp_path: Path) -> None:
@@ -83,8 +88,15 @@ def test_ctrl_c_then_resume_gives_the_tables_of_an_uninterrupted_run(tmp_path: P
     env = {**os.environ, "COLUMNS": "300"}
     env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tailright", *args],
+        cwd=tmp_path,
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     parts = tmp_path / "t.parquet.parts"
     try:
         deadline = time.monotonic() + 120

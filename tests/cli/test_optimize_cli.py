@@ -53,12 +53,27 @@ def test_the_issue_spec_runs_end_to_end_with_json_and_a_pareto_plot(tmp_path: Pa
     table = pq.read_table(out)
     frame = table.to_pandas()
     assert len(frame) == 12 and frame["pareto"].dtype == bool and frame["feasible"].dtype == bool
-    assert {"tail_length_cm", "motor", "worst_settle_time_ms", "added_mass_g", "violation_righted_all",
-            "outcome_loose_rocks", "settle_time_ms_wood"} <= set(frame.columns)
+    assert {
+        "tail_length_cm",
+        "motor",
+        "worst_settle_time_ms",
+        "added_mass_g",
+        "violation_righted_all",
+        "outcome_loose_rocks",
+        "settle_time_ms_wood",
+    } <= set(frame.columns)
     assert frame["tail_length_cm"].between(5, 15).all()
     meta = metadata(out)
-    for key in ("tailright_version", "git_commit", "spec_text", "spec_fingerprint", "profiles", "options",
-                "solver_settings", "libraries"):
+    for key in (
+        "tailright_version",
+        "git_commit",
+        "spec_text",
+        "spec_fingerprint",
+        "profiles",
+        "options",
+        "solver_settings",
+        "libraries",
+    ):
         assert key in meta  # the sweep tables' provenance
     assert meta["kind"] == "optimize" and meta["options"]["flight"] == "physical"
     assert b"pandas" in pq.read_schema(out).metadata  # pandas' own key kept
@@ -86,9 +101,14 @@ def test_a_monte_carlo_spec_runs_end_to_end(tmp_path: Path):
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout)["complete"] == 3 and "best worst_success_ci_low" in result.stderr
     frame = pq.read_table(out).to_pandas()
-    assert {"worst_success_probability", "mean_success_probability", "worst_success_ci_low",
-            "violation_success_probability", "success_probability_fixed_rocks",
-            "success_ci_low_loose_rocks"} <= set(frame.columns)
+    assert {
+        "worst_success_probability",
+        "mean_success_probability",
+        "worst_success_ci_low",
+        "violation_success_probability",
+        "success_probability_fixed_rocks",
+        "success_ci_low_loose_rocks",
+    } <= set(frame.columns)
     assert frame["success_probability_fixed_rocks"].isin([0, 0.25, 0.5, 0.75, 1]).all()  # of 4 trials
     assert metadata(out)["study"]["uncertain"]["samples"] == 4
 
@@ -107,32 +127,55 @@ def test_a_rerun_needs_resume_or_force(tmp_path: Path):
 @pytest.mark.parametrize(
     ("body", "words"),
     [
-        ("variables: {tail.lenght: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
-         ("bad.yaml: variables.tail.lenght", "did you mean 'tail.length'")),
-        ("variables: {tail.length: {from: 9 cm, to: 9 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
-         ("variables.tail.length", "empty range")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [worst.settle_time_ms]\n",
-         ("objectives[0]", "needs a direction")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
-         "constraints: [{worst.stall_time_ms: {max: 3}}]\n", ("constraints[0]", "no output")),
-        ("variables: {motor: {choice: [pololu-hp-6v-31]}}\nobjectives: [{minimize: added_mass_g}]\n",
-         ("variables.motor.choice[0]", "unknown motor profile")),
-        ("controller: open-loop\nvariables: {controller.kd: {from: 0.1 V*s/rad, to: 0.5 V*s/rad}}\n"
-         "objectives: [{minimize: worst.settle_time_ms}]\n",
-         ("variables.controller.kd", "the open-loop controller does not use kd")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
-         ("objectives[0].minimize", "output of the electrical drive", "controller: swing")),
-        ("controller: swing\nvariables: {controller.gain: {from: 10 V/rad, to: 100 V/rad}}\n"
-         "objectives: [{minimize: worst.settle_time_ms}]\n",
-         ("variables.controller.gain", "unknown axis path 'controller.gain'")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n",
-         ("objectives[0].maximize", "add an uncertain: block with samples: and uncertain_seed:")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
-         "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: -1}}\nsamples: 8\nuncertain_seed: 1\n",
-         ("bad.yaml: uncertain.surface.mu_tail", "std")),
-        ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
-         "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 8\n",
-         ("bad.yaml: uncertain_seed", "missing key")),
+        (
+            "variables: {tail.lenght: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
+            ("bad.yaml: variables.tail.lenght", "did you mean 'tail.length'"),
+        ),
+        (
+            "variables: {tail.length: {from: 9 cm, to: 9 cm}}\nobjectives: [{minimize: added_mass_g}]\n",
+            ("variables.tail.length", "empty range"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [worst.settle_time_ms]\n",
+            ("objectives[0]", "needs a direction"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: added_mass_g}]\n"
+            "constraints: [{worst.stall_time_ms: {max: 3}}]\n",
+            ("constraints[0]", "no output"),
+        ),
+        (
+            "variables: {motor: {choice: [pololu-hp-6v-31]}}\nobjectives: [{minimize: added_mass_g}]\n",
+            ("variables.motor.choice[0]", "unknown motor profile"),
+        ),
+        (
+            "controller: open-loop\nvariables: {controller.kd: {from: 0.1 V*s/rad, to: 0.5 V*s/rad}}\n"
+            "objectives: [{minimize: worst.settle_time_ms}]\n",
+            ("variables.controller.kd", "the open-loop controller does not use kd"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{minimize: worst.battery_energy_J}]\n",
+            ("objectives[0].minimize", "output of the electrical drive", "controller: swing"),
+        ),
+        (
+            "controller: swing\nvariables: {controller.gain: {from: 10 V/rad, to: 100 V/rad}}\n"
+            "objectives: [{minimize: worst.settle_time_ms}]\n",
+            ("variables.controller.gain", "unknown axis path 'controller.gain'"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n",
+            ("objectives[0].maximize", "add an uncertain: block with samples: and uncertain_seed:"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
+            "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: -1}}\nsamples: 8\nuncertain_seed: 1\n",
+            ("bad.yaml: uncertain.surface.mu_tail", "std"),
+        ),
+        (
+            "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
+            "uncertain: {surface.mu_tail: {dist: normal, mean: 1.2, std: 0.1}}\nsamples: 8\n",
+            ("bad.yaml: uncertain_seed", "missing key"),
+        ),
     ],
 )
 def test_bad_specs_exit_2_with_one_line_before_any_evaluation(tmp_path: Path, body: str, words: tuple[str, ...]):
@@ -166,8 +209,9 @@ def _states(storage: str) -> dict[str, int]:
 def _kill_mid_trial(args: list[str], storage: str) -> bool:
     """Start the study, SIGKILL the command and its workers once some trials are done and one is running;
     whether a trial was still running when they died (the poll can miss the moment: the caller retries)."""
-    process = subprocess.Popen(command(*args), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env(),
-                               start_new_session=True)
+    process = subprocess.Popen(
+        command(*args), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env(), start_new_session=True
+    )
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline:
         states = _states(storage)

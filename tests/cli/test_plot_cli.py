@@ -51,11 +51,15 @@ def test_plot_trajectory_from_a_simulation_and_from_a_file(tmp_path: Path) -> No
     traj = tmp_path / "traj.parquet"
     proc = subprocess.run(
         [sys.executable, "-m", "tailright", "simulate", "-s", "tile", "--out", str(traj), "--json"],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
-    for args, name in ((["--trajectory", str(traj)], "file.png"), (["-s", "polystyrene", "--set", "tail.length=12cm"],
-                                                                   "run.png")):
+    for args, name in (
+        (["--trajectory", str(traj)], "file.png"),
+        (["-s", "polystyrene", "--set", "tail.length=12cm"], "run.png"),
+    ):
         out = tmp_path / name
         invoke("plot", "trajectory", *args, "--out", str(out))
         with Image.open(out) as image:
@@ -85,8 +89,9 @@ def test_bad_suffix_and_missing_table_are_one_line_errors(tmp_path: Path) -> Non
 
 
 def test_without_matplotlib_the_cli_prints_the_install_hint(no_matplotlib, monkeypatch, capsys, tmp_path) -> None:
-    monkeypatch.setattr(sys, "argv", ["tailright", "plot", "fig6a", str(SWEEPS / "fig6a.parquet"),
-                                      "--out", str(tmp_path / "x.png")])
+    monkeypatch.setattr(
+        sys, "argv", ["tailright", "plot", "fig6a", str(SWEEPS / "fig6a.parquet"), "--out", str(tmp_path / "x.png")]
+    )
     with pytest.raises(SystemExit) as info:
         main()
     assert info.value.code == 2
@@ -99,8 +104,15 @@ def test_reproduce_from_the_committed_tables(tmp_path: Path) -> None:
     out = tmp_path / "report"
     result = invoke("reproduce", "--out", str(out), "--tables", str(SWEEPS))
     assert "36 rows" in result.output and "0 unexpected" in result.output
-    assert sorted(p.name for p in out.iterdir()) == ["README.md", "fig4a.png", "fig4b.png", "fig5.png", "fig6a.png",
-                                                     "fig6b.png", "fig8.png"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "README.md",
+        "fig4a.png",
+        "fig4b.png",
+        "fig5.png",
+        "fig6a.png",
+        "fig6b.png",
+        "fig8.png",
+    ]
     for png in out.glob("*.png"):
         with Image.open(png) as image:
             assert image.size in ((800, 500), (800, 800), (800, 900)), png.name  # fig8: the telemetry layout

@@ -116,8 +116,22 @@ def test_slope_sweep_adds_the_slope_columns_only_when_asked(tmp_path: Path) -> N
 
 def test_plot_slope_computes_the_curves_of_several_surfaces(tmp_path: Path) -> None:
     out = tmp_path / "slope.svg"
-    result = run_cli("plot", "slope", "-s", "wood", "-s", "polystyrene", "--from", "-5deg", "--to", "10deg",
-                     "--step", "5deg", "--out", str(out))
+    result = run_cli(
+        "plot",
+        "slope",
+        "-s",
+        "wood",
+        "-s",
+        "polystyrene",
+        "--from",
+        "-5deg",
+        "--to",
+        "10deg",
+        "--step",
+        "5deg",
+        "--out",
+        str(out),
+    )
     assert result.returncode == 0, result.stderr
     text = out.read_text()
     for label in ("wood", "polystyrene", "max slope (shell may slip)", "max slope, rolling", "stall torque"):

@@ -17,8 +17,11 @@ def simulate_json(*args: str) -> dict:
 
 
 def test_terrain_seed_runs_and_another_seed_differs() -> None:
-    three, again, four = simulate_json("--terrain-seed", "3"), simulate_json("--terrain-seed", "3"), simulate_json(
-        "--set", "surface.terrain_seed=4")
+    three, again, four = (
+        simulate_json("--terrain-seed", "3"),
+        simulate_json("--terrain-seed", "3"),
+        simulate_json("--set", "surface.terrain_seed=4"),
+    )
     assert three == again, "the same seed, the same run"
     assert three["righting_time_ms"] != four["righting_time_ms"]
     assert three["events"] != four["events"]
@@ -68,14 +71,27 @@ def test_sweep_over_terrain_seeds_with_best_roll(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     table = pd.read_parquet(out)
     assert list(table["terrain_seed"]) == [1.0, 2.0]
-    for column in ("roll_direction", "uphill_righted", "uphill_righting_time_ms", "downhill_righted",
-                   "downhill_righting_time_ms"):
+    for column in (
+        "roll_direction",
+        "uphill_righted",
+        "uphill_righting_time_ms",
+        "downhill_righted",
+        "downhill_righting_time_ms",
+    ):
         assert column in table.columns, column
     assert table["righting_time_ms"].nunique() == 2
     for _, row in table.iterrows():
         assert row["righting_time_ms"] == row[f"{row['roll_direction']}_righting_time_ms"]
-        one = simulate_json("--terrain-seed", str(int(row["terrain_seed"])), "--initial-slip", "12.5cm/s",
-                            "--solver", "fast", "--roll", "best")
+        one = simulate_json(
+            "--terrain-seed",
+            str(int(row["terrain_seed"])),
+            "--initial-slip",
+            "12.5cm/s",
+            "--solver",
+            "fast",
+            "--roll",
+            "best",
+        )
         assert one["roll_direction"] == row["roll_direction"]
         assert one["rolls"]["downhill"]["righting_time_ms"] == row["downhill_righting_time_ms"]
 

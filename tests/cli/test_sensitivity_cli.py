@@ -37,8 +37,9 @@ def write(folder: Path, text: str, name: str = "sens.yaml") -> Path:
 
 def test_five_paper_inputs_give_indices_that_sum_sensibly(tmp_path: Path) -> None:
     spec = write(tmp_path, SPEC)
-    result = run_cli("sensitivity", str(spec), "--output", "righting_time_ms", "--output", "success", "--json",
-                     "--jobs", "1")
+    result = run_cli(
+        "sensitivity", str(spec), "--output", "righting_time_ms", "--output", "success", "--json", "--jobs", "1"
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)  # stdout is the JSON alone
     assert list(data) == ["outputs"] and list(data["outputs"]) == ["righting_time_ms", "success"]
@@ -54,15 +55,17 @@ def test_five_paper_inputs_give_indices_that_sum_sensibly(tmp_path: Path) -> Non
     ranked = sorted(times, key=lambda p: -times[p]["ST"])
     assert ranked[0] == "motor.stall_torque", ranked  # the motor sets the paper flight's pace (eq. 19)
     # every point rights over these ranges: success is constant, its indices undefined (null), not zero
-    assert all(v == {"S1": None, "S1_conf": None, "ST": None, "ST_conf": None}
-               for v in data["outputs"]["success"].values())
+    assert all(
+        v == {"S1": None, "S1_conf": None, "ST": None, "ST_conf": None} for v in data["outputs"]["success"].values()
+    )
     table = pq.read_table(tmp_path / "sens.parquet")  # default: next to the spec
     assert table.num_rows == 64 * 7 and set(table.column("status").to_pylist()) == {"ok"}
     metadata = json.loads(table.schema.metadata[b"tailright"])
     assert metadata["spec_text"] == SPEC and metadata["point_count"] == 64 * 7
 
-    again = run_cli("sensitivity", str(spec), "--output", "righting_time_ms", "--output", "success", "--json",
-                    "--resume")
+    again = run_cli(
+        "sensitivity", str(spec), "--output", "righting_time_ms", "--output", "success", "--json", "--resume"
+    )
     assert again.returncode == 0, again.stderr
     assert json.loads(again.stdout) == data  # re-read, the same bits
 
@@ -83,8 +86,15 @@ def test_five_paper_inputs_give_indices_that_sum_sensibly(tmp_path: Path) -> Non
 def test_points_that_do_not_right_are_an_error_naming_them_and_success_still_works(tmp_path: Path) -> None:
     spec = write(tmp_path, SPEC.replace("24 mN*m", "5 mN*m").replace("samples: 64", "samples: 16"))
     result = run_cli("sensitivity", str(spec), "--jobs", "1")
-    assert_input_error(result, "sens.parquet", "points did not right (stalled: ", "righting_time_ms is undefined",
-                       "point ids ", "--output success", "narrow the ranges")
+    assert_input_error(
+        result,
+        "sens.parquet",
+        "points did not right (stalled: ",
+        "righting_time_ms is undefined",
+        "point ids ",
+        "--output success",
+        "narrow the ranges",
+    )
     success = run_cli("sensitivity", str(spec), "--resume", "--output", "success", "--json")
     assert success.returncode == 0, success.stderr
     torque = json.loads(success.stdout)["outputs"]["success"]["motor.stall_torque"]
@@ -94,8 +104,13 @@ def test_points_that_do_not_right_are_an_error_naming_them_and_success_still_wor
 def test_failed_points_are_an_error_listing_their_ids(tmp_path: Path) -> None:
     spec = write(tmp_path, SPEC.replace("from: 7 cm", "from: 2 cm").replace("samples: 64", "samples: 8"))
     result = run_cli("sensitivity", str(spec), "--jobs", "1")
-    assert_input_error(result, "points failed (status error)", "SALib's estimators need every point", "point ids ",
-                       "too short to reach the ground")
+    assert_input_error(
+        result,
+        "points failed (status error)",
+        "SALib's estimators need every point",
+        "point ids ",
+        "too short to reach the ground",
+    )
     ids = pq.read_table(tmp_path / "sens.parquet").to_pandas().query("status == 'error'")["point_id"]
     assert ids.iloc[0] in result.stderr
 
@@ -110,8 +125,9 @@ def test_failed_points_are_an_error_listing_their_ids(tmp_path: Path) -> None:
         (("", ""), ("--plot", "bars.pdf"), ("--plot: expected a .png or .svg",)),
     ],
 )
-def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, change: tuple[str, str], args: tuple[str, ...],
-                                          fragments: tuple[str, ...]) -> None:
+def test_bad_input_is_one_line_and_exit_2(
+    tmp_path: Path, change: tuple[str, str], args: tuple[str, ...], fragments: tuple[str, ...]
+) -> None:
     spec = write(tmp_path, SPEC.replace(*change) if change[0] else SPEC)
     assert_input_error(run_cli("sensitivity", str(spec), *args, cwd=tmp_path), *fragments)
     assert not (tmp_path / "sens.parquet").exists()

@@ -165,8 +165,9 @@ def test_counts_of_one_are_singular(tmp_path: Path) -> None:
 
 def test_progress_bar_rate_is_the_json_points_per_second(tmp_path: Path) -> None:
     (tmp_path / "s.yaml").write_text(KILL_SPEC)  # 600 quasi-static points, in-process
-    result = run_cli("sweep", "s.yaml", "--out", "t.parquet", "--jobs", "1", "--chunk-size", "50", "--json",
-                     cwd=tmp_path)
+    result = run_cli(
+        "sweep", "s.yaml", "--out", "t.parquet", "--jobs", "1", "--chunk-size", "50", "--json", cwd=tmp_path
+    )
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
     [bar_rate] = re.findall(r"([\d,]+\.\d) pts/s", result.stderr.splitlines()[-1])
@@ -195,8 +196,15 @@ def test_ctrl_c_is_one_line_with_the_resume_command_and_no_joblib_warning(tmp_pa
     env = {**os.environ, "COLUMNS": "300"}
     env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tailright", *args],
+        cwd=tmp_path,
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     parts = tmp_path / "t.parquet.parts"
     try:
         deadline = time.monotonic() + 120
@@ -244,8 +252,15 @@ def test_the_workers_leave_ctrl_c_to_the_parent(tmp_path: Path) -> None:
     env = {**os.environ, "COLUMNS": "300"}
     env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen([sys.executable, "-m", "tailright", *args], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tailright", *args],
+        cwd=tmp_path,
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     parts = tmp_path / "t.parquet.parts"
     try:
         deadline = time.monotonic() + 120

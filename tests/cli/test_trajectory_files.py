@@ -100,8 +100,9 @@ def test_animate_from_the_file_draws_the_recorded_robot(long_tail: Path, tmp_pat
     assert out.stat().st_size > 1000
 
 
-def test_a_file_without_provenance_is_drawn_with_the_options_and_a_note(tmp_path: Path, long_tail: Path,
-                                                                        capsys: pytest.CaptureFixture) -> None:
+def test_a_file_without_provenance_is_drawn_with_the_options_and_a_note(
+    tmp_path: Path, long_tail: Path, capsys: pytest.CaptureFixture
+) -> None:
     old = tmp_path / "old.parquet"
     pd.read_parquet(long_tail).to_parquet(old)  # as written before trajectories carried metadata
     frame, meta = read_trajectory(old)

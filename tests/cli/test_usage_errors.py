@@ -54,8 +54,10 @@ def test_help_and_version_still_exit_zero() -> None:
         (("simulate", "--surface", "nope.yaml"), ("--surface nope.yaml: no such file",)),
         (("animate", "--trajectory", "nope.parquet", "--out", "a.gif"), ("--trajectory nope.parquet: no such file",)),
         (("plot", "fig6b", "nope.parquet", "--out", "a.png"), ("TABLE.parquet nope.parquet: no such file",)),
-        (("plot", "fig4a", str(SWEEPS / "fig4a.parquet"), "--motor", "nope.yaml", "--out", "a.png"),
-         ("--motor nope.yaml: no such file",)),
+        (
+            ("plot", "fig4a", str(SWEEPS / "fig4a.parquet"), "--motor", "nope.yaml", "--out", "a.png"),
+            ("--motor nope.yaml: no such file",),
+        ),
         (("table", "info", "nope.parquet"), ("TABLE.parquet nope.parquet: no such file",)),
         (("sweep", "nope.yaml"), ("SPEC.yaml nope.yaml: no such file",)),
         (("table", "check", "nope.parquet", "nope2.parquet"), ("FRESH nope.parquet: no such file",)),

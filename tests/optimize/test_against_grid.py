@@ -24,16 +24,20 @@ MOTORS = ["pololu-hp-30", "pololu-hp-6v-100", "pololu-hp-6v-150", "pololu-lp-6v-
 
 def grid_best(tmp_path: Path, lengths: dict) -> tuple[pd.DataFrame, pd.Series]:
     """Every design of the grid (a sweep over surface x motor x tail.length) and the best feasible one."""
-    sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"},
-        "axes": {"surface": SURFACES, "motor": MOTORS, "tail.length": lengths},
-    })
+    sweep = parse_spec(
+        {
+            "model": "terrestrial",
+            "options": {"flight": "physical"},
+            "axes": {"surface": SURFACES, "motor": MOTORS, "tail.length": lengths},
+        }
+    )
     out = tmp_path / "grid.parquet"
     run_sweep(sweep, out, jobs=1)
     frame = pd.read_parquet(out)
     frame["ok"] = (frame["status"] == "ok") & (frame["outcome"] == "righted")
-    designs = frame.groupby(["motor", "tail_length_cm"]).agg(
-        ok=("ok", "all"), worst=("settle_time_ms", "max")).reset_index()
+    designs = (
+        frame.groupby(["motor", "tail_length_cm"]).agg(ok=("ok", "all"), worst=("settle_time_ms", "max")).reset_index()
+    )
     feasible = designs[designs["ok"]]
     return designs, feasible.loc[feasible["worst"].idxmin()]
 

@@ -18,8 +18,10 @@ from tailright.sweep.run import run_sweep
 from tailright.sweep.spec import parse_spec
 
 SURFACES = ["wood", "fixed-rocks"]
-UNCERTAIN = {"surface.mu_tail": {"dist": "normal", "mean": 1.2, "std": 0.12},
-             "surface.mu_body": {"dist": "uniform", "low": 0.3, "high": 0.4}}
+UNCERTAIN = {
+    "surface.mu_tail": {"dist": "normal", "mean": 1.2, "std": 0.12},
+    "surface.mu_body": {"dist": "uniform", "low": 0.3, "high": 0.4},
+}
 
 
 def mc_spec(constraints: str = "", trials: int = 4, samples: int = 8):
@@ -36,11 +38,16 @@ def mc_spec(constraints: str = "", trials: int = 4, samples: int = 8):
 def sweep_summary(tmp_path: Path, tail_m: float, motor: str, samples: int = 8) -> dict[str, dict]:
     """The Monte-Carlo sweep of the same design, written by hand and run by ``tailright sweep``'s runner:
     its summary table, by surface."""
-    sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"},
-        "axes": {"surface": SURFACES, "tail.length": [f"{tail_m!r} m"], "motor": [motor]},
-        "uncertain": UNCERTAIN, "samples": samples, "seed": 7,
-    })
+    sweep = parse_spec(
+        {
+            "model": "terrestrial",
+            "options": {"flight": "physical"},
+            "axes": {"surface": SURFACES, "tail.length": [f"{tail_m!r} m"], "motor": [motor]},
+            "uncertain": UNCERTAIN,
+            "samples": samples,
+            "seed": 7,
+        }
+    )
     out = tmp_path / "mc.parquet"
     run_sweep(sweep, out, jobs=1)
     summary = pq.read_table(summary_path(out)).to_pylist()
@@ -78,8 +85,9 @@ def test_every_design_gets_the_same_draws():
 
 def test_a_probability_constraint_marks_unlikely_designs_infeasible():
     spec = mc_spec("constraints: [{success_probability: 0.99}, {worst.success_ci_low: {min: 0.05}}, righted_all]\n")
-    evaluations = [evaluate_design(spec, {"tail.length": length, "motor": "pololu-hp-30"})
-                   for length in (0.05, 0.09, 0.14)]
+    evaluations = [
+        evaluate_design(spec, {"tail.length": length, "motor": "pololu-hp-30"}) for length in (0.05, 0.09, 0.14)
+    ]
     for e in evaluations:
         worst = e.metrics["worst.success_probability"]
         assert e.violations["success_probability"] == pytest.approx(0.99 - worst)
@@ -87,11 +95,13 @@ def test_a_probability_constraint_marks_unlikely_designs_infeasible():
         failed = sum(r["outcome"] != "righted" or r["status"] != "ok" for r in e.rows)
         assert e.violations["righted_all"] == failed  # every trial on every surface must right
         assert e.metrics["righted_surfaces"] == sum(
-            all(r["outcome"] == "righted" for r in e.rows if r["surface"] == s) for s in SURFACES)
+            all(r["outcome"] == "righted" for r in e.rows if r["surface"] == s) for s in SURFACES
+        )
         assert e.feasible == (worst >= 0.99 and e.metrics["worst.success_ci_low"] >= 0.05 and failed == 0)
         assert e.row["feasible"] == e.feasible
-    assert {e.feasible for e in evaluations} == {True, False}, [e.metrics["worst.success_probability"]
-                                                              for e in evaluations]
+    assert {e.feasible for e in evaluations} == {True, False}, [
+        e.metrics["worst.success_probability"] for e in evaluations
+    ]
 
 
 def test_a_seeded_monte_carlo_study_on_one_worker_is_reproducible(tmp_path: Path):
@@ -107,7 +117,6 @@ def test_a_seeded_monte_carlo_study_on_one_worker_is_reproducible(tmp_path: Path
 
 
 def test_without_the_block_the_success_outputs_name_it():
-    text = ("variables: {tail.length: {from: 5 cm, to: 15 cm}}\n"
-            "objectives: [{maximize: worst.success_probability}]\n")
+    text = "variables: {tail.length: {from: 5 cm, to: 15 cm}}\nobjectives: [{maximize: worst.success_probability}]\n"
     with pytest.raises(Exception, match="add an uncertain: block with samples: and uncertain_seed:"):
         parse_optimize_spec(yaml.safe_load(text), source="spec.yaml")

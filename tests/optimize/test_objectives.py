@@ -31,10 +31,14 @@ def opt():
 def sweep_rows(tail_cm: float, motor: str):
     """What ``tailright sweep`` computes for the same points (a sweep spec written by hand; optimize runs the
     rough surfaces on their mean plane unless its spec sets a terrain seed: ``surface.roughness: 0 m``)."""
-    sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"}, "set": {"surface.roughness": "0 m"},
-        "axes": {"surface": SURFACES, "motor": [motor], "tail.length": [f"{tail_cm} cm"]},
-    })
+    sweep = parse_spec(
+        {
+            "model": "terrestrial",
+            "options": {"flight": "physical"},
+            "set": {"surface.roughness": "0 m"},
+            "axes": {"surface": SURFACES, "motor": [motor], "tail.length": [f"{tail_cm} cm"]},
+        }
+    )
     return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))
 
 
@@ -97,11 +101,14 @@ def drive():
 def drive_sweep_rows(kp: str, kd: str):
     """What ``tailright sweep`` computes for the same points: the swing controller from its LiPo (on the mean
     plane, as optimize runs rough surfaces unless told a terrain seed)."""
-    sweep = parse_spec({
-        "model": "terrestrial", "options": {"flight": "physical"},
-        "set": {"controller": "swing", "surface.roughness": "0 m"},
-        "axes": {"surface": SURFACES, "tail.length": ["9 cm"], "controller.kp": [kp], "controller.kd": [kd]},
-    })
+    sweep = parse_spec(
+        {
+            "model": "terrestrial",
+            "options": {"flight": "physical"},
+            "set": {"controller": "swing", "surface.roughness": "0 m"},
+            "axes": {"surface": SURFACES, "tail.length": ["9 cm"], "controller.kp": [kp], "controller.kd": [kd]},
+        }
+    )
     return chunk_rows(sweep.resolver, sweep.batch(0, sweep.count))
 
 
@@ -124,8 +131,9 @@ def test_drive_outputs_are_the_sweep_columns_of_the_same_points(drive):
 
 
 def test_the_gain_variables_change_the_maneuver(drive):
-    soft, stiff = (evaluate_design(drive, {"tail.length": 0.09, "controller.kp": kp, "controller.kd": 0.3})
-                   for kp in (10.0, 100.0))
+    soft, stiff = (
+        evaluate_design(drive, {"tail.length": 0.09, "controller.kp": kp, "controller.kd": 0.3}) for kp in (10.0, 100.0)
+    )
     assert soft.rows[0]["point_id"] != stiff.rows[0]["point_id"]
     # kp 10 V/rad leaves full voltage ten times further from the target (3.7 V / kp = 21 deg, not 2 deg):
     # measured 0.69 J and 0.98 A against 1.23 J and 1.07 A, and another righting time
@@ -138,5 +146,6 @@ def test_the_gain_variables_change_the_maneuver(drive):
 def test_without_the_drive_its_outputs_are_not_columns(opt):
     evaluation = evaluate_design(opt, {"tail.length": 0.09, "motor": "pololu-hp-30"})
     assert not opt.drive and "worst_battery_energy_J" not in evaluation.row
-    assert all(row["battery_energy_J"] is None or row["battery_energy_J"] != row["battery_energy_J"]
-               for row in evaluation.rows)  # the ideal torque law: no battery (null or NaN)
+    assert all(
+        row["battery_energy_J"] is None or row["battery_energy_J"] != row["battery_energy_J"] for row in evaluation.rows
+    )  # the ideal torque law: no battery (null or NaN)

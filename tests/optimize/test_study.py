@@ -95,8 +95,15 @@ def test_a_trial_of_a_dead_worker_is_failed_and_retried_once(tmp_path: Path):
     dead = study.ask({v.path: v.distribution() for v in spec.variables})
     dead.set_user_attr("worker", {"host": st.HOST, "pid": 2**22 + 12345, "start": "1", "worker": 0})
     alive = study.ask({v.path: v.distribution() for v in spec.variables})
-    alive.set_user_attr("worker", {"host": st.HOST, "pid": __import__("os").getpid(),
-                                   "start": st._process_start(__import__("os").getpid()), "worker": 1})
+    alive.set_user_attr(
+        "worker",
+        {
+            "host": st.HOST,
+            "pid": __import__("os").getpid(),
+            "start": st._process_start(__import__("os").getpid()),
+            "worker": 1,
+        },
+    )
     assert st.reap_stale(study) == [dead.number]
     assert st.reap_stale(study) == []  # reaped once
     states = {t.number: t.state for t in study.trials}

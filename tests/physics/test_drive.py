@@ -150,7 +150,9 @@ def _tail_alone(kp: float, ki: float, kd: float) -> tuple[np.ndarray, Motor]:
     robot = dataclasses.replace(robot, controller=dataclasses.replace(robot.controller, kp=kp, ki=ki, kd=kd))
     p = dataclasses.replace(
         Parameters.from_profiles(robot, load_surface("wood")),
-        body_mass=robot.body.mass * 1e9, body_inertia=robot.body.inertia * 1e9, gravity=0.0,
+        body_mass=robot.body.mass * 1e9,
+        body_inertia=robot.body.inertia * 1e9,
+        gravity=0.0,
     )
     return parameter_vector(p), robot.motor
 

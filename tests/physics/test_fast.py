@@ -128,8 +128,10 @@ def test_sweep_batch_rows_equal_single_runs(paper_robot: Robot) -> None:
         cases = _grid_cases(paper_robot)
         points = [(robot, ground, options) for robot, ground, _ in cases]
         batch = columns_to_rows(model.evaluate_batch(points))
-        singles = [_terrestrial_row(simulate_righting(robot, ground, SimulationOptions(flight=flight)))
-                   for robot, ground, _ in cases]
+        singles = [
+            _terrestrial_row(simulate_righting(robot, ground, SimulationOptions(flight=flight)))
+            for robot, ground, _ in cases
+        ]
         for row, single in zip(batch, columns_to_rows(rows_to_columns(singles)), strict=True):
             assert json.loads(row.pop("events")) == json.loads(single.pop("events"))
             assert row == single

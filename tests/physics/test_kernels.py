@@ -53,7 +53,9 @@ M_DOT_QD = sp.Matrix(
     [sum(sp.diff(MASS[i, j], Q[k]) * QD[k] * QD[j] for j in range(4) for k in range(4)) for i in range(4)]
 )
 FORCES = (
-    sp.Matrix([sp.diff(T, q) for q in Q]) - M_DOT_QD - sp.Matrix([sp.diff(V, q) for q in Q])
+    sp.Matrix([sp.diff(T, q) for q in Q])
+    - M_DOT_QD
+    - sp.Matrix([sp.diff(V, q) for q in Q])
     + sp.Matrix([0, 0, -tau, tau])
 )
 ARGS = (x, y, tb, tt, xd, yd, wb, wt, mb, jb, mt, jt, lt, lg, rw, rh, hc, g, alpha, px, py, tau)

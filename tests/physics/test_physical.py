@@ -291,8 +291,9 @@ def test_a_tail_stalled_on_the_motor_kink_while_the_robot_slides_to_rest_is_no_z
     rest. The kink event, oriented by rounding, fired again at the same instant until the compiled
     integrator ran out of switches (``too_many_switches``) while the reference escaped to ``stalled``.
     With the kink's hysteresis (:func:`~tailright.physics.kernels.motor_kink_offset`) both stall."""
-    robot = with_parts(load_robot("velociroach"), motor__stall_torque=0.015, motor__no_load_speed=30.0,
-                       tail__length=0.07)
+    robot = with_parts(
+        load_robot("velociroach"), motor__stall_torque=0.015, motor__no_load_speed=30.0, tail__length=0.07
+    )
     surface = Surface(name="fuzz", mu_body=0.953125, mu_tail=0.2734375, slope=0.0625)
     fast = simulate_righting(robot, surface, physical("fast"))
     ref = simulate_righting(robot, surface, physical("reference"))

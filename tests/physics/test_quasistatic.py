@@ -295,8 +295,7 @@ def test_vectorised_curve_equals_the_scalar_statics(case):
         scale = robot.weight * robot.tail.length
         assert result.curve.torque[k] == pytest.approx(state.torque, rel=1e-9, abs=1e-12 * scale)
         assert result.curve.tail_force_normal[k] == pytest.approx(state.tail_force_normal, rel=1e-9, abs=1e-12)
-        assert result.curve.body_force_horizontal[k] == pytest.approx(state.body_force_horizontal, rel=1e-9,
-                                                                       abs=1e-12)
+        assert result.curve.body_force_horizontal[k] == pytest.approx(state.body_force_horizontal, rel=1e-9, abs=1e-12)
         assert result.curve.tail_angle[k] == pytest.approx(state.tail_angle, rel=1e-12, abs=1e-12)
 
 

@@ -220,9 +220,11 @@ def test_a_short_tail_over_a_deep_dip_starts_in_the_air_and_touches_down() -> No
     """A 4.5 cm tail on the rocks' profile of seed 654637821: eq. (6)'s tip is over a dip it could not reach
     by turning (Newton found no start: the run failed with NaNs). It starts in the air and comes down."""
     robot = dataclasses.replace(
-        load_robot("velociroach"), tail=dataclasses.replace(load_robot("velociroach").tail, length=0.045))
-    surface = dataclasses.replace(load_surface("fixed-rocks"), mu_tail=0.195739, mu_body=0.476224,
-                                  terrain_seed=654637821.0)
+        load_robot("velociroach"), tail=dataclasses.replace(load_robot("velociroach").tail, length=0.045)
+    )
+    surface = dataclasses.replace(
+        load_surface("fixed-rocks"), mu_tail=0.195739, mu_body=0.476224, terrain_seed=654637821.0
+    )
     for solver in ("fast", "reference"):
         result = simulate_righting(robot, surface, dataclasses.replace(PHYSICAL, solver=solver))
         assert result.outcome in {"righted", "not_righted"}, (solver, result.reason)
@@ -259,8 +261,10 @@ def test_paper_flight_keeps_the_mean_plane_on_rough_rocks() -> None:
 
 def test_seeds_give_different_ground_and_the_same_seed_the_same_run() -> None:
     robot, rocks = load_robot("velociroach"), load_surface("loose-rocks")
-    runs = {seed: simulate_righting(robot, dataclasses.replace(rocks, terrain_seed=float(seed)), PHYSICAL).to_dict()
-            for seed in (1, 2)}
+    runs = {
+        seed: simulate_righting(robot, dataclasses.replace(rocks, terrain_seed=float(seed)), PHYSICAL).to_dict()
+        for seed in (1, 2)
+    }
     again = simulate_righting(robot, dataclasses.replace(rocks, terrain_seed=1.0), PHYSICAL).to_dict()
     assert runs[1] == again
     assert runs[1]["righting_time_ms"] != runs[2]["righting_time_ms"]

@@ -35,8 +35,9 @@ def test_a_robot_file_may_name_its_controller_and_battery(tmp_path: Path) -> Non
     robots = tmp_path / "robots"
     robots.mkdir()
     text = (shipped_configs_dir() / "robots" / "velociroach.yaml").read_text()
-    (robots / "tailed.yaml").write_text(text.replace("name: velociroach", "name: tailed")
-                                        + "controller: swing\nbattery: ideal\n")
+    (robots / "tailed.yaml").write_text(
+        text.replace("name: velociroach", "name: tailed") + "controller: swing\nbattery: ideal\n"
+    )
     robot = load_robot(robots / "tailed.yaml")
     assert robot.controller.kind == "swing" and robot.supply.name == "ideal" and robot.has_drive
 
@@ -65,5 +66,8 @@ def test_open_loop_without_a_battery_has_no_drive_and_hashes_without_the_electri
 
 def test_the_gains_need_their_units() -> None:
     with pytest.raises(TailrightInputError, match="unit"):
-        apply_overrides(with_component(load_robot("velociroach"), "controller", load_controller("swing")),
-                        load_surface("wood"), ["controller.ki=5"])
+        apply_overrides(
+            with_component(load_robot("velociroach"), "controller", load_controller("swing")),
+            load_surface("wood"),
+            ["controller.ki=5"],
+        )

@@ -51,8 +51,9 @@ def test_salib_recovers_the_ishigami_indices_within_its_intervals() -> None:
 def test_scipy_recovers_the_same_indices_and_agrees_with_salib() -> None:
     from scipy.stats import sobol_indices, uniform
 
-    result = sobol_indices(func=ishigami, n=N, dists=[uniform(loc=-math.pi, scale=2 * math.pi)] * 3,
-                           rng=np.random.default_rng(1))
+    result = sobol_indices(
+        func=ishigami, n=N, dists=[uniform(loc=-math.pi, scale=2 * math.pi)] * 3, rng=np.random.default_rng(1)
+    )
     intervals = result.bootstrap(confidence_level=0.95, n_resamples=999)
     s1, st = analytic()
     for name, exact, interval in (("S1", s1, intervals.first_order), ("ST", st, intervals.total_order)):
@@ -61,8 +62,10 @@ def test_scipy_recovers_the_same_indices_and_agrees_with_salib() -> None:
     salib = indices(PROBLEM, "y", ishigami(design(PROBLEM, N, seed=1).T), seed=1)
     for j, path in enumerate(PROBLEM.paths):
         got = salib.paths[path]
-        for name, ours, theirs, half in (("S1", got.S1, result.first_order[j], got.S1_conf),
-                                         ("ST", got.ST, result.total_order[j], got.ST_conf)):
+        for name, ours, theirs, half in (
+            ("S1", got.S1, result.first_order[j], got.S1_conf),
+            ("ST", got.ST, result.total_order[j], got.ST_conf),
+        ):
             assert abs(ours - theirs) <= half, f"{path} {name}: SALib {ours:.4f} ± {half:.4f}, scipy {theirs:.4f}"
 
 

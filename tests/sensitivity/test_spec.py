@@ -18,8 +18,14 @@ RANGES = {
 
 
 def spec(**changes: Any) -> dict[str, Any]:
-    data: dict[str, Any] = {"model": "terrestrial", "robot": "velociroach", "surface": "wood",
-                            "options": {"flight": "paper"}, "axes": dict(RANGES), "samples": 8}
+    data: dict[str, Any] = {
+        "model": "terrestrial",
+        "robot": "velociroach",
+        "surface": "wood",
+        "options": {"flight": "paper"},
+        "axes": dict(RANGES),
+        "samples": 8,
+    }
     data.update(changes)
     return {k: v for k, v in data.items() if v is not None}
 
@@ -57,8 +63,11 @@ def test_the_design_is_a_sweep_of_one_zip_group_inside_the_ranges() -> None:
         ({"samples": None}, "samples", "missing key"),
         ({"samples": True}, "samples", "power of two"),
         ({"axes": {"tail.length": {"from": "7 cm"}}}, "axes.tail.length.to", "missing range key"),
-        ({"axes": {"tail.length": {"from": "7 cm", "to": "9 cm", "num": 3}}}, "axes.tail.length.num",
-         "unknown range key"),
+        (
+            {"axes": {"tail.length": {"from": "7 cm", "to": "9 cm", "num": 3}}},
+            "axes.tail.length.num",
+            "unknown range key",
+        ),
         ({"axes": {"tail.length": ["7 cm", "9 cm"]}}, "axes.tail.length", "expected a range"),
         ({"axes": {"tail.length": {"from": "9 cm", "to": "7 cm"}}}, "axes.tail.length", "empty range"),
         ({"axes": {"tail.length": {"from": "7 kg", "to": "9 cm"}}}, "axes.tail.length.from", ""),

@@ -31,8 +31,12 @@ class DaskProcesses:
         log = self.directory / f"{self._count:02d}-{name}.log"
         with log.open("wb") as stream:
             process = subprocess.Popen(
-                [sys.executable, "-m", "dask", *args], cwd=self.directory, stdout=stream, stderr=subprocess.STDOUT,
-                env={**os.environ, "PYTHONUNBUFFERED": "1"}, start_new_session=True,
+                [sys.executable, "-m", "dask", *args],
+                cwd=self.directory,
+                stdout=stream,
+                stderr=subprocess.STDOUT,
+                env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                start_new_session=True,
             )
         self.processes.append(process)
         return process, log
@@ -40,8 +44,17 @@ class DaskProcesses:
     def scheduler(self, timeout: float = 60) -> tuple[subprocess.Popen, str]:
         """Start a scheduler on a free port of 127.0.0.1; return it and its address once it accepts connections."""
         info = self.directory / f"scheduler-{self._count + 1:02d}.json"
-        process, log = self._start("scheduler", "scheduler", "--host", "127.0.0.1", "--port", "0",
-                                   "--no-dashboard", "--scheduler-file", str(info))
+        process, log = self._start(
+            "scheduler",
+            "scheduler",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--no-dashboard",
+            "--scheduler-file",
+            str(info),
+        )
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if process.poll() is not None:
@@ -58,8 +71,19 @@ class DaskProcesses:
 
     def worker(self, address: str, timeout: float = 90) -> subprocess.Popen:
         """Start one worker process of one thread, no nanny (its pid computes); return it once registered."""
-        process, log = self._start("worker", "worker", address, "--nthreads", "1", "--nworkers", "1", "--no-nanny",
-                                   "--no-dashboard", "--host", "127.0.0.1")
+        process, log = self._start(
+            "worker",
+            "worker",
+            address,
+            "--nthreads",
+            "1",
+            "--nworkers",
+            "1",
+            "--no-nanny",
+            "--no-dashboard",
+            "--host",
+            "127.0.0.1",
+        )
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if process.poll() is not None:

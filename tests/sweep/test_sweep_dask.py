@@ -72,8 +72,9 @@ def chunk_files(parts: Path) -> list[Path]:
 def start_sweep(cwd: Path, *args: str) -> subprocess.Popen:
     env = {**os.environ, "COLUMNS": "300"}
     env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.Popen(tailright(*args), cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    return subprocess.Popen(
+        tailright(*args), cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
 
 
 def wait_for_chunks(parts: Path, count: int, sweep: subprocess.Popen, timeout: float = 120) -> None:
@@ -89,8 +90,22 @@ def test_every_chunk_runs_on_the_worker_of_a_one_thread_cluster(tmp_path: Path, 
     _, address = dask_processes.scheduler()
     worker = dask_processes.worker(address)
     before = cpu_seconds(worker.pid)
-    result = run(tailright("sweep", "s.yaml", "--out", "dask.parquet", "--backend", "dask", "--scheduler", address,
-                           "--chunk-size", "2", "--json"), cwd=tmp_path)
+    result = run(
+        tailright(
+            "sweep",
+            "s.yaml",
+            "--out",
+            "dask.parquet",
+            "--backend",
+            "dask",
+            "--scheduler",
+            address,
+            "--chunk-size",
+            "2",
+            "--json",
+        ),
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
     [computed_by] = report["dask_workers"]
@@ -100,8 +115,9 @@ def test_every_chunk_runs_on_the_worker_of_a_one_thread_cluster(tmp_path: Path, 
     meta = json.loads(pq.read_schema(tmp_path / "dask.parquet").metadata[b"tailright"])
     assert meta["run"]["dask_workers"] == report["dask_workers"] and meta["run"]["scheduler"] == address
 
-    local = run(tailright("sweep", "s.yaml", "--out", "local.parquet", "--jobs", "1", "--chunk-size", "2"),
-                cwd=tmp_path)
+    local = run(
+        tailright("sweep", "s.yaml", "--out", "local.parquet", "--jobs", "1", "--chunk-size", "2"), cwd=tmp_path
+    )
     assert local.returncode == 0, local.stderr
     assert data(tmp_path / "dask.parquet").equals(data(tmp_path / "local.parquet")), "Dask and in-process differ"
 
@@ -111,14 +127,26 @@ def test_losing_the_scheduler_is_one_line_and_resume_on_a_new_one_completes_the_
     tmp_path: Path, dask_processes
 ) -> None:
     (tmp_path / "s.yaml").write_text(SLOW)
-    clean = run(tailright("sweep", "s.yaml", "--out", "clean.parquet", "--jobs", "1", "--chunk-size", "1"),
-                cwd=tmp_path)
+    clean = run(
+        tailright("sweep", "s.yaml", "--out", "clean.parquet", "--jobs", "1", "--chunk-size", "1"), cwd=tmp_path
+    )
     assert clean.returncode == 0, clean.stderr
     scheduler, address = dask_processes.scheduler()
     dask_processes.worker(address)
     parts = tmp_path / "t.parquet.parts"
-    sweep = start_sweep(tmp_path, "sweep", "s.yaml", "--out", "t.parquet", "--backend", "dask", "--scheduler",
-                        address, "--chunk-size", "1")
+    sweep = start_sweep(
+        tmp_path,
+        "sweep",
+        "s.yaml",
+        "--out",
+        "t.parquet",
+        "--backend",
+        "dask",
+        "--scheduler",
+        address,
+        "--chunk-size",
+        "1",
+    )
     try:
         wait_for_chunks(parts, 2, sweep)
         dask_processes.kill(scheduler)
@@ -156,8 +184,21 @@ def test_losing_the_only_worker_is_one_line_after_the_worker_timeout(tmp_path: P
     _, address = dask_processes.scheduler()
     worker = dask_processes.worker(address)
     parts = tmp_path / "t.parquet.parts"
-    sweep = start_sweep(tmp_path, "sweep", "s.yaml", "--out", "t.parquet", "--backend", "dask", "--scheduler",
-                        address, "--chunk-size", "1", "--worker-timeout", "2")
+    sweep = start_sweep(
+        tmp_path,
+        "sweep",
+        "s.yaml",
+        "--out",
+        "t.parquet",
+        "--backend",
+        "dask",
+        "--scheduler",
+        address,
+        "--chunk-size",
+        "1",
+        "--worker-timeout",
+        "2",
+    )
     try:
         wait_for_chunks(parts, 1, sweep)
         dask_processes.kill(worker)

@@ -11,7 +11,7 @@ import pytest
 from tailright.sweep import models
 from tailright.sweep.spec import parse_spec
 
-DRIVE_COLUMNS = [name for name, _ in models._PHYSICAL_OUTPUTS[models._PHYSICAL_OUTPUTS.index(("attempts", "int64")):]]
+DRIVE_COLUMNS = [name for name, _ in models._PHYSICAL_OUTPUTS[models._PHYSICAL_OUTPUTS.index(("attempts", "int64")) :]]
 
 
 def _spec(text: str, tmp_path: Path):

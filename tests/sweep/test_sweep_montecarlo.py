@@ -78,31 +78,65 @@ def test_seeded_draws_are_repeatable_a_new_seed_changes_them_and_a_new_design_po
 
 
 BAD = [
-    ("uncertain:\n  surface.mu_tail: {dist: gauss, mean: 1, std: 1}\nsamples: 4\nseed: 1\n",
-     "uncertain.surface.mu_tail.dist", "unknown distribution"),
-    ("uncertain:\n  surface.mu_tail: {dist: normal, mean: 1}\nsamples: 4\nseed: 1\n",
-     "uncertain.surface.mu_tail.std", "missing key"),
-    ("uncertain:\n  surface.mu_tail: {dist: normal, mean: 1, std: 0}\nsamples: 4\nseed: 1\n",
-     "uncertain.surface.mu_tail.std", "std must be positive"),
-    ("uncertain:\n  tail.length: {dist: uniform, low: 9 cm, high: 7 cm}\nsamples: 4\nseed: 1\n",
-     "uncertain.tail.length.high", "high must exceed low"),
-    ("axes:\n  surface.mu_tail: [0.5, 1]\nuncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\n"
-     "samples: 4\nseed: 1\n", "uncertain.surface.mu_tail", "already swept by axes.surface.mu_tail"),
+    (
+        "uncertain:\n  surface.mu_tail: {dist: gauss, mean: 1, std: 1}\nsamples: 4\nseed: 1\n",
+        "uncertain.surface.mu_tail.dist",
+        "unknown distribution",
+    ),
+    (
+        "uncertain:\n  surface.mu_tail: {dist: normal, mean: 1}\nsamples: 4\nseed: 1\n",
+        "uncertain.surface.mu_tail.std",
+        "missing key",
+    ),
+    (
+        "uncertain:\n  surface.mu_tail: {dist: normal, mean: 1, std: 0}\nsamples: 4\nseed: 1\n",
+        "uncertain.surface.mu_tail.std",
+        "std must be positive",
+    ),
+    (
+        "uncertain:\n  tail.length: {dist: uniform, low: 9 cm, high: 7 cm}\nsamples: 4\nseed: 1\n",
+        "uncertain.tail.length.high",
+        "high must exceed low",
+    ),
+    (
+        "axes:\n  surface.mu_tail: [0.5, 1]\nuncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\n"
+        "samples: 4\nseed: 1\n",
+        "uncertain.surface.mu_tail",
+        "already swept by axes.surface.mu_tail",
+    ),
     ("uncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\nsamples: 0\nseed: 1\n", "samples", ">= 1"),
-    ("uncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\nsamples: 4\nseed: 1.5\n", "seed",
-     "whole number"),
+    (
+        "uncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\nsamples: 4\nseed: 1.5\n",
+        "seed",
+        "whole number",
+    ),
     ("uncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\nsamples: 4\n", "seed", "missing key"),
     ("samples: 4\nseed: 1\n", "samples", "go with an uncertain: block"),
-    ("uncertain:\n  surface.mu_tail: {dist: normal, mean: 0.3, std: 0.2}\nsamples: 4\nseed: 1\n",
-     "uncertain.surface.mu_tail", "non-physical values with probability 0.067"),
-    ("uncertain:\n  tail.length: {dist: normal, mean: 9 cm, std: 4 cm}\nsamples: 4\nseed: 1\n",
-     "uncertain.tail.length", r"probability 0.085 \(the tail \(3.5 cm\) is too short"),
-    ("uncertain:\n  tail.length: {dist: uniform, low: 0 cm, high: 9 cm}\nsamples: 4\nseed: 1\n",
-     "uncertain.tail.length", "low of the distribution is not physical"),
-    ("uncertain:\n  tail.length: {dist: integers, low: 1, high: 9}\nsamples: 4\nseed: 1\n",
-     "uncertain.tail.length.dist", "without units"),
-    ("uncertain:\n  surface: {dist: choice, values: [wood, nowhere]}\nsamples: 4\nseed: 1\n",
-     "uncertain.surface.values[1]", "nowhere"),
+    (
+        "uncertain:\n  surface.mu_tail: {dist: normal, mean: 0.3, std: 0.2}\nsamples: 4\nseed: 1\n",
+        "uncertain.surface.mu_tail",
+        "non-physical values with probability 0.067",
+    ),
+    (
+        "uncertain:\n  tail.length: {dist: normal, mean: 9 cm, std: 4 cm}\nsamples: 4\nseed: 1\n",
+        "uncertain.tail.length",
+        r"probability 0.085 \(the tail \(3.5 cm\) is too short",
+    ),
+    (
+        "uncertain:\n  tail.length: {dist: uniform, low: 0 cm, high: 9 cm}\nsamples: 4\nseed: 1\n",
+        "uncertain.tail.length",
+        "low of the distribution is not physical",
+    ),
+    (
+        "uncertain:\n  tail.length: {dist: integers, low: 1, high: 9}\nsamples: 4\nseed: 1\n",
+        "uncertain.tail.length.dist",
+        "without units",
+    ),
+    (
+        "uncertain:\n  surface: {dist: choice, values: [wood, nowhere]}\nsamples: 4\nseed: 1\n",
+        "uncertain.surface.values[1]",
+        "nowhere",
+    ),
 ]
 
 
@@ -116,13 +150,17 @@ def test_bad_uncertain_blocks_are_one_line_errors_naming_file_and_key(body: str,
 
 def test_a_model_without_a_righting_outcome_is_refused() -> None:
     with pytest.raises(TailrightInputError, match="no righting outcome"):
-        spec("model: quasi-static\nuncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\n"
-             "samples: 4\nseed: 1\n")
+        spec(
+            "model: quasi-static\nuncertain:\n  surface.mu_tail: {dist: uniform, low: 1, high: 2}\n"
+            "samples: 4\nseed: 1\n"
+        )
 
 
 def test_surface_choice_loads_its_profiles(tmp_path: Path) -> None:
-    s = spec("model: terrestrial\nuncertain:\n  surface: {dist: choice, values: [wood, tile], weights: [1, 3]}\n"
-             "samples: 40\nseed: 3\n")
+    s = spec(
+        "model: terrestrial\nuncertain:\n  surface: {dist: choice, values: [wood, tile], weights: [1, 3]}\n"
+        "samples: 40\nseed: 3\n"
+    )
     names = s.batch(0, 40).values["surface"]
     assert set(names) == {"wood", "tile"} and set(s.surfaces) == {"wood", "tile"}
     _, surface, _ = s.resolve(s.point(0).values)
@@ -132,8 +170,10 @@ def test_surface_choice_loads_its_profiles(tmp_path: Path) -> None:
 def test_an_option_choice_gives_the_columns_of_every_option_it_can_draw() -> None:
     from tailright.sweep.run import column_types
 
-    s = spec("model: terrestrial\nuncertain:\n  options.flight: {dist: choice, values: [paper, physical]}\n"
-             "samples: 4\nseed: 2\n")
+    s = spec(
+        "model: terrestrial\nuncertain:\n  options.flight: {dist: choice, values: [paper, physical]}\n"
+        "samples: 4\nseed: 2\n"
+    )
     names = [name for name, _ in column_types(s)]
     assert "flight" in names and "outcome" in names and "settle_time_ms" in names
     assert set(s.batch(0, 4).values["options.flight"]) <= {"paper", "physical"}
@@ -145,8 +185,13 @@ def test_each_trial_draws_its_terrain_seed_when_the_model_knows_the_path(monkeyp
 
     monkeypatch.setitem(PARAMETER_PATHS, TERRAIN_SEED, (None, None))
     real = spec_module.with_parameters
-    monkeypatch.setattr(spec_module, "with_parameters", lambda robot, surface, values, **kw: real(
-        robot, surface, {k: v for k, v in values.items() if k != TERRAIN_SEED}, **kw))
+    monkeypatch.setattr(
+        spec_module,
+        "with_parameters",
+        lambda robot, surface, values, **kw: real(
+            robot, surface, {k: v for k, v in values.items() if k != TERRAIN_SEED}, **kw
+        ),
+    )
     s = spec(SMALL)
     assert TERRAIN_SEED in s.trials.paths
     seeds = s.batch(0, 6).values[TERRAIN_SEED]
@@ -201,8 +246,9 @@ def test_resume_after_an_interruption_gives_the_same_tables(tmp_path: Path) -> N
     table = pq.read_table(full)
     for chunk in (0, 2, 4):  # 24 trials in chunks of 5: 1 and 3 to compute on resume
         pq.write_table(table.slice(chunk * 5, 5).replace_schema_metadata(None), parts / f"chunk-{chunk:06d}.parquet")
-    (parts / "manifest.json").write_text(json.dumps({
-        "spec_fingerprint": s.fingerprint(), "chunk_size": 5, "point_count": s.count, "started_at": "then"}))
+    (parts / "manifest.json").write_text(
+        json.dumps({"spec_fingerprint": s.fingerprint(), "chunk_size": 5, "point_count": s.count, "started_at": "then"})
+    )
     report = run_sweep(s, out, jobs=1, chunk_size=5, resume=True)
     assert (report.computed, report.reused) == (10, 14)
     assert data(out).equals(data(full))
@@ -217,8 +263,15 @@ def test_an_error_trial_is_counted_apart() -> None:
 
     from tailright.sweep.montecarlo import summarize
 
-    trials = pa.table({"design_id": ["a"] * 4, "design_index": [0] * 4, "status": ["ok", "ok", "ok", "error"],
-                       "success": [True, False, True, None], "righting_time_ms": [100.0, None, 120.0, None]})
+    trials = pa.table(
+        {
+            "design_id": ["a"] * 4,
+            "design_index": [0] * 4,
+            "status": ["ok", "ok", "ok", "error"],
+            "success": [True, False, True, None],
+            "righting_time_ms": [100.0, None, 120.0, None],
+        }
+    )
     out = summarize(trials, [])
     assert (out["trials"], out["successes"], out["error_trials"]) == ([3], [2], [1])
     assert out["success_probability"] == [2 / 3] and out["righting_time_ms_mean"] == [110.0]
@@ -260,8 +313,9 @@ def test_dask_local_cluster_equals_one_job(tmp_path: Path) -> None:
 
     s = spec(SMALL)
     run_sweep(s, tmp_path / "one.parquet", jobs=1, chunk_size=5)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      host="127.0.0.1") as cluster:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, host="127.0.0.1"
+    ) as cluster:
         run_sweep(s, tmp_path / "dask.parquet", backend="dask", scheduler=cluster.scheduler_address, chunk_size=5)
     assert data(tmp_path / "dask.parquet").equals(data(tmp_path / "one.parquet"))
     assert data(tmp_path / "dask.summary.parquet").equals(data(tmp_path / "one.summary.parquet"))

@@ -120,8 +120,9 @@ def test_resume_reuses_checkpoints_and_refuses_another_spec(tmp_path: Path) -> N
         if chunk != 4:
             part = table.slice(chunk * 4, 4).replace_schema_metadata(None)
             pq.write_table(part, parts / f"chunk-{chunk:06d}.parquet")
-    (parts / "manifest.json").write_text(json.dumps({
-        "spec_fingerprint": s.fingerprint(), "chunk_size": 4, "point_count": s.count, "started_at": "then"}))
+    (parts / "manifest.json").write_text(
+        json.dumps({"spec_fingerprint": s.fingerprint(), "chunk_size": 4, "point_count": s.count, "started_at": "then"})
+    )
     out.unlink()
     other = spec(QUASI_STATIC.replace("num: 8", "num: 9"))
     with pytest.raises(TailrightInputError, match="different sweep"):
@@ -142,8 +143,9 @@ def test_error_rows_in_reused_checkpoints_are_counted(tmp_path: Path) -> None:
     parts = parts_dir(out)
     parts.mkdir()
     pq.write_table(pq.read_table(out).slice(0, 1).replace_schema_metadata(None), parts / "chunk-000000.parquet")
-    (parts / "manifest.json").write_text(json.dumps({
-        "spec_fingerprint": s.fingerprint(), "chunk_size": 1, "point_count": s.count, "started_at": "then"}))
+    (parts / "manifest.json").write_text(
+        json.dumps({"spec_fingerprint": s.fingerprint(), "chunk_size": 1, "point_count": s.count, "started_at": "then"})
+    )
     out.unlink()
     again = run_sweep(s, out, jobs=1, chunk_size=1, resume=True)
     assert (again.computed, again.reused, again.errors) == (2, 1, 1)
@@ -157,8 +159,18 @@ def test_metadata_is_readable_by_plain_pyarrow_and_keeps_pandas_key(tmp_path: Pa
     metadata = pq.read_schema(out).metadata
     assert b"pandas" in metadata, "pandas' own key must be kept"
     meta = json.loads(metadata[b"tailright"])
-    for key in ("tailright_version", "git_commit", "spec_text", "profiles", "solver_settings", "libraries",
-                "started_at", "finished_at", "model_version", "point_count"):
+    for key in (
+        "tailright_version",
+        "git_commit",
+        "spec_text",
+        "profiles",
+        "solver_settings",
+        "libraries",
+        "started_at",
+        "finished_at",
+        "model_version",
+        "point_count",
+    ):
         assert key in meta, key
     assert meta["spec_text"] == QUASI_STATIC
     assert meta["profiles"]["robot"]["tail"]["length"] == pytest.approx(0.09)
@@ -172,8 +184,10 @@ def test_metadata_is_readable_by_plain_pyarrow_and_keeps_pandas_key(tmp_path: Pa
 
 
 def test_max_points_refuses_with_the_count(tmp_path: Path) -> None:
-    s = spec("model: aerial\noptions: {end_mass: 2 g}\naxes:\n  tail.length: {from: 5 cm, to: 15 cm, num: 2000}\n"
-             "  motor.stall_torque: {from: 10 mN*m, to: 40 mN*m, num: 1000}\n")
+    s = spec(
+        "model: aerial\noptions: {end_mass: 2 g}\naxes:\n  tail.length: {from: 5 cm, to: 15 cm, num: 2000}\n"
+        "  motor.stall_torque: {from: 10 mN*m, to: 40 mN*m, num: 1000}\n"
+    )
     with pytest.raises(TailrightInputError, match="2,000,000 points, more than --max-points 1,000,000"):
         run_sweep(s, tmp_path / "t.parquet")
     assert not (tmp_path / "t.parquet").exists() and not parts_dir(tmp_path / "t.parquet").exists()
@@ -185,10 +199,12 @@ def test_dask_local_cluster_equals_loky(tmp_path: Path) -> None:
 
     s = spec(TERRESTRIAL)
     run_sweep(s, tmp_path / "loky.parquet", jobs=2, chunk_size=2)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      host="127.0.0.1") as cluster:
-        report = run_sweep(s, tmp_path / "dask.parquet", backend="dask", scheduler=cluster.scheduler_address,
-                           chunk_size=2)
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, host="127.0.0.1"
+    ) as cluster:
+        report = run_sweep(
+            s, tmp_path / "dask.parquet", backend="dask", scheduler=cluster.scheduler_address, chunk_size=2
+        )
     assert report.points == s.count
     assert data(tmp_path / "dask.parquet").equals(data(tmp_path / "loky.parquet")), "dask and loky tables differ"
     meta = json.loads(pq.read_schema(tmp_path / "dask.parquet").metadata[b"tailright"])

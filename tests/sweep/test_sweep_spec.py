@@ -139,13 +139,20 @@ def _id_by_definition(s: Any, values: dict[str, Any]) -> str:
     for p in s.axis_paths:
         if p.kind == "option":
             options = set_option(s.model, options, p.option.name, values[p.path])
-    parts = [canonical({"model": s.model.name, "version": s.model.version, "robot": profile_data(s.robot)}),
-             canonical(profile_data(surface)), canonical(sets), canonical(s.model.canonical_options(options))]
+    parts = [
+        canonical({"model": s.model.name, "version": s.model.version, "robot": profile_data(s.robot)}),
+        canonical(profile_data(surface)),
+        canonical(sets),
+        canonical(s.model.canonical_options(options)),
+    ]
     return hashlib.sha256("|".join(parts).encode()).hexdigest()[:16]
 
 
-@pytest.mark.parametrize("text", [MIXED, "model: quasi-static\naxes:\n  tail.length: [6 cm, 7 cm]\n",
-                                  "model: aerial\noptions: {end_mass: 2 g}\n"], ids=["mixed", "one-axis", "no-axis"])
+@pytest.mark.parametrize(
+    "text",
+    [MIXED, "model: quasi-static\naxes:\n  tail.length: [6 cm, 7 cm]\n", "model: aerial\noptions: {end_mass: 2 g}\n"],
+    ids=["mixed", "one-axis", "no-axis"],
+)
 def test_point_ids_of_a_batch_are_the_defined_hash(text: str) -> None:
     s = spec(text)
     batch = s.batch(0, s.count)

@@ -33,8 +33,11 @@ def _reference(values: list, kind: str) -> pa.Array:
     return pa.array(clean, type=KINDS[kind])
 
 
-@given(case=st.sampled_from(sorted(KINDS)).flatmap(
-    lambda kind: st.tuples(st.just(kind), st.lists(st.one_of(st.none(), VALUES[kind]), max_size=40))))
+@given(
+    case=st.sampled_from(sorted(KINDS)).flatmap(
+        lambda kind: st.tuples(st.just(kind), st.lists(st.one_of(st.none(), VALUES[kind]), max_size=40))
+    )
+)
 def test_a_column_of_python_values_equals_pa_array(case: tuple[str, list]) -> None:
     kind, values = case
     array = column_array(values, KINDS[kind], len(values))
@@ -45,8 +48,11 @@ def test_a_column_of_python_values_equals_pa_array(case: tuple[str, list]) -> No
 NUMPY_VALUES = {"bool": st.booleans(), "float64": st.floats(), "int64": VALUES["int64"]}
 
 
-@given(case=st.sampled_from(sorted(NUMPY_VALUES)).flatmap(
-    lambda kind: st.tuples(st.just(kind), st.lists(st.tuples(NUMPY_VALUES[kind], st.booleans()), max_size=40))))
+@given(
+    case=st.sampled_from(sorted(NUMPY_VALUES)).flatmap(
+        lambda kind: st.tuples(st.just(kind), st.lists(st.tuples(NUMPY_VALUES[kind], st.booleans()), max_size=40))
+    )
+)
 def test_a_numpy_column_with_masked_values_equals_pa_array(case: tuple[str, list]) -> None:
     kind, pairs = case
     values, mask = [v for v, _ in pairs], [m for _, m in pairs]

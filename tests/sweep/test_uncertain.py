@@ -13,8 +13,14 @@ from tailright.sweep.uncertain import Distribution, draw, parse_distribution, un
 
 
 def parse(raw, *, numeric: bool = True, integer_only: bool = False) -> Distribution:
-    return parse_distribution(raw, parse_value=lambda v, key: v, numeric=numeric, integer_only=integer_only,
-                              source="t.yaml", key="uncertain.x")
+    return parse_distribution(
+        raw,
+        parse_value=lambda v, key: v,
+        numeric=numeric,
+        integer_only=integer_only,
+        source="t.yaml",
+        key="uncertain.x",
+    )
 
 
 def test_wilson_interval_matches_the_hand_computed_value() -> None:
@@ -40,13 +46,19 @@ def test_trial_k_does_not_depend_on_the_trial_count_and_paths_have_their_own_str
     assert 0.0 < u.min() and u.max() < 1.0
 
 
-@pytest.mark.parametrize(("raw", "reference"), [
-    ({"dist": "normal", "mean": 1.2, "std": 0.12}, stats.norm(1.2, 0.12)),
-    ({"dist": "truncnormal", "mean": 0.3, "std": 0.2, "low": 0.0, "high": 0.6},
-     stats.truncnorm(-1.5, 1.5, loc=0.3, scale=0.2)),
-    ({"dist": "uniform", "low": 0.3, "high": 0.4}, stats.uniform(0.3, 0.1)),
-    ({"dist": "lognormal", "median": 2.0, "sigma": 0.25}, stats.lognorm(s=0.25, scale=2.0)),
-], ids=["normal", "truncnormal", "uniform", "lognormal"])
+@pytest.mark.parametrize(
+    ("raw", "reference"),
+    [
+        ({"dist": "normal", "mean": 1.2, "std": 0.12}, stats.norm(1.2, 0.12)),
+        (
+            {"dist": "truncnormal", "mean": 0.3, "std": 0.2, "low": 0.0, "high": 0.6},
+            stats.truncnorm(-1.5, 1.5, loc=0.3, scale=0.2),
+        ),
+        ({"dist": "uniform", "low": 0.3, "high": 0.4}, stats.uniform(0.3, 0.1)),
+        ({"dist": "lognormal", "median": 2.0, "sigma": 0.25}, stats.lognorm(s=0.25, scale=2.0)),
+    ],
+    ids=["normal", "truncnormal", "uniform", "lognormal"],
+)
 def test_draws_follow_their_distribution(raw, reference) -> None:
     values = np.array(draw(parse(raw), 1, "x", 4000))
     assert stats.kstest(values, reference.cdf).pvalue > 1e-3
@@ -61,19 +73,23 @@ def test_integers_are_inclusive_and_choice_follows_its_weights() -> None:
     assert choice.count("wood") / 4000 == pytest.approx(0.75, abs=0.03)
 
 
-@pytest.mark.parametrize(("raw", "key", "message"), [
-    ({"dist": "gauss", "mean": 1, "std": 1}, "uncertain.x.dist", "unknown distribution 'gauss'"),
-    ({"mean": 1, "std": 1}, "uncertain.x.dist", "missing key dist"),
-    ({"dist": "normal", "mean": 1}, "uncertain.x.std", "missing key for normal"),
-    ({"dist": "normal", "mean": 1, "std": 1, "low": 0}, "uncertain.x.low", "unknown key for normal"),
-    ({"dist": "normal", "mean": 1, "std": 0}, "uncertain.x.std", "std must be positive"),
-    ({"dist": "uniform", "low": 2, "high": 1}, "uncertain.x.high", "high must exceed low"),
-    ({"dist": "lognormal", "median": 1, "sigma": -1}, "uncertain.x.sigma", "sigma must be positive"),
-    ({"dist": "integers", "low": 0.5, "high": 3}, "uncertain.x.low", "whole number"),
-    ({"dist": "choice", "values": []}, "uncertain.x.values", "non-empty list"),
-    ({"dist": "choice", "values": [1, 2], "weights": [1]}, "uncertain.x.weights", "2 weights"),
-    ({"dist": "choice", "values": [1, 2], "weights": [0, 0]}, "uncertain.x.weights", "all be zero"),
-], ids=lambda v: v if isinstance(v, str) else None)
+@pytest.mark.parametrize(
+    ("raw", "key", "message"),
+    [
+        ({"dist": "gauss", "mean": 1, "std": 1}, "uncertain.x.dist", "unknown distribution 'gauss'"),
+        ({"mean": 1, "std": 1}, "uncertain.x.dist", "missing key dist"),
+        ({"dist": "normal", "mean": 1}, "uncertain.x.std", "missing key for normal"),
+        ({"dist": "normal", "mean": 1, "std": 1, "low": 0}, "uncertain.x.low", "unknown key for normal"),
+        ({"dist": "normal", "mean": 1, "std": 0}, "uncertain.x.std", "std must be positive"),
+        ({"dist": "uniform", "low": 2, "high": 1}, "uncertain.x.high", "high must exceed low"),
+        ({"dist": "lognormal", "median": 1, "sigma": -1}, "uncertain.x.sigma", "sigma must be positive"),
+        ({"dist": "integers", "low": 0.5, "high": 3}, "uncertain.x.low", "whole number"),
+        ({"dist": "choice", "values": []}, "uncertain.x.values", "non-empty list"),
+        ({"dist": "choice", "values": [1, 2], "weights": [1]}, "uncertain.x.weights", "2 weights"),
+        ({"dist": "choice", "values": [1, 2], "weights": [0, 0]}, "uncertain.x.weights", "all be zero"),
+    ],
+    ids=lambda v: v if isinstance(v, str) else None,
+)
 def test_bad_distributions_are_one_line_errors_naming_the_key(raw, key, message) -> None:
     with pytest.raises(TailrightInputError, match=message) as info:
         parse(raw)

@@ -100,9 +100,7 @@ def maneuver_frame(
         from tailright.trajectories import read_trajectory
 
         frame, metadata = read_trajectory(trajectory)
-        robot_profile, surface_profile, title = trajectory_inputs(
-            trajectory, metadata, robot, surface, sets, profiles
-        )
+        robot_profile, surface_profile, title = trajectory_inputs(trajectory, metadata, robot, surface, sets, profiles)
         return frame, robot_profile, surface_profile, title, maneuver_marks((metadata or {}).get("result"))
 
     robot_profile, surface_profile = resolve_inputs(

@@ -152,6 +152,7 @@ def terrain_note(surface: Surface, flight: str) -> None:
             soft_wrap=True,
         )
 
+
 out_console = Console()
 """Console for data on stdout (tables)."""
 
@@ -218,8 +219,9 @@ def parse_option_quantity(text: str, dimension: str, option: str, *, unit: str) 
     except ValueError:
         return parse_quantity(text, dimension, source=option)
     human = DIMENSIONS[dimension][1]
-    raise TailrightInputError(f"expected a {human} with a unit, e.g. '{stripped} {unit}', got {stripped!r}",
-                              source=option)
+    raise TailrightInputError(
+        f"expected a {human} with a unit, e.g. '{stripped} {unit}', got {stripped!r}", source=option
+    )
 
 
 def jsonable(value: Any) -> Any:

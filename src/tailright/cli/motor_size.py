@@ -37,6 +37,7 @@ class RankBy(StrEnum):
     settle_time = "settle_time"
     battery_energy = "battery_energy"
 
+
 EPILOG = """Examples:
 
   tailright motor-size --robot velociroach
@@ -94,8 +95,12 @@ def mean_planes(surfaces: list[Any]) -> list[Any]:
     so): one random profile would rank the motors by its luck; ``--terrain-seed N`` uses the profile of seed N."""
     import dataclasses
 
-    return [dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
-            if s.roughness > 0 else s for s in surfaces]
+    return [
+        dataclasses.replace(s, roughness=0.0, roughness_length=0.0, terrain_seed=0.0, assumed=())
+        if s.roughness > 0
+        else s
+        for s in surfaces
+    ]
 
 
 def mean_plane_note(surfaces: list[Any], flight: str) -> None:

@@ -60,13 +60,21 @@ def optimize(
     ] = 1,
     storage: Annotated[
         str | None,
-        typer.Option("--storage", metavar="URL", help="Study storage: sqlite:///FILE, a database URL, or "
-                     "journal:FILE \\[default: sqlite next to the output, RESULTS.optuna.db]."),
+        typer.Option(
+            "--storage",
+            metavar="URL",
+            help="Study storage: sqlite:///FILE, a database URL, or "
+            "journal:FILE \\[default: sqlite next to the output, RESULTS.optuna.db].",
+        ),
     ] = None,
     study: Annotated[
         str | None,
-        typer.Option("--study", metavar="NAME", help="Study name in the storage; an existing study of the same "
-                     "spec is joined (other machines fill it too) \\[default: the spec's file name]."),
+        typer.Option(
+            "--study",
+            metavar="NAME",
+            help="Study name in the storage; an existing study of the same "
+            "spec is joined (other machines fill it too) \\[default: the spec's file name].",
+        ),
     ] = None,
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue the stored study (after a kill: lost trials are retried).")
@@ -110,14 +118,16 @@ def optimize(
     storage_url = storage if storage is not None else default_storage(target)
     study_name = study if study is not None else spec.stem
     if target.exists() and not (resume or force or study is not None):
-        raise TailrightInputError("the table exists: --resume continues its study, --force starts over",
-                                  source=str(target))
+        raise TailrightInputError(
+            "the table exists: --resume continues its study, --force starts over", source=str(target)
+        )
     info = prepare_study(loaded, storage_url, study_name, resume=resume, force=force, join=study is not None)
     warm_fast_solver(loaded.sweep.robot, loaded.sweep.surface)
 
     progress, task = _progress(budget, loaded)
-    resume_command = _resume_command(spec, target, trials=trials, jobs=jobs, storage=storage, study=study,
-                                     profiles=profiles, as_json=as_json)
+    resume_command = _resume_command(
+        spec, target, trials=trials, jobs=jobs, storage=storage, study=study, profiles=profiles, as_json=as_json
+    )
     started = time.perf_counter()
 
     def on_progress(state: Any) -> None:
@@ -131,7 +141,8 @@ def optimize(
         err_console.print(
             f"[yellow]interrupted[/]: {exc.complete} of {exc.budget} trials done in study {escape(study_name)} "
             f"({escape(storage_url)}); to continue: [bold]{escape(resume_command)}[/]",
-            soft_wrap=True, highlight=False,
+            soft_wrap=True,
+            highlight=False,
         )
         raise typer.Exit(EXIT_INTERRUPTED) from None
     progress.stop()
@@ -139,8 +150,14 @@ def optimize(
 
     stored = load_study(loaded, info)
     rows = trial_rows(loaded, stored)
-    run = {"jobs": jobs, "budget": budget, "trials_before": info.trials_before, "trials_told": report.told,
-           "seconds": round(seconds, 3), "resumed": resume}
+    run = {
+        "jobs": jobs,
+        "budget": budget,
+        "trials_before": info.trials_before,
+        "trials_told": report.told,
+        "seconds": round(seconds, 3),
+        "resumed": resume,
+    }
     write_results(loaded, rows, target, provenance(loaded, info, run))
     best = best_rows(loaded, rows, top)
     states = [r["state"] for r in rows]
@@ -209,8 +226,11 @@ def _print_summary(spec: Any, summary: dict[str, Any], best: list[dict[str, Any]
         profile = variable.is_choice and variable.axis.profile
         table.add_column(_header(variable.column), justify="left" if profile else "right", no_wrap=profile)
     for objective in spec.objectives:
-        table.add_column(f"{_header(objective.column)} ({'min' if objective.direction == 'minimize' else 'max'})",
-                         justify="right", style="bold")
+        table.add_column(
+            f"{_header(objective.column)} ({'min' if objective.direction == 'minimize' else 'max'})",
+            justify="right",
+            style="bold",
+        )
     extra = [c for c in ("worst_righting_time_ms", "added_mass_g") if c not in {o.column for o in spec.objectives}]
     for column in extra:
         table.add_column(_header(column), justify="right")
@@ -230,7 +250,8 @@ def _print_summary(spec: Any, summary: dict[str, Any], best: list[dict[str, Any]
         f"wrote [bold]{escape(summary['table'])}[/]: {summary['trials']} trials ({summary['complete']} complete, "
         f"{summary['failed']} failed), {summary['feasible']} feasible, {summary['pareto']} on the front, "
         f"in {summary['seconds']:.1f} s{speed}; study {escape(summary['study'])} in {escape(summary['storage'])}",
-        soft_wrap=True, highlight=False,
+        soft_wrap=True,
+        highlight=False,
     )
 
 
@@ -247,8 +268,17 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def _resume_command(spec: Path, target: Path, *, trials: int | None, jobs: int, storage: str | None,
-                    study: str | None, profiles: list[Path] | None, as_json: bool) -> str:
+def _resume_command(
+    spec: Path,
+    target: Path,
+    *,
+    trials: int | None,
+    jobs: int,
+    storage: str | None,
+    study: str | None,
+    profiles: list[Path] | None,
+    as_json: bool,
+) -> str:
     """The command that continues this study: the same options and ``--resume``, never ``--force``."""
     import shlex
 

@@ -84,8 +84,7 @@ EXAMPLES = {
         "tailright plot sensitivity sobol.json --out sobol.svg --size 8x10",
     ),
     "heatmap": _examples(
-        "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms "
-        "--out map.png",
+        "tailright plot heatmap sweeps/fig6b.parquet --x tail_length_cm --y mu_body --z righting_time_ms --out map.png",
         "tailright plot heatmap sweeps/fig4b.parquet --x shell_minor_radius_cm --y shell_offset_cm "
         "--z required_torque_mNm --out fig4b-map.png --title 'torque over shell shape'",
     ),
@@ -236,8 +235,9 @@ def fig4a_cmd(
             chosen = load_motor(motor, list(profiles) if profiles else None)
     else:
         chosen = resolve_inputs(robot, "wood", sets, profiles)[0].motor
-    figure = fig4a_figure(data, stall_torque_mNm=chosen.stall_torque * 1e3, motor_label=f"{chosen.name} stall torque",
-                          size=figsize)
+    figure = fig4a_figure(
+        data, stall_torque_mNm=chosen.stall_torque * 1e3, motor_label=f"{chosen.name} stall torque", size=figsize
+    )
     _save(figure, out, dpi)
 
 
@@ -254,8 +254,11 @@ def _simple(name: str, doc: str, make: str) -> None:
     app.command(name, epilog=EXAMPLES[name])(command)
 
 
-_simple("fig4b", "Fig. 4b: quasi-static required torque vs shell height radius r_h, one line per offset h_c.",
-        "fig4b_figure")
+_simple(
+    "fig4b",
+    "Fig. 4b: quasi-static required torque vs shell height radius r_h, one line per offset h_c.",
+    "fig4b_figure",
+)
 _simple("fig6a", "Fig. 6a: aerial righting time vs tail length, one line per tail end mass.", "fig6a_figure")
 
 
@@ -310,15 +313,28 @@ def heatmap_cmd(
 
 @app.command("success", epilog=EXAMPLES["success"])
 def success_cmd(
-    table: Annotated[Path, typer.Argument(metavar="T.summary.parquet",
-                                          help="A Monte-Carlo summary table (tailright sweep with uncertain:).")],
+    table: Annotated[
+        Path,
+        typer.Argument(
+            metavar="T.summary.parquet", help="A Monte-Carlo summary table (tailright sweep with uncertain:)."
+        ),
+    ],
     out: OutOpt,
-    x: Annotated[str | None, typer.Option("--x", metavar="COLUMN",
-                                          help="Design column along the horizontal axis \\[default: the first "
-                                               "that varies].")] = None,
-    y: Annotated[str | None, typer.Option("--y", metavar="COLUMN",
-                                          help="Design column along the vertical axis (a heatmap) \\[default: "
-                                               "the second that varies; none: error bars].")] = None,
+    x: Annotated[
+        str | None,
+        typer.Option(
+            "--x", metavar="COLUMN", help="Design column along the horizontal axis \\[default: the first that varies]."
+        ),
+    ] = None,
+    y: Annotated[
+        str | None,
+        typer.Option(
+            "--y",
+            metavar="COLUMN",
+            help="Design column along the vertical axis (a heatmap) \\[default: "
+            "the second that varies; none: error bars].",
+        ),
+    ] = None,
     title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
     size: SizeOpt = "8x5",
     dpi: DpiOpt = 100,
@@ -335,11 +351,12 @@ def success_cmd(
 def histogram_cmd(
     table: Annotated[Path, typer.Argument(metavar="T.parquet", help="A Monte-Carlo trial table.")],
     out: OutOpt,
-    design: Annotated[str, typer.Option("--design", metavar="ID",
-                                        help="The design point: its design_id, or its design_index.")],
-    column: Annotated[str, typer.Option("--column", metavar="COLUMN",
-                                        help="The trial column to histogram (successful trials only).")
-                      ] = "righting_time_ms",
+    design: Annotated[
+        str, typer.Option("--design", metavar="ID", help="The design point: its design_id, or its design_index.")
+    ],
+    column: Annotated[
+        str, typer.Option("--column", metavar="COLUMN", help="The trial column to histogram (successful trials only).")
+    ] = "righting_time_ms",
     bins: Annotated[int, typer.Option("--bins", metavar="N", help="Histogram bins.", min=1)] = 20,
     title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
     size: SizeOpt = "8x5",
@@ -351,8 +368,15 @@ def histogram_cmd(
 
     _check_out(out)
     frame = _table(table)
-    figure = histogram_figure(frame, design=design, column=column, bins=bins, title=title, size=parse_size(size),
-                              design_columns=_design_columns(table))
+    figure = histogram_figure(
+        frame,
+        design=design,
+        column=column,
+        bins=bins,
+        title=title,
+        size=parse_size(size),
+        design_columns=_design_columns(table),
+    )
     _save(figure, out, dpi)
 
 
@@ -371,10 +395,12 @@ def _design_columns(path: Path) -> list[str]:
 def pareto_cmd(
     table: Annotated[Path, typer.Argument(metavar="RESULTS.parquet", help="A trial table (tailright optimize).")],
     out: OutOpt,
-    x: Annotated[str | None, typer.Option("--x", metavar="COLUMN", help="Horizontal axis \\[default: the first "
-                                          "objective].")] = None,
-    y: Annotated[str | None, typer.Option("--y", metavar="COLUMN", help="Vertical axis \\[default: the second "
-                                          "objective].")] = None,
+    x: Annotated[
+        str | None, typer.Option("--x", metavar="COLUMN", help="Horizontal axis \\[default: the first objective].")
+    ] = None,
+    y: Annotated[
+        str | None, typer.Option("--y", metavar="COLUMN", help="Vertical axis \\[default: the second objective].")
+    ] = None,
     size: SizeOpt = "8x5",
     dpi: DpiOpt = 100,
 ) -> None:
@@ -396,8 +422,10 @@ def pareto_cmd(
 def sensitivity_cmd(
     result: Annotated[Path, typer.Argument(metavar="RESULT.json", help="The indices: tailright sensitivity --json.")],
     out: OutOpt,
-    size: Annotated[str | None, typer.Option("--size", metavar="WxH", help="Figure size in inches "
-                                             "\\[default: 8 wide, 3.2 per output].")] = None,
+    size: Annotated[
+        str | None,
+        typer.Option("--size", metavar="WxH", help="Figure size in inches \\[default: 8 wide, 3.2 per output]."),
+    ] = None,
     dpi: DpiOpt = 100,
 ) -> None:
     """Sobol' indices as bars: one panel per output, S1 and ST per parameter path with their intervals,
@@ -466,8 +494,10 @@ def slope_cmd(
     if table is not None:
         data = _table(table)
     else:
-        first, last, by = (parse_option_quantity(text, "angle", option, unit="deg")
-                           for text, option in ((start, "--from"), (stop, "--to"), (step, "--step")))
+        first, last, by = (
+            parse_option_quantity(text, "angle", option, unit="deg")
+            for text, option in ((start, "--from"), (stop, "--to"), (step, "--step"))
+        )
         if by <= 0 or not -math.pi / 2 < first < last < math.pi / 2:
             raise TailrightInputError(
                 f"expected -90 deg < --from < --to < 90 deg and a positive --step, got {start}, {stop}, {step}",
@@ -478,8 +508,9 @@ def slope_cmd(
         pairs = [resolve_inputs(robot, name, sets, profiles) for name in surfaces or ["wood"]]
         data = _slope_table(pairs, slopes)
     motor = robot_profile.motor
-    figure = slope_figure(data, stall_torque_mNm=motor.stall_torque * 1e3, motor_label=f"{motor.name} stall torque",
-                          size=figsize)
+    figure = slope_figure(
+        data, stall_torque_mNm=motor.stall_torque * 1e3, motor_label=f"{motor.name} stall torque", size=figsize
+    )
     _save(figure, out, dpi)
 
 

@@ -93,8 +93,15 @@ def parameter_rows(kind: str, profile: Any, overridden: Collection[str] = ()) ->
     rows: list[dict[str, Any]] = []
     for part in parts:
         obj = _part(profile, part) if kind == "robot" else profile
-        origin = (provenance(obj) if part == "motor" else _drive_provenance(obj) if part == "battery"
-                  else {name: "assumed" for name in obj.assumed} if part == "surface" else {})
+        origin = (
+            provenance(obj)
+            if part == "motor"
+            else _drive_provenance(obj)
+            if part == "battery"
+            else {name: "assumed" for name in obj.assumed}
+            if part == "surface"
+            else {}
+        )
         for field, symbol, dimension, unit in _ROWS[part]:
             si = getattr(obj, field)
             note = "derived" if field == "peak_power" else origin.get(field, "")

@@ -42,8 +42,9 @@ def quasi_static(
     num_angles: Annotated[
         int,
         typer.Option(
-            "--num-angles", min=3, help="Body angles sampled from the start (0, or downhill the resting angle) to the "
-            "critical angle."
+            "--num-angles",
+            min=3,
+            help="Body angles sampled from the start (0, or downhill the resting angle) to the critical angle.",
         ),
     ] = 721,
     as_json: JsonOpt = False,

@@ -40,8 +40,11 @@ def reproduce(
     out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Report folder (README.md + PNGs).")],
     tables: Annotated[
         Path | None,
-        typer.Option("--tables", metavar="DIR", help="Read fig4a/fig4b/fig6a/fig6b/table2.parquet from here "
-                     "instead of running the sweeps."),
+        typer.Option(
+            "--tables",
+            metavar="DIR",
+            help="Read fig4a/fig4b/fig6a/fig6b/table2.parquet from here instead of running the sweeps.",
+        ),
     ] = None,
     specs: Annotated[
         Path | None,
@@ -64,9 +67,11 @@ def reproduce(
     robot_profile = load_robot(robot, list(profiles) if profiles else None)
     if tables is not None:
         data = load_tables(tables)
-        inputs = "the sweep tables `" + "`, `".join(f"{n}.parquet" for n in ("fig4a", "fig4b", "fig6a", "fig6b",
-                                                                           "table2")) + \
-            "` made from `sweeps/*.yaml`, and a reference-solver run of the wood maneuver (Fig. 5)."
+        inputs = (
+            "the sweep tables `"
+            + "`, `".join(f"{n}.parquet" for n in ("fig4a", "fig4b", "fig6a", "fig6b", "table2"))
+            + "` made from `sweeps/*.yaml`, and a reference-solver run of the wood maneuver (Fig. 5)."
+        )
         report = write_report(out, data, robot_profile, inputs=inputs, figures=figures)
     else:
         spec_dir = specs or _default_specs()
@@ -97,6 +102,8 @@ def reproduce(
         err_console.print(f"[yellow]note[/]: known failure {c.key} now passes; remove it from EXPECTED_FAILURES")
     if report.unexpected_failures:
         for c in report.unexpected_failures:
-            err_console.print(f"[red]fail[/]: {c.source}, {c.quantity}: paper {c.paper}, tailright {c.tailright} "
-                              f"(tolerance {c.tolerance})")
+            err_console.print(
+                f"[red]fail[/]: {c.source}, {c.quantity}: paper {c.paper}, tailright {c.tailright} "
+                f"(tolerance {c.tolerance})"
+            )
         raise typer.Exit(1)

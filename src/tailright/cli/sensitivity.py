@@ -42,8 +42,9 @@ def register(app: typer.Typer) -> None:
 
 
 def sensitivity(
-    spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Sensitivity spec (a sweep spec with ranges "
-                                         "and samples: N).")],
+    spec: Annotated[
+        Path, typer.Argument(metavar="SPEC.yaml", help="Sensitivity spec (a sweep spec with ranges and samples: N).")
+    ],
     outputs: Annotated[
         list[str] | None,
         typer.Option(
@@ -56,13 +57,18 @@ def sensitivity(
     ] = None,
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", metavar="TABLE.parquet", help="Table of the evaluated design \\[default: SPEC "
-                     "with .parquet]."),
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="TABLE.parquet",
+            help="Table of the evaluated design \\[default: SPEC with .parquet].",
+        ),
     ] = None,
     jobs: Annotated[
         int | None,
-        typer.Option("--jobs", "-j", metavar="N", help="Parallel workers, -1 for all cores \\[default: as for "
-                     "tailright sweep]."),
+        typer.Option(
+            "--jobs", "-j", metavar="N", help="Parallel workers, -1 for all cores \\[default: as for tailright sweep]."
+        ),
     ] = None,
     backend: Annotated[
         str, typer.Option("--backend", metavar="loky|dask", help="Where the points run (as for tailright sweep).")
@@ -73,8 +79,11 @@ def sensitivity(
     ] = None,
     resume: Annotated[
         bool,
-        typer.Option("--resume", help="Complete an interrupted design from its checkpoints; a complete table is "
-                     "re-analysed without computing anything."),
+        typer.Option(
+            "--resume",
+            help="Complete an interrupted design from its checkpoints; a complete table is "
+            "re-analysed without computing anything.",
+        ),
     ] = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing table and its checkpoints.")] = False,
     max_points: Annotated[
@@ -85,8 +94,9 @@ def sensitivity(
     ] = 1000,
     plot: Annotated[
         Path | None,
-        typer.Option("--plot", metavar="FILE.png|FILE.svg", help="Also draw the indices as bars (needs the plot "
-                     "extra)."),
+        typer.Option(
+            "--plot", metavar="FILE.png|FILE.svg", help="Also draw the indices as bars (needs the plot extra)."
+        ),
     ] = None,
     dry_run: Annotated[
         bool, typer.Option("--dry-run", help="Validate the spec and print the design's size only.")
@@ -108,8 +118,9 @@ def sensitivity(
     if resamples < 1:
         raise TailrightInputError(f"expected a positive number of resamples, got {resamples}", source="--resamples")
     if jobs is not None and jobs < 1 and jobs != -1:
-        raise TailrightInputError(f"expected a positive number of jobs (or -1 for all cores), got {jobs}",
-                                  source="--jobs")
+        raise TailrightInputError(
+            f"expected a positive number of jobs (or -1 for all cores), got {jobs}", source="--jobs"
+        )
     if plot is not None:
         from tailright.cli.plot import _check_out
 
@@ -120,13 +131,22 @@ def sensitivity(
     per = f"{2 * dims + 2 if loaded.second_order else dims + 2}"
     if dry_run:
         check_size(loaded, max_points)
-        summary = {"spec": loaded.source, "points": loaded.count, "samples": loaded.samples,
-                   "paths": list(loaded.problem.paths), "outputs": chosen, "out": str(target)}
+        summary = {
+            "spec": loaded.source,
+            "points": loaded.count,
+            "samples": loaded.samples,
+            "paths": list(loaded.problem.paths),
+            "outputs": chosen,
+            "out": str(target),
+        }
         if as_json:
             print_json(summary)
         else:
-            out_console.print(f"{counted(loaded.count, 'point')} ({loaded.samples} x {per}) over "
-                              f"{', '.join(loaded.problem.paths)}; would write {target}", soft_wrap=True)
+            out_console.print(
+                f"{counted(loaded.count, 'point')} ({loaded.samples} x {per}) over "
+                f"{', '.join(loaded.problem.paths)}; would write {target}",
+                soft_wrap=True,
+            )
         return
 
     check_size(loaded, max_points)
@@ -135,19 +155,33 @@ def sensitivity(
     try:
         try:
             report, result = run_sensitivity(
-                loaded, target, chosen, resamples=resamples, on_progress=progress.update, jobs=jobs,
-                backend=backend, scheduler=scheduler, resume=resume, force=force, max_points=max_points,
+                loaded,
+                target,
+                chosen,
+                resamples=resamples,
+                on_progress=progress.update,
+                jobs=jobs,
+                backend=backend,
+                scheduler=scheduler,
+                resume=resume,
+                force=force,
+                max_points=max_points,
             )
         finally:
             progress.stop()
     except SweepInterrupted as exc:
-        err_console.print(f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in "
-                          f"{parts_dir(target)}; to finish: [bold]{escape(resume_command)}[/]",
-                          soft_wrap=True, highlight=False)
+        err_console.print(
+            f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in "
+            f"{parts_dir(target)}; to finish: [bold]{escape(resume_command)}[/]",
+            soft_wrap=True,
+            highlight=False,
+        )
         raise typer.Exit(EXIT_INTERRUPTED) from None
     except SweepClusterLost as exc:
-        report_error(f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
-                     f"to continue: {resume_command}")
+        report_error(
+            f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+            f"to continue: {resume_command}"
+        )
         raise typer.Exit(EXIT_CLUSTER_LOST) from None
     if plot is not None:
         from tailright.plots import save_figure, sensitivity_figure
@@ -158,8 +192,9 @@ def sensitivity(
         print_json(result.to_dict())
         return
     done = "re-read" if report.already_complete else f"{report.computed:,} computed in {report.seconds:.1f} s"
-    out_console.print(f"{counted(loaded.count, 'point')} ({loaded.samples} x {per}) in [bold]{report.out}[/] "
-                      f"({done})", soft_wrap=True)
+    out_console.print(
+        f"{counted(loaded.count, 'point')} ({loaded.samples} x {per}) in [bold]{report.out}[/] ({done})", soft_wrap=True
+    )
     out_console.print("Sobol' indices ± 95 % bootstrap half-widths, ranked by ST")
     for found in result.outputs.values():
         _print_output(found, loaded.second_order)
@@ -169,12 +204,18 @@ def _print_output(found: Any, second_order: bool) -> None:
     from rich.table import Table
 
     if found.constant:
-        out_console.print(f"[bold]{found.output}[/]: {found.mean:g} at every point, no variance to apportion: "
-                          "indices undefined (null in --json)", soft_wrap=True)
+        out_console.print(
+            f"[bold]{found.output}[/]: {found.mean:g} at every point, no variance to apportion: "
+            "indices undefined (null in --json)",
+            soft_wrap=True,
+        )
         return
     total, half = found.s1_sum()
-    table = Table(title=f"{found.output} (mean {found.mean:.4g}, std {found.std:.3g})",
-                  caption=f"sum of S1: {total:.3f} ± {half:.3f}", title_justify="left")
+    table = Table(
+        title=f"{found.output} (mean {found.mean:.4g}, std {found.std:.3g})",
+        caption=f"sum of S1: {total:.3f} ± {half:.3f}",
+        title_justify="left",
+    )
     for column in ("#", "path", "S1", "ST"):
         table.add_column(column, justify="left" if column == "path" else "right")
     for rank, (path, values) in enumerate(found.ranked(), 1):
@@ -215,8 +256,9 @@ class _Progress:
             self.bar.update(self.task, completed=done, total=total, rate=None)
             return
         elapsed = now - self.first[1]
-        self.bar.update(self.task, completed=done, total=total,
-                        rate=(done - self.first[0]) / elapsed if elapsed > 0 else None)
+        self.bar.update(
+            self.task, completed=done, total=total, rate=(done - self.first[0]) / elapsed if elapsed > 0 else None
+        )
 
     def stop(self) -> None:
         from tailright.cli.sweep import _stop

@@ -275,8 +275,9 @@ def _drive_rows(summary: object, data: dict) -> None:
     """The tail drive's rows: controller and battery, swings, the hold, the electrical side of the ledger."""
     add = summary.add_row  # type: ignore[attr-defined]
     if data.get("controller") is not None or data.get("battery") is not None:
-        add("tail drive", f"{data.get('controller') or 'open-loop'} controller, "
-                          f"{data.get('battery') or 'ideal source'}")
+        add(
+            "tail drive", f"{data.get('controller') or 'open-loop'} controller, {data.get('battery') or 'ideal source'}"
+        )
     if "attempts" in data:
         add("tail swings", str(data["attempts"]))
     if data.get("hold_time_ms") is not None:
@@ -285,11 +286,15 @@ def _drive_rows(summary: object, data: dict) -> None:
         return
     add("peak motor current", f"{data['peak_current_A']:.3f} A")
     add("lowest battery terminal voltage", f"{data['min_terminal_voltage_V']:.3f} V")
-    add("electrical ledger", (
-        f"battery − Joule − gearbox = motor: {data['battery_energy_J'] * 1e3:.2f} − {data['joule_loss_J'] * 1e3:.2f}"
-        f" − {data['gearbox_loss_J'] * 1e3:.2f} = {data['motor_work_J'] * 1e3:.2f} mJ "
-        f"(residual {data['electrical_residual_J']:.1e} J)"
-    ))
+    add(
+        "electrical ledger",
+        (
+            f"battery − Joule − gearbox = motor: {data['battery_energy_J'] * 1e3:.2f}"
+            f" − {data['joule_loss_J'] * 1e3:.2f}"
+            f" − {data['gearbox_loss_J'] * 1e3:.2f} = {data['motor_work_J'] * 1e3:.2f} mJ "
+            f"(residual {data['electrical_residual_J']:.1e} J)"
+        ),
+    )
 
 
 def _render(data: dict, robot_name: str, surface: object) -> None:

@@ -87,8 +87,7 @@ def sweep(
         typer.Option(
             "--worker-timeout",
             metavar="SECONDS",
-            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker "
-            "this long.",
+            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker this long.",
         ),
     ] = 60.0,
     resume: Annotated[
@@ -121,8 +120,9 @@ def sweep(
     with from_option("SPEC.yaml", spec):  # a missing spec names the argument
         loaded = load_spec(spec, profiles_dirs=profiles)
     if jobs is not None and jobs < 1 and jobs != -1:
-        raise TailrightInputError(f"expected a positive number of jobs (or -1 for all cores), got {jobs}",
-                                  source="--jobs")
+        raise TailrightInputError(
+            f"expected a positive number of jobs (or -1 for all cores), got {jobs}", source="--jobs"
+        )
     target = out if out is not None else spec.with_suffix(".parquet")
     if dry_run:
         check_size(loaded, max_points)
@@ -141,8 +141,16 @@ def sweep(
     check_size(loaded, max_points)
     progress, task = _progress(loaded.count)
     resume_command = _resume_command(
-        spec, target, jobs=jobs, backend=backend, scheduler=scheduler, worker_timeout=worker_timeout,
-        max_points=max_points, chunk_size=chunk_size, profiles=profiles, as_json=as_json,
+        spec,
+        target,
+        jobs=jobs,
+        backend=backend,
+        scheduler=scheduler,
+        worker_timeout=worker_timeout,
+        max_points=max_points,
+        chunk_size=chunk_size,
+        profiles=profiles,
+        as_json=as_json,
     )
     started = stopped_early = False
     first: int | None = None
@@ -157,8 +165,9 @@ def sweep(
             started = True
         if first is None:  # called right before the compute phase starts: the rate counts from here
             first = done
-            progress.update(task, completed=done, total=total, compute_started=time.perf_counter(),
-                            first=done, rate=None)
+            progress.update(
+                task, completed=done, total=total, compute_started=time.perf_counter(), first=done, rate=None
+            )
             return
         if done > first:
             first_chunk_done()  # the first chunk is in: the solver is loaded, no compile notice
@@ -192,12 +201,15 @@ def sweep(
         err_console.print(
             f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
             f"to finish: [bold]{escape(resume_command)}[/]",
-            soft_wrap=True, highlight=False,
+            soft_wrap=True,
+            highlight=False,
         )
         raise typer.Exit(EXIT_INTERRUPTED) from None
     except SweepClusterLost as exc:
-        report_error(f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
-                     f"to continue: {resume_command}")
+        report_error(
+            f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+            f"to continue: {resume_command}"
+        )
         raise typer.Exit(EXIT_CLUSTER_LOST) from None
     data = {
         "table": str(report.out),
@@ -229,8 +241,10 @@ def sweep(
         + (f" ({report.rate:.1f} points/s, {_ran_on(report)})" if report.computed else "")
     )
     if summary_table is not None:
-        out_console.print(f"wrote [bold]{summary_table}[/]: success probability of "
-                          f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each")
+        out_console.print(
+            f"wrote [bold]{summary_table}[/]: success probability of "
+            f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each"
+        )
 
 
 def _summary_table(spec: Any, out: Path) -> Path | None:
@@ -257,8 +271,17 @@ def _ran_on(report: Any) -> str:
 
 
 def _resume_command(
-    spec: Path, target: Path, *, jobs: int | None, backend: str, scheduler: str | None, worker_timeout: float,
-    max_points: int, chunk_size: int | None, profiles: list[Path] | None, as_json: bool,
+    spec: Path,
+    target: Path,
+    *,
+    jobs: int | None,
+    backend: str,
+    scheduler: str | None,
+    worker_timeout: float,
+    max_points: int,
+    chunk_size: int | None,
+    profiles: list[Path] | None,
+    as_json: bool,
 ) -> str:
     """The command that continues this sweep from its checkpoints: the same options, ``--resume``, no ``--force``."""
     import shlex
@@ -304,8 +327,15 @@ def _summary(spec: Any, target: Path) -> dict[str, Any]:
         "axes": [[p.path for p in g.paths] for g in spec.groups],
         "columns": spec.input_columns,
         "out": str(target),
-        **({"design_points": spec.design_spec.count, "samples": spec.trials.samples,
-            "summary_table": str(_summary_table(spec, target))} if spec.trials is not None else {}),
+        **(
+            {
+                "design_points": spec.design_spec.count,
+                "samples": spec.trials.samples,
+                "summary_table": str(_summary_table(spec, target)),
+            }
+            if spec.trials is not None
+            else {}
+        ),
     }
 
 

@@ -74,8 +74,14 @@ def info(
     parquet = pq.ParquetFile(file)
     schema = parquet.schema_arrow
     if as_json:
-        print_json({"file": str(file), "rows": parquet.metadata.num_rows,
-                    "columns": {f.name: str(f.type) for f in schema}, "metadata": meta})
+        print_json(
+            {
+                "file": str(file),
+                "rows": parquet.metadata.num_rows,
+                "columns": {f.name: str(f.type) for f in schema},
+                "metadata": meta,
+            }
+        )
         return
     summary = Table(title=f"{file}", show_header=False, title_justify="left")
     summary.add_column("key", style="bold")
@@ -88,13 +94,19 @@ def info(
         return
     if meta.get("kind") == "montecarlo-summary":
         trials = meta.get("montecarlo", {})
-        summary.add_row("kind", f"Monte-Carlo summary of {meta.get('trial_table')}: one row per design point, "
-                                f"{trials.get('samples')} trials each (seed {trials.get('seed')})")
+        summary.add_row(
+            "kind",
+            f"Monte-Carlo summary of {meta.get('trial_table')}: one row per design point, "
+            f"{trials.get('samples')} trials each (seed {trials.get('seed')})",
+        )
     elif meta.get("montecarlo"):
         trials = meta["montecarlo"]
-        summary.add_row("kind", f"Monte-Carlo trials: {trials.get('design_count')} design points x "
-                                f"{trials.get('samples')} trials (seed {trials.get('seed')}); summary in "
-                                f"{trials.get('summary_table')}")
+        summary.add_row(
+            "kind",
+            f"Monte-Carlo trials: {trials.get('design_count')} design points x "
+            f"{trials.get('samples')} trials (seed {trials.get('seed')}); summary in "
+            f"{trials.get('summary_table')}",
+        )
     for key, value in (
         ("rows", f"{parquet.metadata.num_rows:,} ({counted(meta.get('error_count', 0), 'error row')})"),
         ("model", f"{meta.get('model')} ({meta.get('model_version')})"),
@@ -132,14 +144,23 @@ def _trajectory_info(summary: Any, meta: dict[str, Any], rows: int, libs: str) -
     solver = meta.get("solver")
     if meta.get("requested_solver") not in (None, solver):
         solver = f"{solver} (--solver {meta.get('requested_solver')} asked; trajectories come from reference)"
-    verdict = (f"righted in {result.get('righting_time_ms'):.1f} ms" if result.get("righted")
-               else f"not righted: {result.get('reason')}")
+    verdict = (
+        f"righted in {result.get('righting_time_ms'):.1f} ms"
+        if result.get("righted")
+        else f"not righted: {result.get('reason')}"
+    )
     for key, value in (
         ("kind", f"trajectory, {rows:,} samples"),
-        ("robot", f"{profiles.get('robot_ref')} -> {robot.get('name')} "
-                  f"(tail length {robot.get('tail', {}).get('length', float('nan')) * 100:g} cm)"),
-        ("surface", f"{profiles.get('surface_ref')} -> {surface.get('name')} "
-                    f"(mu_body {surface.get('mu_body')}, mu_tail {surface.get('mu_tail')})"),
+        (
+            "robot",
+            f"{profiles.get('robot_ref')} -> {robot.get('name')} "
+            f"(tail length {robot.get('tail', {}).get('length', float('nan')) * 100:g} cm)",
+        ),
+        (
+            "surface",
+            f"{profiles.get('surface_ref')} -> {surface.get('name')} "
+            f"(mu_body {surface.get('mu_body')}, mu_tail {surface.get('mu_tail')})",
+        ),
         ("--set", " ".join(profiles.get("overrides", [])) or "none"),
         ("result", verdict),
         ("solver", str(solver)),
@@ -196,12 +217,22 @@ def check(
         results.append(compare_tables(new, ref, tolerances))
     failed = [r for r in results if not r.ok]
     if as_json:
-        print_json([
-            {"fresh": r.fresh, "reference": r.reference, "rows": r.rows, "ok": r.ok, "problems": r.problems,
-             "notes": r.notes, "missing_rows": r.missing_rows, "extra_rows": r.extra_rows,
-             "differences": [d.__dict__ for d in r.differences]}
-            for r in results
-        ])
+        print_json(
+            [
+                {
+                    "fresh": r.fresh,
+                    "reference": r.reference,
+                    "rows": r.rows,
+                    "ok": r.ok,
+                    "problems": r.problems,
+                    "notes": r.notes,
+                    "missing_rows": r.missing_rows,
+                    "extra_rows": r.extra_rows,
+                    "differences": [d.__dict__ for d in r.differences],
+                }
+                for r in results
+            ]
+        )
     else:
         for r in results:
             if r.ok:

@@ -111,8 +111,11 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
     sweep = spec.sweep
     metrics: dict[str, float | None] = {}
     physical = spec.flight == "physical"
-    quantities = [q for q, needs_physical in PER_SURFACE.items()
-                  if (physical or not needs_physical) and (q not in DRIVE_OUTPUTS or spec.drive)]
+    quantities = [
+        q
+        for q, needs_physical in PER_SURFACE.items()
+        if (physical or not needs_physical) and (q not in DRIVE_OUTPUTS or spec.drive)
+    ]
     summary: MonteCarloSummary | None = None
     if spec.monte_carlo:
         summary = monte_carlo_summary(spec, design, index=index)
@@ -123,12 +126,14 @@ def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int
         metrics["mean.success_probability"] = _aggregate(probability, None)
         metrics["worst.success_ci_low"] = _aggregate(summary.success_ci_low, min)
         righted = [surface_righted(row) for row in rows]  # every trial on every surface
-        metrics["righted_surfaces"] = float(sum(all(surface_righted(row) for row in summary.trial_rows(k))
-                                                for k in range(len(spec.surfaces))))  # (an error trial did not right)
+        metrics["righted_surfaces"] = float(
+            sum(all(surface_righted(row) for row in summary.trial_rows(k)) for k in range(len(spec.surfaces)))
+        )  # (an error trial did not right)
     else:
         values = _on_each_surface(spec, design)
-        rows = chunk_rows(sweep.resolver, PointBatch(index * len(spec.surfaces),
-                                                     sweep.point_ids(values, len(spec.surfaces)), values))
+        rows = chunk_rows(
+            sweep.resolver, PointBatch(index * len(spec.surfaces), sweep.point_ids(values, len(spec.surfaces)), values)
+        )
         per_surface = {q: [surface_value(row, q) for row in rows] for q in quantities}
         righted = [surface_righted(row) for row in rows]
         metrics["righted_surfaces"] = float(sum(righted))
@@ -262,8 +267,11 @@ def _quasi_static_margin(spec: OptimizeSpec, design: Mapping[str, Any], robot: A
         spec.sweep.resolver,
         model_name=model.name,
         options=model.resolve_options({}),
-        axis_paths=tuple(p for p in spec.sweep.resolver.axis_paths  # (the nominal values: no uncertain path)
-                         if p.kind != "option" and (p.path in design or p.path == "surface")),
+        axis_paths=tuple(
+            p
+            for p in spec.sweep.resolver.axis_paths  # (the nominal values: no uncertain path)
+            if p.kind != "option" and (p.path in design or p.path == "surface")
+        ),
     )
     rows = chunk_rows(resolver, PointBatch(0, [""] * len(spec.surfaces), _on_each_surface(spec, design)))
     if any(row.get("status") != "ok" for row in rows):

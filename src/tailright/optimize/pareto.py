@@ -36,9 +36,7 @@ def pareto_mask(
     """
     n = len(values)
     ok = [
-        values[i] is not None
-        and (feasible is None or bool(feasible[i]))
-        and all(math.isfinite(v) for v in values[i])  # type: ignore[union-attr]
+        values[i] is not None and (feasible is None or bool(feasible[i])) and all(math.isfinite(v) for v in values[i])  # type: ignore[union-attr]
         for i in range(n)
     ]
     candidates = [i for i in range(n) if ok[i]]

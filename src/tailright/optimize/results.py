@@ -45,8 +45,10 @@ def provenance(spec: OptimizeSpec, info: Any, run: Mapping[str, Any]) -> dict[st
         "surfaces": list(spec.surfaces),
         "variables": [{"column": v.column, **v.canonical()} for v in spec.variables],
         "objectives": [{"metric": o.metric, "direction": o.direction, "column": o.column} for o in spec.objectives],
-        "constraints": [{"name": c.name, "kind": c.kind, "metric": c.metric, "limit": c.limit, "sense": c.sense,
-                         "column": c.column} for c in spec.constraints],
+        "constraints": [
+            {"name": c.name, "kind": c.kind, "metric": c.metric, "limit": c.limit, "sense": c.sense, "column": c.column}
+            for c in spec.constraints
+        ],
         "profiles": {
             "robot_ref": sweep.robot_ref,
             "robot": dataclasses.asdict(sweep.robot),
@@ -58,9 +60,14 @@ def provenance(spec: OptimizeSpec, info: Any, run: Mapping[str, Any]) -> dict[st
         "options": sweep.options,
         "solver_settings": sweep.model.solver_settings(sweep.options),
         "libraries": libraries,
-        "study": {"storage": info.storage, "name": info.study_name, "sampler": spec.sampler,
-                  "sampler_options": spec.sampler_options, "seed": spec.seed,
-                  **({"uncertain": sweep.trials.canonical()} if sweep.trials is not None else {})},
+        "study": {
+            "storage": info.storage,
+            "name": info.study_name,
+            "sampler": spec.sampler,
+            "sampler_options": spec.sampler_options,
+            "seed": spec.seed,
+            **({"uncertain": sweep.trials.canonical()} if sweep.trials is not None else {}),
+        },
         "run": dict(run),
         "finished_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }

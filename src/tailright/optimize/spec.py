@@ -142,9 +142,12 @@ error that says which block to add."""
 
 def metric_names(physical: bool = True, drive: bool = True, monte_carlo: bool = False) -> list[str]:
     """Every metric a trial can report (``worst.settle_time_ms``, ``added_mass_g``, ...)."""
-    names = [f"{a}.{q}" for q, needs_physical in PER_SURFACE.items()
-             if (physical or not needs_physical) and (drive or q not in DRIVE_OUTPUTS)
-             for a in AGGREGATES]
+    names = [
+        f"{a}.{q}"
+        for q, needs_physical in PER_SURFACE.items()
+        if (physical or not needs_physical) and (drive or q not in DRIVE_OUTPUTS)
+        for a in AGGREGATES
+    ]
     if monte_carlo:
         names += list(MONTE_CARLO_METRICS)
     return names + list(DESIGN_METRICS)
@@ -155,33 +158,38 @@ def metric_column(name: str) -> str:
     return name.replace(".", "_")
 
 
-def check_metric(name: Any, *, flight: str, source: str, key: str, drive: bool = False,
-                 monte_carlo: bool = False) -> str:
+def check_metric(
+    name: Any, *, flight: str, source: str, key: str, drive: bool = False, monte_carlo: bool = False
+) -> str:
     """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion).
 
     ``drive``: whether every design runs the electrical drive (the drive's outputs need it);
     ``monte_carlo``: whether the spec has an ``uncertain:`` block (the success probability needs it)."""
     if not isinstance(name, str) or not name.strip():
-        raise TailrightInputError(f"expected an output name such as worst.settle_time_ms, got {name!r}",
-                                  source=source, key=key)
+        raise TailrightInputError(
+            f"expected an output name such as worst.settle_time_ms, got {name!r}", source=source, key=key
+        )
     name = name.strip()
     base = name.split(".", 1)[1] if name.startswith(tuple(f"{a}." for a in AGGREGATES)) else name
     if base in PENDING_METRICS and not monte_carlo:
         raise TailrightInputError(f"{name!r} {PENDING_METRICS[base]}", source=source, key=key)
     if base in PENDING_METRICS and name not in MONTE_CARLO_METRICS:
-        raise TailrightInputError(f"no output {name!r}; the success outputs: {', '.join(MONTE_CARLO_METRICS)}",
-                                  source=source, key=key)
+        raise TailrightInputError(
+            f"no output {name!r}; the success outputs: {', '.join(MONTE_CARLO_METRICS)}", source=source, key=key
+        )
     if name in PER_SURFACE:
         raise TailrightInputError(
             f"{name!r} is per surface: write worst.{name} (the largest over the surfaces) or mean.{name}",
-            source=source, key=key,
+            source=source,
+            key=key,
         )
     physical = flight == "physical"
     if name in metric_names(physical, drive, monte_carlo):
         return name
     if name in metric_names(True, drive):
-        raise TailrightInputError(f"{name!r} is an output of the physical maneuver: set flight: physical",
-                                  source=source, key=key)
+        raise TailrightInputError(
+            f"{name!r} is an output of the physical maneuver: set flight: physical", source=source, key=key
+        )
     if name in metric_names(True, True):
         raise TailrightInputError(f"{name!r} {DRIVE_NOTE}", source=source, key=key)
     known = metric_names(physical, drive, monte_carlo)
@@ -234,8 +242,14 @@ class Variable:
     def canonical(self) -> dict[str, Any]:
         if self.is_choice:
             return {"path": self.path, "choices": list(self.choices)}
-        return {"path": self.path, "low": self.low, "high": self.high, "step": self.step, "log": self.log,
-                "integer": self.integer}
+        return {
+            "path": self.path,
+            "low": self.low,
+            "high": self.high,
+            "step": self.step,
+            "log": self.log,
+            "integer": self.integer,
+        }
 
 
 @dataclass(frozen=True)
@@ -372,8 +386,11 @@ def parse_optimize_spec(
     check_top_keys(data, TOP_KEYS, source)
     monte_carlo = "uncertain" in data
     if not monte_carlo and ("samples" in data or "uncertain_seed" in data):
-        raise TailrightInputError("samples: and uncertain_seed: go with an uncertain: block (the distributions "
-                                  "to draw)", source=source, key="samples" if "samples" in data else "uncertain_seed")
+        raise TailrightInputError(
+            "samples: and uncertain_seed: go with an uncertain: block (the distributions to draw)",
+            source=source,
+            key="samples" if "samples" in data else "uncertain_seed",
+        )
     model = get_model("terrestrial")
 
     flight = data.get("flight", DEFAULT_FLIGHT)
@@ -381,17 +398,18 @@ def parse_optimize_spec(
         raise TailrightInputError(f"expected one of {', '.join(FLIGHTS)}, got {flight!r}", source=source, key="flight")
     options = data.get("options") or {}
     if not isinstance(options, Mapping):
-        raise TailrightInputError(f"expected a mapping of model options, got {options!r}", source=source,
-                                  key="options")
+        raise TailrightInputError(f"expected a mapping of model options, got {options!r}", source=source, key="options")
     if "flight" in options:
-        raise TailrightInputError("give the flight rule as the top-level flight: key", source=source,
-                                  key="options.flight")
+        raise TailrightInputError(
+            "give the flight rule as the top-level flight: key", source=source, key="options.flight"
+        )
 
     surfaces = _surfaces(data.get("surfaces"), source)
     raw_variables = data.get("variables")
     if not isinstance(raw_variables, Mapping) or not raw_variables:
-        raise TailrightInputError("expected a mapping of design variables (parameter paths, motor) to ranges",
-                                  source=source, key="variables")
+        raise TailrightInputError(
+            "expected a mapping of design variables (parameter paths, motor) to ranges", source=source, key="variables"
+        )
 
     variables: list[Variable] = []
     sweep_axes: dict[str, Any] = {"surface": list(surfaces)}
@@ -402,7 +420,8 @@ def parse_optimize_spec(
         if path in ("surface", "robot"):
             raise TailrightInputError(
                 f"{path!r} is not a design variable: the robot is the spec's robot:, the surfaces its surfaces:",
-                source=source, key=key,
+                source=source,
+                key=key,
             )
         axis = axis_path(path, model, source=source, key=key)
         if axis.kind == "option" and path == "options.flight":
@@ -437,8 +456,11 @@ def parse_optimize_spec(
                 sweep_data[sweep_key] = data[key]
         choice_keys["seed"] = "uncertain_seed"
     fixed = sweep_data.get("set")
-    if flight == "physical" and not monte_carlo and (fixed is None or isinstance(fixed, Mapping)) and not any(
-        str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {})
+    if (
+        flight == "physical"
+        and not monte_carlo
+        and (fixed is None or isinstance(fixed, Mapping))
+        and not any(str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {}))
     ):
         # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
         # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile. A Monte-Carlo
@@ -451,10 +473,15 @@ def parse_optimize_spec(
     _check_profiles(sweep, variables, source)
     drive_robots = _drive_robots(sweep)
     raw_set = data.get("set")
-    controller_key = ("variables.controller.choice" if "controller" in sweep.components
-                      else "controller" if "controller" in data
-                      else "set.controller" if isinstance(raw_set, Mapping) and "controller" in raw_set
-                      else "robot")  # where the spec names its controller (the robot file's own: robot)
+    controller_key = (
+        "variables.controller.choice"
+        if "controller" in sweep.components
+        else "controller"
+        if "controller" in data
+        else "set.controller"
+        if isinstance(raw_set, Mapping) and "controller" in raw_set
+        else "robot"
+    )  # where the spec names its controller (the robot file's own: robot)
     _check_drive(sweep, variables, drive_robots, flight, source, controller_key)
     drive = all(robot.has_drive for _, robot in drive_robots)
 
@@ -467,8 +494,9 @@ def parse_optimize_spec(
 
     trials = data.get("trials", DEFAULT_TRIALS)
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
-        raise TailrightInputError(f"expected a positive whole number of trials, got {trials!r}", source=source,
-                                  key="trials")
+        raise TailrightInputError(
+            f"expected a positive whole number of trials, got {trials!r}", source=source, key="trials"
+        )
     seed = data.get("seed")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise TailrightInputError(f"expected a non-negative whole number, got {seed!r}", source=source, key="seed")
@@ -504,8 +532,9 @@ def _names(raw: Any, kind: str, source: str, key: str, empty: str) -> list[str]:
     names: list[str] = []
     for i, item in enumerate(items):
         if not isinstance(item, str) or not item.strip():
-            raise TailrightInputError(f"expected a {kind} profile name or file, got {item!r}", source=source,
-                                      key=f"{key}[{i}]")
+            raise TailrightInputError(
+                f"expected a {kind} profile name or file, got {item!r}", source=source, key=f"{key}[{i}]"
+            )
         if item.strip() in names:
             raise TailrightInputError(f"{item!r} is listed twice", source=source, key=f"{key}[{i}]")
         names.append(item.strip())
@@ -522,17 +551,21 @@ def _choice_names(
         allowed = ("choice", "line") if path == "motor" else ("choice",)
         for k in raw:
             if k not in allowed:
-                raise TailrightInputError(f"unknown key; a {path} variable is {{choice: [...]}}"
-                                          + (" or {choice: catalog, line: LINE}" if path == "motor" else ""),
-                                          source=source, key=f"{key}.{k}")
+                raise TailrightInputError(
+                    f"unknown key; a {path} variable is {{choice: [...]}}"
+                    + (" or {choice: catalog, line: LINE}" if path == "motor" else ""),
+                    source=source,
+                    key=f"{key}.{k}",
+                )
         if "choice" not in raw:
             raise TailrightInputError("missing key: the profiles to choose from", source=source, key=f"{key}.choice")
         line = raw.get("line")
         raw = raw["choice"]
     if raw == "catalog":
         if path != "motor":
-            raise TailrightInputError("only the motor has a catalog; list the profiles", source=source,
-                                      key=f"{key}.choice")
+            raise TailrightInputError(
+                "only the motor has a catalog; list the profiles", source=source, key=f"{key}.choice"
+            )
         from tailright.profiles.catalog import catalog
 
         dirs = [str(d) for d in (profiles_dirs or [])]
@@ -565,14 +598,18 @@ def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str
     if not isinstance(raw, Mapping):
         raise TailrightInputError(
             f"expected a range {{from, to}} (optional step, log, integer) or {{choice: [...]}}, got {raw!r}",
-            source=source, key=key,
+            source=source,
+            key=key,
         )
     for k in raw:
         if k not in RANGE_KEYS:
             close = difflib.get_close_matches(str(k), RANGE_KEYS, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise TailrightInputError(f"unknown range key{hint}; a range is {{from, to}} with optional "
-                                      "step, log, integer", source=source, key=f"{key}.{k}")
+            raise TailrightInputError(
+                f"unknown range key{hint}; a range is {{from, to}} with optional step, log, integer",
+                source=source,
+                key=f"{key}.{k}",
+            )
     for k in ("from", "to"):
         if k not in raw:
             raise TailrightInputError("missing range key; a range is {from, to}", source=source, key=f"{key}.{k}")
@@ -581,7 +618,8 @@ def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str
     if not high > low:
         raise TailrightInputError(
             f"empty range: from ({raw['from']}) must be below to ({raw['to']}); a fixed value goes in set:",
-            source=source, key=key,
+            source=source,
+            key=key,
         )
     for flag in ("log", "integer"):
         if flag in raw and not isinstance(raw[flag], bool):
@@ -589,8 +627,11 @@ def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str
     log, integer = bool(raw.get("log", False)), bool(raw.get("integer", False))
     if integer:
         if axis.dimension is not None:
-            raise TailrightInputError(f"{path!r} has a unit: integer ranges are for plain numbers (use step:)",
-                                      source=source, key=f"{key}.integer")
+            raise TailrightInputError(
+                f"{path!r} has a unit: integer ranges are for plain numbers (use step:)",
+                source=source,
+                key=f"{key}.integer",
+            )
         if not (low.is_integer() and high.is_integer()):
             raise TailrightInputError("an integer range needs whole-number bounds", source=source, key=key)
     if log and low <= 0:
@@ -606,7 +647,8 @@ def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str
         if abs(count - round(count)) > 1e-9 * max(1.0, count) or (integer and not step.is_integer()):
             raise TailrightInputError(
                 f"the step must divide the range ({raw['from']} to {raw['to']}) into whole steps",
-                source=source, key=f"{key}.step",
+                source=source,
+                key=f"{key}.step",
             )
     elif integer:
         step = 1.0
@@ -637,7 +679,7 @@ def _renamed(exc: TailrightInputError, keys: Mapping[str, str]) -> TailrightInpu
     key = exc.key or ""
     for old, new in keys.items():
         if key == old or key.startswith((old + "[", old + ".")):
-            key = new + key[len(old):]
+            key = new + key[len(old) :]
             break
     # the sweep's axes are this spec's surfaces and variables ("'tail.length' is already swept by axes.tail.length")
     message = re.sub(r"\baxes\.surface\b", "surfaces", exc.message)
@@ -656,7 +698,8 @@ def _check_profiles(sweep: SweepSpec, variables: Sequence[Variable], source: str
             key = "variables.motor.choice" if name else "robot"
             raise TailrightInputError(
                 f"motor {motor.name!r} has no gear_ratio, so variables.motor.gear_ratio cannot re-gear it",
-                source=source, key=key,
+                source=source,
+                key=key,
             )
 
 
@@ -672,8 +715,7 @@ def _with_drive_parts(data: Mapping[str, Any], source: str) -> dict[str, Any]:
         if part in fixed:
             raise TailrightInputError(f"the {part} is named twice: here and in set:", source=source, key=part)
         if part in (data.get("variables") or {}):
-            raise TailrightInputError(f"the {part} is named twice: here and in variables:", source=source,
-                                      key=part)
+            raise TailrightInputError(f"the {part} is named twice: here and in variables:", source=source, key=part)
         fixed[part] = data[part]
     return fixed
 
@@ -687,8 +729,11 @@ def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
     for part in DRIVE_PARTS:
         choices = sweep.components.get(part)
         if choices:
-            robots = [([*label, f"{part} {name}"], with_component(robot, part, profile))
-                      for label, robot in robots for name, profile in choices.items()]
+            robots = [
+                ([*label, f"{part} {name}"], with_component(robot, part, profile))
+                for label, robot in robots
+                for name, profile in choices.items()
+            ]
     return [(f"with {', '.join(label)}: " if label else "", robot) for label, robot in robots]
 
 
@@ -710,8 +755,11 @@ def _check_drive(
 
     for label, robot in robots:
         if robot.controller is not None and robot.controller.kind == "reflex" and flight != "physical":
-            raise TailrightInputError(f"{label}the reflex controller needs flight: physical (it swings until "
-                                      "the robot is upright)", source=source, key=controller_key)
+            raise TailrightInputError(
+                f"{label}the reflex controller needs flight: physical (it swings until the robot is upright)",
+                source=source,
+                key=controller_key,
+            )
     for variable in variables:
         part = variable.path.split(".", 1)[0]
         if part not in DRIVE_PARTS or variable.axis.kind != "parameter":
@@ -722,8 +770,11 @@ def _check_drive(
             if (robot.controller if part == "controller" else robot.supply) is None:
                 example = "controller: swing" if part == "controller" else "battery: lipo-1s-300mah"
                 what = "no controller" if part == "controller" else "no battery (the ideal source)"
-                raise TailrightInputError(f"{label}the robot has {what} for {variable.path} to set: "
-                                          f"name one ({example})", source=source, key=key)
+                raise TailrightInputError(
+                    f"{label}the robot has {what} for {variable.path} to set: name one ({example})",
+                    source=source,
+                    key=key,
+                )
             for value in values:
                 try:
                     validate(with_parameters(robot, sweep.surface, {variable.path: float(value)}, check=False)[0])
@@ -737,22 +788,25 @@ def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source:
     for name, motor in motors.items():
         if motor.mass is None:
             raise TailrightInputError(
-                f"motor {motor.name!r} has no mass, so added_mass_g cannot be computed", source=source,
+                f"motor {motor.name!r} has no mass, so added_mass_g cannot be computed",
+                source=source,
                 key="variables.motor.choice" if name else "robot",
             )
 
 
 def _objectives(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bool = False) -> list[Objective]:
     if not isinstance(raw, list) or not raw:
-        raise TailrightInputError("expected a list of objectives such as [{minimize: worst.settle_time_ms}]",
-                                  source=source, key="objectives")
+        raise TailrightInputError(
+            "expected a list of objectives such as [{minimize: worst.settle_time_ms}]", source=source, key="objectives"
+        )
     objectives: list[Objective] = []
     for i, item in enumerate(raw):
         key = f"objectives[{i}]"
         if not isinstance(item, Mapping):
             raise TailrightInputError(
                 f"an objective needs a direction: {{minimize: {item}}} or {{maximize: {item}}}",
-                source=source, key=key,
+                source=source,
+                key=key,
             )
         directions = [k for k in item if k in ("minimize", "maximize")]
         others = [k for k in item if k not in ("minimize", "maximize")]
@@ -760,11 +814,18 @@ def _objectives(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bo
             raise TailrightInputError(
                 f"an objective is one direction and an output: {{minimize: OUTPUT}} or {{maximize: OUTPUT}}, "
                 f"got {dict(item)!r}",
-                source=source, key=key,
+                source=source,
+                key=key,
             )
         direction = directions[0]
-        metric = check_metric(item[direction], flight=flight, drive=drive, monte_carlo=monte_carlo, source=source,
-                              key=f"{key}.{direction}")
+        metric = check_metric(
+            item[direction],
+            flight=flight,
+            drive=drive,
+            monte_carlo=monte_carlo,
+            source=source,
+            key=f"{key}.{direction}",
+        )
         if any(o.metric == metric for o in objectives):
             raise TailrightInputError(f"{metric!r} is already an objective", source=source, key=key)
         objectives.append(Objective(metric, direction))
@@ -778,8 +839,11 @@ def _constraints(raw: Any, flight: str, drive: bool, source: str, monte_carlo: b
     if raw is None:
         return []
     if not isinstance(raw, list):
-        raise TailrightInputError("expected a list of constraints such as [righted_all, {mass_budget: 12 g}]",
-                                  source=source, key="constraints")
+        raise TailrightInputError(
+            "expected a list of constraints such as [righted_all, {mass_budget: 12 g}]",
+            source=source,
+            key="constraints",
+        )
     constraints: list[Constraint] = []
     for i, item in enumerate(raw):
         key = f"constraints[{i}]"
@@ -799,13 +863,21 @@ def _constraint(item: Any, flight: str, drive: bool, source: str, key: str, mont
         if not monte_carlo:
             raise TailrightInputError(f"success_probability {MONTE_CARLO_NOTE}", source=source, key=key)
         value = item.get("success_probability") if isinstance(item, Mapping) else None
-        if (not isinstance(item, Mapping) or len(item) != 1 or isinstance(value, bool)
-                or not isinstance(value, (int, float)) or not 0 < value <= 1):
+        if (
+            not isinstance(item, Mapping)
+            or len(item) != 1
+            or isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not 0 < value <= 1
+        ):
             raise TailrightInputError(
                 f"expected {{success_probability: P}} with 0 < P <= 1 (the smallest over the surfaces), got {item!r}",
-                source=source, key=key)
-        return Constraint("success_probability", "bound", metric="worst.success_probability", limit=float(value),
-                          sense="min")
+                source=source,
+                key=key,
+            )
+        return Constraint(
+            "success_probability", "bound", metric="worst.success_probability", limit=float(value), sense="min"
+        )
     if isinstance(item, str):
         if item in ("mass_budget", "quasi_static_margin"):
             example = "{mass_budget: 12 g}" if item == "mass_budget" else "{quasi_static_margin: 1.5}"
@@ -816,11 +888,12 @@ def _constraint(item: Any, flight: str, drive: bool, source: str, key: str, mont
             f"unknown constraint {item!r}{hint}; constraints: righted_all, {{mass_budget: MASS}}, "
             "{quasi_static_margin: FACTOR}, {success_probability: P}, {OUTPUT: {max: VALUE}} or "
             "{OUTPUT: {min: VALUE}}",
-            source=source, key=key,
+            source=source,
+            key=key,
         )
     if not isinstance(item, Mapping) or len(item) != 1:
         raise TailrightInputError(f"expected one constraint per entry, got {item!r}", source=source, key=key)
-    (name, value), = item.items()
+    ((name, value),) = item.items()
     name = str(name)
     if name == "righted_all":
         raise TailrightInputError("righted_all takes no value: write it alone", source=source, key=key)
@@ -831,19 +904,25 @@ def _constraint(item: Any, flight: str, drive: bool, source: str, key: str, mont
         return Constraint("mass_budget", "mass_budget", metric="added_mass_g", limit=budget * 1e3)
     if name == "quasi_static_margin":
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-            raise TailrightInputError(f"expected a positive safety factor, got {value!r}", source=source,
-                                      key=f"{key}.quasi_static_margin")
-        return Constraint("quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin",
-                          limit=float(value), sense="min")
+            raise TailrightInputError(
+                f"expected a positive safety factor, got {value!r}", source=source, key=f"{key}.quasi_static_margin"
+            )
+        return Constraint(
+            "quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin", limit=float(value), sense="min"
+        )
     metric = check_metric(name, flight=flight, drive=drive, monte_carlo=monte_carlo, source=source, key=key)
     if not isinstance(value, Mapping) or len(value) != 1 or next(iter(value)) not in ("max", "min"):
-        raise TailrightInputError(f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
-                                  source=source, key=f"{key}.{metric}")
-    (sense, limit), = value.items()
+        raise TailrightInputError(
+            f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
+            source=source,
+            key=f"{key}.{metric}",
+        )
+    ((sense, limit),) = value.items()
     if isinstance(limit, bool) or not isinstance(limit, (int, float)) or not math.isfinite(limit):
         raise TailrightInputError(
             f"expected a plain number in the output's unit (the name's suffix), got {limit!r}",
-            source=source, key=f"{key}.{metric}.{sense}",
+            source=source,
+            key=f"{key}.{metric}.{sense}",
         )
     return Constraint(f"{metric}.{sense}", "bound", metric=metric, limit=float(limit), sense=str(sense))
 
@@ -859,17 +938,20 @@ def _sampler(raw: Any, n_objectives: int, source: str) -> tuple[str, dict[str, A
         options = {str(k): v for k, v in raw.items() if k != "name"}
         raw = raw["name"]
     if raw not in SAMPLERS:
-        raise TailrightInputError(f"expected one of {', '.join(SAMPLERS)}, got {raw!r}", source=source,
-                                  key="sampler")
+        raise TailrightInputError(f"expected one of {', '.join(SAMPLERS)}, got {raw!r}", source=source, key="sampler")
     allowed = {"tpe": ("n_startup_trials",), "nsga2": ("population_size",), "random": ()}[str(raw)]
     for k, v in options.items():
         if k not in allowed:
-            raise TailrightInputError(f"unknown {raw} sampler option; options: {', '.join(allowed) or '(none)'}",
-                                      source=source, key=f"sampler.{k}")
+            raise TailrightInputError(
+                f"unknown {raw} sampler option; options: {', '.join(allowed) or '(none)'}",
+                source=source,
+                key=f"sampler.{k}",
+            )
         minimum = 2 if k == "population_size" else 1
         if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-            raise TailrightInputError(f"expected a whole number >= {minimum}, got {v!r}", source=source,
-                                      key=f"sampler.{k}")
+            raise TailrightInputError(
+                f"expected a whole number >= {minimum}, got {v!r}", source=source, key=f"sampler.{k}"
+            )
     return str(raw), options
 
 

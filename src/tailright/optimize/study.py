@@ -94,7 +94,7 @@ def open_storage(url: str) -> Any:
     """An Optuna storage for ``url`` (see the module docstring); a bad URL is a one-line input error."""
     optuna = _optuna()
     if url.startswith("journal:"):
-        path = Path(url[len("journal:"):]).expanduser()
+        path = Path(url[len("journal:") :]).expanduser()
         if not path.name:
             raise TailrightInputError("expected journal:FILE", source="--storage")
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -108,7 +108,7 @@ def open_storage(url: str) -> Any:
         )
     engine_kwargs: dict[str, Any] = {}
     if url.startswith("sqlite:///"):
-        path = Path(url[len("sqlite:///"):]).expanduser()
+        path = Path(url[len("sqlite:///") :]).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
         engine_kwargs = {"creator": lambda: _sqlite_connection(path)}
     try:
@@ -135,7 +135,7 @@ def _lock_path(url: str, study_name: str) -> Path:
     """The file lock the workers of one machine share: beside a local storage file, else in the temp folder."""
     for prefix in ("sqlite:///", "journal:"):
         if url.startswith(prefix):
-            path = Path(url[len(prefix):]).expanduser()
+            path = Path(url[len(prefix) :]).expanduser()
             return path.with_name(f"{path.name}.{study_name}.lock")
     digest = hashlib.sha256(f"{url}|{study_name}".encode()).hexdigest()[:16]
     return Path(tempfile.gettempdir()) / f"tailright-study-{digest}.lock"
@@ -417,8 +417,9 @@ def _abandon(study: Any, trial: Any) -> None:
         _retry(study, next(t for t in study.get_trials(deepcopy=False) if t.number == trial.number))
 
 
-def _worker_process(spec: OptimizeSpec, storage_url: str, study_name: str, budget: int, worker: int,
-                    parent: int) -> None:
+def _worker_process(
+    spec: OptimizeSpec, storage_url: str, study_name: str, budget: int, worker: int, parent: int
+) -> None:
     """A ``--jobs N`` worker process: :func:`run_worker`, ending itself if the parent dies (SIGKILL)."""
     import signal
     import sys
@@ -499,8 +500,9 @@ def run_study(
     import multiprocessing
 
     optuna = _optuna()
-    study = optuna.load_study(study_name=info.study_name, storage=open_storage(info.storage),
-                              sampler=make_sampler(spec, None))
+    study = optuna.load_study(
+        study_name=info.study_name, storage=open_storage(info.storage), sampler=make_sampler(spec, None)
+    )
 
     def report() -> None:
         if on_progress is not None:
@@ -590,15 +592,21 @@ def trial_columns(spec: OptimizeSpec) -> list[tuple[str, str]]:
     columns += [(column, "float64") for _, column in violation_columns(spec)]
     columns += [("feasible", "bool"), ("pareto", "bool")]
     columns += [(c, "string" if c.startswith("outcome_") else "float64") for c in surface_columns(spec)]
-    columns += [("error", "string"), ("retry_of", "int64"), ("worker", "string"), ("started_at", "string"),
-                ("duration_s", "float64")]
+    columns += [
+        ("error", "string"),
+        ("retry_of", "int64"),
+        ("worker", "string"),
+        ("started_at", "string"),
+        ("duration_s", "float64"),
+    ]
     return columns
 
 
 def load_study(spec: OptimizeSpec, info: StudyInfo) -> Any:
     optuna = _optuna()
-    return optuna.load_study(study_name=info.study_name, storage=open_storage(info.storage),
-                             sampler=make_sampler(spec, None))
+    return optuna.load_study(
+        study_name=info.study_name, storage=open_storage(info.storage), sampler=make_sampler(spec, None)
+    )
 
 
 __all__ = [

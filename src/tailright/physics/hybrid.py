@@ -840,8 +840,11 @@ def select(
     if at_rest:
         scale = prm[P_GRAVITY] / prm[P_TAIL_LENGTH]
         tol_a = opt[O_TOL_ACCELERATION]
-        if abs(sol[0]) <= tol_a and abs(sol[1]) <= tol_a and abs(sol[2]) <= tol_a * scale and (
-            abs(sol[3]) <= tol_a * scale
+        if (
+            abs(sol[0]) <= tol_a
+            and abs(sol[1]) <= tol_a
+            and abs(sol[2]) <= tol_a * scale
+            and (abs(sol[3]) <= tol_a * scale)
         ):
             return _come_to_rest(prm, z, hs, events, basins)
     if hs[H_SWITCHES] > opt[O_MAX_SWITCHES]:
@@ -867,9 +870,7 @@ def _windup_side(prm: np.ndarray, z: np.ndarray, hs: np.ndarray) -> bool:
     """Off the anti-windup surface (or with no surface: no integral term, open loop, locked): the side the
     command lies on, ``windup_side`` (the drive's branch), and the integral not pinned. Returns whether
     it is on the surface (then :func:`_windup_switch` decides, with the mode's accelerations)."""
-    if prm[P_ELECTRICAL] == 0.0 or prm[P_KI] == 0.0 or prm[P_CONTROLLER] == CONTROL_OPEN_LOOP or (
-        hs[H_LOCKED] != 0.0
-    ):
+    if prm[P_ELECTRICAL] == 0.0 or prm[P_KI] == 0.0 or prm[P_CONTROLLER] == CONTROL_OPEN_LOOP or (hs[H_LOCKED] != 0.0):
         hs[H_WINDUP] = 0.0
         hs[H_WINDUP_SIDE] = 0.0
         return False
@@ -1023,8 +1024,11 @@ def finish(
     righting_time = hs[H_RIGHTING_TIME]
     contact_end = hs[H_CONTACT_END_TIME]
     physical = opt[O_FLIGHT] == FLIGHT_PHYSICAL
-    if opt[O_FLIGHT] == FLIGHT_PAPER and reason == REASON_NONE and not math.isnan(contact_end) and (
-        math.isnan(righting_time)
+    if (
+        opt[O_FLIGHT] == FLIGHT_PAPER
+        and reason == REASON_NONE
+        and not math.isnan(contact_end)
+        and (math.isnan(righting_time))
     ):
         angle_end = hs[H_ANGLE_AT_CONTACT_END]
         rate_end = hs[H_RATE_AT_CONTACT_END]

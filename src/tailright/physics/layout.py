@@ -287,7 +287,14 @@ EVENT_SLOTS_PER_CONTACT = 3
 """Per contact: 0 normal force / touchdown / separation, 1 cone (+) / slip stops, 2 cone (-)."""
 
 GLOBAL_EVENTS: tuple[str, ...] = (
-    "body_90", "righted", "motor_kink", "swing_end", "decided", "far_balance", "reference_step", "orientation",
+    "body_90",
+    "righted",
+    "motor_kink",
+    "swing_end",
+    "decided",
+    "far_balance",
+    "reference_step",
+    "orientation",
     "windup",
 )
 """Events after the contact slots: the shell's lowest point changes (arc <-> edge at 90 deg; in the
@@ -410,8 +417,14 @@ battery's energy, the Joule losses (winding and battery), the drivetrain losses 
 friction), the PID's integral of the angle error (rad s), and the time (for the reflex's time events)."""
 
 DRIVE_SOLUTION: tuple[str, ...] = (
-    "voltage", "current", "terminal_voltage", "battery_current", "battery_power", "joule_power",
-    "drivetrain_power", "integral_rate",
+    "voltage",
+    "current",
+    "terminal_voltage",
+    "battery_current",
+    "battery_power",
+    "joule_power",
+    "drivetrain_power",
+    "integral_rate",
 )
 """Entries of a mode solution after the motor torque (electrical model): motor voltage, motor current,
 battery terminal voltage and current, the powers of the ledger, and the PID integral's rate."""
@@ -522,8 +535,9 @@ def terrain_coefficients(p: Parameters) -> np.ndarray:
 
 def parameter_vector(p: Parameters) -> np.ndarray:
     """The flat parameter vector of the kernels (order of :data:`PARAMETERS`, then :func:`terrain_coefficients`)."""
-    return np.concatenate([np.array([getattr(p, name) for name in PARAMETERS], dtype=np.float64),
-                           terrain_coefficients(p)])
+    return np.concatenate(
+        [np.array([getattr(p, name) for name in PARAMETERS], dtype=np.float64), terrain_coefficients(p)]
+    )
 
 
 def parameter_matrix(parameters: list[Parameters]) -> np.ndarray:

@@ -550,8 +550,9 @@ def _without_reach(robot: Robot, slope: float, start: float, critical: float, re
         f"the tail ({robot.tail.length * 100:g} cm) cannot reach the ground at the resting angle "
         f"{math.degrees(start):.1f} deg the robot rolls to (it stands vertical from {math.degrees(reach):.1f} deg)"
     )
-    return _without_sweep(slope, start=start, critical=critical, required=math.nan, reach=reach, rolls=False,
-                          reason=reason)
+    return _without_sweep(
+        slope, start=start, critical=critical, required=math.nan, reach=reach, rolls=False, reason=reason
+    )
 
 
 def _without_sweep(
@@ -693,6 +694,7 @@ def _critical_from_below(robot: Robot, slope: float, before: float, critical: fl
     """The critical angle from below: ``critical`` if ``x_G >= 0`` there, else the last angle before it (within
     1e-14 rad) where ``x_G >= 0`` (the root finder may put it just past the crossing, where the statics of the
     module docstring no longer guarantee pushing contacts); ``before``: the previous sample."""
+
     def offset(angle: float) -> float:
         return com_offset(robot, angle, slope)
 
@@ -704,6 +706,7 @@ def _critical_from_below(robot: Robot, slope: float, before: float, critical: fl
 def _before_crossing(func: Callable[[float], float], before: float, root: float, *, strict: bool) -> float:
     """``root`` if ``func`` has not crossed there yet, else the uncrossed end of a bisection of ``[before, root]``
     (``func(before)`` not crossed) down to 1e-14 rad or adjacent floats."""
+
     def crossed(angle: float) -> bool:
         value = func(angle)
         return value < 0.0 if strict else value <= 0.0

@@ -228,7 +228,12 @@ def _segment(
 
 
 def _sample(
-    prm: np.ndarray, stats: np.ndarray, t: float, solution: np.ndarray, modes: np.ndarray, weight: float,
+    prm: np.ndarray,
+    stats: np.ndarray,
+    t: float,
+    solution: np.ndarray,
+    modes: np.ndarray,
+    weight: float,
     contact_phase: bool,
 ) -> None:
     """Fold one sample into the statistics, as the compiled integrator does (forces; the drive's too)."""
@@ -249,9 +254,7 @@ WITNESS_FLOOR = 1e-9
 with zero normal velocity) is not taken to cross on rounding noise."""
 
 
-def _double_crossing(
-    evaluator: _Evaluator, z_start: np.ndarray, sol: Any, t_end: float
-) -> tuple[float, int] | None:
+def _double_crossing(evaluator: _Evaluator, z_start: np.ndarray, sol: Any, t_end: float) -> tuple[float, int] | None:
     """The first event crossing before ``t_end`` that scipy missed inside a step, or None."""
     from scipy.optimize import brentq
 

@@ -241,6 +241,7 @@ def rights_first(
 ) -> str:
     """``best``'s choice: the direction that rights, the sooner one when both do (uphill on a tie or
     when neither rights; an unknown time counts as never)."""
+
     def time(value: float | None) -> float:
         return math.inf if value is None or math.isnan(value) else value
 

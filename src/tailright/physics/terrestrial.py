@@ -203,8 +203,9 @@ def mirrored(p: Parameters) -> Parameters:
     return dataclasses.replace(p, slope=-p.slope, pivot_x=-p.pivot_x, terrain_mirror=1.0 - p.terrain_mirror)
 
 
-def simulate_roll(robot: Robot, surface: Surface, options: SimulationOptions | None = None,
-                  roll: str = "uphill") -> RollResult:
+def simulate_roll(
+    robot: Robot, surface: Surface, options: SimulationOptions | None = None, roll: str = "uphill"
+) -> RollResult:
     """:func:`simulate_righting` in a roll direction (:data:`~tailright.physics.results.ROLLS`)."""
     return simulate_roll_parameters(Parameters.from_profiles(robot, surface), options or SimulationOptions(), roll)
 

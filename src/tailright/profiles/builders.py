@@ -62,8 +62,17 @@ MOTOR_FIELDS = (
 MOTOR_REF_KEYS = (("profile",), ("name", "voltage", "gear_ratio", "gearbox_efficiency"))
 SURFACE_KEYS = (
     ("mu_body", "mu_tail"),
-    ("slope", "roughness", "roughness_length", "terrain_seed", "assumed", "name", "description", "source",
-     "measurement"),
+    (
+        "slope",
+        "roughness",
+        "roughness_length",
+        "terrain_seed",
+        "assumed",
+        "name",
+        "description",
+        "source",
+        "measurement",
+    ),
 )
 TERRAIN_KEYS = ("roughness", "roughness_length", "terrain_seed")
 
@@ -160,8 +169,19 @@ BATTERY_KEYS = (
 CONTROLLER_KEYS = (
     ("kind",),
     (
-        "name", "kp", "ki", "kd", "tolerance", "period", "amplitude", "centre", "current_limit",
-        "battery", "source", "description", "notes",
+        "name",
+        "kp",
+        "ki",
+        "kd",
+        "tolerance",
+        "period",
+        "amplitude",
+        "centre",
+        "current_limit",
+        "battery",
+        "source",
+        "description",
+        "notes",
     ),
 )
 CONTROLLER_QUANTITIES = {
@@ -174,8 +194,6 @@ CONTROLLER_QUANTITIES = {
     "centre": "angle",
     "current_limit": "current",
 }
-
-
 
 
 def build_battery(data: Any, ctx: FieldContext, default_name: str = "") -> Battery:
@@ -204,7 +222,8 @@ def build_controller(
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise ProfileError(
             f"unknown controller kind {kind!r}{hint}; kinds: {', '.join(CONTROLLER_KINDS)}",
-            source=ctx.source, key=ctx.key("kind"),
+            source=ctx.source,
+            key=ctx.key("kind"),
         )
     values: dict[str, float | None] = {}
     for key, dimension in CONTROLLER_QUANTITIES.items():
@@ -221,14 +240,17 @@ def build_controller(
     if data.get("battery") is not None:
         battery = resolve_component("battery", data["battery"], ctx, profiles_dirs)
     controller = Controller(
-        name=text_field(data, "name", ctx, default_name), kind=kind, battery=battery,
+        name=text_field(data, "name", ctx, default_name),
+        kind=kind,
+        battery=battery,
         source=text_field(data, "source", ctx),
         **values,
     )
     from tailright.profiles.schema import Body, Robot, Shell, Tail, validate_drive
 
-    probe = Robot("probe", Body(1, 1, 1, 1), Shell(1, 1), Tail(1, 1, 1, 0), Motor("probe", 1, 1, 1),
-                  controller=controller)
+    probe = Robot(
+        "probe", Body(1, 1, 1, 1), Shell(1, 1), Tail(1, 1, 1, 0), Motor("probe", 1, 1, 1), controller=controller
+    )
     try:
         validate_drive(probe)
     except ProfileError as exc:
@@ -242,8 +264,6 @@ def _local_key(ctx: FieldContext, key: str | None) -> str | None:
         return ctx.prefix or None
     leaf = key.split(".", 1)[1] if "." in key else key
     return ctx.key(leaf)
-
-
 
 
 def build_surface(data: Any, ctx: FieldContext, default_name: str = "") -> Surface:
@@ -264,7 +284,8 @@ def build_surface(data: Any, ctx: FieldContext, default_name: str = "") -> Surfa
                 key=ctx.key("slope"),
             )
     terrain = {
-        name: 0.0 if data.get(name) is None
+        name: 0.0
+        if data.get(name) is None
         else parse_parameter_quantity(f"surface.{name}", data[name], source=ctx.source, key=ctx.key(name))
         for name in ("roughness", "roughness_length")
     }

@@ -135,6 +135,7 @@ def text_field(data: dict[str, Any], key: str, ctx: FieldContext, default: str =
         raise ProfileError(f"expected text, got {value!r}", source=ctx.source, key=ctx.key(key))
     return str(value).strip()
 
+
 def efficiency_field(data: dict[str, Any], ctx: FieldContext) -> float:
     value = number_field(data, "gearbox_efficiency", ctx, strict=True)
     if value > 1:

@@ -36,6 +36,7 @@ The package, one module per concept: :mod:`~tailright.profiles.files` (the searc
 kind and name, robots and their component references) and :mod:`~tailright.profiles.overrides`
 (``--set``), whose public functions this module re-exports.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -100,7 +101,10 @@ def _load_from_file(kind: str, path: Path, name: str | None, profiles_dirs: Sequ
     if kind == "controller":
         return build_controller(data, ctx, default_name, profiles_dirs)
     builder = {
-        "shell": build_shell, "tail": build_tail, "motor": build_motor, "surface": build_surface,
+        "shell": build_shell,
+        "tail": build_tail,
+        "motor": build_motor,
+        "surface": build_surface,
         "battery": build_battery,
     }[kind]
     return builder(data, ctx, default_name)
@@ -180,12 +184,12 @@ def _build_robot(data: Any, ctx: FieldContext, default_name: str, profiles_dirs:
         tail=resolve_component("tail", data["tail"], ctx, profiles_dirs),
         motor=resolve_component("motor", data["motor"], ctx, profiles_dirs),
         source=text_field(data, "source", ctx),
-        controller=None if data.get("controller") is None else resolve_component(
-            "controller", data["controller"], ctx, profiles_dirs
-        ),
-        battery=None if data.get("battery") is None else resolve_component(
-            "battery", data["battery"], ctx, profiles_dirs
-        ),
+        controller=None
+        if data.get("controller") is None
+        else resolve_component("controller", data["controller"], ctx, profiles_dirs),
+        battery=None
+        if data.get("battery") is None
+        else resolve_component("battery", data["battery"], ctx, profiles_dirs),
     )
     validate(robot, source=ctx.source)
     return robot
@@ -282,8 +286,6 @@ def load_battery(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | Non
     return load_profile_of_kind("battery", name_or_path, profiles_dirs)
 
 
-
-
 def guess_kind(path: Path) -> str:
     """The kind of the profile file ``path``: from its folder (``robots/``) or from its keys."""
     folder = path.resolve().parent.name
@@ -324,7 +326,6 @@ def load_any(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = 
                 return kind, _load_from_file(kind, entry.path, entry.name, profiles_dirs), entry.path
     known = sorted({e.name for e in entries if not e.broken})
     raise ProfileError(unknown_name_message("profile", name, known, entries, "known profiles"), key="NAME")
-
 
 
 # the --set layer, re-exported: callers import everything profile-related from here

@@ -731,8 +731,12 @@ def validate_terrain(
             source=source,
             key=prefix + "roughness_length",
         )
-    if not (math.isfinite(terrain_seed) and terrain_seed >= 0 and terrain_seed == int(terrain_seed)
-            and terrain_seed < 2.0**63):
+    if not (
+        math.isfinite(terrain_seed)
+        and terrain_seed >= 0
+        and terrain_seed == int(terrain_seed)
+        and terrain_seed < 2.0**63
+    ):
         raise ProfileError(
             f"expected a whole non-negative terrain seed, got {terrain_seed!r}",
             source=source,
@@ -755,7 +759,8 @@ def validate_drive(robot: Robot, *, source: str | None = None) -> None:
             raise ProfileError(f"expected a positive current, got {value!r} A", source=source, key=key)
     if motor.gearbox_efficiency is not None and not 0 < motor.gearbox_efficiency <= 1:
         raise ProfileError(
-            f"expected an efficiency in (0, 1], got {motor.gearbox_efficiency!r}", source=source,
+            f"expected an efficiency in (0, 1], got {motor.gearbox_efficiency!r}",
+            source=source,
             key="motor.gearbox_efficiency",
         )
     controller = robot.controller
@@ -763,7 +768,8 @@ def validate_drive(robot: Robot, *, source: str | None = None) -> None:
         if controller.kind not in CONTROLLER_KINDS:
             raise ProfileError(
                 f"unknown controller kind {controller.kind!r}; kinds: {', '.join(CONTROLLER_KINDS)}",
-                source=source, key="controller.kind",
+                source=source,
+                key="controller.kind",
             )
         needed = _PID_FIELDS + (_REFLEX_FIELDS if controller.kind == "reflex" else ())
         unused = [f for f in (*_PID_FIELDS, *_REFLEX_FIELDS) if f not in needed or not controller.closed_loop]
@@ -783,26 +789,31 @@ def validate_drive(robot: Robot, *, source: str | None = None) -> None:
                 if not ok:
                     what = "a finite angle" if name == "centre" else "a positive value" if strict else "a value >= 0"
                     raise ProfileError(
-                        f"the {controller.kind} controller needs {what}, got {value!r}", source=source,
+                        f"the {controller.kind} controller needs {what}, got {value!r}",
+                        source=source,
                         key=f"controller.{name}",
                     )
         limit = controller.current_limit
         if limit is not None and not (math.isfinite(limit) and limit > 0):
-            raise ProfileError(f"expected a positive current, got {limit!r} A", source=source,
-                               key="controller.current_limit")
+            raise ProfileError(
+                f"expected a positive current, got {limit!r} A", source=source, key="controller.current_limit"
+            )
     battery = robot.supply
     if battery is not None:
         if battery.voltage is not None and not (math.isfinite(battery.voltage) and battery.voltage > 0):
-            raise ProfileError(f"expected a positive voltage, got {battery.voltage!r} V", source=source,
-                               key="battery.voltage")
+            raise ProfileError(
+                f"expected a positive voltage, got {battery.voltage!r} V", source=source, key="battery.voltage"
+            )
         if not (math.isfinite(battery.internal_resistance) and battery.internal_resistance >= 0):
             raise ProfileError(
-                f"expected a non-negative resistance, got {battery.internal_resistance!r} ohm", source=source,
+                f"expected a non-negative resistance, got {battery.internal_resistance!r} ohm",
+                source=source,
                 key="battery.internal_resistance",
             )
         if battery.capacity is not None and not (math.isfinite(battery.capacity) and battery.capacity > 0):
-            raise ProfileError(f"expected a positive charge, got {battery.capacity!r} C", source=source,
-                               key="battery.capacity")
+            raise ProfileError(
+                f"expected a positive charge, got {battery.capacity!r} C", source=source, key="battery.capacity"
+            )
 
 
 __all__ = [

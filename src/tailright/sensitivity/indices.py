@@ -103,10 +103,14 @@ class OutputIndices:
 
     def ranked(self) -> list[tuple[str, PathIndices]]:
         """Paths by total index, largest first (then by first-order index, then by name)."""
+
         def key(item: tuple[str, PathIndices]) -> tuple[float, float, str]:
             _, values = item
-            return (-(values.ST if values.ST is not None else -math.inf),
-                    -(values.S1 if values.S1 is not None else -math.inf), item[0])
+            return (
+                -(values.ST if values.ST is not None else -math.inf),
+                -(values.S1 if values.S1 is not None else -math.inf),
+                item[0],
+            )
 
         return sorted(self.paths.items(), key=key)
 
@@ -143,8 +147,15 @@ def indices(
         empty = PathIndices(None, None, None, None)
         return OutputIndices(output, dict.fromkeys(problem.paths, empty), mean, 0.0)
     analyze = _salib("analyze")
-    found = analyze.analyze(problem.salib(), y, calc_second_order=second_order, num_resamples=resamples,
-                            conf_level=CONF_LEVEL, print_to_console=False, seed=seed)
+    found = analyze.analyze(
+        problem.salib(),
+        y,
+        calc_second_order=second_order,
+        num_resamples=resamples,
+        conf_level=CONF_LEVEL,
+        print_to_console=False,
+        seed=seed,
+    )
     paths = {
         path: PathIndices(*(_number(found[key][j]) for key in ("S1", "S1_conf", "ST", "ST_conf")))
         for j, path in enumerate(problem.paths)

@@ -57,8 +57,10 @@ class SensitivityResult:
         """``{"outputs": {OUTPUT: {PATH: {"S1", "S1_conf", "ST", "ST_conf"}}}}`` (``None``: undefined); with
         second-order indices also ``{"second_order": {OUTPUT: {"PATH_A,PATH_B": {"S2", "S2_conf"}}}}``."""
         data: dict[str, Any] = {
-            "outputs": {name: {path: values.as_dict() for path, values in found.paths.items()}
-                        for name, found in self.outputs.items()}
+            "outputs": {
+                name: {path: values.as_dict() for path, values in found.paths.items()}
+                for name, found in self.outputs.items()
+            }
         }
         if self.second_order:
             data["second_order"] = {
@@ -73,8 +75,11 @@ def output_names(spec: SensitivitySpec) -> list[str]:
     from tailright.sweep.run import option_sets
 
     taken = set(spec.base.input_columns)  # (an output named like a swept input: the column holds the input)
-    names = [name for name, kind in spec.base.model.table_outputs(option_sets(spec.base))
-             if kind in NUMERIC_TYPES and name not in taken]
+    names = [
+        name
+        for name, kind in spec.base.model.table_outputs(option_sets(spec.base))
+        if kind in NUMERIC_TYPES and name not in taken
+    ]
     return [*names, SUCCESS] if "righted" in names else names
 
 
@@ -96,8 +101,9 @@ def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[st
     if not names:
         chosen = default_outputs(spec)
         if not chosen:
-            raise TailrightInputError(f"name the outputs of the {spec.base.model.name} model to analyse",
-                                      source="--output")
+            raise TailrightInputError(
+                f"name the outputs of the {spec.base.model.name} model to analyse", source="--output"
+            )
         return chosen
     available = output_names(spec)
     chosen = []
@@ -105,14 +111,18 @@ def check_outputs(spec: SensitivitySpec, names: Sequence[str] | None) -> list[st
         if name not in available:
             selector = next((when for when, extra in spec.base.model.conditional if name in dict(extra)), None)
             if selector is not None:
-                needs = _SELECTED_BY.get(getattr(selector, "__name__", ""),
-                                         "the model options that select it in the spec (the sweep spec reference)")
-                raise TailrightInputError(f"{name!r} is not an output of this spec: it needs {needs}",
-                                          source="--output")
+                needs = _SELECTED_BY.get(
+                    getattr(selector, "__name__", ""),
+                    "the model options that select it in the spec (the sweep spec reference)",
+                )
+                raise TailrightInputError(
+                    f"{name!r} is not an output of this spec: it needs {needs}", source="--output"
+                )
             close = difflib.get_close_matches(name, available, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise TailrightInputError(f"unknown output {name!r}{hint}; outputs: {', '.join(available)}",
-                                      source="--output")
+            raise TailrightInputError(
+                f"unknown output {name!r}{hint}; outputs: {', '.join(available)}", source="--output"
+            )
         if name not in chosen:
             chosen.append(name)
     return chosen
@@ -154,15 +164,17 @@ def analyze(
         raise TailrightInputError(
             f"{_counted(failed, count)} failed (status error), and SALib's estimators need every point of the "
             f"design: point ids {_listing(ids, failed)}; the first: {first}. Narrow the ranges (or fix the "
-            "profiles) and run again", source=source,
+            "profiles) and run again",
+            source=source,
         )
     righted = np.asarray(_success(table), dtype=bool)
     found: dict[str, OutputIndices] = {}
     for output in outputs:
         values = righted.astype(float) if output == SUCCESS else _floats(table[output])
         try:
-            found[output] = indices(spec.problem, output, values, second_order=spec.second_order,
-                                    resamples=resamples, seed=spec.seed)
+            found[output] = indices(
+                spec.problem, output, values, second_order=spec.second_order, resamples=resamples, seed=spec.seed
+            )
         except IncompleteDesign as exc:
             not_righted = [k for k in exc.rows if not righted[k]]
             if len(not_righted) == len(exc.rows):
@@ -170,7 +182,8 @@ def analyze(
                 raise TailrightInputError(
                     f"{_counted(not_righted, count)} did not right{reasons}, so {output} is undefined there: "
                     f"point ids {_listing(ids, not_righted)}; analyse whether it rights (--output success) "
-                    "or narrow the ranges so that every point rights", source=source,
+                    "or narrow the ranges so that every point rights",
+                    source=source,
                 ) from None
             raise TailrightInputError(
                 f"{output} has no value at {_counted(exc.rows, count)}: point ids {_listing(ids, exc.rows)}",

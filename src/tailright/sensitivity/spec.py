@@ -104,48 +104,53 @@ def parse_sensitivity_spec(
     if isinstance(data, Mapping) and "sampling" in data:
         raise TailrightInputError(
             "a sensitivity spec draws its own design (SALib's Saltelli sample): give ranges under axes: "
-            "and the base sample size as samples:", source=source, key="sampling",
+            "and the base sample size as samples:",
+            source=source,
+            key="sampling",
         )
     check_top_keys(data, TOP_KEYS, source)
     samples = data.get("samples")
     if samples is None:
-        raise TailrightInputError("missing key: the base sample size N (a power of two, e.g. 256)", source=source,
-                                  key="samples")
+        raise TailrightInputError(
+            "missing key: the base sample size N (a power of two, e.g. 256)", source=source, key="samples"
+        )
     if isinstance(samples, bool) or not isinstance(samples, int) or not is_power_of_two(samples):
         raise TailrightInputError(
             f"expected a power of two (SALib's Sobol' design: 64, 128, 256, ...), got {samples!r}",
-            source=source, key="samples",
+            source=source,
+            key="samples",
         )
     seed = data.get("seed", DEFAULT_SEED)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise TailrightInputError(f"expected a non-negative whole number, got {seed!r}", source=source, key="seed")
     second_order = data.get("second_order", False)
     if not isinstance(second_order, bool):
-        raise TailrightInputError(f"expected true or false, got {second_order!r}", source=source,
-                                  key="second_order")
+        raise TailrightInputError(f"expected true or false, got {second_order!r}", source=source, key="second_order")
 
     raw_axes = data.get("axes")
     if not isinstance(raw_axes, Mapping) or not raw_axes:
-        raise TailrightInputError("expected a mapping of parameter paths to ranges {from, to}", source=source,
-                                  key="axes")
+        raise TailrightInputError(
+            "expected a mapping of parameter paths to ranges {from, to}", source=source, key="axes"
+        )
     ends: dict[str, list[Any]] = {}
     for name, value in raw_axes.items():
         key = f"axes.{name}"
         if str(name).startswith("zip"):
-            raise TailrightInputError("a sensitivity spec takes ranges {from, to}, not zip groups", source=source,
-                                      key=key)
+            raise TailrightInputError(
+                "a sensitivity spec takes ranges {from, to}, not zip groups", source=source, key=key
+            )
         if not isinstance(value, Mapping):
             raise TailrightInputError(f"expected a range {{from, to}}, got {value!r}", source=source, key=key)
         for k in value:
             if k not in RANGE_KEYS:
                 close = difflib.get_close_matches(str(k), RANGE_KEYS, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
-                raise TailrightInputError(f"unknown range key{hint}; a range is {{from, to}}", source=source,
-                                          key=f"{key}.{k}")
+                raise TailrightInputError(
+                    f"unknown range key{hint}; a range is {{from, to}}", source=source, key=f"{key}.{k}"
+                )
         for k in RANGE_KEYS:
             if k not in value:
-                raise TailrightInputError("missing range key; a range is {from, to}", source=source,
-                                          key=f"{key}.{k}")
+                raise TailrightInputError("missing range key; a range is {from, to}", source=source, key=f"{key}.{k}")
         ends[str(name)] = [value["from"], value["to"]]
 
     sweep_data = {k: v for k, v in data.items() if k in SHARED_KEYS}
@@ -165,7 +170,8 @@ def parse_sensitivity_spec(
         if not high > low:
             raise TailrightInputError(
                 f"empty range: from must be below to; a fixed value goes in set: (got {raw_axes[axis.path]!r})",
-                source=source, key=key,
+                source=source,
+                key=key,
             )
         axes.append(axis)
         lows.append(low)

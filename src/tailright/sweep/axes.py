@@ -230,8 +230,9 @@ class Group:
         if not self.method:
             return [v.take(positions) for v in self.values]
         unit = self._unit_sample[positions]
-        return [(lo + (hi - lo) * unit[:, j]).tolist() for j, (lo, hi) in enumerate(zip(self.lows, self.highs,
-                                                                                        strict=True))]
+        return [
+            (lo + (hi - lo) * unit[:, j]).tolist() for j, (lo, hi) in enumerate(zip(self.lows, self.highs, strict=True))
+        ]
 
     @cached_property
     def _unit_sample(self) -> Any:
@@ -252,7 +253,6 @@ def unit_sample(method: str, dimensions: int, n: int, seed: int | None) -> Any:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # Sobol' balance warning for n not a power of 2
         return engine.random(n)
-
 
 
 # --------------------------------------------------------------------------------------

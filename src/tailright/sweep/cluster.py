@@ -81,8 +81,9 @@ def _execute_dask(
 
     def submit(room: int) -> None:
         for c, start, stop in itertools.islice(waiting, max(room, 0)):
-            future = client.submit(_dask_task, resolver, c, spec.batch(start, stop),
-                                   key=f"{key_prefix}-{c:06d}", retries=TASK_RETRIES)
+            future = client.submit(
+                _dask_task, resolver, c, spec.batch(start, stop), key=f"{key_prefix}-{c:06d}", retries=TASK_RETRIES
+            )
             running[future] = c
             finished.add(future)
 
@@ -171,12 +172,17 @@ def _chunk_failure(chunk: int, status: str, result: Any, lost: str) -> _ClusterG
 
     if status == "cancelled" or isinstance(result, CancelledError):
         reason = getattr(result, "reason", "scheduler-connection-lost")
-        return _ClusterGone(lost if reason == "scheduler-connection-lost"
-                            else f"chunk {chunk} was cancelled on the Dask cluster ({reason})")
+        return _ClusterGone(
+            lost
+            if reason == "scheduler-connection-lost"
+            else f"chunk {chunk} was cancelled on the Dask cluster ({reason})"
+        )
     error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
     if isinstance(error, KilledWorker):
-        return _ClusterGone(f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
-                            "(each died while running it; see the workers' logs)")
+        return _ClusterGone(
+            f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
+            "(each died while running it; see the workers' logs)"
+        )
     return _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): {_message(error)}")
 
 
@@ -229,9 +235,12 @@ def _quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
         with contextlib.suppress(ImportError):  # (no dask extra: _dask_client says so)
             import distributed  # noqa: F401  (configures its loggers)
     loggers = [
-        logger for name, logger in list(logging.root.manager.loggerDict.items())
-        if enabled and (name == "distributed" or name.startswith("distributed."))
-        and isinstance(logger, logging.Logger) and logger.handlers
+        logger
+        for name, logger in list(logging.root.manager.loggerDict.items())
+        if enabled
+        and (name == "distributed" or name.startswith("distributed."))
+        and isinstance(logger, logging.Logger)
+        and logger.handlers
     ]
     saved = [(logger, logger.handlers[:]) for logger in loggers]
     for logger, _ in saved:

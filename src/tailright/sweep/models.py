@@ -344,8 +344,11 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
         roll = points[indices[0]][2].get("roll", "uphill")
         if simulation.uses_fast_path:
             parameters = [Parameters.from_profiles(points[k][0], points[k][1]) for k in indices]
-            columns = (_compiled_columns(parameters, simulation) if roll == "uphill"
-                       else _rolled_columns(parameters, simulation, roll))
+            columns = (
+                _compiled_columns(parameters, simulation)
+                if roll == "uphill"
+                else _rolled_columns(parameters, simulation, roll)
+            )
             parts.append((indices, columns))
         else:
             rows = [terrestrial(points[k][0], points[k][1], points[k][2]) for k in indices]
@@ -367,13 +370,25 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
     down = _compiled_columns([mirrored(p) for p in parameters], simulation)
     nulls: list[Any] = [None] * count
     if roll == "downhill":
-        return {**down, "roll_direction": ["downhill"] * count, "uphill_righted": nulls,
-                "uphill_righting_time_ms": nulls, "downhill_righted": down["righted"],
-                "downhill_righting_time_ms": down["righting_time_ms"]}
+        return {
+            **down,
+            "roll_direction": ["downhill"] * count,
+            "uphill_righted": nulls,
+            "uphill_righting_time_ms": nulls,
+            "downhill_righted": down["righted"],
+            "downhill_righting_time_ms": down["righting_time_ms"],
+        }
     up = _compiled_columns(parameters, simulation)
-    directions = [rights_first(ur, ut, dr, dt) for ur, ut, dr, dt in zip(
-        up["righted"].tolist(), up["righting_time_ms"].tolist(), down["righted"].tolist(),
-        down["righting_time_ms"].tolist(), strict=True)]
+    directions = [
+        rights_first(ur, ut, dr, dt)
+        for ur, ut, dr, dt in zip(
+            up["righted"].tolist(),
+            up["righting_time_ms"].tolist(),
+            down["righted"].tolist(),
+            down["righting_time_ms"].tolist(),
+            strict=True,
+        )
+    ]
     pick = np.array([d == "downhill" for d in directions], dtype=bool)
     columns: Columns = {}
     for name, column in up.items():
@@ -382,9 +397,15 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
             columns[name] = np.where(pick, other, column)
         else:
             columns[name] = [b if k else a for a, b, k in zip(column, other, pick.tolist(), strict=True)]
-    columns.update({"roll_direction": directions, "uphill_righted": up["righted"],
-                    "uphill_righting_time_ms": up["righting_time_ms"], "downhill_righted": down["righted"],
-                    "downhill_righting_time_ms": down["righting_time_ms"]})
+    columns.update(
+        {
+            "roll_direction": directions,
+            "uphill_righted": up["righted"],
+            "uphill_righting_time_ms": up["righting_time_ms"],
+            "downhill_righted": down["righted"],
+            "downhill_righting_time_ms": down["righting_time_ms"],
+        }
+    )
     return columns
 
 
@@ -432,8 +453,10 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         cause, state, before, after = key
         names = {"cause": tr.cause_name(cause, state), "before": tr.label(before), "after": tr.label(after)}
         entries[key] = json.dumps(names, separators=(",", ":"))[1:]
-    texts = ['{"t_ms":' + repr(t) + "," + entries[key] for t, key in zip((flat[:, ev["time"]] * 1e3).tolist(),
-                                                                           keys, strict=True)]
+    texts = [
+        '{"t_ms":' + repr(t) + "," + entries[key]
+        for t, key in zip((flat[:, ev["time"]] * 1e3).tolist(), keys, strict=True)
+    ]
     events = ["[" + ",".join(texts[a:b]) + "]" for a, b in zip(starts, ends, strict=True)]
 
     # the slip directions and the last mode follow from a point's event codes alone: once per sequence
@@ -445,14 +468,21 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
             log = logs[k, : n_list[k]]
             modes = tr.integrated_modes(log, n_list[k], layout.REASONS[reason_codes[k]])
             body, tail = slip_directions(Mode(*m) for m in modes)
-            decoded[sequence] = (",".join(f"{d:+d}" for d in body), ",".join(f"{d:+d}" for d in tail),
-                                 tr.last_mode_label(log, n_list[k]))
+            decoded[sequence] = (
+                ",".join(f"{d:+d}" for d in body),
+                ",".join(f"{d:+d}" for d in tail),
+                tr.last_mode_label(log, n_list[k]),
+            )
     per_point = [decoded[sequence] for sequence in sequences]
     detail_keys = list(zip(reason_codes, masks, (d[2] for d in per_point), strict=True))
-    details = {key: tr.detail_text(layout.REASONS[key[0]], simulation, key[1], key[2]) or None
-               for key in dict.fromkeys(detail_keys)}
-    reasons = [None if ok else (layout.REASONS[code] or "unknown")
-               for ok, code in zip(righted.tolist(), reason_codes, strict=True)]
+    details = {
+        key: tr.detail_text(layout.REASONS[key[0]], simulation, key[1], key[2]) or None
+        for key in dict.fromkeys(detail_keys)
+    }
+    reasons = [
+        None if ok else (layout.REASONS[code] or "unknown")
+        for ok, code in zip(righted.tolist(), reason_codes, strict=True)
+    ]
 
     motor, friction, change = value("motor_work"), value("friction_work"), value("energy_change")
     columns: Columns = {
@@ -483,16 +513,18 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         "events": events,
     }
     if physical:
-        columns.update({
-            "outcome": [layout.OUTCOMES[code] for code in value("outcome").astype(np.int64).tolist()],
-            "decided_time_ms": value("decided_time") * 1e3,
-            "settle_time_ms": value("settle_time") * 1e3,
-            "lock_time_ms": value("lock_time") * 1e3,
-            "impacts": value("impacts").astype(np.int64),
-            "impact_loss_J": value("impact_loss"),
-            "lock_loss_J": value("lock_loss"),
-            **_drive_columns(value),
-        })
+        columns.update(
+            {
+                "outcome": [layout.OUTCOMES[code] for code in value("outcome").astype(np.int64).tolist()],
+                "decided_time_ms": value("decided_time") * 1e3,
+                "settle_time_ms": value("settle_time") * 1e3,
+                "lock_time_ms": value("lock_time") * 1e3,
+                "impacts": value("impacts").astype(np.int64),
+                "impact_loss_J": value("impact_loss"),
+                "lock_loss_J": value("lock_loss"),
+                **_drive_columns(value),
+            }
+        )
     return columns
 
 
@@ -677,7 +709,9 @@ MODELS: dict[str, Model] = {
         outputs=_TERRESTRIAL_OUTPUTS,
         options={
             "flight": OptionSpec(
-                "flight", "choice", "paper",
+                "flight",
+                "choice",
+                "paper",
                 "flight model: paper, ballistic, or physical (impacts, tail lock, landing, outcome)",
                 choices=("paper", "ballistic", "physical"),
             ),
@@ -701,7 +735,13 @@ MODELS: dict[str, Model] = {
                 "atol", "number", None, "integrator absolute tolerance [default: the solver's]", strict=True
             ),
             "max_step": OptionSpec(
-                "max_step", "quantity", 2e-3, "largest integrator step", dimension="time", unit="ms", factor=1e3,
+                "max_step",
+                "quantity",
+                2e-3,
+                "largest integrator step",
+                dimension="time",
+                unit="ms",
+                factor=1e3,
                 strict=True,
             ),
             "max_time": OptionSpec(
@@ -709,19 +749,31 @@ MODELS: dict[str, Model] = {
             ),
             "max_switches": OptionSpec("max_switches", "integer", 200, "most mode switches", minimum=1),
             "max_steps": OptionSpec(
-                "max_steps", "integer", 1_000_000, "most accepted integration steps of one maneuver", minimum=1,
+                "max_steps",
+                "integer",
+                1_000_000,
+                "most accepted integration steps of one maneuver",
+                minimum=1,
                 hashed_at_default=False,
             ),
             "swing_angle": OptionSpec(
-                "swing_angle", "quantity", math.pi,
+                "swing_angle",
+                "quantity",
+                math.pi,
                 "tail swing relative to the body before it locks (physical flight only; the experiments' 180 deg)",
-                dimension="angle", unit="deg", factor=180.0 / math.pi, hashed_at_default=False,
+                dimension="angle",
+                unit="deg",
+                factor=180.0 / math.pi,
+                hashed_at_default=False,
             ),
             "roll": OptionSpec(
-                "roll", "choice", "uphill",
+                "roll",
+                "choice",
+                "uphill",
                 "roll direction: uphill (the model's), downhill (its mirror image), best (both; the one that "
                 "rights first)",
-                choices=("uphill", "downhill", "best"), hashed_at_default=False,
+                choices=("uphill", "downhill", "best"),
+                hashed_at_default=False,
             ),
         },
         chunk_size=250,
@@ -740,7 +792,9 @@ MODELS: dict[str, Model] = {
         options={
             "num_angles": OptionSpec("num_angles", "integer", 721, "body angles sampled before refining", minimum=3),
             "slope_limits": OptionSpec(
-                "slope_limits", "bool", False,
+                "slope_limits",
+                "bool",
+                False,
                 "add the slope columns: start angle, smallest normal forces, max_slope_deg (the shell may slip) and "
                 "max_slope_in_cone_deg (it rolls without slipping); a search over slope, ~50x the work per point",
                 hashed_at_default=False,
@@ -758,11 +812,20 @@ MODELS: dict[str, Model] = {
         outputs=_AERIAL_OUTPUTS,
         options={
             "end_mass": OptionSpec(
-                "end_mass", "quantity", None, "tail end mass", dimension="mass", unit="g", factor=1e3,
+                "end_mass",
+                "quantity",
+                None,
+                "tail end mass",
+                dimension="mass",
+                unit="g",
+                factor=1e3,
                 excludes=("end_mass_fraction",),
             ),
             "end_mass_fraction": OptionSpec(
-                "end_mass_fraction", "number", None, "tail end mass as a fraction of the robot's total mass",
+                "end_mass_fraction",
+                "number",
+                None,
+                "tail end mass as a fraction of the robot's total mass",
                 excludes=("end_mass",),
             ),
             "include_tail_rod": OptionSpec(

@@ -21,8 +21,7 @@ from typing import Any
 
 from tailright.sweep.uncertain import wilson_interval
 
-TRIAL_COLUMNS: tuple[tuple[str, str], ...] = (("design_id", "string"), ("design_index", "int64"),
-                                              ("trial", "int64"))
+TRIAL_COLUMNS: tuple[tuple[str, str], ...] = (("design_id", "string"), ("design_index", "int64"), ("trial", "int64"))
 """Columns a Monte-Carlo trial table adds after ``point_id``, ``point_index``."""
 SUCCESS_COLUMN: tuple[str, str] = ("success", "bool")
 """The trial table's success column (:func:`success`), after the outputs."""
@@ -61,9 +60,17 @@ def success(columns: Mapping[str, Sequence[Any]], status: Sequence[str]) -> list
 def summary_columns(design_columns: Sequence[tuple[str, str]]) -> list[tuple[str, str]]:
     """The summary table's ``(column, type)`` list: the design, the counts, the success probability
     with its Wilson 95 % interval, then :data:`SUMMARY_STATISTICS` of :data:`TIMES`."""
-    columns = [("design_id", "string"), ("design_index", "int64"), *design_columns,
-               ("trials", "int64"), ("successes", "int64"), ("error_trials", "int64"),
-               ("success_probability", "float64"), ("success_ci_low", "float64"), ("success_ci_high", "float64")]
+    columns = [
+        ("design_id", "string"),
+        ("design_index", "int64"),
+        *design_columns,
+        ("trials", "int64"),
+        ("successes", "int64"),
+        ("error_trials", "int64"),
+        ("success_probability", "float64"),
+        ("success_ci_low", "float64"),
+        ("success_ci_high", "float64"),
+    ]
     columns += [(f"{time}_{stat}", "float64") for time in TIMES for stat in SUMMARY_STATISTICS]
     return columns
 
@@ -78,8 +85,10 @@ def summarize(trials: Any, design_columns: Sequence[tuple[str, str]]) -> dict[st
     ok = np.array([s == "ok" for s in data["status"]])
     won = np.array([bool(s) for s in data["success"]]) & ok
     first = {d: int(np.flatnonzero(index == d)[0]) for d in designs.tolist()}
-    out: dict[str, list[Any]] = {"design_id": [data["design_id"][first[d]] for d in designs.tolist()],
-                                 "design_index": designs.tolist()}
+    out: dict[str, list[Any]] = {
+        "design_id": [data["design_id"][first[d]] for d in designs.tolist()],
+        "design_index": designs.tolist(),
+    }
     for name, _ in design_columns:
         out[name] = [data[name][first[d]] for d in designs.tolist()]
     counted = [int(np.count_nonzero(ok & (index == d))) for d in designs.tolist()]
@@ -119,8 +128,9 @@ def write_summary(out: Path, design_columns: Sequence[tuple[str, str]]) -> Path:
     metadata = dict(read_metadata(out))
     trials = pq.ParquetFile(out).read()
     columns = summarize(trials, design_columns)
-    metadata.update(kind=SUMMARY_KIND, trial_table=out.name, row_key="design_id",
-                    input_columns=[name for name, _ in design_columns])
+    metadata.update(
+        kind=SUMMARY_KIND, trial_table=out.name, row_key="design_id", input_columns=[name for name, _ in design_columns]
+    )
     schema = table_schema(summary_columns(design_columns), metadata)
     target = summary_path(out)
     write_atomically(columns_to_table(columns, len(columns["design_id"]), schema), target)

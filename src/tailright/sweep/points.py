@@ -116,10 +116,16 @@ class Resolver:
 
     def _sides(self) -> tuple[list[AxisPath], list[AxisPath], list[AxisPath]]:
         """The swept paths that decide a point's robot, its surface, and its options."""
-        robot_side = [p for p in self.axis_paths if p.kind in ("robot", *COMPONENTS)
-                      or (p.kind == "parameter" and not p.path.startswith("surface."))]
-        surface_side = [p for p in self.axis_paths if p.kind == "surface"
-                        or (p.kind == "parameter" and p.path.startswith("surface."))]
+        robot_side = [
+            p
+            for p in self.axis_paths
+            if p.kind in ("robot", *COMPONENTS) or (p.kind == "parameter" and not p.path.startswith("surface."))
+        ]
+        surface_side = [
+            p
+            for p in self.axis_paths
+            if p.kind == "surface" or (p.kind == "parameter" and p.path.startswith("surface."))
+        ]
         option_side = [p for p in self.axis_paths if p.kind == "option"]
         return robot_side, surface_side, option_side
 
@@ -151,8 +157,7 @@ class Resolver:
             return exc
         return robot
 
-    def _build_surface(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int
-                       ) -> Surface | Exception:
+    def _build_surface(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int) -> Surface | Exception:
         """The surface of point ``k`` from its surface-side ``paths``: its ``surface``, then the ``set:`` and
         swept ``surface.`` paths; validated (:attr:`_validates`). Not physical: the exception."""
         from tailright.profiles.schema import validate_surface

@@ -176,9 +176,11 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
 
     model = MODELS[resolver.model_name]
     count = len(batch)
-    columns: dict[str, Column] = {"point_id": batch.point_ids,
-                                  "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64),
-                                  **batch.trial_columns}
+    columns: dict[str, Column] = {
+        "point_id": batch.point_ids,
+        "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64),
+        **batch.trial_columns,
+    }
     for axis in resolver.axis_paths:
         columns[axis.column] = axis.display_column(batch.values[axis.path])
     status: list[str] = ["ok"] * count
@@ -342,8 +344,15 @@ def run_sweep(
     checkpoints.
     """
     started = time.perf_counter()
-    size = _check_arguments(spec, out, backend=backend, scheduler=scheduler, max_points=max_points,
-                            chunk_size=chunk_size, worker_timeout=worker_timeout)
+    size = _check_arguments(
+        spec,
+        out,
+        backend=backend,
+        scheduler=scheduler,
+        max_points=max_points,
+        chunk_size=chunk_size,
+        worker_timeout=worker_timeout,
+    )
     parts = parts_dir(out)
     fingerprint = spec.fingerprint()
     _clear_or_refuse(out, parts, force=force, resume=resume)
@@ -356,15 +365,34 @@ def run_sweep(
     state = _Checkpoints.read(parts, all_chunks)
     todo = [(c, start, stop) for c, start, stop in all_chunks if c not in state.done]
     workers = _workers(spec, backend, jobs, spec.count - state.reused, len(todo))
-    run = _Run(spec, parts, all_chunks, backend=backend, scheduler=scheduler, worker_timeout=worker_timeout,
-               key_prefix=f"tailright-{spec.model.name}-{fingerprint}-{size}", new_parts=new_parts)
+    run = _Run(
+        spec,
+        parts,
+        all_chunks,
+        backend=backend,
+        scheduler=scheduler,
+        worker_timeout=worker_timeout,
+        key_prefix=f"tailright-{spec.model.name}-{fingerprint}-{size}",
+        new_parts=new_parts,
+    )
     compute_seconds = _compute(run, state, todo, workers, on_progress)
     dask_workers = tuple(state.computed_by[a] for a in sorted(state.computed_by))
 
-    metadata = _metadata(spec, out, fingerprint, manifest, errors=state.errors,
-                         run={"backend": backend, "jobs": jobs, "workers": workers, "chunk_size": size,
-                              "scheduler": scheduler,
-                              **({"dask_workers": list(dask_workers)} if backend == "dask" else {})})
+    metadata = _metadata(
+        spec,
+        out,
+        fingerprint,
+        manifest,
+        errors=state.errors,
+        run={
+            "backend": backend,
+            "jobs": jobs,
+            "workers": workers,
+            "chunk_size": size,
+            "scheduler": scheduler,
+            **({"dask_workers": list(dask_workers)} if backend == "dask" else {}),
+        },
+    )
     files = [_part_path(parts, c) for c, _, _ in all_chunks]
     rows = assemble(files, out, table_schema(column_types(spec), metadata), state.kept)
     shutil.rmtree(parts)
@@ -373,13 +401,28 @@ def run_sweep(
 
         write_summary(out, design_columns(spec))
     return SweepReport(
-        out, rows, spec.count - state.reused, state.reused, state.errors, time.perf_counter() - started,
-        compute_seconds=compute_seconds, workers=workers, dask_workers=dask_workers,
+        out,
+        rows,
+        spec.count - state.reused,
+        state.reused,
+        state.errors,
+        time.perf_counter() - started,
+        compute_seconds=compute_seconds,
+        workers=workers,
+        dask_workers=dask_workers,
     )
 
 
-def _check_arguments(spec: SweepSpec, out: Path, *, backend: str, scheduler: str | None, max_points: int,
-                     chunk_size: int | None, worker_timeout: float) -> int:
+def _check_arguments(
+    spec: SweepSpec,
+    out: Path,
+    *,
+    backend: str,
+    scheduler: str | None,
+    max_points: int,
+    chunk_size: int | None,
+    worker_timeout: float,
+) -> int:
     """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use."""
     check_size(spec, max_points)
     if backend not in BACKENDS:
@@ -392,8 +435,9 @@ def _check_arguments(spec: SweepSpec, out: Path, *, backend: str, scheduler: str
     if size < 1:
         raise TailrightInputError(f"expected a positive chunk size, got {size}", source="--chunk-size")
     if not worker_timeout > 0:
-        raise TailrightInputError(f"expected a positive number of seconds, got {worker_timeout}",
-                                  source="--worker-timeout")
+        raise TailrightInputError(
+            f"expected a positive number of seconds, got {worker_timeout}", source="--worker-timeout"
+        )
     return size
 
 
@@ -476,8 +520,7 @@ class _Checkpoints:
         errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
         return cls(done, reused, reused, errors)
 
-    def add(self, part: Path, chunk: int, table: Any, columns: dict[str, Column], where: dict[str, Any] | None
-            ) -> None:
+    def add(self, part: Path, chunk: int, table: Any, columns: dict[str, Column], where: dict[str, Any] | None) -> None:
         """Count the chunk just written to ``part`` (its ``table``, computed on the Dask worker ``where``)."""
         if self.kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
             self.kept[part] = table
@@ -518,8 +561,13 @@ class _Run:
     """Whether this run created the parts folder (removed again when it fails before a checkpoint)."""
 
 
-def _compute(run: _Run, state: _Checkpoints, todo: list[tuple[int, int, int]], workers: int | None,
-             on_progress: Callable[[int, int], None] | None) -> float:
+def _compute(
+    run: _Run,
+    state: _Checkpoints,
+    todo: list[tuple[int, int, int]],
+    workers: int | None,
+    on_progress: Callable[[int, int], None] | None,
+) -> float:
     """Compute the chunks ``todo``, writing each as a part as it comes and counting it in ``state``; the
     compute phase's seconds (from handing out the first chunk to writing the last one).
 
@@ -531,8 +579,15 @@ def _compute(run: _Run, state: _Checkpoints, todo: list[tuple[int, int, int]], w
     if on_progress:
         on_progress(state.completed, spec.count)
     compute_started = last_written = time.perf_counter()
-    results = _execute(spec, todo, jobs=workers, backend=run.backend, scheduler=run.scheduler,
-                       key_prefix=run.key_prefix, worker_timeout=run.worker_timeout)
+    results = _execute(
+        spec,
+        todo,
+        jobs=workers,
+        backend=run.backend,
+        scheduler=run.scheduler,
+        key_prefix=run.key_prefix,
+        worker_timeout=run.worker_timeout,
+    )
     try:
         with _quiet_cancellation(), _quiet_distributed(run.backend == "dask") as logs:
             try:
@@ -559,8 +614,9 @@ def _compute(run: _Run, state: _Checkpoints, todo: list[tuple[int, int, int]], w
     return last_written - compute_started  # (not the cluster's or the workers' shutdown after it)
 
 
-def _metadata(spec: SweepSpec, out: Path, fingerprint: str, manifest: dict[str, Any], *, errors: int,
-              run: dict[str, Any]) -> dict[str, Any]:
+def _metadata(
+    spec: SweepSpec, out: Path, fingerprint: str, manifest: dict[str, Any], *, errors: int, run: dict[str, Any]
+) -> dict[str, Any]:
     """The table's provenance: versions, the spec and its profiles, options, solver settings,
     libraries, how it ran (``run``), when, and its error rows."""
     return {
@@ -602,9 +658,12 @@ def _montecarlo_metadata(spec: SweepSpec, out: Path) -> dict[str, Any]:
     from tailright.sweep.montecarlo import summary_path
 
     assert spec.trials is not None
-    return {**spec.trials.canonical(), "design_count": spec.design_spec.count,
-            "design_columns": [name for name, _ in design_columns(spec)],
-            "summary_table": summary_path(out).name}
+    return {
+        **spec.trials.canonical(),
+        "design_count": spec.design_spec.count,
+        "design_columns": [name for name, _ in design_columns(spec)],
+        "summary_table": summary_path(out).name,
+    }
 
 
 def _errors_in(part: Path) -> int:
@@ -643,8 +702,9 @@ def _execute(
     if not todo:
         return
     if backend == "dask":
-        yield from _execute_dask(spec, todo, jobs=jobs, scheduler=scheduler, key_prefix=key_prefix,
-                                 worker_timeout=worker_timeout)
+        yield from _execute_dask(
+            spec, todo, jobs=jobs, scheduler=scheduler, key_prefix=key_prefix, worker_timeout=worker_timeout
+        )
         return
     resolver = spec.resolver
     if jobs == 1:  # ``jobs``: the worker count run_sweep resolved; 1 is in-process (no start-up, same results)

@@ -230,8 +230,9 @@ class SweepSpec:
         """Stable id: a hash of the canonical inputs (base profiles, point values, options) and model version."""
         return self.point_ids({path: [value] for path, value in values.items()}, 1)[0]
 
-    def point_ids(self, values: Mapping[str, Sequence[Any]], count: int,
-                  trials: Sequence[int] | None = None) -> list[str]:
+    def point_ids(
+        self, values: Mapping[str, Sequence[Any]], count: int, trials: Sequence[int] | None = None
+    ) -> list[str]:
         """:meth:`point_id` of ``count`` points given by column (path -> one value per point).
 
         The hashed text is ``prefix|surface|sets|options`` (``|components`` with robot, motor, tail or
@@ -239,16 +240,22 @@ class SweepSpec:
         drew the same values keep apart); the hash of its first two parts, the same for every point
         on a surface, is computed once and copied.
         """
-        tails = [f"{sets}|{options}" for sets, options in zip(self._sets_jsons(values, count),
-                                                              self._options_jsons(values, count), strict=True)]
+        tails = [
+            f"{sets}|{options}"
+            for sets, options in zip(self._sets_jsons(values, count), self._options_jsons(values, count), strict=True)
+        ]
         kinds = [kind for kind in self.components if kind in values]
         if kinds:  # only specs with robot/motor/tail/shell axes: the ids of every other spec are unchanged
-            tails = [tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])]
-                                                   for kind in kinds]) for k, tail in enumerate(tails)]
+            tails = [
+                tail + "|" + _canonical_json([[kind, self._component_json(kind, values[kind][k])] for kind in kinds])
+                for k, tail in enumerate(tails)
+            ]
         if trials is not None:
             tails = [f"{tail}|trial={k}" for tail, k in zip(tails, trials, strict=True)]
-        heads = {name: hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
-                 for name in dict.fromkeys(values.get("surface", [None]))}
+        heads = {
+            name: hashlib.sha256(f"{self._prefix}|{self._surface_json(name)}|".encode())
+            for name in dict.fromkeys(values.get("surface", [None]))
+        }
         names = values.get("surface") or [None] * count
         ids = []
         for name, tail in zip(names, tails, strict=True):
@@ -306,8 +313,11 @@ class SweepSpec:
         axis on top of them (what decides a model's conditional columns, e.g. ``flight: physical``)."""
         sets = [dict(self.options)]
         for group in self.groups:
-            listed = ([d.values for d in group.trials.distributions] if group.trials is not None
-                      else [values.items for values in group.values])  # (a choice of uncertain: lists its values too)
+            listed = (
+                [d.values for d in group.trials.distributions]
+                if group.trials is not None
+                else [values.items for values in group.values]
+            )  # (a choice of uncertain: lists its values too)
             for path, items in zip(group.paths, listed, strict=False):
                 if path.kind == "option" and path.option is not None and items is not None:
                     sets += [set_option(self.model, self.options, path.option.name, item) for item in items]
@@ -320,15 +330,19 @@ class SweepSpec:
         out of ids and fingerprint."""
         if self.model.uses_terrain is None:
             return False
-        ranged = any(path.kind == "option" and values.items is None
-                     for group in self.groups for path, values in zip(group.paths, group.values, strict=False))
+        ranged = any(
+            path.kind == "option" and values.items is None
+            for group in self.groups
+            for path, values in zip(group.paths, group.values, strict=False)
+        )
         return ranged or any(self.model.uses_terrain(o) for o in self.option_sets())
 
     @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
         table = {None: _canonical_json(profile_data(self.surface, terrain=self._terrain))}
-        table.update({name: _canonical_json(profile_data(s, terrain=self._terrain))
-                      for name, s in self.surfaces.items()})
+        table.update(
+            {name: _canonical_json(profile_data(s, terrain=self._terrain)) for name, s in self.surfaces.items()}
+        )
         return table
 
     def _surface_json(self, name: str | None) -> str:
@@ -474,8 +488,9 @@ def _model(data: Mapping[str, Any], source: str) -> Model:
     return get_model(str(data["model"]), source=source)
 
 
-def _profile_dirs(data: Mapping[str, Any], source: str, base: Path,
-                  profiles_dirs: Sequence[str | Path] | None) -> list[str]:
+def _profile_dirs(
+    data: Mapping[str, Any], source: str, base: Path, profiles_dirs: Sequence[str | Path] | None
+) -> list[str]:
     """The profile folders: ``profiles_dirs``, then the spec's ``profiles:`` (relative to ``base``), each
     checked to exist."""
     dirs = [str(d) for d in (profiles_dirs or [])]
@@ -519,8 +534,9 @@ class _Profiles:
         from tailright.profiles.load import load_profile_of_kind
 
         if not isinstance(value, str) or not value.strip():
-            raise TailrightInputError(f"expected a {kind} profile name or path, got {value!r}", source=self.source,
-                                      key=key)
+            raise TailrightInputError(
+                f"expected a {kind} profile name or path, got {value!r}", source=self.source, key=key
+            )
         try:
             return load_profile_of_kind(kind, self.ref(value), self.dirs or None)
         except ProfileError as exc:
@@ -596,8 +612,9 @@ def _options(data: Mapping[str, Any], model: Model, source: str) -> dict[str, An
     return model.resolve_options(given)
 
 
-def _groups(data: Mapping[str, Any], model: Model, profiles: _Profiles, robot: Robot, surface: Surface,
-            fixed: _SetBlock) -> list[Group]:
+def _groups(
+    data: Mapping[str, Any], model: Model, profiles: _Profiles, robot: Robot, surface: Surface, fixed: _SetBlock
+) -> list[Group]:
     """The spec's groups in order: each ``axes:`` entry (a plain axis or a zip), the ``sampling:``
     block, the ``uncertain:`` trials. A path is claimed once, by ``set:`` or one group."""
     source = profiles.source
@@ -625,8 +642,9 @@ def _groups(data: Mapping[str, Any], model: Model, profiles: _Profiles, robot: R
     return groups
 
 
-def _group_profiles(groups: list[Group], profiles: _Profiles, fixed: _SetBlock,
-                    surface: Surface) -> tuple[dict[str, Surface], dict[str, dict[str, Any]]]:
+def _group_profiles(
+    groups: list[Group], profiles: _Profiles, fixed: _SetBlock, surface: Surface
+) -> tuple[dict[str, Surface], dict[str, dict[str, Any]]]:
     """The profiles the groups' profile axes name, loaded once each: the surfaces, and the robots, motors,
     tails and shells by kind (a robot with the ``set:`` block's parts, checked on ``surface``)."""
     surfaces: dict[str, Surface] = {}
@@ -682,8 +700,15 @@ TERRAIN_SEED_DISTRIBUTION: dict[str, Any] = {"dist": "integers", "low": 0, "high
 """What a trial's terrain seed is drawn from when the spec does not set it (:data:`TERRAIN_SEED`)."""
 
 
-def _uncertain_group(data: Mapping[str, Any], model: Model, source: str, seen: dict[str, str], robot: Robot,
-                     surface: Surface, fixed: Mapping[str, float]) -> Group:
+def _uncertain_group(
+    data: Mapping[str, Any],
+    model: Model,
+    source: str,
+    seen: dict[str, str],
+    robot: Robot,
+    surface: Surface,
+    fixed: Mapping[str, float],
+) -> Group:
     """The ``uncertain:`` block with ``samples:`` and ``seed:``: one group, the trials, varying fastest.
 
     Each path is claimed like an axis and its distribution parsed (:func:`_uncertain_axis`). Each
@@ -718,14 +743,20 @@ def _uncertain_settings(data: Mapping[str, Any], model: Model, source: str) -> t
     raw = data.get("uncertain")
     if raw is None:
         key = "samples" if "samples" in data else "seed"
-        raise TailrightInputError("samples: and seed: go with an uncertain: block (the distributions to draw)",
-                                  source=source, key=key)
+        raise TailrightInputError(
+            "samples: and seed: go with an uncertain: block (the distributions to draw)", source=source, key=key
+        )
     if not isinstance(raw, Mapping) or not raw:
-        raise TailrightInputError("expected a mapping of parameter paths to distributions", source=source,
-                                  key="uncertain")
+        raise TailrightInputError(
+            "expected a mapping of parameter paths to distributions", source=source, key="uncertain"
+        )
     if "righted" not in dict(model.outputs):
-        raise TailrightInputError(f"the {model.name} model has no righting outcome to count successes of; "
-                                  "uncertain: needs the terrestrial or aerial model", source=source, key="uncertain")
+        raise TailrightInputError(
+            f"the {model.name} model has no righting outcome to count successes of; "
+            "uncertain: needs the terrestrial or aerial model",
+            source=source,
+            key="uncertain",
+        )
     for key in ("samples", "seed"):
         if key not in data:
             what = "trials per design point" if key == "samples" else "seed of the draws (a whole number)"
@@ -743,24 +774,31 @@ def _uncertain_axis(axis: AxisPath, spec: Any, source: str, key: str) -> tuple[A
 
     kind = spec.get("dist") if isinstance(spec, Mapping) else None
     if axis.kind == "option" and kind not in (None, "choice"):
-        raise TailrightInputError("a model option takes {dist: choice, values: [..]} in uncertain:",
-                                  source=source, key=f"{key}.dist")
+        raise TailrightInputError(
+            "a model option takes {dist: choice, values: [..]} in uncertain:", source=source, key=f"{key}.dist"
+        )
     if kind == "integers" and axis.dimension is not None:
-        raise TailrightInputError(f"integers draws whole numbers without units; {axis.path} is a "
-                                  f"{axis.dimension}", source=source, key=f"{key}.dist")
+        raise TailrightInputError(
+            f"integers draws whole numbers without units; {axis.path} is a {axis.dimension}",
+            source=source,
+            key=f"{key}.dist",
+        )
     distribution = parse_distribution(
-        spec, parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
+        spec,
+        parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
         numeric=axis.kind == "parameter",
         integer_only=axis.option is not None and axis.option.kind == "integer",
-        source=source, key=key,
+        source=source,
+        key=key,
     )
     if distribution.integer:
         axis = replace(axis, integer=True)
     return axis, distribution
 
 
-def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float],
-                    source: str, key: str) -> None:
+def _check_physical(
+    path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float], source: str, key: str
+) -> None:
     """Refuse a distribution whose ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are not
     physical on the base profiles (:func:`~tailright.profiles.schema.validate`), saying how likely such a
     draw is (for normal and lognormal, found by bisection on the quantile)."""
@@ -782,8 +820,7 @@ def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface
             continue
         if distribution.kind not in ("normal", "lognormal"):
             which = "a value" if distribution.kind == "choice" else end
-            raise TailrightInputError(f"{which} of the distribution is not physical: {message}", source=source,
-                                      key=key)
+            raise TailrightInputError(f"{which} of the distribution is not physical: {message}", source=source, key=key)
         inside, outside = 0.5, (0.0 if end == "low" else 1.0)
         if problem(distribution.ppf([inside])[0]) is not None:
             probability = 0.5
@@ -801,7 +838,8 @@ def _check_physical(path: str, distribution: Any, robot: Robot, surface: Surface
         raise TailrightInputError(
             f"{distribution.kind} draws non-physical values with probability {probability:.2g} ({message}); "
             "draws are never clipped: narrow it, or use truncnormal with low and high inside the physical range",
-            source=source, key=key,
+            source=source,
+            key=key,
         )
 
 

@@ -88,14 +88,16 @@ def pandas_metadata(schema: Any) -> bytes:
         {"name": f.name, "field_name": f.name, "pandas_type": kind, "numpy_type": dtype, "metadata": None}
         for f, (kind, dtype) in zip(schema, types, strict=True)
     ]
-    return json.dumps({
-        "index_columns": [],
-        "column_indexes": [],
-        "columns": columns,
-        "attributes": {},
-        "creator": {"library": "pyarrow", "version": pa.__version__},
-        "pandas_version": version,
-    }).encode("utf8")
+    return json.dumps(
+        {
+            "index_columns": [],
+            "column_indexes": [],
+            "columns": columns,
+            "attributes": {},
+            "creator": {"library": "pyarrow", "version": pa.__version__},
+            "pandas_version": version,
+        }
+    ).encode("utf8")
 
 
 def _installed_version(name: str) -> str | None:
@@ -160,8 +162,9 @@ def scatter(parts: Sequence[tuple[Sequence[int], Mapping[str, Column]]], rows: i
             continue
         full: list[Any] = [None] * rows
         for positions, column in pieces:
-            for position, value in zip(positions, column.tolist() if isinstance(column, np.ndarray) else column,
-                                       strict=True):
+            for position, value in zip(
+                positions, column.tolist() if isinstance(column, np.ndarray) else column, strict=True
+            ):
                 full[position] = value
         out[name] = full
     return out
@@ -203,8 +206,9 @@ def column_array(values: Column | None, arrow: Any, rows: int) -> Any:
         elif kind in ("int64", "bool"):
             data = data.astype(np.int64 if kind == "int64" else np.bool_, copy=False)
         else:
-            return column_array([None if not ok else v for v, ok in zip(data.tolist(), valid, strict=True)], arrow,
-                                rows)
+            return column_array(
+                [None if not ok else v for v, ok in zip(data.tolist(), valid, strict=True)], arrow, rows
+            )
         return _from_buffers(arrow, data, valid)
     types = set(map(type, values))
     if not types <= _PYTHON_TYPES.get(kind, set()):
@@ -261,8 +265,9 @@ def _string_array(values: Sequence[str | None], valid: Any) -> Any:
     offsets = np.zeros(len(encoded) + 1, dtype=np.int32)
     np.cumsum(np.fromiter(map(len, encoded), dtype=np.int32, count=len(encoded)), out=offsets[1:])
     bitmap, nulls = _validity(valid)
-    return pa.Array.from_buffers(pa.string(), len(encoded), [bitmap, pa.py_buffer(offsets),
-                                                            pa.py_buffer(b"".join(encoded))], null_count=nulls)
+    return pa.Array.from_buffers(
+        pa.string(), len(encoded), [bitmap, pa.py_buffer(offsets), pa.py_buffer(b"".join(encoded))], null_count=nulls
+    )
 
 
 def _clean(value: Any) -> Any:

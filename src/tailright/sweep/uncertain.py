@@ -180,8 +180,11 @@ class Trials:
 
     def canonical(self) -> dict[str, Any]:
         """Plain data that defines the trials."""
-        return {"samples": self.samples, "seed": self.seed,
-                "distributions": {p: d.canonical() for p, d in zip(self.paths, self.distributions, strict=True)}}
+        return {
+            "samples": self.samples,
+            "seed": self.seed,
+            "distributions": {p: d.canonical() for p, d in zip(self.paths, self.distributions, strict=True)},
+        }
 
 
 def parse_distribution(
@@ -200,19 +203,22 @@ def parse_distribution(
     takes whole numbers only (``integers`` or ``choice``). Errors name ``source`` and the key.
     """
     if not isinstance(raw, Mapping):
-        raise TailrightInputError(f"expected a distribution such as {{dist: normal, mean: .., std: ..}}, got {raw!r}",
-                                  source=source, key=key)
+        raise TailrightInputError(
+            f"expected a distribution such as {{dist: normal, mean: .., std: ..}}, got {raw!r}", source=source, key=key
+        )
     kind = raw.get("dist")
     if kind is None:
-        raise TailrightInputError(f"missing key dist (one of {', '.join(DISTRIBUTIONS)})", source=source,
-                                  key=f"{key}.dist")
+        raise TailrightInputError(
+            f"missing key dist (one of {', '.join(DISTRIBUTIONS)})", source=source, key=f"{key}.dist"
+        )
     if kind not in DISTRIBUTIONS:
         import difflib
 
         close = difflib.get_close_matches(str(kind), DISTRIBUTIONS, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise TailrightInputError(f"unknown distribution {kind!r}{hint}; known: {', '.join(DISTRIBUTIONS)}",
-                                  source=source, key=f"{key}.dist")
+        raise TailrightInputError(
+            f"unknown distribution {kind!r}{hint}; known: {', '.join(DISTRIBUTIONS)}", source=source, key=f"{key}.dist"
+        )
     required, optional = DISTRIBUTIONS[kind]
     shape = "{" + ", ".join(("dist", *required, *(f"[{o}]" for o in optional))) + "}"
     for name in raw:
@@ -222,11 +228,13 @@ def parse_distribution(
         if name not in raw:
             raise TailrightInputError(f"missing key for {kind}; it takes {shape}", source=source, key=f"{key}.{name}")
     if kind != "choice" and not numeric:
-        raise TailrightInputError("this path takes names, not numbers: use {dist: choice, values: [..]}",
-                                  source=source, key=f"{key}.dist")
+        raise TailrightInputError(
+            "this path takes names, not numbers: use {dist: choice, values: [..]}", source=source, key=f"{key}.dist"
+        )
     if integer_only and kind in CONTINUOUS:
-        raise TailrightInputError("this path takes whole numbers: use integers or choice", source=source,
-                                  key=f"{key}.dist")
+        raise TailrightInputError(
+            "this path takes whole numbers: use integers or choice", source=source, key=f"{key}.dist"
+        )
     if kind == "choice":
         return _choice(raw, parse_value, source, key)
     params: dict[str, float] = {}
@@ -246,28 +254,35 @@ def parse_distribution(
         if name in params and not params[name] > 0:
             raise TailrightInputError(f"{name} must be positive, got {raw[name]!r}", source=source, key=f"{key}.{name}")
     if "low" in params and not params["high"] > params["low"]:
-        raise TailrightInputError(f"high must exceed low (got {raw['low']!r} .. {raw['high']!r})", source=source,
-                                  key=f"{key}.high")
+        raise TailrightInputError(
+            f"high must exceed low (got {raw['low']!r} .. {raw['high']!r})", source=source, key=f"{key}.high"
+        )
     return Distribution(kind, tuple(params.items()))
 
 
-def _choice(raw: Mapping[str, Any], parse_value: Callable[[Any, str], Any], source: str | None,
-            key: str) -> Distribution:
+def _choice(
+    raw: Mapping[str, Any], parse_value: Callable[[Any, str], Any], source: str | None, key: str
+) -> Distribution:
     values = raw["values"]
     if not isinstance(values, list) or not values:
-        raise TailrightInputError(f"expected a non-empty list of values, got {values!r}", source=source,
-                                  key=f"{key}.values")
+        raise TailrightInputError(
+            f"expected a non-empty list of values, got {values!r}", source=source, key=f"{key}.values"
+        )
     parsed = tuple(parse_value(v, f"{key}.values[{i}]") for i, v in enumerate(values))
     weights = raw.get("weights")
     if weights is None:
         weights = [1.0] * len(values)
     if not isinstance(weights, list) or len(weights) != len(values):
-        raise TailrightInputError(f"expected a list of {len(values)} weights (one per value), got {weights!r}",
-                                  source=source, key=f"{key}.weights")
+        raise TailrightInputError(
+            f"expected a list of {len(values)} weights (one per value), got {weights!r}",
+            source=source,
+            key=f"{key}.weights",
+        )
     for i, w in enumerate(weights):
         if isinstance(w, bool) or not isinstance(w, (int, float)) or not (math.isfinite(w) and w >= 0):
-            raise TailrightInputError(f"expected a non-negative number, got {w!r}", source=source,
-                                      key=f"{key}.weights[{i}]")
+            raise TailrightInputError(
+                f"expected a non-negative number, got {w!r}", source=source, key=f"{key}.weights[{i}]"
+            )
     total = float(sum(weights))
     if not total > 0:
         raise TailrightInputError("the weights must not all be zero", source=source, key=f"{key}.weights")
@@ -288,8 +303,9 @@ def parse_seed(value: Any, *, source: str | None, key: str = "seed") -> int:
     return value
 
 
-def wilson_interval(successes: Sequence[int] | Any, trials: Sequence[int] | Any, z: float = 1.959963984540054
-                    ) -> tuple[Any, Any]:
+def wilson_interval(
+    successes: Sequence[int] | Any, trials: Sequence[int] | Any, z: float = 1.959963984540054
+) -> tuple[Any, Any]:
     """The Wilson score interval of a binomial proportion (95 % for the default ``z``), elementwise.
 
     ``(p + z²/2n ± z sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n)`` with ``p = successes / trials``; NaN where
