@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import subprocess
 import sys
+import time
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 
@@ -25,3 +29,32 @@ def run_cli(*args: str, cwd: Path | None = None, timeout: float = 600) -> subpro
     return subprocess.run(
         [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=timeout
     )
+
+
+@contextlib.contextmanager
+def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[subprocess.Popen[str]]:
+    """``python -m tailright ARGS`` (a sweep with ``--out T``) in its own process group, as a terminal runs it,
+    yielded once its first chunk checkpoint is in ``T.parts``; the whole group is killed on the way out."""
+    env = {**os.environ, "COLUMNS": "300"}
+    env.pop("TAILRIGHT_PROFILES", None)
+    out = list(args)[list(args).index("--out") + 1]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tailright", *args],
+        cwd=folder,
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+    parts = folder / f"{out}.parts"
+    try:
+        deadline = time.monotonic() + 120
+        while not list(parts.glob("chunk-*.parquet")):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "no checkpoint after 120 s"
+            time.sleep(0.02)
+        yield proc
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)

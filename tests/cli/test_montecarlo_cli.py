@@ -5,16 +5,13 @@ from __future__ import annotations
 import json
 import os
 import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 from PIL import Image
 
-from .helpers import assert_input_error, run_cli
+from .helpers import assert_input_error, run_cli, sweep_at_first_checkpoint
 
 SPEC = """
 model: terrestrial
@@ -85,32 +82,10 @@ seed: 11
 @pytest.mark.slow
 def test_ctrl_c_then_resume_gives_the_tables_of_an_uninterrupted_run(tmp_path: Path) -> None:
     (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
-    env = {**os.environ, "COLUMNS": "300"}
-    env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "tailright", *args],
-        cwd=tmp_path,
-        env=env,
-        text=True,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        start_new_session=True,
-    )
-    parts = tmp_path / "t.parquet.parts"
-    try:
-        deadline = time.monotonic() + 120
-        while not list(parts.glob("chunk-*.parquet")):
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no checkpoint after 120 s"
-            time.sleep(0.02)
+    with sweep_at_first_checkpoint(tmp_path, args) as proc:
         os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C
         proc.communicate(timeout=60)
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     assert proc.returncode == 130 and not (tmp_path / "t.summary.parquet").exists()
     resumed = run_cli(*args, "--resume", cwd=tmp_path)
     assert resumed.returncode == 0 and "from checkpoints" in resumed.stdout, resumed.stderr

@@ -14,7 +14,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from .helpers import assert_input_error
+from .helpers import assert_input_error, sweep_at_first_checkpoint
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -193,32 +193,11 @@ axes:
 @pytest.mark.slow
 def test_ctrl_c_is_one_line_with_the_resume_command_and_no_joblib_warning(tmp_path: Path) -> None:
     (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
-    env = {**os.environ, "COLUMNS": "300"}
-    env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "tailright", *args],
-        cwd=tmp_path,
-        env=env,
-        text=True,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        start_new_session=True,
-    )
     parts = tmp_path / "t.parquet.parts"
-    try:
-        deadline = time.monotonic() + 120
-        while not list(parts.glob("chunk-*.parquet")):
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no checkpoint after 120 s"
-            time.sleep(0.02)
+    with sweep_at_first_checkpoint(tmp_path, args) as proc:
         os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group, workers too
         _, stderr = proc.communicate(timeout=60)
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     saved = len(list(parts.glob("chunk-*.parquet")))
     assert proc.returncode == 130, stderr
     assert "Warning" not in stderr and "Traceback" not in stderr, stderr
@@ -249,25 +228,8 @@ def test_the_workers_leave_ctrl_c_to_the_parent(tmp_path: Path) -> None:
     """SIGINT sent to the loky workers alone (as a Ctrl-C reaches them between tasks) stops nothing:
     the workers ignore it, the parent alone handles Ctrl-C, and the sweep ends as if untouched."""
     (tmp_path / "s.yaml").write_text(SIGINT_SPEC)
-    env = {**os.environ, "COLUMNS": "300"}
-    env.pop("TAILRIGHT_PROFILES", None)
     args = ["sweep", "s.yaml", "--out", "t.parquet", "--jobs", "2", "--chunk-size", "1"]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "tailright", *args],
-        cwd=tmp_path,
-        env=env,
-        text=True,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        start_new_session=True,
-    )
-    parts = tmp_path / "t.parquet.parts"
-    try:
-        deadline = time.monotonic() + 120
-        while not list(parts.glob("chunk-*.parquet")):
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no checkpoint after 120 s"
-            time.sleep(0.02)
+    with sweep_at_first_checkpoint(tmp_path, args) as proc:
         workers = _children(proc.pid)
         assert workers, "no worker processes found"
         for _ in range(3):
@@ -278,11 +240,6 @@ def test_the_workers_leave_ctrl_c_to_the_parent(tmp_path: Path) -> None:
                     pass
             time.sleep(0.1)
         _, stderr = proc.communicate(timeout=120)
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     assert proc.returncode == 0, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     table = pq.read_table(tmp_path / "t.parquet")

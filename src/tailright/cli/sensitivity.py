@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.markup import escape
 
 from tailright.cli.common import JsonOpt, ProfilesOpt, err_console, out_console
 
@@ -105,12 +104,12 @@ def sensitivity(
     as_json: JsonOpt = False,
 ) -> None:
     """Sobol' indices of the chosen outputs over a spec's ranges."""
-    from tailright.cli.common import from_option, print_json, report_error
-    from tailright.cli.sweep import EXIT_CLUSTER_LOST, EXIT_INTERRUPTED, counted
+    from tailright.cli.common import from_option, print_json
+    from tailright.cli.sweep import counted, reporting_stops
     from tailright.errors import TailrightInputError
     from tailright.sensitivity.run import check_outputs, run_sensitivity
     from tailright.sensitivity.spec import load_sensitivity_spec
-    from tailright.sweep.run import SweepClusterLost, SweepInterrupted, check_size, parts_dir
+    from tailright.sweep.run import check_size
 
     with from_option("SPEC.yaml", spec):
         loaded = load_sensitivity_spec(spec, profiles_dirs=profiles)
@@ -152,7 +151,7 @@ def sensitivity(
     check_size(loaded, max_points)
     progress = _Progress()
     resume_command = f"tailright sensitivity {spec} --out {target} --resume"
-    try:
+    with reporting_stops(target, resume_command):
         try:
             report, result = run_sensitivity(
                 loaded,
@@ -169,20 +168,6 @@ def sensitivity(
             )
         finally:
             progress.stop()
-    except SweepInterrupted as exc:
-        err_console.print(
-            f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in "
-            f"{parts_dir(target)}; to finish: [bold]{escape(resume_command)}[/]",
-            soft_wrap=True,
-            highlight=False,
-        )
-        raise typer.Exit(EXIT_INTERRUPTED) from None
-    except SweepClusterLost as exc:
-        report_error(
-            f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
-            f"to continue: {resume_command}"
-        )
-        raise typer.Exit(EXIT_CLUSTER_LOST) from None
     if plot is not None:
         from tailright.plots import save_figure, sensitivity_figure
 

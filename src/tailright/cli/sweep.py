@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -109,12 +111,11 @@ def sweep(
     as_json: JsonOpt = False,
 ) -> None:
     """Run a parameter sweep into a Parquet table."""
-    import contextlib
 
-    from tailright.cli.common import compile_notice, from_option, print_json, report_error
+    from tailright.cli.common import compile_notice, from_option, print_json
     from tailright.errors import TailrightInputError
     from tailright.jit_cache import SWEEP_ENTRY_POINTS
-    from tailright.sweep.run import SweepClusterLost, SweepInterrupted, check_size, parts_dir, run_sweep
+    from tailright.sweep.run import check_size, run_sweep
     from tailright.sweep.spec import load_spec
 
     with from_option("SPEC.yaml", spec):  # a missing spec names the argument
@@ -175,42 +176,27 @@ def sweep(
         elapsed = time.perf_counter() - fields["compute_started"]
         progress.update(task, completed=done, total=total, rate=(done - first) / elapsed if elapsed > 0 else None)
 
-    try:
-        with notice as first_chunk_done:
-            try:
-                report = run_sweep(
-                    loaded,
-                    target,
-                    jobs=jobs,
-                    backend=backend,
-                    scheduler=scheduler,
-                    resume=resume,
-                    force=force,
-                    max_points=max_points,
-                    chunk_size=chunk_size,
-                    on_progress=on_progress,
-                    worker_timeout=worker_timeout,
-                )
-            except BaseException:
-                stopped_early = True  # said in one line below: no half-drawn bar above it
-                raise
-            finally:
-                if started:
-                    _stop(progress, erase=stopped_early)
-    except SweepInterrupted as exc:
-        err_console.print(
-            f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
-            f"to finish: [bold]{escape(resume_command)}[/]",
-            soft_wrap=True,
-            highlight=False,
-        )
-        raise typer.Exit(EXIT_INTERRUPTED) from None
-    except SweepClusterLost as exc:
-        report_error(
-            f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
-            f"to continue: {resume_command}"
-        )
-        raise typer.Exit(EXIT_CLUSTER_LOST) from None
+    with reporting_stops(target, resume_command), notice as first_chunk_done:
+        try:
+            report = run_sweep(
+                loaded,
+                target,
+                jobs=jobs,
+                backend=backend,
+                scheduler=scheduler,
+                resume=resume,
+                force=force,
+                max_points=max_points,
+                chunk_size=chunk_size,
+                on_progress=on_progress,
+                worker_timeout=worker_timeout,
+            )
+        except BaseException:
+            stopped_early = True  # said in one line below: no half-drawn bar above it
+            raise
+        finally:
+            if started:
+                _stop(progress, erase=stopped_early)
     data = {
         "table": str(report.out),
         "points": report.points,
@@ -381,3 +367,28 @@ def _progress(total: int) -> tuple[Any, Any]:
     )
     task = progress.add_task("sweep", total=total, rate=None)
     return progress, task
+
+
+@contextlib.contextmanager
+def reporting_stops(target: Path, resume_command: str) -> Iterator[None]:
+    """A sweep stopped by Ctrl-C or by a lost cluster: one line saying what was saved and the command that
+    finishes it, and the exit status (:data:`EXIT_INTERRUPTED`, :data:`EXIT_CLUSTER_LOST`)."""
+    from tailright.cli.common import report_error
+    from tailright.sweep.run import SweepClusterLost, SweepInterrupted, parts_dir
+
+    try:
+        yield
+    except SweepInterrupted as exc:
+        err_console.print(
+            f"[yellow]interrupted[/]: {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+            f"to finish: [bold]{escape(resume_command)}[/]",
+            soft_wrap=True,
+            highlight=False,
+        )
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    except SweepClusterLost as exc:
+        report_error(
+            f"{exc.reason}; {exc.done} of {counted(exc.total, 'chunk')} saved in {parts_dir(target)}; "
+            f"to continue: {resume_command}"
+        )
+        raise typer.Exit(EXIT_CLUSTER_LOST) from None
