@@ -14,7 +14,8 @@ REPORT = Path(__file__).resolve().parents[1] / "report" / "README.md"
 @pytest.fixture(scope="module")
 def section() -> str:
     text = REPORT.read_text(encoding="utf-8")
-    return text[text.index("## Simulation vs experiment") : text.index("## Figures")]
+    start = text.index("## Simulation vs experiment")
+    return text[start : text.index("\n## ", start + 1)]  # up to the next section
 
 
 def _rows(section: str) -> dict[str, list[str]]:

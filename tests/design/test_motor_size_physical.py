@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from types import SimpleNamespace
 
@@ -23,8 +24,11 @@ from tailright.profiles.schema import Motor
 
 @pytest.fixture(scope="module")
 def physical():
+    """The catalog on the paper's seven surfaces as ``tailright motor-size`` compares them by default: the rough
+    rocks on their mean plane (one random profile would rank the motors by its luck; on a profile a robot can
+    also come to rest upright on its legs without passing exactly 180 deg, so without a righting time)."""
     robot = load_robot("velociroach")
-    surfaces = [load_surface(name) for name in PAPER_SURFACES]
+    surfaces = [dataclasses.replace(load_surface(name), roughness=0.0) for name in PAPER_SURFACES]
     return size_motors(robot, surfaces, catalog())
 
 
