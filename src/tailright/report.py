@@ -780,7 +780,7 @@ def monte_carlo_section(rows: Sequence[MonteCarloRow]) -> str:
         "## Success probability beside the experiments",
         "",
         f"Each Table II surface as a Monte-Carlo sweep of {rows[0].trials if rows else MC_TRIALS} trials "
-        "(`uncertain:`, [Monte-Carlo tutorial](../docs/tutorials/monte-carlo.md)): the physical maneuver with the "
+        "(a sweep spec's `uncertain:` block, the Monte-Carlo tutorial of the docs): the physical maneuver with the "
         "experiments' drive (the `swing` PID from the LiPo), the table's initial slip, and one set of input "
         f"uncertainties for every surface, all assumed: each friction coefficient normal about its Table II value "
         f"with a {MC_FRICTION_SPREAD:.0%} standard deviation (the paper gives no spread of its inclined-plane "
