@@ -297,6 +297,12 @@ def _part_path(parts: Path, chunk: int) -> Path:
     return parts / f"chunk-{chunk:06d}.parquet"
 
 
+def _saved(parts: Path, all_chunks: list[tuple[int, int, int]]) -> int:
+    """The chunks checkpointed on disk, what ``--resume`` reuses (:meth:`_Checkpoints.read`). Counted there, not
+    from the run's own tally: a Ctrl-C between a chunk's atomic write and its tally had said one chunk fewer."""
+    return sum(1 for c, _, _ in all_chunks if _part_path(parts, c).exists())
+
+
 def _write_json_atomically(data: dict[str, Any], path: Path) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(data, indent=2, sort_keys=True, default=str) + "\n", encoding="utf-8")
@@ -604,9 +610,9 @@ def _compute(
             finally:
                 results.close()  # stop the workers (loky) or cancel the futures (Dask) here, quietly
     except KeyboardInterrupt:
-        raise SweepInterrupted(len(state.done), len(run.all_chunks), parts) from None
+        raise SweepInterrupted(_saved(parts, run.all_chunks), len(run.all_chunks), parts) from None
     except _ClusterGone as exc:
-        raise SweepClusterLost(str(exc), len(state.done), len(run.all_chunks), parts) from None
+        raise SweepClusterLost(str(exc), _saved(parts, run.all_chunks), len(run.all_chunks), parts) from None
     except TailrightInputError:  # (an unreachable --scheduler): leave no "interrupted run" behind
         if run.new_parts and not any(parts.glob("chunk-*.parquet")):
             shutil.rmtree(parts)
