@@ -20,7 +20,7 @@ from tailright.profiles.schema import Robot, Surface
 
 TABLE_II = ("wood", "polystyrene", "tile", "low-pile-carpet", "high-pile-carpet", "fixed-rocks", "loose-rocks")
 PHYSICAL_KEYS = {"outcome", "decided_time_ms", "settle_time_ms", "lock_time_ms", "impacts", "impact_loss_J",
-                 "lock_loss_J"}  # fmt: skip
+                 "lock_loss_J", "first_180_ms", "turns", "travel_mm"}  # fmt: skip
 LEDGER = 1e-9  # J: motor work - friction work - impact and lock losses - change of mechanical energy
 
 
@@ -104,7 +104,7 @@ def test_paper_and_ballistic_json_keep_their_keys(robot: Robot, wood: Surface) -
         ("strong motor", {"not_righted"}),
         ("5 cm tail", {"not_righted"}),
         ("uphill 20 deg", {"righted"}),
-        ("downhill 20 deg", {"not_righted"}),
+        ("downhill 20 deg", {"righted"}),  # over its back and a full turn down the slope onto its legs
         ("pivot raised 1 cm", {"not_righted"}),
         ("pivot back 1 cm", {"righted"}),
         ("pivot forward 1.5 cm, down 0.5 cm", {"righted"}),
@@ -125,13 +125,18 @@ def test_done_when_cases_give_an_outcome_and_close_the_ledger(
     assert data["impact_loss_J"] >= 0 and data["lock_loss_J"] >= 0
 
 
-def test_strong_motor_and_downhill_over_rotate(robot: Robot, wood: Surface) -> None:
-    """Too strong a motor, and a downhill slope, flip the robot past its legs: a design failure reported."""
-    for name in ("strong motor", "downhill 20 deg"):
-        r, s = cases(robot, wood)[name]
-        data = simulate_righting(r, s, physical()).to_dict()
-        assert (data["outcome"], data["reason"]) == ("not_righted", "over_rotated"), name
-        assert data["righting_time_ms"] is not None  # it did pass 180 deg on the way
+def test_strong_motor_over_rotates_and_downhill_tumbles_on_to_its_legs(robot: Robot, wood: Surface) -> None:
+    """Too strong a motor flips the robot past its legs onto its back: a design failure reported, with the
+    first 180 deg crossing but no righting time. 20 deg downhill it flips past its legs too, but rolls on
+    over its back down the slope and comes to rest on its legs a full turn later: righted, one more turn."""
+    r, s = cases(robot, wood)["strong motor"]
+    data = simulate_righting(r, s, physical()).to_dict()
+    assert (data["outcome"], data["reason"]) == ("not_righted", "over_rotated")
+    assert data["righting_time_ms"] is None and data["first_180_ms"] is not None  # it did pass 180 deg
+    r, s = cases(robot, wood)["downhill 20 deg"]
+    data = simulate_righting(r, s, physical()).to_dict()
+    assert (data["outcome"], data["turns"]) == ("righted", 1)
+    assert data["righting_time_ms"] == data["first_180_ms"] and data["travel_mm"] < -500.0
 
 
 def test_a_stalling_motor_is_stalled(robot: Robot, wood: Surface) -> None:
@@ -298,7 +303,9 @@ def test_a_tail_stalled_on_the_motor_kink_while_the_robot_slides_to_rest_is_no_z
     fast = simulate_righting(robot, surface, physical("fast"))
     ref = simulate_righting(robot, surface, physical("reference"))
     for result in (fast, ref):
-        assert (result.outcome, result.reason) == ("not_righted", "stalled")
+        # the motor stalls before the swing ends, with the robot on its legs and tail tip: at rest upright
+        assert (result.outcome, result.reason) == ("righted", None)
+        assert result.lock_time is None and result.decided_time == result.settle_time
         assert result.switches < 0.5 * physical().max_switches
         stuck = [e for e in result.events if e.cause == "motor_kink"]
         times = [e.time for e in stuck]

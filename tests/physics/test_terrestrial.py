@@ -257,6 +257,8 @@ def check_invariants(robot: Robot, ground: Surface, flight: str) -> None:
         "too_many_switches",
         "over_rotated",
         "fell_back",
+        "propped",
+        "tumbling",
         "inconsistent_impact",
     }
     assert (result.outcome is not None) == (flight == "physical")

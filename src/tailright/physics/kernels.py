@@ -95,7 +95,8 @@ O_TOL_ACCELERATION = 10
 O_TOL_LOOKAHEAD = 11
 O_SWING_ANGLE = 12
 O_MAX_STEPS = 13
-N_OPTIONS = 14
+O_UNTIL = 14
+N_OPTIONS = 15
 # flight models (layout.FLIGHT_MODELS)
 FLIGHT_PAPER = 0
 FLIGHT_BALLISTIC = 1
@@ -143,7 +144,10 @@ R_PEAK_CURRENT = 33
 R_MIN_TERMINAL_VOLTAGE = 34
 R_HOLD_TIME = 35
 R_HOLD_WORK = 36
-N_RESULTS = 37
+R_FIRST_180_TIME = 37
+R_TURNS = 38
+R_TRAVEL = 39
+N_RESULTS = 40
 # reason codes (layout.REASONS)
 REASON_NONE = 0
 REASON_STALLED = 1
@@ -161,6 +165,8 @@ REASON_FELL_BACK = 12
 REASON_INCONSISTENT_IMPACT = 13
 REASON_OUT_OF_ATTEMPTS = 14
 REASON_TOO_MANY_STEPS = 15
+REASON_PROPPED = 16
+REASON_TUMBLING = 17
 # special event-log labels (layout.LABELS)
 LABEL_RIGHTED = -1
 LABEL_IMPACT = -2
@@ -258,7 +264,10 @@ H_HOLD_START_WORK = 43
 H_KINK_OFFSET = 44
 H_WINDUP = 45
 H_WINDUP_SIDE = 46
-N_HYBRID = 47
+H_UPRIGHT_CERTAIN = 47
+H_INVERTED_CERTAIN = 48
+H_DEFERRED = 49
+N_HYBRID = 50
 # force statistics (layout.STATS)
 ST_BODY_NORMAL_PEAK = 0
 ST_BODY_NORMAL_PEAK_TIME = 1
@@ -1505,6 +1514,19 @@ def consistency(
 
 
 @njit(cache=True)
+def _same_motion(prm: np.ndarray, opt: np.ndarray, sol: np.ndarray, acceleration: np.ndarray) -> bool:
+    """Whether a mode's accelerations (``sol``) equal ``acceleration`` within the acceleration tolerance (the
+    angular ones scaled by g / l_t, as the rest test does): two consistent modes that move the robot alike
+    (a redundant support at rest on either slip direction of an unloaded leg) are one motion, not an ambiguity."""
+    scale = prm[P_GRAVITY] / prm[P_TAIL_LENGTH]
+    tol = opt[O_TOL_ACCELERATION]
+    for i in range(N_Q):
+        if abs(sol[i] - acceleration[i]) > (tol if i < 2 else tol * scale):
+            return False
+    return True
+
+
+@njit(cache=True)
 def _select_mode_borrowed(
     prm: np.ndarray,
     table: np.ndarray,
@@ -1548,6 +1570,9 @@ def _select_mode_borrowed(
     count = 0
     admissible = 0
     mask = 0
+    best = 1 << 30
+    tied = False
+    best_acceleration = np.empty(N_Q)
     # only the contacts on the ground take every state (the others are off): 4**k modes, not 4**N
     k = 0
     for c in range(N_CONTACTS):
@@ -1569,28 +1594,45 @@ def _select_mode_borrowed(
         if verdict == 1:
             count += 1
             bit = 0
-            for c in range(N_CONTACTS):
-                chosen[c] = modes[c]
             for c in range(MASK_CONTACTS):
                 bit = 4 * bit + modes[c] + 1
             mask |= 1 << bit
+            score = 0  # the preference: fewest contacts off, then fewest sliding
+            for j in range(k):
+                state = modes[ground[j]]
+                score += 4 * k if state == OFF else (1 if state != STICK else 0)
+            if score < best:
+                best, tied = score, False
+                for c in range(N_CONTACTS):
+                    chosen[c] = modes[c]
+                for i in range(N_Q):
+                    best_acceleration[i] = sol[i]
+            elif score == best and not _same_motion(prm, opt, sol, best_acceleration):
+                tied = True
     if admissible == 0:
         return 1, 0
-    if count == 1:
-        return 0, mask
     if count == 0:
         return 2, 0
-    return 3, mask
+    if tied:
+        return 3, mask
+    return 0, mask
 
 
 @njit(cache=True)
 def select_mode(
     prm: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, opt: np.ndarray, chosen: np.ndarray
 ) -> tuple[int, int]:
-    """Enumerate the admissible modes at a switch; the unique consistent one goes into ``chosen``.
+    """Enumerate the admissible modes at a switch; the consistent one preferred goes into ``chosen``.
 
-    Returns ``(problem, consistent-mode bit mask)``: problem 0 one consistent mode, 1 none admissible
-    (an impact), 2 none consistent (Painleve-type inconsistency), 3 several (ambiguous). The mask's bit
+    Several modes can be consistent at once (redundant supports: a locked robot landing on both legs,
+    rocking to rest on them; a contact with zero load that may stay or leave). The preference is the
+    impact law's (:mod:`tailright.physics.impact`): the fewest contacts off, then the fewest sliding --
+    among motions that satisfy every contact law, the one that keeps the most constraints (Gauss's least
+    constraint favours none of them; this is the maximal-contact choice, and it never adds energy).
+    Equally preferred modes that give the same accelerations (:func:`_same_motion`) are one motion: the
+    first is taken. Returns ``(problem, consistent-mode bit mask)``: problem 0 a consistent mode chosen,
+    1 none admissible (an impact), 2 none consistent (Painleve-type inconsistency), 3 several equally
+    preferred that move the robot differently (ambiguous: left to the user, never guessed). The mask's bit
     is the code of the mode's shell and tail states (layout.mode_code of the first two contacts; the
     legs' states are not in it, so it fits 16 bits).
     Modes are enumerated in layout.CONTACT_STATES order, first contact most significant; a contact
@@ -1687,7 +1729,7 @@ def event_values(
     target = hs[H_SWING_TARGET]
     out[EV_SWING_END] = (z[3] - z[2]) - target if (not locked and math.isfinite(target)) else 1.0
     holding = hs[H_HOLDING] != 0.0
-    if (locked or holding) and hs[H_DECISION] == 0.0:
+    if (locked or holding) and hs[H_DECISION] == 0.0 and hs[H_DEFERRED] == 0.0:
         scale = (prm[P_BODY_MASS] + prm[P_TAIL_MASS]) * prm[P_GRAVITY] * prm[P_TAIL_LENGTH]
         out[EV_DECIDED] = (mechanical_energy(prm, z) - min(hs[H_NEAR_BARRIER], hs[H_FAR_BARRIER])) / scale
     else:

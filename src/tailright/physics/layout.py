@@ -171,9 +171,16 @@ OPTIONS: tuple[str, ...] = (
     "tol_lookahead",
     "swing_angle",
     "max_steps",
+    "until",
 )
 """The option vector, in order (``tol_*``: the zero thresholds of :class:`Tolerances`; ``max_steps``: the
-accepted integration steps of one maneuver at most, over all its segments)."""
+accepted integration steps of one maneuver at most, over all its segments; ``until``: the index of
+:data:`UNTIL` -- where the physical maneuver stops)."""
+
+UNTIL: tuple[str, ...] = ("decided", "rest")
+"""Where a physical maneuver stops: ``decided`` -- as soon as a not-righted outcome is proved (a righted one
+is always followed to rest); ``rest`` -- always integrated on to rest (or the time limit), the outcome read
+off the robot's final state."""
 
 FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic", "physical")
 """``paper``: the contact phase ends when the shell lifts, then constant rates to 180 deg (the paper's
@@ -221,8 +228,15 @@ RESULTS: tuple[str, ...] = (
     "min_terminal_voltage",
     "hold_time",
     "hold_work",
+    "first_180_time",
+    "turns",
+    "travel",
 )
-"""The result vector of one maneuver, in order (SI; forces in weights; NaN = none)."""
+"""The result vector of one maneuver, in order (SI; forces in weights; NaN = none). ``righting_time`` is
+the first time at 180 deg of a run that rights (NaN otherwise, under the physical maneuver);
+``first_180_time`` that crossing in every run; ``turns`` the whole turns of the final orientation beyond its
+basin's first (:func:`tailright.physics.outcome.turns_of`); ``travel`` the body C.o.M.'s displacement along
+the ground, start to end (m)."""
 
 REASONS: tuple[str | None, ...] = (
     None,
@@ -241,6 +255,8 @@ REASONS: tuple[str | None, ...] = (
     "inconsistent_impact",
     "out_of_attempts",
     "too_many_steps",
+    "propped",
+    "tumbling",
 )
 """Reason codes (index = code); 0 is no failure."""
 
@@ -378,6 +394,9 @@ HYBRID: tuple[str, ...] = (
     "kink_offset",
     "windup",
     "windup_side",
+    "upright_certain",
+    "inverted_certain",
+    "deferred",
 )
 """The hybrid supervisor's state between continuous phases (besides the mode, the event log and the
 force statistics): what caused the last switch and from which mode, the bookkeeping of the maneuver.
@@ -391,7 +410,11 @@ reflex's ``swinging`` (1 while inverted), ``next_step`` (time of its next refere
 (0/1, which of its two targets) and ``inverted``, ``hold_time`` (when the hold began) and
 ``hold_start_work`` (the motor work then: the hold's own work is the rest), ``windup`` (+1/-1: the PID's
 integral slides on the anti-windup surface at the upper/lower saturation limit, 0: it does not) and
-``windup_side`` (the side of that surface the segment lies on, the event's orientation). The
+``windup_side`` (the side of that surface the segment lies on, the event's orientation);
+``upright_certain``/``inverted_certain`` (1: a robot held in that basin can only come to rest in it as
+``righted``/``fell_back``-or-``over_rotated``, :func:`tailright.physics.outcome.basins_certain`) and
+``deferred`` (1: the energy is below the barriers but the basin's verdict is not certain, or the ground is
+sloped: the outcome waits for rest). The
 kernels read the segment's fields (region, kink sign, lock, event targets, the reference) from this
 array."""
 

@@ -54,6 +54,15 @@ class Trajectory:
     """Battery current (A)."""
     reference: np.ndarray | None = None
     """The controller's reference, the tail angle relative to the body (rad; NaN: none)."""
+    leg_minus_force_tangential: np.ndarray | None = None
+    """Contact force on the leg tip (-leg_span/2, leg_height) along E1 (N; zero off the ground and under the
+    paper's and the ballistic flight, which have no legs)."""
+    leg_minus_force_normal: np.ndarray | None = None
+    """... along E2 (N)."""
+    leg_plus_force_tangential: np.ndarray | None = None
+    """Contact force on the leg tip (+leg_span/2, leg_height) along E1 (N)."""
+    leg_plus_force_normal: np.ndarray | None = None
+    """... along E2 (N)."""
 
     ELECTRICAL_COLUMNS = ("voltage_V", "current_A", "terminal_voltage_V", "battery_current_A", "reference_deg")
 
@@ -70,6 +79,14 @@ class Trajectory:
                 "battery_current_A": self.battery_current,
                 "reference_deg": None if self.reference is None else np.degrees(self.reference),
             }
+        legs: dict[str, Any] = {}
+        if self.leg_minus_force_normal is not None:
+            legs = {
+                "leg_minus_force_E1_N": self.leg_minus_force_tangential,
+                "leg_minus_force_E2_N": self.leg_minus_force_normal,
+                "leg_plus_force_E1_N": self.leg_plus_force_tangential,
+                "leg_plus_force_E2_N": self.leg_plus_force_normal,
+            }
         return pd.DataFrame(
             {
                 "t_ms": self.time * 1e3,
@@ -85,6 +102,7 @@ class Trajectory:
                 "body_force_E2_N": self.body_force_normal,
                 "tail_force_E1_N": self.tail_force_tangential,
                 "tail_force_E2_N": self.tail_force_normal,
+                **legs,
                 "motor_torque_mNm": self.motor_torque * 1e3,
                 "mode": self.mode,
                 "phase": self.phase,
@@ -129,9 +147,19 @@ class RightingResult:
     """``--flight physical`` only: ``righted``, ``not_righted`` or ``timeout`` (issue 11's outcome rule);
     ``None`` under the paper's and the ballistic flight rules, which end at 180 deg or earlier."""
     decided_time: float | None = None
-    """When the outcome was decided (s): energy below both barriers, or at rest."""
+    """When the outcome was decided (s): energy below both barriers of a basin whose verdict is certain, or
+    at rest (stalled runs included)."""
     settle_time: float | None = None
-    """When a righted robot came to rest on its legs/tail (s); ``None`` if not at rest when the run ended."""
+    """When the robot came to rest (s); ``None`` if not at rest when the run ended."""
+    first_180_time: float | None = None
+    """The first time the body reached 180 deg (s), whatever the outcome (``righting_time`` is this time
+    only in a run that rights)."""
+    turns: int = 0
+    """``--flight physical``: whole turns of the final orientation beyond its basin's first (0 for an
+    ordinary righting; 1 for a robot that tumbled once more onto its legs, or over-rotated onto its back)."""
+    travel: float = 0.0
+    """The body C.o.M.'s displacement along the ground from start to end of the run (m, signed, along the
+    model's E1: positive uphill on a positive slope; for a downhill roll, in its mirrored frame)."""
     lock_time: float | None = None
     """When the tail finished its swing and locked to the body (s)."""
     impacts: int = 0
@@ -209,6 +237,9 @@ class RightingResult:
         if physical:  # the physical maneuver's outputs; the paper's and ballistic JSON keep their keys
             data.update(
                 outcome=self.outcome,
+                first_180_ms=ms(self.first_180_time),
+                turns=self.turns,
+                travel_mm=self.travel * 1e3,
                 decided_time_ms=ms(self.decided_time),
                 settle_time_ms=ms(self.settle_time),
                 lock_time_ms=ms(self.lock_time),

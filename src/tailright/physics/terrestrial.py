@@ -82,6 +82,9 @@ class SimulationOptions:
     time; ``max_switches`` bounds the number of mode switches (no chattering). ``sample_step`` is
     the spacing of the trajectory samples. ``swing_angle`` (rad, physical maneuver only) is how far
     the tail swings relative to the body before it locks (the experiments' open-loop 180 deg).
+    ``until`` (physical maneuver only) is where the run stops: ``decided`` ends it as soon as a
+    not-righted outcome is proved (a righted robot is always followed to rest); ``rest`` integrates
+    every run on to rest or ``max_time`` and reads the outcome off the final state.
     """
 
     flight: str = "paper"
@@ -98,6 +101,7 @@ class SimulationOptions:
     tolerances: Tolerances = Tolerances()
     method: str = "DOP853"
     swing_angle: float = math.pi
+    until: str = "decided"
 
     def __post_init__(self) -> None:
         if self.flight not in FLIGHT_MODELS:
@@ -106,6 +110,8 @@ class SimulationOptions:
             raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
         if self.method not in REFERENCE_METHODS:
             raise ValueError(f"method must be one of {REFERENCE_METHODS} (scipy solve_ivp), got {self.method!r}")
+        if self.until not in layout.UNTIL:
+            raise ValueError(f"until must be one of {layout.UNTIL}, got {self.until!r}")
         if not (math.isfinite(self.swing_angle) and self.swing_angle > 0.0):
             raise ValueError(f"swing_angle must be a positive angle (rad), got {self.swing_angle!r}")
         if self.uses_fast_path and self.method != "DOP853":
@@ -147,6 +153,7 @@ _OPTION_VALUES = {
     "tol_lookahead": lambda o: o.tolerances.lookahead,
     "swing_angle": lambda o: o.swing_angle,
     "max_steps": lambda o: float(o.max_steps),
+    "until": lambda o: float(layout.UNTIL.index(o.until)),
 }
 
 
@@ -383,6 +390,9 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         detail=detail_text(reason, options, int(result[_R["consistent_mask"]]), last_mode_label(events, n_events)),
         trajectory=None,
         outcome=layout.OUTCOMES[int(result[_R["outcome"]])],
+        first_180_time=_nan_to_none(result[_R["first_180_time"]]),
+        turns=int(result[_R["turns"]]),
+        travel=float(result[_R["travel"]]),
         decided_time=_nan_to_none(result[_R["decided_time"]]),
         settle_time=_nan_to_none(result[_R["settle_time"]]),
         lock_time=_nan_to_none(result[_R["lock_time"]]),
