@@ -161,7 +161,10 @@ def _segment(
     contact_phase = bool(np.any(modes != kernels.OFF))
     seg_modes = evaluator.args[2]
     _sample(prm, stats, t0, evaluator.solution(z[:n]), seg_modes, weight, contact_phase)
-    first_step = min(FIRST_STEP, options.max_step)
+    remaining = options.max_time - t0
+    if not remaining > 0.0:  # the supervisor switched at the time limit itself: nothing is left to integrate
+        return STATUS_TIMEOUT, -1, t0, None
+    first_step = min(FIRST_STEP, options.max_step, remaining)
     start_values = evaluator.events(z[:n]) - np.minimum(evaluator.events(z[:n]), 0.0)
     first: tuple[Any, list[tuple[float, int]]] | None = None
     while True:
@@ -203,6 +206,10 @@ def _segment(
             sol, fired_events = first
             break
         first_step *= FIRST_STEP_REDUCTION
+    if fired_events and min(fired_events)[0] >= options.max_time - ROOT_XTOL:
+        # an event on the time limit itself (a reflex step due exactly then) is the time limit: the compiled
+        # integrator's last step ends there, where the event function is zero up to rounding
+        fired_events = []
     if fired_events:
         t_end, fired = min(fired_events)
         z[:n] = sol.y_events[fired][0]
@@ -308,7 +315,30 @@ def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingRes
     if not options.trajectory:
         return decoded
     electrical = bool(prm[kernels.P_ELECTRICAL] != 0.0)
-    return dataclasses.replace(decoded, trajectory=_trajectory(options, segments, z, decoded, electrical))
+    end = _final_sample(prm, opt, table, z, hs, modes) if options.flight == "physical" else None
+    return dataclasses.replace(decoded, trajectory=_trajectory(options, segments, z, decoded, electrical, end))
+
+
+def _final_sample(
+    prm: np.ndarray, opt: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, modes: np.ndarray
+) -> tuple[float, np.ndarray, np.ndarray, str, str]:
+    """The physical maneuver's last state, after the supervisor's last jumps (the impact that decided or
+    settled the run is applied after the last segment ends): time, state, the forces there in the contact
+    mode the mode selection finds consistent at that state (the forces that hold the robot at rest; zero,
+    labelled by the last mode, where it finds none), the mode's label and its phase."""
+    chosen = modes.copy()
+    problem, _ = kernels.select_mode(prm, table, z, hs, opt, chosen)
+    kin = np.empty((kernels.N_CONTACTS, kernels.N_KINEMATICS))
+    sol = np.zeros(kernels.N_SOLUTION)
+    a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
+    b = np.empty(kernels.N_UNKNOWNS)
+    dz = np.empty(kernels.N_STATE)
+    if problem != 0:
+        chosen = modes
+    elif not kernels.evaluate(prm, table, chosen, z, hs, kin, sol, a, b, dz):
+        sol[:] = 0.0
+    phase = "contact" if np.any(chosen != kernels.OFF) else "flight"
+    return float(hs[kernels.H_TIME]), z.copy(), sol, label(layout.mode_code(tuple(int(m) for m in chosen))), phase
 
 
 def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
@@ -317,8 +347,16 @@ def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
 
 
 def _trajectory(
-    options: SimulationOptions, segments: list[_Segment], z_end: np.ndarray, result: RightingResult, electrical: bool
+    options: SimulationOptions,
+    segments: list[_Segment],
+    z_end: np.ndarray,
+    result: RightingResult,
+    electrical: bool,
+    end: tuple[float, np.ndarray, np.ndarray, str, str] | None = None,
 ) -> Trajectory:
+    """The dense output of every segment every ``sample_step`` (both ends included, so an event's time
+    appears twice: before and after its jump), then the paper's kinematic flight or ``end``: the physical
+    maneuver's state after its last jump, so that the file's energies close the result's ledger."""
     times: list[float] = []
     states: list[np.ndarray] = []
     sols: list[np.ndarray] = []
@@ -352,9 +390,19 @@ def _trajectory(
             modes.append("flight (constant rates)")
             phases.append("flight")
             references.append(math.nan)
+    if end is not None and times:
+        t_end, state, solution, mode_label, phase = end
+        if t_end > times[-1] or not np.array_equal(state[:8], states[-1][:8]):
+            times.append(t_end)
+            states.append(state)
+            sols.append(solution)
+            references.append(references[-1])
+            modes.append(mode_label)
+            phases.append(phase)
     arr = np.array(states) if states else np.zeros((0, kernels.N_STATE))
     sol_arr = np.array(sols) if sols else np.zeros((0, kernels.N_SOLUTION))
     body, tail = 4 + 2 * kernels.CONTACT_BODY, 4 + 2 * kernels.CONTACT_TAIL
+    leg_minus, leg_plus = 4 + 2 * kernels.CONTACT_LEG_MINUS, 4 + 2 * kernels.CONTACT_LEG_PLUS
     return Trajectory(
         time=np.array(times),
         x=arr[:, 0],
@@ -369,6 +417,10 @@ def _trajectory(
         body_force_normal=sol_arr[:, body + 1],
         tail_force_tangential=sol_arr[:, tail],
         tail_force_normal=sol_arr[:, tail + 1],
+        leg_minus_force_tangential=sol_arr[:, leg_minus],
+        leg_minus_force_normal=sol_arr[:, leg_minus + 1],
+        leg_plus_force_tangential=sol_arr[:, leg_plus],
+        leg_plus_force_normal=sol_arr[:, leg_plus + 1],
         motor_torque=sol_arr[:, kernels.S_TORQUE],
         mode=modes,
         phase=phases,
