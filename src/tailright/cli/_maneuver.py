@@ -63,6 +63,7 @@ InitialSlipOpt = Annotated[
 MARK_KEYS: tuple[str, ...] = (
     "outcome",
     "righting_time_ms",
+    "first_180_ms",
     "decided_time_ms",
     "settle_time_ms",
     "lock_time_ms",

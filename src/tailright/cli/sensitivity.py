@@ -159,6 +159,7 @@ def sensitivity(
                 chosen,
                 resamples=resamples,
                 on_progress=progress.update,
+                skip_undefined=outputs is None,
                 jobs=jobs,
                 backend=backend,
                 scheduler=scheduler,
@@ -168,6 +169,12 @@ def sensitivity(
             )
         finally:
             progress.stop()
+    for name, why in result.skipped.items():
+        err_console.print(
+            f"note: {name} left out of the default outputs: {why}, where it is undefined (name it with "
+            "--output to see the points; --output success analyses whether the robot rights)",
+            soft_wrap=True,
+        )
     if plot is not None:
         from tailright.plots import save_figure, sensitivity_figure
 

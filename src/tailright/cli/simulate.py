@@ -252,7 +252,14 @@ def _outcome_rows(summary: object, data: dict) -> None:
         add("outcome", f"[yellow]timeout[/] (undecided at {data['final_time_ms']:.0f} ms)")
     else:
         add("outcome", f"[red]{outcome.replace('_', ' ')}[/]: {reason}")
-    add("body reaches 180°", _fmt(data.get("righting_time_ms"), ".1f", " ms"))
+    first, turns = data.get("first_180_ms"), data.get("turns") or 0
+    add(
+        "body first at 180°",
+        _fmt(first, ".1f", " ms") + ("" if outcome == "righted" or first is None else " (not a righting)"),
+    )
+    if turns:
+        add("turns beyond the first", f"{turns:+d}")
+    add("travel along the ground", _fmt(data.get("travel_mm"), ".1f", " mm"))
     add("outcome decided", _fmt(data.get("decided_time_ms"), ".1f", " ms"))
     add("at rest", _fmt(data.get("settle_time_ms"), ".1f", " ms"))
     add("tail locks to the body", _fmt(data.get("lock_time_ms"), ".1f", " ms"))

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +38,10 @@ DEFAULT_OUTPUTS: dict[str, tuple[str, ...]] = {
     "quasi-static": ("required_torque_mNm",),
 }
 """Outputs analysed when none is named (those a spec's table has: ``settle_time_ms`` needs ``flight: physical``)."""
+RIGHTED_ONLY: tuple[str, ...] = ("righting_time_ms", "settle_time_ms")
+"""Outputs that mean something only where the robot rights: the time it first reaches 180 deg in a run that
+stays upright, the time a righted robot comes to rest. Elsewhere they are undefined, whatever the table holds
+(a stalled or propped robot has a rest time too, which is not a settle time of a righting)."""
 NUMERIC_TYPES: tuple[str, ...] = ("float64", "int64", "bool")
 SHOWN_IDS = 10
 """Point ids an error lists before ``and N more``."""
@@ -52,6 +56,8 @@ class SensitivityResult:
     samples: int
     points: int
     second_order: bool = False
+    skipped: dict[str, str] = field(default_factory=dict)
+    """Default outputs left out, each with why (a time undefined where a point did not right)."""
 
     def to_dict(self) -> dict[str, Any]:
         """``{"outputs": {OUTPUT: {PATH: {"S1", "S1_conf", "ST", "ST_conf"}}}}`` (``None``: undefined); with
@@ -145,11 +151,14 @@ def analyze(
     *,
     resamples: int = DEFAULT_RESAMPLES,
     where: str | None = None,
+    skip_undefined: bool = False,
 ) -> SensitivityResult:
     """The indices of ``outputs`` from the design's table (columns by name, rows in point order).
 
     ``where`` names the table in the errors. Raises a one-line :class:`TailrightInputError` when a
-    point failed, or when a time output is undefined at points that did not right.
+    point failed, or when a time output is undefined at points that did not right (:data:`RIGHTED_ONLY`
+    outputs are undefined wherever the robot does not right); with ``skip_undefined`` (the default outputs)
+    such an output is left out instead, its reason in ``skipped``.
     """
     import numpy as np
 
@@ -169,8 +178,11 @@ def analyze(
         )
     righted = np.asarray(_success(table), dtype=bool)
     found: dict[str, OutputIndices] = {}
+    skipped: dict[str, str] = {}
     for output in outputs:
         values = righted.astype(float) if output == SUCCESS else _floats(table[output])
+        if output in RIGHTED_ONLY:
+            values = [v if ok else float("nan") for v, ok in zip(values, righted.tolist(), strict=True)]
         try:
             found[output] = indices(
                 spec.problem, output, values, second_order=spec.second_order, resamples=resamples, seed=spec.seed
@@ -179,6 +191,9 @@ def analyze(
             not_righted = [k for k in exc.rows if not righted[k]]
             if len(not_righted) == len(exc.rows):
                 reasons = _reasons(table, not_righted)
+                if skip_undefined:
+                    skipped[output] = f"{_counted(not_righted, count)} did not right{reasons}"
+                    continue
                 raise TailrightInputError(
                     f"{_counted(not_righted, count)} did not right{reasons}, so {output} is undefined there: "
                     f"point ids {_listing(ids, not_righted)}; analyse whether it rights (--output success) "
@@ -189,7 +204,7 @@ def analyze(
                 f"{output} has no value at {_counted(exc.rows, count)}: point ids {_listing(ids, exc.rows)}",
                 source=source,
             ) from None
-    return SensitivityResult(found, spec.problem.paths, spec.samples, spec.count, spec.second_order)
+    return SensitivityResult(found, spec.problem.paths, spec.samples, spec.count, spec.second_order, skipped)
 
 
 def read_design_table(spec: SensitivitySpec, path: Path, outputs: Sequence[str]) -> dict[str, list[Any]]:
@@ -209,16 +224,17 @@ def run_sensitivity(
     *,
     resamples: int = DEFAULT_RESAMPLES,
     on_progress: Callable[[int, int], None] | None = None,
+    skip_undefined: bool = False,
     **sweep_options: Any,
 ) -> tuple[Any, SensitivityResult]:
     """Evaluate the design into the table ``out`` (:func:`~tailright.sweep.run.run_sweep`, with
-    ``sweep_options``: ``jobs``, ``resume``, ``force``, ...) and analyse ``outputs``:
-    ``(sweep report, result)``."""
+    ``sweep_options``: ``jobs``, ``resume``, ``force``, ...) and analyse ``outputs`` (``skip_undefined``:
+    :func:`analyze`'s): ``(sweep report, result)``."""
     from tailright.sweep.run import run_sweep
 
     report = run_sweep(spec.sweep, out, on_progress=on_progress, **sweep_options)
     table = read_design_table(spec, out, outputs)
-    return report, analyze(spec, table, outputs, resamples=resamples, where=str(out))
+    return report, analyze(spec, table, outputs, resamples=resamples, where=str(out), skip_undefined=skip_undefined)
 
 
 def _success(table: Mapping[str, Sequence[Any]]) -> list[bool]:

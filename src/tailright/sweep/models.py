@@ -234,6 +234,9 @@ _TERRESTRIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
 
 _PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("outcome", "string"),
+    ("first_180_ms", "float64"),
+    ("turns", "int64"),
+    ("travel_mm", "float64"),
     ("decided_time_ms", "float64"),
     ("settle_time_ms", "float64"),
     ("lock_time_ms", "float64"),
@@ -516,6 +519,9 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         columns.update(
             {
                 "outcome": [layout.OUTCOMES[code] for code in value("outcome").astype(np.int64).tolist()],
+                "first_180_ms": value("first_180_time") * 1e3,
+                "turns": value("turns").astype(np.int64),
+                "travel_mm": value("travel") * 1e3,
                 "decided_time_ms": value("decided_time") * 1e3,
                 "settle_time_ms": value("settle_time") * 1e3,
                 "lock_time_ms": value("lock_time") * 1e3,
