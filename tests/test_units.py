@@ -242,3 +242,32 @@ def test_loading_the_paper_profiles_and_sweeps_builds_no_unit_registry() -> None
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root)
     assert out.stdout.strip() == "False", "a shipped profile or sweep spec imported pint"
+
+
+@pytest.mark.parametrize(
+    ("text", "si"),
+    [
+        ("67.5 mN·m", 0.0675),  # the middle dot: how tailright prints a torque, typed back in
+        ("67.5 mN⋅m", 0.0675),  # the dot operator
+        ("67.5 mNm", 0.0675),
+        ("67.5mNm", 0.0675),
+        ("0.5 Nm", 0.5),
+        ("10 oz*in", 10 * 0.28349523125e-1 * 9.80665 * 0.0254),  # ounce-force inch
+        ("10 oz-in", 10 * 0.28349523125e-1 * 9.80665 * 0.0254),
+        ("10 ozf*in", 10 * 0.28349523125e-1 * 9.80665 * 0.0254),
+        ("2 kgf*cm", 2 * 9.80665 * 0.01),
+        ("2 kg*cm", 2 * 9.80665 * 0.01),  # kilogram-force centimetre on a datasheet
+        ("2 kg-cm", 2 * 9.80665 * 0.01),
+    ],
+)
+def test_datasheet_torque_units_and_the_middle_dot(text: str, si: float) -> None:
+    assert parse_quantity(text, "torque") == pytest.approx(si, rel=1e-12)
+
+
+def test_the_middle_dot_multiplies_in_any_dimension_and_aliases_are_torques_only() -> None:
+    assert parse_quantity("583 g·cm^2", "inertia") == pytest.approx(583e-7, rel=1e-12)
+    with pytest.raises(TailrightInputError, match="expected length"):
+        parse_quantity("2 kg*cm", "length")  # a mass times a length is no length: the alias is a torque's only
+    for text in ("2 * 3 mNm", "1.5 mNm 2", "2 kg cm cm"):  # still one number and one unit
+        with pytest.raises(TailrightInputError):
+            parse_quantity(text, "torque")

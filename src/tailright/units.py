@@ -221,6 +221,42 @@ def write_factors() -> bool:
     return new != text
 
 
+MULTIPLICATION_SIGNS: tuple[str, ...] = ("\u00b7", "\u22c5")
+"""The middle dot ``·`` (how tailright prints ``mN·m``) and the dot operator ``⋅``: read as ``*``."""
+
+TORQUE_ALIASES: dict[str, str] = {
+    "mNm": "mN*m",
+    "mN-m": "mN*m",
+    "Nm": "N*m",
+    "N-m": "N*m",
+    "oz*in": "ozf*in",
+    "oz-in": "ozf*in",
+    "ozf-in": "ozf*in",
+    "kg*cm": "kgf*cm",
+    "kg-cm": "kgf*cm",
+    "kgf-cm": "kgf*cm",
+    "kg*mm": "kgf*mm",
+    "kgf-mm": "kgf*mm",
+}
+"""Gearmotor datasheets' torque units, for a torque only: ``oz*in`` and ``kg*cm`` mean ounce-force inch and
+kilogram-force centimetre there (a mass times a length is no torque), ``mNm`` is mN*m. Each spelling is
+exact (after :data:`MULTIPLICATION_SIGNS`); any other unit follows :data:`QUANTITY_PATTERN`."""
+
+_ALIAS_TEXT = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>\S+)\s*")
+
+
+def _normalized(text: str, dimension: str) -> str:
+    """``text`` with ``·``/``⋅`` as ``*`` and, for a torque, a datasheet unit (:data:`TORQUE_ALIASES`) spelled as
+    pint knows it; the grammar stays strict: only the unit's spelling changes."""
+    for sign in MULTIPLICATION_SIGNS:
+        text = text.replace(sign, "*")
+    if dimension == "torque":
+        match = _ALIAS_TEXT.fullmatch(text)
+        if match is not None and match["unit"] in TORQUE_ALIASES:
+            return f"{match['number']} {TORQUE_ALIASES[match['unit']]}"
+    return text
+
+
 def split_quantity(text: str) -> tuple[float, str] | None:
     """``"583 g*cm^2"`` -> ``(583.0, "g*cm^2")``; ``None`` when ``text`` is not one number and a unit.
 
@@ -238,7 +274,9 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
     ``dimension`` is a key of :data:`DIMENSIONS`. A bare number is refused for
     every dimension except ``angle`` (radians are dimensionless): physical values
     must say their unit. The text must follow :data:`QUANTITY_PATTERN` (one number,
-    then a unit expression); anything else, such as ``12,5 cm`` or ``12cm 3``, is an error.
+    then a unit expression); anything else, such as ``12,5 cm`` or ``12cm 3``, is an error. ``·`` and ``⋅``
+    multiply like ``*`` (``67.5 mN·m``, as tailright prints torques), and a torque may be written in a
+    datasheet's units (:data:`TORQUE_ALIASES`: ``mNm``, ``oz-in``, ``kg*cm``, ...).
     """
     si_unit, human = DIMENSIONS[dimension]
     example = EXAMPLE_UNITS.get(dimension, si_unit)
@@ -257,7 +295,7 @@ def parse_quantity(value: Any, dimension: str, *, source: str | None = None, key
             f"expected a {human} with a unit, got {type(value).__name__} {value!r}", source=source, key=key
         )
     text = value.strip()
-    parts = split_quantity(text)
+    parts = split_quantity(_normalized(text, dimension))
     if parts is None:
         hint = " (the decimal separator is a point)" if "," in text else ""
         raise TailrightInputError(
