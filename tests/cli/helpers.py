@@ -31,11 +31,28 @@ def run_cli(*args: str, cwd: Path | None = None, timeout: float = 600) -> subpro
     )
 
 
+HOLD = ".hold-after-checkpoint"
+"""The file that holds a sweep after each checkpoint while it exists (``tailright.sweep.run.HOLD_ENV``)."""
+
+
+def release(folder: Path) -> None:
+    """Let a sweep held by :func:`sweep_at_first_checkpoint` go on."""
+    (folder / HOLD).unlink(missing_ok=True)
+
+
 @contextlib.contextmanager
 def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[subprocess.Popen[str]]:
     """``python -m tailright ARGS`` (a sweep with ``--out T``) in its own process group, as a terminal runs it,
-    yielded once its first chunk checkpoint is in ``T.parts``; the whole group is killed on the way out."""
-    env = {**os.environ, "COLUMNS": "300"}
+    yielded once its first chunk checkpoint is in ``T.parts``; the whole group is killed on the way out.
+
+    The sweep is held after that checkpoint (the test hook ``TAILRIGHT_HOLD_AFTER_CHECKPOINT``) until
+    :func:`release`: whatever the test sends it arrives while the sweep is still running, however fast or
+    loaded the machine."""
+    from tailright.sweep.run import HOLD_ENV
+
+    hold = folder / HOLD
+    hold.touch()
+    env = {**os.environ, "COLUMNS": "300", HOLD_ENV: str(hold)}
     env.pop("TAILRIGHT_PROFILES", None)
     out = list(args)[list(args).index("--out") + 1]
     proc = subprocess.Popen(
@@ -56,5 +73,6 @@ def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[sub
             time.sleep(0.02)
         yield proc
     finally:
+        release(folder)
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)

@@ -14,7 +14,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from .helpers import assert_input_error, sweep_at_first_checkpoint
+from .helpers import assert_input_error, release, sweep_at_first_checkpoint
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -239,6 +239,7 @@ def test_the_workers_leave_ctrl_c_to_the_parent(tmp_path: Path) -> None:
                 except ProcessLookupError:
                     pass
             time.sleep(0.1)
+        release(tmp_path)  # the sweep was held after its first checkpoint: the workers were alive throughout
         _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 0, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr

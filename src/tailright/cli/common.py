@@ -142,8 +142,15 @@ def with_terrain_seed(sets: Sequence[str] | None, terrain_seed: int | None) -> l
     return [*(sets or []), f"surface.terrain_seed={terrain_seed}"]
 
 
-def terrain_note(surface: Surface, flight: str) -> None:
-    """A note on stderr when a rough surface runs under a flight model that keeps the mean plane."""
+def terrain_note(surface: Surface, flight: str, terrain_seed: int | None = None) -> None:
+    """A note on stderr when a rough surface runs under a flight model that keeps the mean plane, or when
+    ``--terrain-seed`` is given for a flat surface (no profile to draw)."""
+    if terrain_seed is not None and not surface.roughness > 0:
+        err_console.print(
+            f"[yellow]note[/]: --terrain-seed {terrain_seed} has no effect: surface {surface.name!r} is flat "
+            "(roughness 0); give a rough one (fixed-rocks, loose-rocks) or --set surface.roughness=...",
+            soft_wrap=True,
+        )
     if surface.roughness > 0 and flight != "physical":
         err_console.print(
             f"[yellow]note[/]: surface {surface.name!r} is rough (roughness "

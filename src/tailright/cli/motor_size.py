@@ -255,6 +255,12 @@ def motor_size(
     from tailright.cli.simulate import check_controller_flight
 
     check_controller_flight(robot_profile, flight.value)
+    if rank_by.value == "battery_energy" and not robot_profile.has_drive:
+        raise TailrightInputError(
+            "ranks by the energy drawn from a battery, which the ideal torque law has none of: add --battery "
+            "(and --controller) or rank by righting_time or settle_time",
+            source="--rank-by battery_energy",
+        )
     if terrain_seed is not None:
         for surface_profile in surface_profiles:
             terrain_note(surface_profile, flight.value)
@@ -492,17 +498,31 @@ def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
         "stalled": "stalls",
         "over_rotated": "over-rotates",
         "fell_back": "falls back",
+        "propped": "propped",
+        "tumbling": "tumbles",
         "lifted_without_rotation": "lifts off",  # the paper's rule only
         "timeout": "too slow",
+        # no verdict on the motor: the model cannot say (shown apart from the failures)
+        "ambiguous_contact": "undecided",
+        "inconsistent_contact": "undecided",
+        "too_many_switches": "undecided",
     }
-    tags += [f"{words.get(reason, reason.replace('_', ' '))} ×{n}" for reason, n in failures.items()]
+    undecided = sum(n for reason, n in failures.items() if words.get(reason) == "undecided")
+    tags += [
+        f"{words.get(reason, reason.replace('_', ' '))} ×{n}"
+        for reason, n in failures.items()
+        if words.get(reason) != "undecided"
+    ]
+    if undecided:
+        tags.append(f"undecided ×{undecided}")
     if options.max_mass is not None and (motor.mass is None or motor.mass > options.max_mass):
         tags.append("mass")
     if options.max_stall_current is not None and (
         motor.stall_current is None or motor.stall_current > options.max_stall_current
     ):
         tags.append("current?" if motor.stall_current is None else "current")
-    return "[red]" + ", ".join(tags) + "[/]"
+    color = "yellow" if undecided and len(tags) == 1 else "red"  # no verdict on the motor, not a failure
+    return f"[{color}]" + ", ".join(tags) + "[/]"
 
 
 def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[str]:

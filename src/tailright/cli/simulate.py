@@ -58,8 +58,16 @@ FLIGHT_HELP = (
     "paper: contact ends when the shell lifts, then constant rates to 180 deg (the paper's reading). "
     "ballistic: follow each contact until it is lost, then free flight, ending at the first touchdown. "
     "physical: the whole maneuver -- impacts, the tail locking to the body after its swing, landing on "
-    "the legs -- until the outcome (righted, not_righted: over_rotated / fell_back / stalled, timeout) is decided."
+    "the legs -- until the outcome (righted, not_righted: over_rotated / fell_back / propped / tumbling / stalled, "
+    "timeout) is decided; it is the final state, decided early only where proved."
 )
+
+
+class Until(StrEnum):
+    """Where a physical maneuver stops (``SimulationOptions.until``)."""
+
+    decided = "decided"
+    rest = "rest"
 
 
 class Solver(StrEnum):
@@ -107,14 +115,23 @@ def simulate(
     ] = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
     swing_angle: Annotated[
-        str,
+        str | None,
         typer.Option(
             "--swing-angle",
             metavar="ANGLE",
             help="--flight physical: how far the tail swings relative to the body before it locks "
-            "(the experiments' open-loop command: 180 deg); with --controller swing, the PID's step.",
+            "(the experiments' open-loop command) \\[default: 180 deg]; with --controller swing, the PID's step.",
         ),
-    ] = "180 deg",
+    ] = None,
+    until: Annotated[
+        Until | None,
+        typer.Option(
+            "--until",
+            help="--flight physical: stop once a not-righted outcome is proved (decided; a righted robot is "
+            "always followed to rest), or follow every run to rest or --max-time (rest: the outcome read off the "
+            "final state) \\[default: decided].",
+        ),
+    ] = None,
     out: Annotated[
         Path | None,
         typer.Option(
@@ -141,7 +158,15 @@ def simulate(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
     )
     check_controller_flight(robot_profile, flight.value)
-    terrain_note(surface_profile, flight.value)
+    terrain_note(surface_profile, flight.value, terrain_seed)
+    pid_step = robot_profile.controller is not None and robot_profile.controller.kind == "swing"
+    for given, name in ((None if pid_step else swing_angle, "--swing-angle"), (until, "--until")):
+        if given is not None and flight.value != "physical":  # (the swing PID's step acts under every rule)
+            raise TailrightInputError(
+                f"acts only under --flight physical (the {flight.value} rule ends at 180 deg); add --flight physical "
+                f"or drop {name}",
+                source=name,
+            )
     if out is not None and roll is not Roll.uphill:
         raise TailrightInputError(
             "a trajectory file draws the uphill roll only (a downhill run is computed as its mirror image); "
@@ -151,7 +176,7 @@ def simulate(
     slip = parse_initial_slip(initial_slip)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
-    swing = parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg")
+    swing = parse_option_quantity(swing_angle or "180 deg", "angle", "--swing-angle", unit="deg")
     if not swing > 0:
         raise TailrightInputError("expected a positive angle such as '180 deg'", source="--swing-angle")
     if not limit > 0:
@@ -170,6 +195,7 @@ def simulate(
         sample_step=step,
         solver=solver.value,
         swing_angle=swing,
+        until=(until or Until.decided).value,
     )
     solver_used = "fast" if options.uses_fast_path else "reference"
     if solver_used == "fast":

@@ -85,13 +85,14 @@ def sweep(
         ),
     ] = None,
     worker_timeout: Annotated[
-        float,
+        float | None,
         typer.Option(
             "--worker-timeout",
             metavar="SECONDS",
-            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker this long.",
+            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker this long "
+            "\\[default: 60].",
         ),
-    ] = 60.0,
+    ] = None,
     resume: Annotated[
         bool,
         typer.Option("--resume", help="Complete an interrupted sweep from its checkpoints (TABLE.parquet.parts/)."),
@@ -263,7 +264,7 @@ def _resume_command(
     jobs: int | None,
     backend: str,
     scheduler: str | None,
-    worker_timeout: float,
+    worker_timeout: float | None,
     max_points: int,
     chunk_size: int | None,
     profiles: list[Path] | None,
@@ -279,7 +280,7 @@ def _resume_command(
         words += ["--backend", backend]
     if scheduler is not None:
         words += ["--scheduler", scheduler]
-    if worker_timeout != 60.0:
+    if worker_timeout is not None:
         words += ["--worker-timeout", f"{worker_timeout:g}"]
     if max_points != 1_000_000:
         words += ["--max-points", str(max_points)]

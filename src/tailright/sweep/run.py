@@ -293,6 +293,21 @@ def _collector_paused() -> Iterator[None]:
             gc.enable()
 
 
+HOLD_ENV = "TAILRIGHT_HOLD_AFTER_CHECKPOINT"
+"""A file's path: while that file exists, the sweep waits after each chunk it checkpoints (before the next).
+
+A test hook, for the tests of an interrupted sweep: they create the file, start the sweep, signal it once the
+first checkpoint is on disk -- the sweep cannot finish first, however fast or loaded the machine -- and remove
+the file. Nothing else reads it; unset (the default) it costs one environment lookup per chunk."""
+
+
+def _hold_after_checkpoint() -> None:
+    """Wait while the file named by :data:`HOLD_ENV` exists (a Ctrl-C still interrupts the wait)."""
+    hold = os.environ.get(HOLD_ENV)
+    while hold and os.path.exists(hold):
+        time.sleep(0.01)
+
+
 def _part_path(parts: Path, chunk: int) -> Path:
     return parts / f"chunk-{chunk:06d}.parquet"
 
@@ -335,7 +350,7 @@ def run_sweep(
     max_points: int = DEFAULT_MAX_POINTS,
     chunk_size: int | None = None,
     on_progress: Callable[[int, int], None] | None = None,
-    worker_timeout: float = DEFAULT_WORKER_TIMEOUT,
+    worker_timeout: float | None = None,
 ) -> SweepReport:
     """Run ``spec`` into the Parquet table ``out``.
 
@@ -346,8 +361,8 @@ def run_sweep(
     ``on_progress(done_points, total_points)`` is called as chunks finish (and once, right
     before the compute phase starts, with the points already checkpointed). Raises
     :class:`SweepInterrupted` on Ctrl-C and :class:`SweepClusterLost` when the Dask scheduler
-    is lost or the cluster has had no worker for ``worker_timeout`` seconds; both keep the
-    checkpoints.
+    is lost or the cluster has had no worker for ``worker_timeout`` seconds (``None``:
+    :data:`DEFAULT_WORKER_TIMEOUT`; given, it needs the Dask backend); both keep the checkpoints.
     """
     started = time.perf_counter()
     size = _check_arguments(
@@ -358,7 +373,10 @@ def run_sweep(
         max_points=max_points,
         chunk_size=chunk_size,
         worker_timeout=worker_timeout,
+        resume=resume,
+        force=force,
     )
+    worker_timeout = DEFAULT_WORKER_TIMEOUT if worker_timeout is None else worker_timeout
     parts = parts_dir(out)
     fingerprint = spec.fingerprint()
     _clear_or_refuse(out, parts, force=force, resume=resume)
@@ -427,9 +445,12 @@ def _check_arguments(
     scheduler: str | None,
     max_points: int,
     chunk_size: int | None,
-    worker_timeout: float,
+    worker_timeout: float | None,
+    resume: bool = False,
+    force: bool = False,
 ) -> int:
-    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use."""
+    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use.
+    A ``worker_timeout`` given needs the Dask backend (the local workers have no cluster to lose)."""
     check_size(spec, max_points)
     if backend not in BACKENDS:
         raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
@@ -437,10 +458,17 @@ def _check_arguments(
         raise TailrightInputError("--scheduler needs --backend dask", source="--scheduler")
     if out.suffix != ".parquet":
         raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
-    size = chunk_size or spec.model.chunk_size
+    if resume and force:
+        raise TailrightInputError("give --resume or --force, not both", source="--force")
+    size = spec.model.chunk_size if chunk_size is None else chunk_size
     if size < 1:
         raise TailrightInputError(f"expected a positive chunk size, got {size}", source="--chunk-size")
-    if not worker_timeout > 0:
+    if worker_timeout is not None and backend != "dask":
+        raise TailrightInputError(
+            "needs --backend dask (the local workers have no cluster to lose)",
+            source="--worker-timeout",
+        )
+    if worker_timeout is not None and not worker_timeout > 0:
         raise TailrightInputError(
             f"expected a positive number of seconds, got {worker_timeout}", source="--worker-timeout"
         )
@@ -603,6 +631,7 @@ def _compute(
                     state.add(_part_path(parts, chunk), chunk, table, columns, where)
                     if on_progress:
                         on_progress(state.completed, spec.count)
+                    _hold_after_checkpoint()
                     last_written = time.perf_counter()
             except _ClusterGone:
                 logs.drop()  # distributed's own account of the loss: said in one line instead
