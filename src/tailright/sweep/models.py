@@ -290,6 +290,7 @@ def _simulation_options(options: Mapping[str, Any]) -> Any:
         max_switches=options["max_switches"],
         swing_angle=options["swing_angle"],
         max_steps=options["max_steps"],
+        until=options.get("until", "decided"),
     )
 
 
@@ -770,6 +771,15 @@ MODELS: dict[str, Model] = {
                 dimension="angle",
                 unit="deg",
                 factor=180.0 / math.pi,
+                hashed_at_default=False,
+            ),
+            "until": OptionSpec(
+                "until",
+                "choice",
+                "decided",
+                "physical flight: stop once a not-righted outcome is proved (decided), or always follow the run "
+                "to rest or max_time (rest)",
+                choices=("decided", "rest"),
                 hashed_at_default=False,
             ),
             "roll": OptionSpec(
