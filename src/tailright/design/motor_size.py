@@ -83,12 +83,14 @@ REASON_HELP: dict[str, str] = {
     "stalled": "stalled (too little torque)",
     "over_rotated": "over-rotated (so much torque that the robot flips past its legs into the inverted basin)",
     "fell_back": "fell back (never got past the balance angle on the shell edge)",
+    "propped": "came to rest propped on a shell edge and its tail tip or a leg (neither upright nor inverted)",
+    "tumbling": "still tumbling at the time limit (more than a full turn)",
     "lifted_without_rotation": "lifted off without rotating (so much torque that the stuck tail lifts the shell)",
     "shell_touchdown": "shell touched down before 180 deg",
     "tail_touchdown": "tail touched down before 180 deg",
     "timeout": "too slow (timed out)",
     "too_many_switches": "the solver gave up (too many contact-mode switches)",
-    "ambiguous_contact": "no unique consistent contact mode (the model cannot say)",
+    "ambiguous_contact": "undecided: several contact modes move the robot differently (the model cannot say)",
     "out_of_attempts": "not righted by any of the reflex's swings within the time budget",
 }
 """Readable forms of the terrestrial solver's failure reasons."""
