@@ -310,3 +310,20 @@ def check_invariants(robot: Robot, ground: Surface, flight: str) -> None:
                 assert (slip >= -1e-6) if state == "slip+" else (slip <= 1e-6)
             else:
                 assert abs(slip) <= 1e-5, f"{contact} sticks but slips at {slip:.3g} m/s"
+
+
+def test_the_reference_solver_locates_the_shell_force_peak_between_its_samples() -> None:
+    """Fig. 5's shell normal force peak is flat: the largest sample's time depends on where the steps fall (a few
+    tenths of a ms; a printed 34.8 or 34.9 ms by machine), so the reference solver locates the maximum itself. An
+    independent check: the largest of a dense trajectory sampled every microsecond around it."""
+    from tailright.physics.layout import Parameters
+    from tailright.physics.terrestrial import simulate_parameters
+    from tailright.profiles.load import load_robot, load_surface
+
+    p = Parameters.from_profiles(load_robot("velociroach"), load_surface("wood"))
+    located = simulate_parameters(p, SimulationOptions(solver="reference"))
+    dense = simulate_parameters(p, SimulationOptions(trajectory=True, sample_step=1e-6, max_time=0.05)).trajectory
+    k = int(np.argmax(dense.body_force_normal))
+    assert located.body_normal_peak_time == pytest.approx(dense.time[k], abs=2e-6), "34.81 ms"
+    assert located.body_normal_peak == pytest.approx(dense.body_force_normal[k] / p.weight, rel=1e-9)
+    assert 34.75 < located.body_normal_peak_time * 1e3 < 34.85, "far from a rounding edge of the shown 34.8 ms"

@@ -227,11 +227,48 @@ def _segment(
         z[:n] = sol.y[:, -1]
         status = STATUS_TIMEOUT
     times = [t for t in sol.t if t < t_end] + [t_end]
+    peak_before = stats[kernels.ST_BODY_NORMAL_PEAK]
+    samples = [t0]
     for ta, tb in itertools.pairwise(times):
         for tk in (0.5 * (ta + tb), tb):
             zk = z[:n] if tk == t_end else sol.sol(tk)
             _sample(prm, stats, tk, evaluator.solution(zk), seg_modes, weight, contact_phase)
+            samples.append(tk)
+    if stats[kernels.ST_BODY_NORMAL_PEAK] > peak_before and len(samples) > 2:
+        _locate_peak(evaluator, sol.sol, samples, stats, weight)
     return status, fired, float(t_end), _Segment(t0, float(t_end), seg_modes, evaluator, sol.sol)
+
+
+PEAK_XTOL = 1e-9
+"""Time tolerance (s) of the shell normal force's peak located between its samples (:func:`_locate_peak`)."""
+
+
+def _locate_peak(
+    evaluator: _Evaluator, dense: Callable[[float], np.ndarray], samples: list[float], stats: np.ndarray, weight: float
+) -> None:
+    """The shell normal force's largest sample was found in this segment: locate the maximum itself between
+    the samples on either side of it (the root of its derivative, by bounded Brent on the dense output). The
+    peak is flat (its time moves by tenths of a millisecond between neighbouring samples of nearly equal
+    force), so a sampled time depends on where the steps fell; the located one does not."""
+    from scipy.optimize import minimize_scalar
+
+    k = (
+        samples.index(stats[kernels.ST_BODY_NORMAL_PEAK_TIME])
+        if stats[kernels.ST_BODY_NORMAL_PEAK_TIME] in samples
+        else -1
+    )
+    if k <= 0 or k >= len(samples) - 1:
+        return  # at the segment's ends: a mode switch bounds the peak, the sample is the maximum there
+    body = 5 + 2 * kernels.CONTACT_BODY
+
+    def minus_normal(t: float) -> float:
+        return -float(evaluator.solution(evaluator.state(dense(t)))[body]) / weight
+
+    found = minimize_scalar(minus_normal, bounds=(samples[k - 1], samples[k + 1]), method="bounded",
+                            options={"xatol": PEAK_XTOL})  # fmt: skip
+    if found.success and -found.fun >= stats[kernels.ST_BODY_NORMAL_PEAK]:
+        stats[kernels.ST_BODY_NORMAL_PEAK] = -found.fun
+        stats[kernels.ST_BODY_NORMAL_PEAK_TIME] = float(found.x)
 
 
 def _sample(
