@@ -136,15 +136,39 @@ def simulate(
         Path | None,
         typer.Option(
             "--out",
-            metavar="FILE.parquet",
+            metavar="FILE.parquet|FILE.csv",
             help="Write the sampled trajectory here, with its provenance (robot, surface, --set, options, "
-            "versions) in the file's metadata; animate and plot trajectory draw the robot from it.",
+            "versions) in the file's metadata (a .csv: in FILE.csv.json beside it); animate and plot trajectory "
+            "draw the robot from the Parquet file.",
         ),
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing --out file.")] = False,
     sample_step: Annotated[
-        str, typer.Option("--sample-step", metavar="TIME", help="Trajectory sample spacing.")
+        str,
+        typer.Option(
+            "--sample-step",
+            metavar="TIME",
+            help="Trajectory sample spacing within each segment (about this; both segment ends kept, so an event's "
+            "time appears twice).",
+        ),
     ] = "0.5 ms",
+    sample_every: Annotated[
+        str | None,
+        typer.Option(
+            "--sample-every",
+            metavar="TIME",
+            help="Sample the trajectory exactly every TIME from t = 0 (strictly increasing times, each from the "
+            "integrator's dense output: ready for np.interp / interp1); replaces --sample-step.",
+        ),
+    ] = None,
+    event_rows: Annotated[
+        bool | None,
+        typer.Option(
+            "--event-rows/--no-event-rows",
+            help="With --sample-every: also keep the rows at each event (its time twice, before and after the "
+            "jump, and the state after the last one) \\[default: --no-event-rows].",
+        ),
+    ] = None,
     terrain_seed: TerrainSeedOpt = None,
     roll: RollOpt = Roll.uphill,
     as_json: JsonOpt = False,
@@ -183,8 +207,20 @@ def simulate(
         raise TailrightInputError("expected a positive time", source="--max-time")
     if not step > 0:
         raise TailrightInputError("expected a positive time", source="--sample-step")
-    if out is not None and out.suffix != ".parquet":
-        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    if out is not None and out.suffix not in (".parquet", ".csv"):
+        raise TailrightInputError(f"expected a .parquet or .csv file name, got {str(out)!r}", source="--out")
+    every = None if sample_every is None else parse_option_quantity(sample_every, "time", "--sample-every", unit="ms")
+    if every is not None and not every > 0:
+        raise TailrightInputError("expected a positive time such as '1 ms'", source="--sample-every")
+    if (every is not None or event_rows is not None) and out is None:
+        raise TailrightInputError(
+            "samples a trajectory file: add --out FILE.parquet|FILE.csv",
+            source="--sample-every" if every is not None else "--event-rows",
+        )
+    if event_rows is not None and every is None:
+        raise TailrightInputError(
+            "chooses the event rows of --sample-every's grid (the default spacing keeps them)", source="--event-rows"
+        )
     if out is not None and out.exists() and not force:
         raise TailrightInputError("already exists; pass --force to overwrite it", source=f"--out {out}")
     options = SimulationOptions(
@@ -193,6 +229,8 @@ def simulate(
         max_time=limit,
         trajectory=out is not None,
         sample_step=step,
+        sample_every=every,
+        event_rows=bool(event_rows),
         solver=solver.value,
         swing_angle=swing,
         until=(until or Until.decided).value,
@@ -234,7 +272,12 @@ def simulate(
             profile_dirs=profiles,
             result={k: data.get(k) for k in ("righted", "reason", *MARK_KEYS)},
         )
-        write_trajectory(result.trajectory.to_pandas(), out, metadata)
+        if out.suffix == ".csv":
+            from tailright.export import export
+
+            export(result.trajectory.to_pandas(), metadata, out)  # with its provenance in OUT.csv.json
+        else:
+            write_trajectory(result.trajectory.to_pandas(), out, metadata)
     if as_json:
         print_json(data)
     else:

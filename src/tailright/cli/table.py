@@ -1,4 +1,4 @@
-"""``tailright table info FILE`` and ``tailright table check FRESH REFERENCE``."""
+"""``tailright table info FILE``, ``table show FILE``, ``table export FILE OUT`` and ``table check FRESH REFERENCE``."""
 
 from __future__ import annotations
 
@@ -26,14 +26,56 @@ Default tolerances (|fresh - ref| <= abs + rel |ref|): *_ms abs 1e-3; *_J abs 1e
 floats abs 1e-6, rel 1e-6; text, booleans and integers exactly.
 """
 
+SHOW_EPILOG = """Examples:
+
+  tailright table show mc.summary.parquet
+
+  tailright table show sweeps/fig6b.parquet --columns tail_length_cm,mu_body,righting_time_ms --where "mu_body > 0.5"
+
+  tailright table show t.parquet --where "outcome != 'righted'" --head 5 --json
+"""
+
+EXPORT_EPILOG = """Examples:
+
+  tailright table export mc.summary.parquet mc.csv       (also writes mc.csv.json: the provenance)
+
+  tailright table export sweeps/table2.parquet table2.json --columns surface,righting_time_ms
+"""
+
 GROUP_EPILOG = """Examples:
 
   tailright table info sweeps/fig6b.parquet
 
   tailright table info traj.parquet      (a trajectory from simulate --out: its robot, --set and solver)
 
+  tailright table show mc.summary.parquet
+
+  tailright table export fig6b.parquet fig6b.csv
+
   tailright table check build/tables sweeps --tol righting_time_ms=0.5
 """
+
+SHOWN_BY_DEFAULT: tuple[str, ...] = (
+    "status",
+    "righted",
+    "outcome",
+    "reason",
+    "righting_time_ms",
+    "settle_time_ms",
+    "required_torque_mNm",
+    "trials",
+    "success_probability",
+    "success_ci_low",
+    "success_ci_high",
+    "righting_time_ms_mean",
+    "righting_time_ms_std",
+    "t_ms",
+    "body_angle_deg",
+    "tail_angle_deg",
+    "mode",
+)
+"""``table show``'s columns without ``--columns``: the table's inputs, then these outputs where it has them
+(a sweep's verdict and times, a Monte-Carlo summary's probability, a trajectory's angles)."""
 
 table_app = typer.Typer(
     name="table",
@@ -47,10 +89,123 @@ table_app = typer.Typer(
 def register(app: typer.Typer) -> None:
     """Add the ``table`` group to the app."""
     table_app.command("info", epilog=INFO_EPILOG, help="Print a table's provenance: spec, profiles, versions.")(info)
+    table_app.command("show", epilog=SHOW_EPILOG, help="Print a table's rows (some columns, some rows).")(show)
+    table_app.command(
+        "export", epilog=EXPORT_EPILOG, help="Copy a table to CSV (with a .csv.json provenance sidecar) or JSON."
+    )(export)
     table_app.command(
         "check", epilog=CHECK_EPILOG, help="Compare fresh tables with reference ones; print the rows that differ."
     )(check)
     app.add_typer(table_app)
+
+
+ColumnsOpt = Annotated[
+    str | None,
+    typer.Option("--columns", metavar="A,B,...", help="The columns, in this order (comma-separated)."),
+]
+WhereOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--where",
+        metavar="EXPR",
+        help='Only the rows where this pandas expression holds: "righted and tail_length_cm > 8", '
+        "\"outcome != 'righted'\".",
+    ),
+]
+
+
+def _columns(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        from tailright.errors import TailrightInputError
+
+        raise TailrightInputError("expected column names separated by commas", source="--columns")
+    return names
+
+
+def _default_columns(frame: Any, metadata: dict[str, Any]) -> list[str]:
+    inputs = [c for c in metadata.get("input_columns", []) if c in frame.columns]
+    chosen = [*inputs, *(c for c in SHOWN_BY_DEFAULT if c in frame.columns and c not in inputs)]
+    return chosen if len(chosen) > len(inputs) else [str(c) for c in frame.columns]
+
+
+def _text(value: Any) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return "—" if value != value else f"{value:.6g}"
+    return str(value)
+
+
+def show(
+    file: Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A table written by tailright.")],
+    columns: ColumnsOpt = None,
+    where: WhereOpt = None,
+    head: Annotated[int, typer.Option("--head", metavar="N", help="At most this many rows (0: all).", min=0)] = 20,
+    as_json: JsonOpt = False,
+) -> None:
+    """Print the rows of a table: its inputs and main outputs, or --columns; --where selects rows."""
+    from rich.table import Table
+
+    from tailright.cli.common import from_option, print_json
+    from tailright.export import read_frame, select
+
+    with from_option("TABLE.parquet", file):
+        frame, metadata = read_frame(file)
+    names = _columns(columns) or _default_columns(frame, metadata)
+    matching = select(frame, columns=names, where=where)
+    shown = matching.head(head) if head else matching
+    if as_json:
+        from tailright.export import _cell
+
+        print_json(
+            {
+                "file": str(file),
+                "rows": len(frame),
+                "matching": len(matching),
+                "columns": names,
+                "data": [{k: _cell(v) for k, v in row.items()} for row in shown.to_dict(orient="records")],
+            }
+        )
+        return
+    table = Table(show_edge=False, header_style="bold")
+    for name in names:
+        table.add_column(name, justify="right" if frame[name].dtype.kind in "fiub" else "left", overflow="fold")
+    for row in shown.itertuples(index=False):
+        table.add_row(*(_text(value) for value in row))
+    out_console.print(table)
+    selected = f", {len(matching)} where {where}" if where else ""
+    out_console.print(f"{len(shown)} of {counted(len(frame), 'row')}{selected}", soft_wrap=True)
+
+
+def export(
+    file: Annotated[Path, typer.Argument(metavar="TABLE.parquet", help="A table written by tailright.")],
+    out: Annotated[Path, typer.Argument(metavar="OUT.csv|OUT.json", help="The copy to write (by its suffix).")],
+    columns: ColumnsOpt = None,
+    where: WhereOpt = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing OUT file.")] = False,
+) -> None:
+    """Copy a table (all of it, or --columns and --where) to CSV or JSON, with its provenance."""
+    from tailright.cli.common import err_console, from_option
+    from tailright.errors import TailrightInputError
+    from tailright.export import FORMATS, read_frame, select
+    from tailright.export import export as write
+
+    if out.suffix.lower() not in FORMATS:
+        raise TailrightInputError(f"expected a file ending in {' or '.join(FORMATS)}, got {str(out)!r}", source="OUT")
+    if out.exists() and not force:
+        raise TailrightInputError("already exists; pass --force to overwrite it", source=str(out))
+    with from_option("TABLE.parquet", file):
+        frame, metadata = read_frame(file)
+    chosen = select(frame, columns=_columns(columns), where=where)
+    written = write(chosen, {**metadata, "exported_from": str(file), "where": where}, out)
+    err_console.print(
+        f"wrote {' and '.join(str(p) for p in written)}: {counted(len(chosen), 'row')}, "
+        f"{counted(len(chosen.columns), 'column')}",
+        soft_wrap=True,
+    )
 
 
 def info(

@@ -383,6 +383,21 @@ def _sample_times(t0: float, t1: float, step: float) -> np.ndarray:
     return np.linspace(t0, t1, n)
 
 
+def _times(options: SimulationOptions, t0: float, t1: float, *, last: bool) -> np.ndarray:
+    """A segment's sample times: ``sample_step`` apart with both ends (``sample_every`` unset); else the run's
+    grid ``k * sample_every`` in ``[t0, t1)`` (``[t0, t1]`` for the ``last`` segment), each grid time once,
+    and the segment's ends too with ``event_rows``."""
+    if options.sample_every is None:
+        return _sample_times(t0, t1, options.sample_step)
+    step = options.sample_every
+    first, final = math.ceil(t0 / step - 1e-9), math.floor(t1 / step + 1e-9)
+    grid = [k * step for k in range(first, final + 1)]
+    grid = [t for t in grid if t0 - 1e-12 <= t and (t < t1 - 1e-12 or (last and t <= t1 + 1e-12))]
+    if options.event_rows:
+        grid = sorted({t0, *grid, t1})
+    return np.array([min(max(t, t0), t1) for t in grid])
+
+
 def _trajectory(
     options: SimulationOptions,
     segments: list[_Segment],
@@ -393,19 +408,23 @@ def _trajectory(
 ) -> Trajectory:
     """The dense output of every segment every ``sample_step`` (both ends included, so an event's time
     appears twice: before and after its jump), then the paper's kinematic flight or ``end``: the physical
-    maneuver's state after its last jump, so that the file's energies close the result's ledger."""
+    maneuver's state after its last jump, so that the file's energies close the result's ledger. With
+    ``sample_every`` the samples are the run's grid ``k * sample_every`` (strictly increasing, each from the
+    dense output of the segment that holds it: no interpolation of samples), with the event rows only with
+    ``event_rows``."""
     times: list[float] = []
     states: list[np.ndarray] = []
     sols: list[np.ndarray] = []
     modes: list[str] = []
     phases: list[str] = []
     references: list[float] = []
-    for seg in segments:
-        if seg.t1 <= seg.t0:
-            continue
+    contact_end = result.contact_end_time
+    kinematic = options.flight == "paper" and contact_end is not None and result.righting_time is not None
+    kept = [seg for seg in segments if seg.t1 > seg.t0]
+    for number, seg in enumerate(kept):
         mode_label = label(layout.mode_code(tuple(int(m) for m in seg.modes)))
         phase = "contact" if np.any(seg.modes != kernels.OFF) else "flight"
-        for tk in _sample_times(seg.t0, seg.t1, options.sample_step):
+        for tk in _times(options, seg.t0, seg.t1, last=number == len(kept) - 1 and not kinematic):
             zk = seg.evaluator.state(seg.dense(tk))
             times.append(float(tk))
             states.append(zk)
@@ -413,10 +432,10 @@ def _trajectory(
             references.append(float(seg.evaluator.hs[kernels.H_REFERENCE]))
             modes.append(mode_label)
             phases.append(phase)
-    contact_end = result.contact_end_time
-    if options.flight == "paper" and contact_end is not None and result.righting_time is not None:
+    if kinematic:
         # the paper's kinematic flight: constant angular velocities from the end of the contact phase
-        for tk in _sample_times(contact_end, result.righting_time, options.sample_step)[1:]:
+        flight = _times(options, contact_end, result.righting_time, last=True)
+        for tk in flight[1:] if (options.sample_every is None or options.event_rows) else flight:
             zk = z_end.copy()
             dt = tk - contact_end
             zk[2] += zk[6] * dt
@@ -427,7 +446,7 @@ def _trajectory(
             modes.append("flight (constant rates)")
             phases.append("flight")
             references.append(math.nan)
-    if end is not None and times:
+    if end is not None and times and (options.sample_every is None or options.event_rows):
         t_end, state, solution, mode_label, phase = end
         if t_end > times[-1] or not np.array_equal(state[:8], states[-1][:8]):
             times.append(t_end)

@@ -80,7 +80,10 @@ class SimulationOptions:
     ``initial_slip`` is the initial horizontal velocity of the body C.o.M. (m/s, positive = +E1;
     the paper used 0.125 m/s on its high-friction surfaces). ``max_time`` bounds the simulated
     time; ``max_switches`` bounds the number of mode switches (no chattering). ``sample_step`` is
-    the spacing of the trajectory samples. ``swing_angle`` (rad, physical maneuver only) is how far
+    the spacing of the trajectory samples within each segment (both ends kept: an event's time appears
+    twice); ``sample_every`` instead samples the run on the grid ``k * sample_every`` (evenly spaced from
+    t = 0, strictly increasing), with the event rows (each segment's ends, the state after the last jump)
+    only with ``event_rows``. ``swing_angle`` (rad, physical maneuver only) is how far
     the tail swings relative to the body before it locks (the experiments' open-loop 180 deg).
     ``until`` (physical maneuver only) is where the run stops: ``decided`` ends it as soon as a
     not-righted outcome is proved (a righted robot is always followed to rest); ``rest`` integrates
@@ -97,6 +100,8 @@ class SimulationOptions:
     max_switches: int = 200
     max_steps: int = 1_000_000
     sample_step: float = 2e-4
+    sample_every: float | None = None
+    event_rows: bool = True
     trajectory: bool = False
     tolerances: Tolerances = Tolerances()
     method: str = "DOP853"
@@ -110,6 +115,8 @@ class SimulationOptions:
             raise ValueError(f"solver must be one of {SOLVERS}, got {self.solver!r}")
         if self.method not in REFERENCE_METHODS:
             raise ValueError(f"method must be one of {REFERENCE_METHODS} (scipy solve_ivp), got {self.method!r}")
+        if self.sample_every is not None and not (math.isfinite(self.sample_every) and self.sample_every > 0.0):
+            raise ValueError(f"sample_every must be a positive time (s), got {self.sample_every!r}")
         if self.until not in layout.UNTIL:
             raise ValueError(f"until must be one of {layout.UNTIL}, got {self.until!r}")
         if not (math.isfinite(self.swing_angle) and self.swing_angle > 0.0):
