@@ -85,7 +85,16 @@ def test_five_paper_inputs_give_indices_that_sum_sensibly(tmp_path: Path) -> Non
 
 def test_points_that_do_not_right_are_an_error_naming_them_and_success_still_works(tmp_path: Path) -> None:
     spec = write(tmp_path, SPEC.replace("24 mN*m", "5 mN*m").replace("samples: 64", "samples: 16"))
-    result = run_cli("sensitivity", str(spec), "--jobs", "1")
+    # the default outputs leave the undefined time out, with a note, and analyse the rest
+    default = run_cli("sensitivity", str(spec), "--jobs", "1")
+    assert default.returncode == 0, default.stderr
+    note = " ".join(default.stderr.split())
+    assert (
+        "note: righting_time_ms left out of the default outputs: 28 of 112 points did not right (stalled: 28)" in note
+    )
+    assert "success (mean 0.75" in default.stdout
+    # named, it is the error naming the points
+    result = run_cli("sensitivity", str(spec), "--jobs", "1", "--resume", "--output", "righting_time_ms")
     assert_input_error(
         result,
         "sens.parquet",

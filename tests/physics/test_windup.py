@@ -57,7 +57,8 @@ def test_a_pid_pushing_a_sliding_tail_at_the_voltage_limit_takes_few_steps() -> 
     for solver in ("fast", "reference"):
         r = simulate_righting(robot, surface, SimulationOptions(flight="physical", max_time=0.8, solver=solver))
         assert r.outcome == "timeout" and r.reason == "timeout", (solver, r.outcome, r.reason)
-        assert r.righting_time == pytest.approx(0.48945, abs=1e-5), "the body reached 180 deg at 489.45 ms"
+        assert r.first_180_time == pytest.approx(0.48945, abs=1e-5), "the body reached 180 deg at 489.45 ms"
+        assert r.righting_time is None, "undecided at the time limit: no righting time"
         assert abs(r.energy_residual) <= 1e-9 and abs(r.electrical_residual) <= 1e-9, "the ledgers close"
 
 

@@ -62,7 +62,10 @@ def test_swing_angle_is_a_sweep_option(tmp_path: Path) -> None:
     assert rows.loc[180.0, "outcome"] == "righted"
     # a longer swing keeps driving the tail well past the lock angle of the experiments
     assert rows.loc[240.0, "lock_time_ms"] > rows.loc[180.0, "lock_time_ms"]
-    assert rows.loc[240.0, "outcome"] == "not_righted" and rows.loc[240.0, "reason"] == "over_rotated"
+    # it flips past its legs and comes to rest on the far shell edge and the tail tip swung 60 deg further
+    assert rows.loc[240.0, "outcome"] == "not_righted" and rows.loc[240.0, "reason"] == "propped"
+    assert rows.loc[240.0, "righting_time_ms"] != rows.loc[240.0, "righting_time_ms"]  # null: it did not right
+    assert rows.loc[240.0, "first_180_ms"] > 0
 
 
 def test_swing_angle_at_its_default_leaves_point_ids_unchanged() -> None:

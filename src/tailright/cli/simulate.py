@@ -323,7 +323,7 @@ def _outcome_rows(summary: object, data: dict) -> None:
         add("outcome", f"[red]{outcome.replace('_', ' ')}[/]: {reason}")
     first, turns = data.get("first_180_ms"), data.get("turns") or 0
     add(
-        "body first at 180°",
+        "body reaches 180°",
         _fmt(first, ".1f", " ms") + ("" if outcome == "righted" or first is None else " (not a righting)"),
     )
     if turns:
