@@ -125,4 +125,22 @@ def export(frame: Any, metadata: dict[str, Any], out: Path) -> list[Path]:
     return [out]
 
 
-__all__ = ["FORMATS", "export", "read_frame", "select", "sidecar"]
+def write_table(table: Any, path: Path) -> list[Path]:
+    """Write a tailright table (pyarrow, its provenance in the schema metadata) to ``path``: Parquet, or as
+    its suffix says (:data:`FORMATS`, the provenance beside a CSV); returns the files written."""
+    if path.suffix.lower() in FORMATS:
+        from tailright.sweep.tables import METADATA_KEY
+
+        raw = (table.schema.metadata or {}).get(METADATA_KEY)
+        return export(table.replace_schema_metadata(None).to_pandas(), json.loads(raw) if raw else {}, path)
+    from tailright.sweep.tables import write_atomically
+
+    write_atomically(table, path)
+    return [path]
+
+
+TABLE_SUFFIXES: tuple[str, ...] = (".parquet", *FORMATS)
+"""What a command that writes one table takes as its ``--out``."""
+
+
+__all__ = ["FORMATS", "TABLE_SUFFIXES", "export", "read_frame", "select", "sidecar", "write_table"]

@@ -123,3 +123,12 @@ def test_sampling_options_need_their_file(monkeypatch, capsys, tmp_path, args, k
     monkeypatch.chdir(tmp_path)
     code, _, err = run(monkeypatch, capsys, *args)
     assert code == 2 and err.startswith(f"error: {key}: "), err
+
+
+def test_motor_size_writes_its_table_as_csv(monkeypatch, capsys, tmp_path) -> None:
+    out = tmp_path / "motors.csv"
+    code, _, err = run(monkeypatch, capsys, "motor-size", "-s", "wood", "--flight", "paper", "--out", str(out))
+    assert code == 0, err
+    frame = pd.read_csv(out)
+    assert {"motor", "rank", "feasible"} <= set(frame.columns) and len(frame) >= 20
+    assert json.loads((tmp_path / "motors.csv.json").read_text())["command"] == "motor-size"

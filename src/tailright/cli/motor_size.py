@@ -169,7 +169,12 @@ def motor_size(
         ),
     ] = _DEFAULT_FLIGHT,
     out: Annotated[
-        Path | None, typer.Option("--out", metavar="FILE.parquet", help="Write every evaluated motor as a table.")
+        Path | None,
+        typer.Option(
+            "--out",
+            metavar="FILE.parquet|FILE.csv|FILE.json",
+            help="Write every evaluated motor as a table (a .csv with its provenance in FILE.csv.json).",
+        ),
     ] = None,
     rank_by: Annotated[
         RankBy,
@@ -199,10 +204,13 @@ def motor_size(
     from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
     from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
     from tailright.errors import TailrightInputError
+    from tailright.export import TABLE_SUFFIXES
     from tailright.profiles.catalog import catalog, gear_ratio_family, motor_line
 
-    if out is not None and out.suffix != ".parquet":
-        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    if out is not None and out.suffix not in TABLE_SUFFIXES:
+        raise TailrightInputError(
+            f"expected a file name ending in {', '.join(TABLE_SUFFIXES)}, got {str(out)!r}", source="--out"
+        )
     for item in sets or []:
         if item.strip().startswith("motor."):
             raise TailrightInputError(
@@ -298,7 +306,8 @@ def _write_table(sizing: MotorSizing, path: Path) -> None:
     import dataclasses
 
     from tailright import __version__
-    from tailright.sweep.tables import rows_to_table, table_schema, write_atomically
+    from tailright.export import write_table
+    from tailright.sweep.tables import rows_to_table, table_schema
 
     rows = sizing.rows()
     kinds = {bool: "bool", int: "int64", float: "float64", str: "string"}
@@ -323,7 +332,7 @@ def _write_table(sizing: MotorSizing, path: Path) -> None:
         "family_line": sizing.family_line,
         "family_base": sizing.family_base,
     }
-    write_atomically(rows_to_table(rows, table_schema(columns, metadata)), path)
+    write_table(rows_to_table(rows, table_schema(columns, metadata)), path)
 
 
 def _ms(value: float | None) -> str:

@@ -50,7 +50,12 @@ def optimize(
     spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Optimisation spec (variables, objectives).")],
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", metavar="RESULTS.parquet", help="Trial table \\[default: SPEC with .parquet]."),
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="RESULTS.parquet|.csv|.json",
+            help="Trial table (a .csv with its provenance in RESULTS.csv.json) \\[default: SPEC with .parquet].",
+        ),
     ] = None,
     trials: Annotated[
         int | None, typer.Option("--trials", "-n", metavar="N", help="Trial budget \\[default: the spec's trials].")
@@ -102,8 +107,10 @@ def optimize(
         raise TailrightInputError("give --resume or --force, not both", source="--force")
     budget = trials if trials is not None else loaded.trials
     target = out if out is not None else spec.with_suffix(".parquet")
-    if target.suffix != ".parquet":
-        raise TailrightInputError("expected a .parquet file", source="--out")
+    from tailright.export import TABLE_SUFFIXES
+
+    if target.suffix not in TABLE_SUFFIXES:
+        raise TailrightInputError(f"expected a file name ending in {', '.join(TABLE_SUFFIXES)}", source="--out")
 
     from tailright.optimize.results import best_rows, provenance, write_results
     from tailright.optimize.study import (

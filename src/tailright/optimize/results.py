@@ -76,12 +76,14 @@ def provenance(spec: OptimizeSpec, info: Any, run: Mapping[str, Any]) -> dict[st
 def write_results(
     spec: OptimizeSpec, rows: Sequence[Mapping[str, Any]], out: Path, metadata: Mapping[str, Any]
 ) -> Path:
-    """Write the trial table to ``out`` atomically (the sweep tables' writer)."""
+    """Write the trial table to ``out`` atomically: Parquet, or CSV/JSON by its suffix
+    (:func:`tailright.export.write_table`)."""
+    from tailright.export import write_table
     from tailright.optimize.study import trial_columns
-    from tailright.sweep.tables import rows_to_table, table_schema, write_atomically
+    from tailright.sweep.tables import rows_to_table, table_schema
 
     schema = table_schema(trial_columns(spec), dict(metadata))
-    write_atomically(rows_to_table(rows, schema), out)
+    write_table(rows_to_table(rows, schema), out)
     return out
 
 
