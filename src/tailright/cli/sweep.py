@@ -232,6 +232,39 @@ def sweep(
             f"wrote [bold]{summary_table}[/]: success probability of "
             f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each"
         )
+        _print_summary(summary_table)
+
+
+SUMMARY_SHOWN = 20
+"""Design points of a Monte-Carlo summary printed when the sweep ends (``table show`` prints any)."""
+
+
+def _print_summary(path: Path) -> None:
+    """A Monte-Carlo summary's values: per design point its inputs, the successes, the probability with its
+    Wilson interval, and the righting time's mean and sd among the successes."""
+    from rich.table import Table
+
+    from tailright.export import read_frame
+
+    frame, metadata = read_frame(path)
+    inputs = [c for c in metadata.get("input_columns", []) if c in frame.columns]
+    table = Table(show_edge=False, header_style="bold")
+    for name in (*inputs, "successes", "P(success) [95 % CI]", "righting ms (successes)"):
+        table.add_column(name, justify="right", overflow="fold")
+    for _, row in frame.head(SUMMARY_SHOWN).iterrows():
+        mean, sd = row.get("righting_time_ms_mean"), row.get("righting_time_ms_std")
+        time = "—" if mean is None or mean != mean else f"{mean:.1f}" + ("" if sd != sd else f" ± {sd:.1f}")
+        table.add_row(
+            *(f"{row[c]:g}" if isinstance(row[c], float) else str(row[c]) for c in inputs),
+            f"{row['successes']}/{row['trials']}",
+            f"{row['success_probability']:.3f} [{row['success_ci_low']:.3f}, {row['success_ci_high']:.3f}]",
+            time,
+        )
+    out_console.print(table)
+    if len(frame) > SUMMARY_SHOWN:
+        out_console.print(
+            f"... {len(frame) - SUMMARY_SHOWN} more: tailright table show {path} --head 0", soft_wrap=True
+        )
 
 
 def _summary_table(spec: Any, out: Path) -> Path | None:
