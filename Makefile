@@ -20,12 +20,14 @@ $(PY):
 	$(PYTHON_BASE) -m venv $(VENV)
 
 $(STAMP): pyproject.toml setup.py | $(PY)
+	@echo "== installing tailright and its extras into $(VENV) (pip; a few minutes on a fresh machine)"
 	$(PY) -m pip install $(PIP_FLAGS) --upgrade pip
 	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize,sensitivity]"
 	@touch $(STAMP)
 
 ## demo: the main job: the paper's Fig. 6b sweep (terrestrial righting time vs tail length and mu)
 demo: $(STAMP)
+	@echo "== the Fig. 6b sweep: on a fresh machine numba first compiles the solver (one to four minutes on 2 cores), then the 30 points take about a second"
 	$(VENV)/bin/tailright sweep sweeps/fig6b.yaml --out build/demo/fig6b.parquet --force
 	@echo "demo table: build/demo/fig6b.parquet (see: $(VENV)/bin/tailright table info build/demo/fig6b.parquet)"
 

@@ -260,8 +260,8 @@ def print_json(data: Any) -> None:
 
 COMPILE_NOTICE = (
     "[dim]compiling the fast terrestrial solver: numba's disk cache of it is missing or out of date "
-    "(the first run on a machine, or of a new tailright version); this takes about 15 s, later runs "
-    "load it from the cache in under a second[/]"
+    "(the first run on a machine, or of a new tailright version); on a 2-core machine this takes one to "
+    "four minutes of CPU (measured 80-210 s), later runs load it from the cache in under a second[/]"
 )
 
 
@@ -291,9 +291,14 @@ def compile_notice(
     notice, a quick machine compiling gets it. Yields a no-op ``done`` (kept for callers that mark
     the end of the loading phase).
     """
-    if compile_is_due(module, functions):
-        (console if console is not None else err_console).print(COMPILE_NOTICE)
-    yield lambda: None
+    if not compile_is_due(module, functions):
+        yield lambda: None
+        return
+    target = console if console is not None else err_console
+    target.print(COMPILE_NOTICE)
+    # a spinner with the elapsed time while numba compiles (a terminal only: rich shows nothing elsewhere)
+    with target.status("[dim]compiling the terrestrial solver (numba) ...[/]", spinner="dots"):
+        yield lambda: None
 
 
 def warm_fast_solver(robot: Any, surface: Any) -> None:

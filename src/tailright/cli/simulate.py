@@ -109,8 +109,9 @@ def simulate(
             "--solver",
             help="Which integrator drives the one compiled physics core. reference: scipy DOP853 at rtol 1e-10 "
             "(one maneuver in ~0.05 s). fast: the compiled Dormand-Prince 5(4) loop used by sweeps (~0.4 ms; the "
-            "first use on a machine compiles for ~20 s). Both agree to 0.1 ms. With --out the run uses reference "
-            "(the fast solver records no trajectory): a note says so and the file's metadata records it.",
+            "first use on a machine compiles for one to four minutes on 2 cores). Both agree to 0.1 ms. With --out "
+            "the run uses reference (the fast solver records no trajectory): a note says so and the file's "
+            "metadata records it.",
         ),
     ] = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
