@@ -132,3 +132,17 @@ def test_motor_size_writes_its_table_as_csv(monkeypatch, capsys, tmp_path) -> No
     frame = pd.read_csv(out)
     assert {"motor", "rank", "feasible"} <= set(frame.columns) and len(frame) >= 20
     assert json.loads((tmp_path / "motors.csv.json").read_text())["command"] == "motor-size"
+
+
+def test_motor_size_at_80_columns_keeps_the_rank_and_the_verdict(monkeypatch, capsys) -> None:
+    monkeypatch.setattr(sys, "argv", ["tailright", "motor-size"])
+    monkeypatch.setenv("COLUMNS", "80")
+    main()
+    out = capsys.readouterr().out
+    lines = out.splitlines()
+    assert max(len(line) for line in lines) <= 80
+    header = next(line for line in lines if line.lstrip().startswith("#"))
+    assert "verdict" in header and "…" not in header
+    ranked = [line.split() for line in lines if line[:4].strip().isdigit()]
+    assert [int(words[0]) for words in ranked] == list(range(1, len(ranked) + 1)), "ranks in full, 10 and up too"
+    assert all("feasible" in " ".join(words) for words in ranked)

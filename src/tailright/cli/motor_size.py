@@ -444,6 +444,10 @@ _COLUMNS = (
     "verdict",
 )
 _NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g", "Δm_b g"}
+_NARROWEST_DROPS = {"V", "decided ms", "settle ms", "battery J"}
+"""Also left out below :data:`_NARROW` columns (an 80-column terminal keeps rank, motor, ratio, stall torque,
+margin, worst time and the verdict; ``--json``/``--out`` have every value)."""
+_NARROW = 110
 _PHYSICAL_ONLY = {"decided ms", "settle ms"}
 """Columns of the physical maneuver only: the paper's rule decides nothing after 180 deg."""
 """Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
@@ -459,6 +463,8 @@ def _shown(name: str, *, with_name: bool, sizing: MotorSizing) -> bool:
         return False
     if name == "battery J" and not any(r.battery_energy is not None for e in sizing.evaluations for r in e.runs):
         return False  # the ideal torque law: no electrical model
+    if out_console.width < _NARROW and name in _NARROWEST_DROPS:
+        return False
     return not (out_console.width < _WIDE and name in _NARROW_DROPS)
 
 
@@ -483,7 +489,10 @@ def _table(title: str, *, with_name: bool, sizing: MotorSizing) -> Any:
             continue
         left = name in ("motor", "verdict")
         table.add_column(
-            name, justify="left" if left else "right", no_wrap=name != "verdict", min_width=14 if left else None
+            name,
+            justify="left" if left else "right",
+            no_wrap=name != "verdict",
+            min_width=14 if left else len(name),  # a number column never shrinks below its header (no "…")
         )
     return table
 
