@@ -447,7 +447,7 @@ _NARROW_DROPS = {"ω rad/s", "mean ms", "W", "g", "Δm_b g"}
 _NARROWEST_DROPS = {"V", "decided ms", "settle ms", "battery J"}
 """Also left out below :data:`_NARROW` columns (an 80-column terminal keeps rank, motor, ratio, stall torque,
 margin, worst time and the verdict; ``--json``/``--out`` have every value)."""
-_NARROW = 110
+_NARROW = 100
 _PHYSICAL_ONLY = {"decided ms", "settle ms"}
 """Columns of the physical maneuver only: the paper's rule decides nothing after 180 deg."""
 """Columns left out on a terminal narrower than :data:`_WIDE` (the rank and verdict must stay readable)."""
