@@ -28,7 +28,8 @@ FORMATS: tuple[str, ...] = (".csv", ".json")
 
 
 def read_frame(path: Path) -> tuple[Any, dict[str, Any]]:
-    """A Parquet table written by tailright as a pandas DataFrame, and its provenance (``{}`` without any)."""
+    """A table written by tailright as a pandas DataFrame, and its provenance (``{}`` without any): Parquet,
+    or one of its exports (a CSV with its sidecar, read back to the bit; a JSON document)."""
     import pyarrow.parquet as pq
 
     from tailright.sweep.tables import METADATA_KEY
@@ -36,6 +37,8 @@ def read_frame(path: Path) -> tuple[Any, dict[str, Any]]:
     source = str(path)
     if not path.is_file():
         raise TailrightInputError("no such file", source=source)
+    if path.suffix.lower() in FORMATS:
+        return _read_export(path)
     try:
         table = pq.read_table(path)
     except Exception as exc:  # pyarrow raises ArrowInvalid and friends
@@ -43,6 +46,20 @@ def read_frame(path: Path) -> tuple[Any, dict[str, Any]]:
     raw = (table.schema.metadata or {}).get(METADATA_KEY)
     metadata = json.loads(raw) if raw is not None else {}
     return table.replace_schema_metadata(None).to_pandas(), metadata
+
+
+def _read_export(path: Path) -> tuple[Any, dict[str, Any]]:
+    import pandas as pd
+
+    try:
+        if path.suffix.lower() == ".csv":
+            frame = pd.read_csv(path, float_precision="round_trip")
+            side = sidecar(path)
+            return frame, (json.loads(side.read_text(encoding="utf-8")) if side.is_file() else {})
+        document = json.loads(path.read_text(encoding="utf-8"))
+        return pd.DataFrame(document["rows"], columns=document["columns"]), document.get("metadata", {})
+    except (ValueError, KeyError, TypeError, pd.errors.ParserError) as exc:
+        raise TailrightInputError(f"not a table exported by tailright: {exc}", source=str(path)) from None
 
 
 def select(

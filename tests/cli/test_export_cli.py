@@ -146,3 +146,36 @@ def test_motor_size_at_80_columns_keeps_the_rank_and_the_verdict(monkeypatch, ca
     ranked = [line.split() for line in lines if line[:4].strip().isdigit()]
     assert [int(words[0]) for words in ranked] == list(range(1, len(ranked) + 1)), "ranks in full, 10 and up too"
     assert all("feasible" in " ".join(words) for words in ranked)
+
+
+MC_SPEC = """model: terrestrial
+surface: wood
+axes:
+  tail.length: [7 cm, 9 cm]
+uncertain:
+  surface.mu_body: {dist: uniform, low: 0.3, high: 0.5}
+samples: 4
+seed: 3
+"""
+
+
+def test_a_monte_carlo_sweep_writes_csv_tables_equal_to_its_parquet_ones(monkeypatch, capsys, tmp_path) -> None:
+    spec = tmp_path / "mc.yaml"
+    spec.write_text(MC_SPEC)
+    for name in ("mc.csv", "mc.parquet"):
+        code, out, err = run(monkeypatch, capsys, "sweep", str(spec), "--out", str(tmp_path / name), "--jobs", "1")
+        assert code == 0, err
+    assert "P(success) [95 % CI]" in out and "/4" in out, out  # the summary's values are printed
+    for table in ("mc", "mc.summary"):
+        csv = pd.read_csv(tmp_path / f"{table}.csv", float_precision="round_trip")
+        parquet = pd.read_parquet(tmp_path / f"{table}.parquet")
+        assert list(csv.columns) == list(parquet.columns), table
+        for name in parquet.columns:
+            if parquet[name].dtype.kind == "f":
+                assert np.array_equal(csv[name].to_numpy(), parquet[name].to_numpy(), equal_nan=True), (table, name)
+        assert (tmp_path / f"{table}.csv.json").is_file()
+    assert not list(tmp_path.glob(".*.parquet")) and not (tmp_path / "mc.csv.parts").exists(), "no leftovers"
+    code, out, _ = run(monkeypatch, capsys, "sweep", str(spec), "--out", str(tmp_path / "mc.csv"), "--resume")
+    assert code == 0 and "already complete" in out
+    code, out, _ = run(monkeypatch, capsys, "table", "show", str(tmp_path / "mc.summary.csv"), "--json")
+    assert code == 0 and json.loads(out)["rows"] == 2

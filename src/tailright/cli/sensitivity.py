@@ -59,8 +59,9 @@ def sensitivity(
         typer.Option(
             "--out",
             "-o",
-            metavar="TABLE.parquet",
-            help="Table of the evaluated design \\[default: SPEC with .parquet].",
+            metavar="TABLE.parquet|.csv|.json",
+            help="Table of the evaluated design (a .csv with its provenance in TABLE.csv.json) "
+            "\\[default: SPEC with .parquet].",
         ),
     ] = None,
     jobs: Annotated[

@@ -55,7 +55,13 @@ def sweep(
     spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Sweep spec (model, robot, surface, axes).")],
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", metavar="TABLE.parquet", help="Output table \\[default: SPEC with .parquet]."),
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="TABLE.parquet|.csv|.json",
+            help="Output table: Parquet, or CSV (its provenance in TABLE.csv.json) or JSON; a Monte-Carlo "
+            "summary beside it in the same format \\[default: SPEC with .parquet].",
+        ),
     ] = None,
     jobs: Annotated[
         int | None,

@@ -209,10 +209,17 @@ def analyze(
 
 def read_design_table(spec: SensitivitySpec, path: Path, outputs: Sequence[str]) -> dict[str, list[Any]]:
     """The columns :func:`analyze` needs, from the table at ``path``, in point order."""
+    import pyarrow as pa
     import pyarrow.compute as pc
     import pyarrow.parquet as pq
 
-    table = pq.read_table(path, columns=needed_columns(spec, outputs))
+    if path.suffix == ".parquet":
+        table = pq.read_table(path, columns=needed_columns(spec, outputs))
+    else:  # a CSV or JSON design table (tailright.export)
+        from tailright.export import read_frame
+
+        frame = read_frame(path)[0][needed_columns(spec, outputs)]
+        table = pa.Table.from_pandas(frame, preserve_index=False)
     table = table.take(pc.sort_indices(table, sort_keys=[("point_index", "ascending")]))
     return {name: table.column(name).to_pylist() for name in table.column_names}
 

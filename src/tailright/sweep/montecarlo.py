@@ -35,8 +35,8 @@ SUMMARY_KIND = "montecarlo-summary"
 
 
 def summary_path(out: Path) -> Path:
-    """``T.parquet`` -> ``T.summary.parquet``."""
-    return out.with_name(out.name[: -len(".parquet")] + ".summary.parquet")
+    """``T.parquet`` -> ``T.summary.parquet`` (``T.csv`` -> ``T.summary.csv``, ``T.json`` -> ``T.summary.json``)."""
+    return out.with_name(out.name[: -len(out.suffix)] + ".summary" + out.suffix)
 
 
 def success(columns: Mapping[str, Sequence[Any]], status: Sequence[str]) -> list[bool | None]:
@@ -114,8 +114,9 @@ def summarize(trials: Any, design_columns: Sequence[tuple[str, str]]) -> dict[st
     return out
 
 
-def write_summary(out: Path, design_columns: Sequence[tuple[str, str]]) -> Path:
-    """Derive ``T.summary.parquet`` from the trial table ``out`` (atomically); returns its path.
+def write_summary(out: Path, design_columns: Sequence[tuple[str, str]], target: Path | None = None) -> Path:
+    """Derive ``T.summary.parquet`` (or ``target``: a CSV/JSON one by its suffix, :func:`tailright.export.write_table`)
+    from the trial table ``out`` (atomically); returns its path.
 
     Its metadata is the trial table's provenance with ``kind: montecarlo-summary``, ``trial_table``
     (the file name), ``row_key: design_id`` (what ``tailright table check`` matches rows on) and
@@ -123,18 +124,29 @@ def write_summary(out: Path, design_columns: Sequence[tuple[str, str]]) -> Path:
     """
     import pyarrow.parquet as pq
 
-    from tailright.sweep.tables import columns_to_table, read_metadata, table_schema, write_atomically
+    from tailright.export import write_table
+    from tailright.sweep.tables import columns_to_table, read_metadata, table_schema
 
     metadata = dict(read_metadata(out))
     trials = pq.ParquetFile(out).read()
     columns = summarize(trials, design_columns)
+    target = summary_path(out) if target is None else target
+    trial_table = summary_path_inverse(target)
     metadata.update(
-        kind=SUMMARY_KIND, trial_table=out.name, row_key="design_id", input_columns=[name for name, _ in design_columns]
+        kind=SUMMARY_KIND,
+        trial_table=trial_table,
+        row_key="design_id",
+        input_columns=[name for name, _ in design_columns],
     )
     schema = table_schema(summary_columns(design_columns), metadata)
-    target = summary_path(out)
-    write_atomically(columns_to_table(columns, len(columns["design_id"]), schema), target)
+    write_table(columns_to_table(columns, len(columns["design_id"]), schema), target)
     return target
+
+
+def summary_path_inverse(summary: Path) -> str:
+    """The trial table's file name of a summary ``T.summary.EXT``: ``T.EXT``."""
+    stem = summary.name[: -len(summary.suffix)]
+    return stem[: -len(".summary")] + summary.suffix if stem.endswith(".summary") else summary.name
 
 
 __all__ = [

@@ -382,6 +382,7 @@ def run_sweep(
     _clear_or_refuse(out, parts, force=force, resume=resume)
     if resume and out.exists() and not parts.exists():
         return _already_complete(spec, out, fingerprint)
+    reference = _reference_path(out)
     new_parts = not parts.exists()
     manifest = _open_checkpoints(spec, parts, fingerprint, size)
 
@@ -418,12 +419,19 @@ def run_sweep(
         },
     )
     files = [_part_path(parts, c) for c, _, _ in all_chunks]
-    rows = assemble(files, out, table_schema(column_types(spec), metadata), state.kept)
-    shutil.rmtree(parts)
+    rows = assemble(files, reference, table_schema(column_types(spec), metadata), state.kept)
     if spec.trials is not None:
-        from tailright.sweep.montecarlo import write_summary
+        from tailright.sweep.montecarlo import summary_path, write_summary
 
-        write_summary(out, design_columns(spec))
+        write_summary(reference, design_columns(spec), target=summary_path(out))
+    if reference != out:  # a CSV or JSON table: the Parquet it was assembled into, exported (then removed)
+        import pyarrow.parquet as pq
+
+        from tailright.export import write_table
+
+        write_table(pq.read_table(reference), out)
+        reference.unlink()
+    shutil.rmtree(parts)
     return SweepReport(
         out,
         rows,
@@ -456,8 +464,12 @@ def _check_arguments(
         raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
     if scheduler is not None and backend != "dask":
         raise TailrightInputError("--scheduler needs --backend dask", source="--scheduler")
-    if out.suffix != ".parquet":
-        raise TailrightInputError(f"expected a .parquet file name, got {str(out)!r}", source="--out")
+    from tailright.export import TABLE_SUFFIXES
+
+    if out.suffix not in TABLE_SUFFIXES:
+        raise TailrightInputError(
+            f"expected a file name ending in {', '.join(TABLE_SUFFIXES)}, got {str(out)!r}", source="--out"
+        )
     if resume and force:
         raise TailrightInputError("give --resume or --force, not both", source="--force")
     size = spec.model.chunk_size if chunk_size is None else chunk_size
@@ -475,13 +487,22 @@ def _check_arguments(
     return size
 
 
+def _reference_path(out: Path) -> Path:
+    """Where the table is assembled: ``out`` itself (Parquet), or beside a CSV/JSON ``out`` a hidden
+    ``.T.csv.parquet`` the export is made from (and that is removed after it)."""
+    return out if out.suffix == ".parquet" else out.with_name(f".{out.name}.parquet")
+
+
 def _clear_or_refuse(out: Path, parts: Path, *, force: bool, resume: bool) -> None:
     """``force``: remove the table and its checkpoints; else, without ``resume``, refuse to overwrite them."""
     if force:
         if parts.exists():
             shutil.rmtree(parts)
-        if out.exists():
-            out.unlink()
+        from tailright.export import sidecar
+
+        for path in (out, sidecar(out) if out.suffix == ".csv" else out):
+            if path.exists():
+                path.unlink()
     elif not resume and (out.exists() or parts.exists()):
         what = str(out) if out.exists() else f"{parts} (an interrupted run)"
         raise TailrightInputError(
@@ -491,17 +512,22 @@ def _clear_or_refuse(out: Path, parts: Path, *, force: bool, resume: bool) -> No
 
 def _already_complete(spec: SweepSpec, out: Path, fingerprint: str) -> SweepReport:
     """Resuming a finished table: nothing to do if it is this spec's (a Monte-Carlo summary is rewritten)."""
-    previous = read_metadata(out)
+    if out.suffix == ".parquet":
+        previous = read_metadata(out)
+    else:
+        from tailright.export import read_frame
+
+        previous = read_frame(out)[1]
     if previous.get("spec_fingerprint") != fingerprint:
         raise TailrightInputError(
             f"{out} holds a different sweep (fingerprint {previous.get('spec_fingerprint')} != {fingerprint}); "
             "pass --force to overwrite it",
             source="--resume",
         )
-    if spec.trials is not None:
+    if spec.trials is not None and out.suffix == ".parquet":
         from tailright.sweep.montecarlo import write_summary
 
-        write_summary(out, design_columns(spec))
+        write_summary(out, design_columns(spec))  # (a CSV or JSON summary was written with its table)
     return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
 
 
