@@ -216,3 +216,31 @@ def test_rows_carry_the_documented_columns(sizing) -> None:
         assert column in row, column
     assert row["voltage_V"] == 3.7 and row["mass_g"] == 10.0
     assert dataclasses.asdict(sizing.options)["safety_factor"] == 1.5
+
+
+def test_with_a_battery_the_table_shows_the_drive_the_motor_runs_on(robot) -> None:
+    """Every motor then runs from the 3.7 V LiPo: the voltage, stall torque and margin shown are those of that
+    drive -- k V_b / (R + R_b) at stall, an independent reading of the motor constants -- not the catalog's."""
+    from tailright.physics.motor import motor_constants
+    from tailright.profiles.load import load_battery, load_controller
+    from tailright.profiles.schema import with_component
+
+    battery = load_battery("lipo-1s-300mah")
+    driven = with_component(with_component(robot, "controller", load_controller("swing")), "battery", battery)
+    motor = next(m for m in catalog() if m.name == "pololu-hp-6v-100")
+    sizing = size_motors(driven, [load_surface("wood")], [motor], SizingOptions(flight="paper"))
+    (e,) = sizing.evaluations
+    constants = motor_constants(motor)
+    expected = (
+        constants.torque_constant * battery.voltage / (constants.armature_resistance + battery.internal_resistance)
+    )
+    assert e.shown.voltage == pytest.approx(battery.voltage) and e.motor.voltage == pytest.approx(6.0)
+    assert e.shown.stall_torque == pytest.approx(expected, rel=1e-12)
+    assert e.margin == pytest.approx(expected / e.required_torque, rel=1e-12)
+    row = e.to_row()
+    assert row["voltage_V"] == pytest.approx(battery.voltage) and row["stall_torque_mNm"] == pytest.approx(
+        expected * 1e3
+    )
+    # without a drive the catalog's figures are the motor's
+    (ideal,) = size_motors(robot, [load_surface("wood")], [motor], SizingOptions(flight="paper")).evaluations
+    assert ideal.driven is None and ideal.shown.stall_torque == motor.stall_torque

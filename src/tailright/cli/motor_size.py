@@ -476,6 +476,7 @@ def _table(title: str, *, with_name: bool, sizing: MotorSizing) -> Any:
         title=title,
         title_justify="left",
         caption="τs stall torque, ω no-load speed, W peak power, g mass, Δm_b body-mass change"
+        + ("; V, τs, ω, W and the margin as the drive runs each motor" if _driven(sizing) else "")
         + ("; decided: when the outcome was decided (worst case)" if sizing.options.flight == "physical" else "")
         + "; full reasons: --json or --out",
         caption_justify="left",
@@ -495,6 +496,11 @@ def _table(title: str, *, with_name: bool, sizing: MotorSizing) -> Any:
             min_width=14 if left else len(name),  # a number column never shrinks below its header (no "…")
         )
     return table
+
+
+def _driven(sizing: MotorSizing) -> bool:
+    """Whether the motors run on a drive (a controller or battery): the table shows the drive's figures."""
+    return any(e.driven is not None for e in sizing.evaluations)
 
 
 def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
@@ -544,7 +550,7 @@ def _verdict(e: MotorEvaluation, sizing: MotorSizing) -> str:
 
 
 def _cells(e: MotorEvaluation, sizing: MotorSizing, *, with_name: bool) -> list[str]:
-    m = e.motor
+    m = e.shown  # with a drive: the voltage, stall torque and speed the drive gives the motor
     worst, mean, decided = e.worst_righting_time, e.mean_righting_time, e.worst_decided_time
     cells = {
         "#": "" if e.rank is None else str(e.rank),

@@ -196,11 +196,20 @@ class MotorEvaluation:
     body_mass_change: float | None = 0.0
     """How much the robot's body mass changes with this motor in place of its own (kg; ``None``:
     unknown because a motor mass is unknown). See :func:`~tailright.profiles.schema.with_component`."""
+    driven: Motor | None = None
+    """The motor as the robot's drive runs it (a controller and battery: the battery's voltage through its
+    and the driver's resistance and the current limit, :func:`~tailright.physics.motor.driven_figures`);
+    ``None`` on the ideal torque law, which runs the catalog's figures."""
+
+    @property
+    def shown(self) -> Motor:
+        """The motor the robot runs: :attr:`driven` with a drive, else the catalog's."""
+        return self.driven if self.driven is not None else self.motor
 
     @property
     def margin(self) -> float:
-        """Stall torque over the largest quasi-static required torque."""
-        return self.motor.stall_torque / self.required_torque if self.required_torque > 0 else math.inf
+        """Stall torque (as the drive runs the motor) over the largest quasi-static required torque."""
+        return self.shown.stall_torque / self.required_torque if self.required_torque > 0 else math.inf
 
     @property
     def meets_safety_factor(self) -> bool:
@@ -282,15 +291,16 @@ class MotorEvaluation:
         motor = self.motor
         worst, mean = self.worst_righting_time, self.mean_righting_time
         decided, settle = self.worst_decided_time, self.worst_settle_time
+        shown = self.shown
         row: dict[str, Any] = {
             "rank": self.rank,
             "motor": motor.name,
             "group": self.group,
             "line": motor.line or None,
-            "voltage_V": motor.voltage,
+            "voltage_V": shown.voltage,
             "gear_ratio": motor.gear_ratio,
-            "stall_torque_mNm": motor.stall_torque * 1e3,
-            "no_load_speed_rad_s": motor.no_load_speed,
+            "stall_torque_mNm": shown.stall_torque * 1e3,
+            "no_load_speed_rad_s": shown.no_load_speed,
             "required_torque_mNm": self.required_torque * 1e3,
             "required_surface": self.required_surface,
             "safety_factor": self.safety_factor,
@@ -468,6 +478,12 @@ def evaluate_motor(
 
     candidate = with_component(robot, "motor", motor)
     mass_change = motor_mass_change(robot, motor)
+    driven = None
+    if candidate.has_drive:
+        from tailright.physics.motor import drive_of, driven_figures
+
+        volts, stall, speed = driven_figures(drive_of(candidate))
+        driven = dataclasses.replace(motor, voltage=volts, stall_torque=stall, no_load_speed=speed)
     if candidate.body != robot.body:
         requirements = surface_requirements(candidate, surfaces)
     runs = []
@@ -489,6 +505,7 @@ def evaluate_motor(
         feasible=False,
         reason="",
         body_mass_change=mass_change,
+        driven=driven,
     )
     reasons = _infeasibility(evaluation, requirements, options)
     return dataclasses.replace(evaluation, feasible=not reasons, reason="; ".join(reasons))
@@ -502,12 +519,12 @@ def _infeasibility(
     for req in requirements:
         if not req.feasible:
             reasons.append(f"quasi-static on {req.surface}: {req.reason}")
-    short = [req for req in requirements if motor.stall_torque < req.required_torque]
+    short = [req for req in requirements if evaluation.shown.stall_torque < req.required_torque]
     if short:
         worst = max(short, key=lambda req: req.required_torque)
         names = ", ".join(req.surface for req in short)
         reasons.append(
-            f"stall torque {motor.stall_torque * 1e3:.1f} mN·m below the quasi-static requirement "
+            f"stall torque {evaluation.shown.stall_torque * 1e3:.1f} mN·m below the quasi-static requirement "
             f"{worst.required_torque * 1e3:.1f} mN·m on {names}"
         )
     failures: dict[str, list[str]] = {}

@@ -186,4 +186,26 @@ def drive_of(robot: Robot) -> Drive:
     )
 
 
-__all__ = ["IDEAL_DRIVE", "Drive", "MotorConstants", "drive_of", "motor_constants", "motor_torque"]
+def driven_figures(drive: Drive) -> tuple[float, float, float]:
+    """(supply voltage, stall torque, no-load speed) of the motor as an electrical ``drive`` runs it (SI).
+
+    At stall the current is ``V_b / (R + R_b)``, capped by the driver's limit, and the torque ``k`` times it;
+    at no load the motor's torque balances the drivetrain's friction, ``k i = b omega`` with
+    ``V_b = (R + R_b) i + k omega``: ``omega = k V_b / (k^2 + b (R + R_b))``. From an ideal source at the
+    figures' voltage these are the catalog's figures.
+    """
+    resistance = drive.armature_resistance + drive.battery_resistance
+    current = min(drive.supply_voltage / resistance, drive.current_limit)
+    k, b = drive.torque_constant, drive.drivetrain_damping
+    return drive.supply_voltage, k * current, k * drive.supply_voltage / (k * k + b * resistance)
+
+
+__all__ = [
+    "IDEAL_DRIVE",
+    "Drive",
+    "MotorConstants",
+    "drive_of",
+    "driven_figures",
+    "motor_constants",
+    "motor_torque",
+]
