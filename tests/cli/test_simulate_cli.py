@@ -85,6 +85,7 @@ def test_simulate_bad_initial_slip_is_one_line_exit_2() -> None:
 
 
 def test_simulate_bad_out_suffix_is_refused_before_running(tmp_path: Path) -> None:
-    proc = run("simulate", "--out", str(tmp_path / "traj.csv"))
+    proc = run("simulate", "--out", str(tmp_path / "traj.txt"))  # (.parquet and .csv are trajectory files)
     assert proc.returncode == 2 and "--out" in proc.stderr and "Traceback" not in proc.stderr
-    assert not (tmp_path / "traj.csv").exists()
+    assert "expected a .parquet or .csv file name" in proc.stderr
+    assert not (tmp_path / "traj.txt").exists()
