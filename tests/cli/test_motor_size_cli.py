@@ -134,7 +134,7 @@ def test_paper_motor_feasible_at_safety_factor_1_4_and_its_rank() -> None:
         (("--max-mass", "-1g"), "error: --max-mass:"),
         (("--gear-ratios", "5:300", "--line", "nope"), "error: --line:"),
         (("--set", "motor.stall_torque=20mN*m"), "error: --set:"),
-        (("--out", "motors.csv"), "error: --out:"),
+        (("--out", "motors.txt"), "error: --out:"),  # (.parquet, .csv and .json are tables)
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args: tuple[str, ...], start: str) -> None:
