@@ -193,3 +193,43 @@ def test_sensitivity_bars_are_ranked_by_total_index_with_their_intervals(tmp_pat
     plots.save_figure(figure, tmp_path / "bars.png")
     with pytest.raises(TailrightInputError, match="expected"):
         plots.sensitivity_figure({"indices": {}})
+
+
+def test_mode_band_labels_only_the_intervals_they_fit() -> None:
+    from tailright.plots import band_labels
+
+    intervals = [(0.0, 1.0, "shell slip+ / tail slip-"), (1.0, 2.0, "shell off / tail slip-"), (2.0, 200.0, "off")]
+    shown = band_labels(intervals, 200.0, 6.8)  # 8-inch figure: 1 ms of 200 is 0.03 inch
+    assert shown == [None, None, "off"], "the first milliseconds' labels would overlap: the legend names them"
+    assert band_labels([(0.0, 100.0, "shell slip+ / tail slip-")], 200.0, 6.8) == ["shell slip+ / tail slip-"]
+
+
+def test_animation_reports_its_progress_frame_by_frame(tmp_path: Path, wood_frame, paper_robot) -> None:
+    seen: list[tuple[int, int]] = []
+    count = animate(
+        wood_frame, RobotOutline.from_robot(paper_robot), tmp_path / "a.gif", fps=10, frame_step_ms=40.0, dpi=30,
+        on_frame=lambda done, total: seen.append((done, total)),
+    )  # fmt: skip
+    assert [done for done, _ in seen] == list(range(1, count + 1)) and {total for _, total in seen} == {count}
+
+
+def test_pareto_legend_counts_what_it_draws() -> None:
+    import pandas as pd
+
+    from tailright.plots import pareto_figure
+
+    table = pd.DataFrame(
+        {
+            "trial": [0, 1, 2, 3],
+            "state": ["complete"] * 4,
+            "feasible": [True, True, False, False],
+            "pareto": [True, False, False, False],
+            "a": [1.0, 2.0, 3.0, float("nan")],  # an infeasible trial without a value: counted, not drawn
+            "b": [2.0, 1.0, 0.5, 0.4],
+        }
+    )
+    figure = pareto_figure(table, [{"column": "a", "direction": "minimize"}, {"column": "b", "direction": "minimize"}])
+    labels = [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
+    assert "infeasible (1 drawn; 1 without a value)" in labels
+    offsets = figure.axes[0].collections[0].get_offsets()
+    assert len(offsets) == 1

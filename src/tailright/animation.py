@@ -21,7 +21,7 @@ GIF through matplotlib's ``PillowWriter`` (pillow ships with matplotlib); MP4 th
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -194,8 +194,10 @@ def animate(
     title: str | None = None,
     dpi: int = 80,
     marks: Sequence[ManeuverMark] = (),
+    on_frame: Callable[[int, int], None] | None = None,
 ) -> int:
     """Write the animation of a trajectory frame to ``out`` (.gif or .mp4); returns the number of frames.
+    ``on_frame(done, total)`` is called after each frame is written (a progress bar).
 
     ``marks`` (:func:`tailright.plots.maneuver_marks`) are noted under the clock; any contact-force
     columns beyond the shell's and the tail's (``leg_minus_force_E1_N``, ...) are drawn at the leg tips.
@@ -356,9 +358,11 @@ def animate(
 
     with matplotlib.rc_context({"animation.embed_limit": 50}):
         with writer.saving(figure, str(target), dpi=dpi):
-            for k in rows:
+            for done, k in enumerate(rows, start=1):
                 draw(k)
                 writer.grab_frame()
+                if on_frame is not None:
+                    on_frame(done, len(rows))
     plt.close(figure)
     return len(rows)
 

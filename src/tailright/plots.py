@@ -634,9 +634,10 @@ def maneuver_marks(result: Mapping[str, Any] | None) -> list[ManeuverMark]:
         else:
             marks.append(ManeuverMark(float(event["t_ms"]), "impact", f"impact ({where})"))
     outcome = result.get("outcome")
+    first = "first_180_ms" if result.get("first_180_ms") is not None else "righting_time_ms"
     for key, kind, label in (
         ("lock_time_ms", "lock", "tail locks"),
-        ("righting_time_ms", "upright", "180°"),
+        (first, "upright", "180°"),
         ("decided_time_ms", "decided", f"decided: {str(outcome).replace('_', ' ')}" if outcome else "decided"),
         ("settle_time_ms", "settled", "at rest"),
     ):
@@ -654,6 +655,45 @@ _MARK_STYLE: dict[str, tuple[str, str]] = {
     "decided": ("black", "-"),
     "settled": ("0.3", ":"),
 }
+
+
+BAND_FONT = 7
+"""Font size (pt) of the mode band's labels."""
+CHARACTER_WIDTH = 0.62
+"""A label character's mean width in ems (DejaVu Sans): what decides whether a label fits its interval."""
+
+
+def band_labels(intervals: Sequence[tuple[float, float, str]], span: float, width_in: float) -> list[str | None]:
+    """Each interval's label if it fits (``span``: the axis' time range, ``width_in``: its width in inches),
+    else ``None``: short intervals (the first milliseconds, a slope's many switches) carry none, so no two
+    labels overlap; the legend names every colour."""
+    per_char = CHARACTER_WIDTH * BAND_FONT / 72.0  # inches
+    shown: list[str | None] = []
+    for start, end, label in intervals:
+        room = (end - start) / span * width_in if span > 0 else 0.0
+        shown.append(label if len(label) * per_char <= 0.9 * room else None)
+    return shown
+
+
+def _mode_band(band_ax: Any, figure: Any, t: Any, modes: Sequence[str]) -> None:
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+
+    colors = plt.get_cmap("Pastel1").colors
+    palette: dict[str, Any] = {}
+    intervals = mode_intervals(t, modes)
+    span = float(t[-1] - t[0]) if len(t) else 0.0
+    width_in = figure.get_size_inches()[0] * 0.85  # the axes' share of a constrained layout's width
+    for (start, end, label), shown in zip(intervals, band_labels(intervals, span, width_in), strict=True):
+        color = palette.setdefault(label, colors[len(palette) % len(colors)])
+        band_ax.axvspan(start, end, color=color, ec="gray", lw=0.5)
+        if shown is not None:
+            band_ax.text((start + end) / 2, 0.5, shown, ha="center", va="center", fontsize=BAND_FONT, clip_on=True)
+    handles = [Patch(facecolor=color, edgecolor="gray", label=label) for label, color in palette.items()]
+    band_ax.legend(
+        handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncols=3, fontsize=6, frameon=False,
+        handlelength=1.2, columnspacing=1.0,
+    )  # fmt: skip
 
 
 def trajectory_figure(
@@ -694,13 +734,8 @@ def trajectory_figure(
     modes = [str(m) for m in frame["mode"]]
     phases = [str(p) for p in frame["phase"]]
 
-    # contact modes as bands
-    colors = plt.get_cmap("Pastel1").colors
-    palette: dict[str, Any] = {}
-    for start, end, label in mode_intervals(t, modes):
-        color = palette.setdefault(label, colors[len(palette) % len(colors)])
-        band_ax.axvspan(start, end, color=color, ec="gray", lw=0.5)
-        band_ax.text((start + end) / 2, 0.5, label, ha="center", va="center", fontsize=8, clip_on=True)
+    # contact modes as bands: a label where it fits its interval, every colour in the legend below
+    _mode_band(band_ax, figure, t, modes)
     band_ax.set_yticks([])
     band_ax.set_ylim(0, 1)
     band_ax.set_ylabel("mode", rotation=0, ha="right", va="center")
@@ -744,10 +779,17 @@ def trajectory_figure(
             fontsize=9,
             color="0.35",
         )
+    # the marks' labels, rotated, need about their font's height of room: a mark closer than that to the
+    # one labelled before it keeps its line but not its label (the lines' styles tell the kinds apart)
+    room = 1.4 * 7 / 72.0 / (figure.get_size_inches()[0] * 0.85) * float(t[-1] - t[0])
+    labelled = -math.inf
     for mark in marks:
         color, style = _MARK_STYLE.get(mark.kind, ("0.45", "--"))
         for ax in (angle_ax, force_ax, torque_ax):
             ax.axvline(mark.t_ms, color=color, linestyle=style, linewidth=1.0, zorder=1)
+        if mark.t_ms - labelled < room:
+            continue
+        labelled = mark.t_ms
         angle_ax.text(
             mark.t_ms,
             0.98,
@@ -832,7 +874,12 @@ def pareto_figure(
         y = y or columns[1]
         _require_columns(table, [x, y], "plot pareto")
         infeasible = complete[~complete["feasible"].fillna(False).astype(bool)]
-        ax.scatter(infeasible[x], infeasible[y], s=12, color="0.75", label=f"infeasible ({len(infeasible)})")
+        drawn = infeasible[infeasible[x].notna() & infeasible[y].notna()]
+        # an infeasible trial may have no value of an objective (a time where the robot never righted): it
+        # is counted, not drawn, and the legend says so
+        missing = len(infeasible) - len(drawn)
+        note = f"; {missing} without a value" if missing else ""
+        ax.scatter(drawn[x], drawn[y], s=12, color="0.75", label=f"infeasible ({len(drawn)} drawn{note})")
         ax.scatter(feasible[x], feasible[y], s=14, color="tab:blue", label=f"feasible ({len(feasible)})")
         ordered = front.sort_values(x)
         ax.plot(
@@ -920,16 +967,20 @@ def telemetry_figure(
     relative = frame["tail_angle_deg"].to_numpy(dtype=float) - body
     zero = float(relative[0]) if len(relative) else 0.0
     inverted = np.cos(np.radians(body) - slope) > 0.0
+    shaded = False
     for start, end, state in mode_intervals(t, ["inverted" if flag else "upright" for flag in inverted]):
         if state == "inverted":
             for ax in axes:
-                ax.axvspan(start, end, color="0.88", zorder=0)
+                ax.axvspan(start, end, color="0.88", zorder=0, label=None if shaded else "robot inverted")
+            shaded = True
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        for mark in marks:
-            if mark.kind in ("upright", "decided", "settled"):
-                color, style = _MARK_STYLE.get(mark.kind, ("0.5", ":"))
-                ax.axvline(mark.t_ms, color=color, linestyle=style, linewidth=1)
+    for mark in marks:
+        if mark.kind in ("upright", "decided", "settled"):
+            color, style = _MARK_STYLE.get(mark.kind, ("0.5", ":"))
+            for ax in axes:  # labelled once, in the body-angle panel's legend
+                label = f"{mark.label} ({mark.t_ms:.0f} ms)" if ax is axes[1] else None
+                ax.axvline(mark.t_ms, color=color, linestyle=style, linewidth=1, label=label)
     tail_ax.plot(t, zero - relative, color="tab:purple", linewidth=2, label="tail (relative to the body)")
     reference = frame["reference_deg"].to_numpy(dtype=float)
     if np.isfinite(reference).any():

@@ -71,5 +71,19 @@ def animate(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
     outline = RobotOutline.from_robot(robot_profile, surface_profile)
-    count = write_animation(frame, outline, out, fps=fps, frame_step_ms=step * 1e3, title=title, dpi=dpi, marks=marks)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(
+        TextColumn("animate"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), console=err_console,
+        transient=True,
+    ) as progress:  # fmt: skip
+        task = progress.add_task("frames", total=None)
+
+        def on_frame(done: int, total: int) -> None:
+            progress.update(task, completed=done, total=total)
+
+        count = write_animation(
+            frame, outline, out, fps=fps, frame_step_ms=step * 1e3, title=title, dpi=dpi, marks=marks,
+            on_frame=on_frame,
+        )  # fmt: skip
     err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")
