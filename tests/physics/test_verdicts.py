@@ -209,3 +209,16 @@ def test_both_solvers_agree_and_never_crash(controller, stall_torque, slope, piv
         assert abs(r.energy_residual) <= 1e-8, r.energy_residual
         if r.electrical_residual is not None:
             assert abs(r.electrical_residual) <= 1e-8
+
+
+def test_a_robot_rocking_on_its_back_with_a_slip_every_swing_is_proved_over_rotated() -> None:
+    """-10 deg on wood the paper robot flips past its legs and rocks on its back with a short slip each swing
+    (no rolling resistance: it never comes to rest). While every sliding state has mu N above the weight's slope
+    component, the energy measured from the rolling path cannot grow, so it cannot climb over an edge: decided
+    over-rotated while it still rocks, and the run integrated on to 10 s agrees."""
+    p = _paper(slope=math.radians(-10))
+    result = _physical(p)
+    assert (result.outcome, result.reason, result.turns) == ("not_righted", "over_rotated", 1)
+    assert result.settle_time is None and result.decided_time is not None and result.decided_time < 1.0
+    later = _physical(p, until="rest", max_time=10.0)
+    assert (later.outcome, later.reason) == ("not_righted", "over_rotated") and later.final_time == 10.0

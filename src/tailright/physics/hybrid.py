@@ -182,6 +182,7 @@ from tailright.physics.kernels import (
     P_REFLEX_AMPLITUDE,
     P_REFLEX_CENTRE,
     P_REFLEX_PERIOD,
+    P_ROUGHNESS,
     P_SHELL_OFFSET,
     P_SLOPE,
     P_TAIL_COM_DISTANCE,
@@ -245,6 +246,8 @@ from tailright.physics.kernels import (
     REASON_TOO_MANY_STEPS,
     REASON_TOO_MANY_SWITCHES,
     REASON_TUMBLING,
+    SLIDE_NEG,
+    SLIDE_POS,
     ST_BODY_NORMAL_PEAK,
     ST_BODY_NORMAL_PEAK_TIME,
     ST_BODY_TANGENTIAL_MAX,
@@ -821,23 +824,52 @@ def _rolling_state(prm: np.ndarray, zk: np.ndarray, energy: float, m: np.ndarray
 
 
 @njit(cache=True)
-def _rolls_forever(
-    prm: np.ndarray, opt: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, modes: np.ndarray
-) -> bool:
-    """Whether the locked robot, rolling without slip on its shell's arc with nothing else on the ground,
-    keeps doing so for ever: inverted for good, whatever the slope (a numerical certificate).
+def _com_inertia(prm: np.ndarray, zk: np.ndarray, m: np.ndarray) -> float:
+    """The locked robot's inertia about its combined C.o.M. (kg m^2): the least kinetic energy of a body rate
+    of 1 rad/s over every translation, ``c - b^T A^-1 b`` of the mass matrix with the tail turning with the
+    body (A: the translations' block, b: their coupling to the rotation, c: the rotation's)."""
+    mass_matrix(prm, zk, m)
+    a11, a12, a22 = m[0, 0], m[0, 1], m[1, 1]
+    b1, b2 = m[0, 2] + m[0, 3], m[1, 2] + m[1, 3]
+    c = m[2, 2] + m[2, 3] + m[3, 2] + m[3, 3]
+    det = a11 * a22 - a12 * a12
+    return c - (a22 * b1 * b1 - 2.0 * a12 * b1 * b2 + a11 * b2 * b2) / det
 
-    Rolling on the arc is conservative (no slip, no impact), so the motion is the one-degree-of-freedom
-    oscillation of the rolling path ``x(theta) = x - int h dtheta, y = h(theta)`` (eqs. 3, 5) at the
-    current energy. Marching from the current body angle both ways (step :data:`ROLL_STEP`) to the
-    turning points (potential = energy), the certificate holds when the path stays on the arc (never
-    reaches an edge), and at every step short of a turning point the rolling mode's contact force stays
-    inside the friction cone with a positive normal force and the tail tip and the legs stay off the
-    ground (margins :data:`ROLL_MARGIN`, :data:`ROLL_GAP`). Then no event can end the rolling mode: the
-    robot rocks on its back for ever (there is no rolling
-    resistance in the model). Otherwise, nothing is claimed."""
-    if hs[H_LOCKED] == 0.0 or int(hs[H_EDGE]) != 0 or modes[CONTACT_BODY] != STICK:
+
+@njit(cache=True)
+def _rolls_forever(
+    prm: np.ndarray, opt: np.ndarray, table: np.ndarray, z: np.ndarray, hs: np.ndarray, modes: np.ndarray,
+    slipping: bool = False,
+) -> bool:  # fmt: skip
+    """Whether the locked robot, on its shell's arc with nothing else on the ground, stays on its back for
+    ever: inverted for good, whatever the slope (a numerical certificate; two of them).
+
+    ``slipping`` False -- rolling without slip (the shell sticking now). Rolling on the arc is conservative
+    (no slip, no impact), so the motion is the one-degree-of-freedom oscillation of the rolling path
+    ``x(theta) = x - int h dtheta, y = h(theta)`` (eqs. 3, 5) at the current energy. Marching from the
+    current body angle both ways (step :data:`ROLL_STEP`) to the turning points (potential = energy), it
+    holds when the path stays on the arc (never reaches an edge), and at every step short of a turning
+    point the rolling mode's contact force stays inside the friction cone with a positive normal force and
+    the tail tip and the legs stay off the ground (margins :data:`ROLL_MARGIN`, :data:`ROLL_GAP`). Then no
+    event can end the rolling mode: the robot rocks on its back for ever (there is no rolling resistance in
+    the model).
+
+    ``slipping`` True -- slips allowed (the shell sticking or sliding now, flat ground). With ``s`` the
+    contact's slip from the rolling path and ``U(theta)`` the potential on the path, ``W = E + m g sin(a) s
+    = T + U(theta)`` changes only while the contact slides, at the rate ``|s'| (m g |sin a| s' / |s'| -
+    mu N) <= |s'| (m g |sin a| - mu N)``: while every sliding state has ``mu N > m g |sin a|``, ``W`` never
+    grows, so ``theta`` stays where ``U <= W`` now -- the same march. Its states: the body rate up to
+    ``2 (W - U) / J_G`` squared (``J_G``: the inertia about the combined C.o.M., the least kinetic energy of a
+    rate), where the contact forces, affine in the rate squared, are checked at both ends in the sticking and
+    both sliding modes: a positive normal force (no lift-off), ``mu N`` above the weight's slope component
+    in the sliding ones; the tail tip and the legs off the ground (their gaps depend on theta alone on flat
+    ground). It rocks, slipping, or comes to rest on its back. Otherwise, nothing is claimed."""
+    if hs[H_LOCKED] == 0.0 or int(hs[H_EDGE]) != 0 or modes[CONTACT_BODY] == OFF:
         return False
+    if not slipping and modes[CONTACT_BODY] != STICK:
+        return False
+    if slipping and prm[P_ROUGHNESS] > 0.0:
+        return False  # on rough ground a point's gap depends on where along the ground it is
     for c in range(N_CONTACTS):
         if c != CONTACT_BODY and modes[c] != OFF:
             return False
@@ -845,7 +877,9 @@ def _rolls_forever(
     base = TWO_PI * math.floor((z[2] + HALF_PI) / TWO_PI)
     lowest, highest = base - HALF_PI, base + HALF_PI
     lock_angle = z[3] - z[2]
-    floor = ROLL_MARGIN * _weight(prm)
+    weight = _weight(prm)
+    floor = ROLL_MARGIN * weight
+    drive = (1.0 + ROLL_MARGIN) * weight * abs(math.sin(prm[P_SLOPE]))
     mu = prm[P_MU_BODY]
     zk = z.copy()
     m = np.empty((N_Q, N_Q))
@@ -854,6 +888,7 @@ def _rolls_forever(
     a = np.empty((N_UNKNOWNS, N_UNKNOWNS))
     b = np.empty(N_UNKNOWNS)
     dz = np.empty(N_STATE)
+    trial = modes.copy()
     for direction in (1.0, -1.0):
         x = z[0]
         angle = z[2]
@@ -868,13 +903,29 @@ def _rolls_forever(
             zk[0], zk[1], zk[2], zk[3] = x, height, angle, angle + lock_angle
             for i in range(4, 8):
                 zk[i] = 0.0
-            if not _rolling_state(prm, zk, energy, m):
-                break  # past the turning point: the robot does not get here
-            if not evaluate(prm, table, modes, zk, hs, kin, sol, a, b, dz):
-                return False
-            normal = sol[5 + 2 * CONTACT_BODY]
-            if normal <= floor or abs(sol[4 + 2 * CONTACT_BODY]) > (1.0 - ROLL_MARGIN) * mu * normal:
-                return False
+            if not slipping:
+                if not _rolling_state(prm, zk, energy, m):
+                    break  # past the turning point: the robot does not get here
+                if not evaluate(prm, table, modes, zk, hs, kin, sol, a, b, dz):
+                    return False
+                normal = sol[5 + 2 * CONTACT_BODY]
+                if normal <= floor or abs(sol[4 + 2 * CONTACT_BODY]) > (1.0 - ROLL_MARGIN) * mu * normal:
+                    return False
+            else:
+                spare = energy - mechanical_energy(prm, zk)
+                if spare <= 0.0:
+                    break
+                h, dh, _ = support(prm, angle, 0)
+                top = math.sqrt(2.0 * spare / _com_inertia(prm, zk, m))
+                for rate in (0.0, top):
+                    zk[4], zk[5], zk[6], zk[7] = -h * rate, dh * rate, rate, rate
+                    for state in (STICK, SLIDE_POS, SLIDE_NEG):
+                        trial[CONTACT_BODY] = state
+                        if not evaluate(prm, table, trial, zk, hs, kin, sol, a, b, dz):
+                            return False
+                        normal = sol[5 + 2 * CONTACT_BODY]
+                        if normal <= floor or (state != STICK and mu * normal <= drive):
+                            return False
             for c in range(N_CONTACTS):
                 if c != CONTACT_BODY and table[c, C_KIND] != KIND_DISABLED and kin[c, KIN_POS_N] <= ROLL_GAP:
                     return False
@@ -998,7 +1049,7 @@ def select(
         physical
         and hs[H_DEFERRED] != 0.0
         and hs[H_DECISION] == 0.0
-        and _rolls_forever(prm, opt, table, z, hs, modes)
+        and (_rolls_forever(prm, opt, table, z, hs, modes) or _rolls_forever(prm, opt, table, z, hs, modes, True))
         and _record_decision(prm, opt, hs, events, inverted_verdict(z[2], hs[H_FAR_ANGLE]), hs[H_CAUSE]) == END
     ):
         return END
