@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from tailright.profiles.load import load_robot
-from tailright.report import EXPECTED_FAILURES, load_tables, write_report
+from tailright.reproduction import EXPECTED_FAILURES, load_tables, write_report
 
 ROOT = Path(__file__).resolve().parents[1]
 REPORT = ROOT / "report" / "README.md"
@@ -121,7 +121,8 @@ def _inputs_line() -> str:
 def test_monte_carlo_beside_the_experiments_has_every_surface_with_its_interval(tmp_path: Path) -> None:
     """Each Table II surface run as a Monte-Carlo sweep (few trials here): a success probability inside its
     Wilson interval, times ordered, the same assumptions stated for every surface."""
-    from tailright.report import MC_FRICTION_SPREAD, TABLE_II_EXPERIMENT, monte_carlo_rows, monte_carlo_section
+    from tailright.reproduction.experiments import TABLE_II_EXPERIMENT
+    from tailright.reproduction.montecarlo import MC_FRICTION_SPREAD, monte_carlo_rows, monte_carlo_section
 
     rows = monte_carlo_rows(load_tables(ROOT / "sweeps")["table2"], tmp_path, trials=4)
     assert [r.surface for r in rows] == [name for name, *_ in TABLE_II_EXPERIMENT]

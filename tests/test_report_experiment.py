@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from tailright.report import TABLE_II_EXPERIMENT, UNIFORM_SURFACES
+from tailright.reproduction.experiments import TABLE_II_EXPERIMENT, UNIFORM_SURFACES
 
 REPORT = Path(__file__).resolve().parents[1] / "report" / "README.md"
 

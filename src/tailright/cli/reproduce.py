@@ -62,7 +62,7 @@ def reproduce(
 
     from tailright.cli.common import err_console, out_console, print_json, warm_fast_solver
     from tailright.profiles.load import load_robot, load_surface
-    from tailright.report import load_tables, run_tables, write_report
+    from tailright.reproduction import load_tables, run_tables, write_report
 
     robot_profile = load_robot(robot, list(profiles) if profiles else None)
     if tables is not None:
