@@ -1,7 +1,7 @@
 """MkDocs hooks: put the committed reproduction report (``report/``) into the site as it stands.
 
 ``report/README.md`` and its PNGs are written by ``tailright reproduce`` (``make tables``) and
-checked by ``tests/test_report.py``; copying them into ``docs/`` would leave a second copy to go
+checked by ``tests/reproduction/``; copying them into ``docs/`` would leave a second copy to go
 stale. Instead the build adds them as generated files: the report becomes the page
 ``report/index.md`` (its figure links are relative, so the PNGs go beside it as ``report/*.png``).
 Listed in ``mkdocs.yml`` under ``hooks``.

@@ -8,7 +8,7 @@ import pytest
 
 from tailright.reproduction.experiments import TABLE_II_EXPERIMENT, UNIFORM_SURFACES
 
-REPORT = Path(__file__).resolve().parents[1] / "report" / "README.md"
+REPORT = Path(__file__).resolve().parents[2] / "report" / "README.md"
 
 
 @pytest.fixture(scope="module")

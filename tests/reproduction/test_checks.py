@@ -1,4 +1,4 @@
-"""The committed reproduction report (report/README.md): every published number, statuses, and currency."""
+"""The committed report's table of checks (report/README.md): every published number, its status."""
 
 from __future__ import annotations
 
@@ -8,11 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from tailright.profiles.load import load_robot
-from tailright.reproduction import EXPECTED_FAILURES, load_tables, write_report
+from tailright.reproduction.checks import EXPECTED_FAILURES
 
-ROOT = Path(__file__).resolve().parents[1]
-REPORT = ROOT / "report" / "README.md"
+REPORT = Path(__file__).resolve().parents[2] / "report" / "README.md"
 
 # (source, substring of the quantity, the paper's value as printed in the table)
 PUBLISHED = [
@@ -92,47 +90,3 @@ def test_numeric_rows_state_value_deviation_and_tolerance(rows) -> None:
     value = float(wood["tailright"].split()[0])
     assert wood["tolerance"] == "± 5 ms"
     assert float(wood["deviation"].split()[0]) == pytest.approx(value - 235, abs=0.051)
-
-
-def test_report_quotes_the_captions_and_embeds_the_figures() -> None:
-    text = REPORT.read_text(encoding="utf-8")
-    for name in ("fig5", "fig4a", "fig4b", "fig6a", "fig6b"):
-        assert f"![{name}.png]({name}.png)" in text
-        assert (REPORT.parent / f"{name}.png").is_file()
-    assert "> Fig. 5. Tail-assisted self-righting dynamic simulation results on flat ground" in text
-    assert sum(p.stat().st_size for p in REPORT.parent.glob("*.png")) < 500_000, "keep the committed PNGs small"
-
-
-def test_committed_report_is_current(tmp_path: Path) -> None:
-    """Regenerating the Markdown from the committed tables gives the committed bytes (no time stamps)."""
-    fresh = write_report(
-        tmp_path, load_tables(ROOT / "sweeps"), load_robot("velociroach"), inputs=_inputs_line(), figures=False
-    )
-    assert fresh.readme.read_text(encoding="utf-8") == REPORT.read_text(encoding="utf-8"), (
-        "report/README.md is stale: run `make tables`"
-    )
-
-
-def _inputs_line() -> str:
-    line = next(ln for ln in REPORT.read_text(encoding="utf-8").splitlines() if ln.startswith("Inputs: "))
-    return line[len("Inputs: ") :]
-
-
-def test_monte_carlo_beside_the_experiments_has_every_surface_with_its_interval(tmp_path: Path) -> None:
-    """Each Table II surface run as a Monte-Carlo sweep (few trials here): a success probability inside its
-    Wilson interval, times ordered, the same assumptions stated for every surface."""
-    from tailright.reproduction.experiments import TABLE_II_EXPERIMENT
-    from tailright.reproduction.montecarlo import MC_FRICTION_SPREAD, monte_carlo_rows, monte_carlo_section
-
-    rows = monte_carlo_rows(load_tables(ROOT / "sweeps")["table2"], tmp_path, trials=4)
-    assert [r.surface for r in rows] == [name for name, *_ in TABLE_II_EXPERIMENT]
-    for r in rows:
-        assert r.trials == 4 and 0 <= r.model_successes <= 4
-        assert r.probability == r.model_successes / 4
-        assert r.ci_low <= r.probability <= r.ci_high
-        if r.model_successes:
-            assert r.time_p05 <= r.time_mean <= r.time_p95
-    text = monte_carlo_section(rows)
-    assert f"{MC_FRICTION_SPREAD:.0%} standard deviation" in text and text.count("\n| ") == 1 + len(rows)
-    committed = REPORT.read_text(encoding="utf-8")
-    assert "## Success probability beside the experiments" in committed
