@@ -10,9 +10,10 @@ import pytest
 from PIL import Image
 
 from tailright import plots
-from tailright.animation import RobotOutline, animate, frame_indices, shell_contact_point, shell_outline
 from tailright.errors import TailrightInputError
 from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.plots.animation import animate, frame_indices
+from tailright.plots.outline import RobotOutline, shell_contact_point, shell_outline
 from tailright.profiles.schema import Robot, Surface
 
 SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"

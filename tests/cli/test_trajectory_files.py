@@ -12,9 +12,9 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from tailright.animation import RobotOutline, tail_tip
 from tailright.cli import app
 from tailright.cli._maneuver import trajectory_inputs
+from tailright.plots.outline import RobotOutline, tail_tip
 from tailright.sweep.tables import read_metadata
 from tailright.trajectories import read_trajectory
 from tests.cli.helpers import assert_input_error

@@ -69,7 +69,7 @@ MARK_KEYS: tuple[str, ...] = (
     "lock_time_ms",
     "events",
 )
-"""What :func:`tailright.plots.maneuver_marks` reads of a result; a trajectory file records these."""
+"""What :func:`tailright.plots.marks.maneuver_marks` reads of a result; a trajectory file records these."""
 
 DEFAULT_ROBOT = "velociroach"
 DEFAULT_SURFACE = "wood"
@@ -92,10 +92,10 @@ def maneuver_frame(
     The robot and surface that draw a trajectory file are the ones its metadata records
     (:func:`trajectory_inputs`); without a file they come from ``robot``/``surface``/``sets``.
     ``marks`` are the maneuver's impacts, landing, tail lock and decision
-    (:func:`tailright.plots.maneuver_marks`), from the run or from what the file records.
+    (:func:`tailright.plots.marks.maneuver_marks`), from the run or from what the file records.
     """
     from tailright.cli.common import resolve_inputs
-    from tailright.plots import maneuver_marks
+    from tailright.plots.marks import maneuver_marks
 
     if trajectory is not None:
         from tailright.trajectories import read_trajectory

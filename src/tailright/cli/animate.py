@@ -54,12 +54,13 @@ def animate(
     dpi: Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch (6.4 x 4.8 in).")] = 80,
 ) -> None:
     """Animate a righting maneuver."""
-    from tailright.animation import ANIMATION_SUFFIXES, RobotOutline
-    from tailright.animation import animate as write_animation
     from tailright.cli._maneuver import maneuver_frame
     from tailright.cli.common import err_console, parse_option_quantity
     from tailright.errors import TailrightInputError
-    from tailright.plots import require_matplotlib
+    from tailright.plots.animation import ANIMATION_SUFFIXES
+    from tailright.plots.animation import animate as write_animation
+    from tailright.plots.figure import require_matplotlib
+    from tailright.plots.outline import RobotOutline
 
     if out.suffix.lower() not in ANIMATION_SUFFIXES:
         raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(out)!r}", source="--out")

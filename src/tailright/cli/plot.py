@@ -126,7 +126,7 @@ def _table(path: Path) -> Any:
 
 def _save(figure: Any, out: Path, dpi: int) -> None:
     from tailright.cli.common import err_console
-    from tailright.plots import save_figure
+    from tailright.plots.figure import save_figure
 
     save_figure(figure, out, dpi=dpi)
     err_console.print(f"figure written to [bold]{out}[/]")
@@ -134,7 +134,7 @@ def _save(figure: Any, out: Path, dpi: int) -> None:
 
 def _check_out(out: Path) -> None:
     from tailright.errors import TailrightInputError
-    from tailright.plots import FIGURE_SUFFIXES, require_matplotlib
+    from tailright.plots.figure import FIGURE_SUFFIXES, require_matplotlib
 
     if out.suffix.lower() not in FIGURE_SUFFIXES:
         raise TailrightInputError(f"expected a .png or .svg file name, got {str(out)!r}", source="--out")
@@ -156,7 +156,7 @@ def trajectory_cmd(
 ) -> None:
     """Fig. 5 layout: contact modes, body and tail angle, contact forces (x weight), motor torque vs time."""
     from tailright.cli._maneuver import maneuver_frame, parse_size
-    from tailright.plots import trajectory_figure
+    from tailright.plots.trajectory import trajectory_figure
 
     _check_out(out)
     figsize = parse_size(size)
@@ -186,7 +186,7 @@ def telemetry_cmd(
     import math
 
     from tailright.cli._maneuver import maneuver_frame, parse_size
-    from tailright.plots import telemetry_figure
+    from tailright.plots.telemetry import telemetry_figure
 
     _check_out(out)
     figsize = parse_size(size)
@@ -224,7 +224,7 @@ def fig4a_cmd(
     """Fig. 4a: quasi-static required torque vs tail length, one line per mu, the motor's stall torque as a line."""
     from tailright.cli._maneuver import parse_size
     from tailright.cli.common import from_option, resolve_inputs
-    from tailright.plots import fig4a_figure
+    from tailright.plots.sweeps import fig4a_figure
     from tailright.profiles.load import load_motor
 
     _check_out(out)
@@ -243,12 +243,12 @@ def fig4a_cmd(
 
 def _simple(name: str, doc: str, make: str) -> None:
     def command(table: TableArg, out: OutOpt, size: SizeOpt = "8x5", dpi: DpiOpt = 100) -> None:
-        from tailright import plots
         from tailright.cli._maneuver import parse_size
+        from tailright.plots import sweeps
 
         _check_out(out)
         figsize = parse_size(size)
-        _save(getattr(plots, make)(_table(table), size=figsize), out, dpi)
+        _save(getattr(sweeps, make)(_table(table), size=figsize), out, dpi)
 
     command.__doc__ = doc
     app.command(name, epilog=EXAMPLES[name])(command)
@@ -270,7 +270,7 @@ def fig6b_cmd(table: TableArg, out: OutOpt, size: SizeOpt = "8x5", dpi: DpiOpt =
     table's surface, from its metadata), one mu when they are equal.
     """
     from tailright.cli._maneuver import parse_size
-    from tailright.plots import fig6b_figure
+    from tailright.plots.sweeps import fig6b_figure
 
     _check_out(out)
     figsize = parse_size(size)
@@ -304,7 +304,7 @@ def heatmap_cmd(
 ) -> None:
     """A heatmap of any output over two swept columns of a table."""
     from tailright.cli._maneuver import parse_size
-    from tailright.plots import heatmap_figure
+    from tailright.plots.sweeps import heatmap_figure
 
     _check_out(out)
     figsize = parse_size(size)
@@ -341,7 +341,7 @@ def success_cmd(
 ) -> None:
     """Success probability per design point: a heatmap over two design axes, or one axis with Wilson 95 % bars."""
     from tailright.cli._maneuver import parse_size
-    from tailright.plots import success_figure
+    from tailright.plots.montecarlo import success_figure
 
     _check_out(out)
     _save(success_figure(_table(table), x=x, y=y, title=title, size=parse_size(size)), out, dpi)
@@ -364,7 +364,7 @@ def histogram_cmd(
 ) -> None:
     """Histogram of the righting time (or another column) over one design point's successful trials."""
     from tailright.cli._maneuver import parse_size
-    from tailright.plots import histogram_figure
+    from tailright.plots.montecarlo import histogram_figure
 
     _check_out(out)
     frame = _table(table)
@@ -407,7 +407,7 @@ def pareto_cmd(
     """The trials of an optimisation study, objective against objective, with the Pareto front."""
     from tailright.cli._maneuver import parse_size
     from tailright.errors import TailrightInputError
-    from tailright.plots import pareto_figure
+    from tailright.plots.studies import pareto_figure
     from tailright.sweep.tables import read_metadata
 
     _check_out(out)
@@ -434,7 +434,7 @@ def sensitivity_cmd(
 
     from tailright.cli._maneuver import parse_size
     from tailright.errors import TailrightInputError
-    from tailright.plots import sensitivity_figure
+    from tailright.plots.studies import sensitivity_figure
 
     _check_out(out)
     figsize = parse_size(size) if size is not None else None
@@ -486,7 +486,7 @@ def slope_cmd(
     from tailright.cli._maneuver import parse_size
     from tailright.cli.common import parse_option_quantity, resolve_inputs
     from tailright.errors import TailrightInputError
-    from tailright.plots import slope_figure
+    from tailright.plots.sweeps import slope_figure
 
     _check_out(out)
     figsize = parse_size(size)

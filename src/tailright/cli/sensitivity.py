@@ -177,7 +177,8 @@ def sensitivity(
             soft_wrap=True,
         )
     if plot is not None:
-        from tailright.plots import save_figure, sensitivity_figure
+        from tailright.plots.figure import save_figure
+        from tailright.plots.studies import sensitivity_figure
 
         save_figure(sensitivity_figure(result.to_dict()), plot)
         err_console.print(f"figure written to [bold]{plot}[/]")
