@@ -28,8 +28,9 @@ The package, one module per figure family:
 * :mod:`tailright.plots.outline`: the robot's outline in the roll plane;
 * :mod:`tailright.plots.animation`: the animation of a maneuver (GIF, MP4).
 
-This package re-exports the public names of the figure modules (``from tailright import plots;
-plots.fig4a_figure(table)``), not those of the outline and the animation.
+This package re-exports the public names of the figure modules and lists them, once, in its
+``__all__`` (``from tailright import plots; plots.fig4a_figure(table)``); the outline and the animation
+keep theirs (``from tailright.plots.animation import animate``).
 """
 
 from __future__ import annotations

@@ -71,6 +71,3 @@ def _require_columns(table: Any, columns: Sequence[str], what: str) -> None:
 
 def _ok_rows(table: Any) -> Any:
     return table[table["status"] == "ok"] if "status" in table.columns else table
-
-
-__all__ = ["DEFAULT_DPI", "DEFAULT_SIZE", "FIGURE_SUFFIXES", "INSTALL_HINT", "require_matplotlib", "save_figure"]

@@ -45,6 +45,3 @@ def column_label(column: str) -> str:
     if stem and unit in _UNITS:
         return f"{stem.replace('_', ' ')} ({_UNITS[unit]})"
     return column.replace("_", " ")
-
-
-__all__ = ["column_label"]

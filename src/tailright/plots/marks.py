@@ -86,6 +86,3 @@ _MARK_STYLE: dict[str, tuple[str, str]] = {
     "decided": ("black", "-"),
     "settled": ("0.3", ":"),
 }
-
-
-__all__ = ["CONTACT_NAMES", "ManeuverMark", "maneuver_marks", "mode_intervals"]

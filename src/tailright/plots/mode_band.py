@@ -44,6 +44,3 @@ def _mode_band(band_ax: Any, figure: Any, t: Any, modes: Sequence[str]) -> None:
         handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncols=3, fontsize=6, frameon=False,
         handlelength=1.2, columnspacing=1.0,
     )  # fmt: skip
-
-
-__all__ = ["BAND_FONT", "CHARACTER_WIDTH", "band_labels"]

@@ -103,6 +103,3 @@ def histogram_figure(
     where = f" ({inputs})" if inputs else ""
     ax.set_title(title or f"design {chosen['design_index'].iloc[0]}{where}: {len(won)} of {len(chosen)} trials righted")
     return figure
-
-
-__all__ = ["design_columns", "histogram_figure", "success_figure"]

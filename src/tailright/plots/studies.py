@@ -129,6 +129,3 @@ def sensitivity_figure(result: Mapping[str, Any], *, size: tuple[float, float] |
         ax.grid(True, axis="y", alpha=0.3)
         ax.legend()
     return figure
-
-
-__all__ = ["pareto_figure", "sensitivity_figure"]

@@ -360,15 +360,3 @@ def heatmap_figure(
             color = "black" if math.isfinite(value) and value > middle else "white"
             ax.text(j, i, text, ha="center", va="center", fontsize=8, color=color if math.isfinite(value) else "gray")
     return figure
-
-
-__all__ = [
-    "fig4a_figure",
-    "fig4b_figure",
-    "fig6a_figure",
-    "fig6b_figure",
-    "friction_label",
-    "heatmap_figure",
-    "slope_figure",
-    "tick_labels",
-]

@@ -111,6 +111,3 @@ def telemetry_figure(
     amp_ax.set_xlabel("time (ms)")
     amp_ax.legend(loc="lower right", fontsize=8)
     return figure
-
-
-__all__ = ["telemetry_figure"]

@@ -141,6 +141,3 @@ def _extra_force_series(frame: Any) -> list[tuple[str, str, str, str]]:
             series.append((f"{name}_force_E1_N", f"{label} $E_1$", color, "--"))
         series.append((f"{name}_force_E2_N", f"{label} $E_2$", color, "-"))
     return series
-
-
-__all__ = ["trajectory_figure"]
