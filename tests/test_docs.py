@@ -376,7 +376,7 @@ def test_every_model_column_option_and_reason_is_documented() -> None:
 
     from tailright.physics.layout import REASONS
     from tailright.physics.results import Trajectory
-    from tailright.profiles.schema import PARAMETER_PATHS, column_name
+    from tailright.profiles.parameters import PARAMETER_PATHS, column_name
     from tailright.sweep.models import MODELS
 
     columns = [

@@ -218,6 +218,15 @@ def test_display_units_convert_to_the_bit_as_pint_does() -> None:
             assert units.convert(si, unit) == expected, (unit, si)
 
 
+def test_every_display_unit_of_a_parameter_path_converts_without_pint() -> None:
+    """``display_value`` (the parameter paths' error messages) converts with the generated factors only."""
+    import tailright.units as units
+    from tailright.profiles.parameters import PARAMETER_PATHS
+
+    shown = {unit for _, unit in PARAMETER_PATHS.values() if unit is not None}
+    assert shown <= set(units.DISPLAY_UNITS), sorted(shown - set(units.DISPLAY_UNITS))
+
+
 def test_a_table_unit_of_another_dimension_keeps_pints_message() -> None:
     with pytest.raises(TailrightInputError, match=r"expected mass\*length\^2, got '583 g'"):
         parse_quantity("583 g", "inertia")

@@ -653,7 +653,7 @@ def experiment_rows(table2: Any, robot: Any) -> list[ExperimentRow]:
     slip of each surface is the table's (the paper's 12.5 cm/s on the starred rows)."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
     from tailright.profiles.load import load_controller, load_surface
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     swing = with_component(robot, "controller", load_controller("swing"))
     rows = {str(r["surface"]): r for r in table2.to_dict("records")}
@@ -838,7 +838,7 @@ def _sensitivity(robot: Any) -> list[tuple[float, float, float, float]]:
     """Wood with the swing controller: (R_b ohm, i_s A, paper-rule ms, physical ms) over the two unsourced values."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
     from tailright.profiles.load import load_controller, load_surface
-    from tailright.profiles.schema import with_component, with_parameters
+    from tailright.profiles.variants import with_component, with_parameters
 
     wood = load_surface("wood")
     swing = with_component(robot, "controller", load_controller("swing"))
@@ -985,7 +985,7 @@ def _reflex_note(robot: Any) -> tuple[str, int] | None:
     """(the reflex's wood result as text, the attempts a 22 mN·m motor needs) for the report."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
     from tailright.profiles.load import load_controller, load_surface
-    from tailright.profiles.schema import with_component, with_parameters
+    from tailright.profiles.variants import with_component, with_parameters
 
     wood = load_surface("wood")
     reflex = with_component(robot, "controller", load_controller("reflex"))
@@ -1150,7 +1150,7 @@ def swing_telemetry(robot: Any) -> Any:
     from its LiPo, with its trajectory."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
     from tailright.profiles.load import load_controller, load_surface
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     swing = with_component(robot, "controller", load_controller("swing"))
     options = SimulationOptions(flight="physical", trajectory=True, max_time=0.4)

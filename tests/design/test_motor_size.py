@@ -223,7 +223,7 @@ def test_with_a_battery_the_table_shows_the_drive_the_motor_runs_on(robot) -> No
     drive -- k V_b / (R + R_b) at stall, an independent reading of the motor constants -- not the catalog's."""
     from tailright.physics.motor import motor_constants
     from tailright.profiles.load import load_battery, load_controller
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     battery = load_battery("lipo-1s-300mah")
     driven = with_component(with_component(robot, "controller", load_controller("swing")), "battery", battery)

@@ -7,7 +7,8 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
-from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail, validate
+from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
+from tailright.profiles.validation import validate
 
 
 @st.composite

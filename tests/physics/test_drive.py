@@ -18,7 +18,8 @@ from tailright.physics.motor import drive_of, motor_constants
 from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 from tailright.profiles.catalog import catalog
 from tailright.profiles.load import load_battery, load_controller, load_robot, load_surface
-from tailright.profiles.schema import Motor, with_component, with_parameters
+from tailright.profiles.schema import Motor
+from tailright.profiles.variants import with_component, with_parameters
 
 TABLE_II = ("wood", "polystyrene", "tile", "low-pile-carpet", "high-pile-carpet", "fixed-rocks", "loose-rocks")
 

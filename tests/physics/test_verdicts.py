@@ -17,7 +17,7 @@ from tailright.physics import kernels
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.terrestrial import SimulationOptions, simulate_parameters
 from tailright.profiles.load import load_controller, load_robot, load_surface
-from tailright.profiles.schema import with_component, with_parameters
+from tailright.profiles.variants import with_component, with_parameters
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -20,7 +20,7 @@ from tailright.physics.integrate import STATUS_EVENT, integrate_segment
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.terrestrial import SimulationOptions, event_log_rows, option_vector, simulate_righting
 from tailright.profiles.load import load_controller, load_motor, load_robot, load_surface
-from tailright.profiles.schema import with_component, with_parameters
+from tailright.profiles.variants import with_component, with_parameters
 
 CASE = {
     "tail.length": 0.08186753563003273,

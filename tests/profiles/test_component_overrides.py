@@ -17,7 +17,7 @@ from tests.cli.helpers import assert_input_error
 
 from tailright.errors import TailrightInputError
 from tailright.profiles.load import apply_overrides, load_motor, load_robot, load_surface, load_tail, parse_override
-from tailright.profiles.schema import motor_mass_change, with_component
+from tailright.profiles.variants import motor_mass_change, with_component
 
 HEAVY_MOTOR = (
     "name: heavy-30\nstall_torque: 40 mN*m\nno_load_speed: 80 rad/s\nvoltage: 3.7 V\ngear_ratio: 30\nmass: 25 g\n"

@@ -16,7 +16,9 @@ from tailright.profiles.load import (
     load_surface,
     shipped_configs_dir,
 )
-from tailright.profiles.schema import get_parameter, profile_data, with_component
+from tailright.profiles.parameters import get_parameter
+from tailright.profiles.schema import profile_data
+from tailright.profiles.variants import with_component
 
 
 def test_shipped_controllers_and_battery() -> None:

@@ -11,15 +11,10 @@ import pytest
 
 from tailright.errors import ProfileError, TailrightInputError
 from tailright.profiles.load import apply_overrides, load_robot, load_surface, load_tail, parse_override
-from tailright.profiles.schema import (
-    PARAMETER_PATHS,
-    column_name,
-    display_value,
-    get_parameter,
-    profile_data,
-    validate,
-    with_parameters,
-)
+from tailright.profiles.parameters import PARAMETER_PATHS, column_name, display_value, get_parameter
+from tailright.profiles.schema import profile_data
+from tailright.profiles.validation import validate
+from tailright.profiles.variants import with_parameters
 
 BODY = "  mass: 76.7 g\n  inertia: 583 g*cm^2\n  width: 7.5 cm\n  height: 4.5 cm\n"
 PARTS = "shell: velociroach-shell\ntail: carbon-9cm\nmotor: pololu-hp-30\n"

@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.schema import PARAMETER_PATHS
+from tailright.profiles.parameters import PARAMETER_PATHS
 from tailright.sweep.montecarlo import summary_path
 from tailright.sweep.run import parts_dir, run_sweep
 from tailright.sweep.spec import TERRAIN_SEED, load_spec, parse_spec

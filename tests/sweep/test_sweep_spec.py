@@ -169,7 +169,7 @@ def test_a_column_is_displayed_as_its_values_one_by_one() -> None:
 
 def test_batch_resolution_equals_resolving_each_point_alone() -> None:
     """Each distinct robot and surface is built once per chunk: the same profiles, options and errors."""
-    from tailright.profiles.schema import with_parameters
+    from tailright.profiles.variants import with_parameters
     from tailright.sweep.models import set_option
 
     s = spec(MIXED)

@@ -185,7 +185,7 @@ def resolve_inputs(
     """Load ``--robot`` and ``--surface`` (names or paths), put in ``--controller`` and ``--battery``, then
     apply ``--set`` overrides in order."""
     from tailright.profiles.load import apply_overrides, load_component, load_robot, load_surface
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     dirs = list(profiles) if profiles else None
     with from_option("--robot", robot):

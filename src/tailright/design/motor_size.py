@@ -64,7 +64,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from tailright.profiles.schema import Motor, Robot, Surface, motor_mass_change, with_component
+from tailright.profiles.schema import Motor, Robot, Surface
+from tailright.profiles.variants import motor_mass_change, with_component
 
 SAFETY_FACTOR = 1.5
 """Default factor on the quasi-static required torque that a motor's stall torque must reach."""
@@ -195,7 +196,7 @@ class MotorEvaluation:
     rank: int | None = None
     body_mass_change: float | None = 0.0
     """How much the robot's body mass changes with this motor in place of its own (kg; ``None``:
-    unknown because a motor mass is unknown). See :func:`~tailright.profiles.schema.with_component`."""
+    unknown because a motor mass is unknown). See :func:`~tailright.profiles.variants.with_component`."""
     driven: Motor | None = None
     """The motor as the robot's drive runs it (a controller and battery: the battery's voltage through its
     and the driver's resistance and the current limit, :func:`~tailright.physics.motor.driven_figures`);
@@ -470,7 +471,7 @@ def evaluate_motor(
 ) -> MotorEvaluation:
     """Judge one motor on ``robot`` over ``surfaces`` (``requirements`` from :func:`surface_requirements`).
 
-    The motor replaces the robot's own (:func:`~tailright.profiles.schema.with_component`): the body
+    The motor replaces the robot's own (:func:`~tailright.profiles.variants.with_component`): the body
     mass changes by the difference of the motor masses, and when it does the quasi-static
     requirements are computed again for the heavier or lighter robot.
     """

@@ -723,7 +723,7 @@ def _with_drive_parts(data: Mapping[str, Any], source: str) -> dict[str, Any]:
 def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
     """``(label, robot)`` for every controller and battery a design can have: the spec's robot (with
     its ``set:`` parts) with each choice of a ``controller`` / ``battery`` variable swapped in."""
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     robots: list[tuple[list[str], Any]] = [([], sweep.robot)]
     for part in DRIVE_PARTS:
@@ -751,7 +751,8 @@ def _check_drive(
     controller has no gains (a gain variable would change nothing), only the reflex has a period.
     Checked by setting the range's ends on each robot as a design would."""
     from tailright.errors import ProfileError
-    from tailright.profiles.schema import validate, with_parameters
+    from tailright.profiles.validation import validate
+    from tailright.profiles.variants import with_parameters
 
     for label, robot in robots:
         if robot.controller is not None and robot.controller.kind == "reflex" and flight != "physical":

@@ -23,17 +23,8 @@ from tailright.profiles.fields import (
     text_field,
 )
 from tailright.profiles.files import PathLike
-from tailright.profiles.schema import (
-    CONTROLLER_KINDS,
-    Battery,
-    Body,
-    Controller,
-    Motor,
-    Shell,
-    Surface,
-    Tail,
-    validate_terrain,
-)
+from tailright.profiles.schema import CONTROLLER_KINDS, Battery, Body, Controller, Motor, Shell, Surface, Tail
+from tailright.profiles.validation import validate_terrain
 
 # ------------------------------------------------------------------------------------
 # Builders: mapping -> dataclass
@@ -246,7 +237,8 @@ def build_controller(
         source=text_field(data, "source", ctx),
         **values,
     )
-    from tailright.profiles.schema import Body, Robot, Shell, Tail, validate_drive
+    from tailright.profiles.schema import Body, Robot, Shell, Tail
+    from tailright.profiles.validation import validate_drive
 
     probe = Robot(
         "probe", Body(1, 1, 1, 1), Shell(1, 1), Tail(1, 1, 1, 0), Motor("probe", 1, 1, 1), controller=controller

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from tailright.errors import ProfileError
-from tailright.profiles.schema import PARAMETER_PATHS
+from tailright.profiles.parameters import PARAMETER_PATHS
 
 # ------------------------------------------------------------------------------------
 # Field parsing helpers

@@ -79,7 +79,8 @@ from tailright.profiles.files import (
     shipped_configs_dir,
 )
 from tailright.profiles.index import ProfileEntry, find_profile, list_profiles, unknown_name_message
-from tailright.profiles.schema import Battery, Controller, Motor, Robot, Shell, Surface, Tail, validate
+from tailright.profiles.schema import Battery, Controller, Motor, Robot, Shell, Surface, Tail
+from tailright.profiles.validation import validate
 
 # ------------------------------------------------------------------------------------
 # Loading by kind

@@ -10,7 +10,9 @@ from typing import Any
 from tailright.errors import ProfileError, TailrightInputError
 from tailright.profiles.fields import parse_parameter_quantity
 from tailright.profiles.files import PathLike
-from tailright.profiles.schema import COMPONENTS, PARAMETER_PATHS, Robot, Surface, with_component, with_parameters
+from tailright.profiles.parameters import PARAMETER_PATHS
+from tailright.profiles.schema import Robot, Surface
+from tailright.profiles.variants import COMPONENTS, with_component, with_parameters
 
 # ------------------------------------------------------------------------------------
 # --set overrides
@@ -20,7 +22,7 @@ def parse_override(text: str) -> tuple[str, float | str]:
     """``"tail.length=12cm"`` -> ``("tail.length", 0.12)``: a parameter path and its SI value.
 
     The unit goes inside the value (spaces optional); ``surface.mu_*`` take plain numbers.
-    A robot component (``motor``, ``tail``, ``shell``: :data:`~tailright.profiles.schema.COMPONENTS`)
+    A robot component (``motor``, ``tail``, ``shell``: :data:`~tailright.profiles.variants.COMPONENTS`)
     takes a profile name or path, returned as text: ``"motor=pololu-hp-6v-30"`` ->
     ``("motor", "pololu-hp-6v-30")`` (loaded by :func:`apply_overrides`). An angle needs its unit
     (``surface.slope=10deg``, :func:`parse_parameter_quantity`).
@@ -77,7 +79,7 @@ def apply_overrides(
     """Apply ``--set PATH=VALUE`` overrides in order and re-validate the result.
 
     ``motor=NAME|PATH`` (and ``tail=``, ``shell=``) swaps that part of the robot for another
-    profile, found in ``profiles_dirs`` like any name (:func:`~tailright.profiles.schema.with_component`:
+    profile, found in ``profiles_dirs`` like any name (:func:`~tailright.profiles.variants.with_component`:
     a motor swap changes the body mass by the difference of the motor masses). Later
     overrides apply to the new part: ``--set motor=pololu-hp-6v-30 --set motor.voltage=3.7V``.
     """

@@ -16,7 +16,8 @@ from functools import cached_property
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.schema import COMPONENTS, PARAMETER_PATHS, column_name
+from tailright.profiles.parameters import PARAMETER_PATHS, column_name
+from tailright.profiles.variants import COMPONENTS
 from tailright.sweep.models import Model, OptionSpec
 from tailright.sweep.uncertain import Trials
 

@@ -12,7 +12,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from tailright.profiles.schema import COMPONENTS, Robot, Surface, with_component, with_parameters
+from tailright.profiles.schema import Robot, Surface
+from tailright.profiles.variants import COMPONENTS, with_component, with_parameters
 from tailright.sweep.axes import AxisPath
 from tailright.sweep.models import set_option
 
@@ -81,7 +82,7 @@ class Resolver:
 
         A point's robot depends only on its robot-side values (the ``robot``, ``motor``, ``tail`` and
         ``shell`` axes and the parameter paths outside ``surface.``), its surface only on the surface-side
-        ones (:meth:`_sides`), and :func:`~tailright.profiles.schema.validate` checks the robot, then the
+        ones (:meth:`_sides`), and :func:`~tailright.profiles.validation.validate` checks the robot, then the
         surface; so each distinct robot, surface and option set is built and checked once, as one point
         would be (a 100 x 100 grid builds 100 robots and 100 surfaces instead of 10,000 of each).
         """
@@ -139,7 +140,7 @@ class Resolver:
     def _build_robot(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int) -> Robot | Exception:
         """The robot of point ``k`` from its robot-side ``paths``: its ``robot``, then its parts, then the
         ``set:`` and swept parameter paths; validated (:attr:`_validates`). Not physical: the exception."""
-        from tailright.profiles.schema import validate
+        from tailright.profiles.validation import validate
 
         point = {p.path: values[p.path][k] for p in paths}
         robot = self.components["robot"][point["robot"]] if "robot" in point else self.robot
@@ -160,7 +161,7 @@ class Resolver:
     def _build_surface(self, paths: list[AxisPath], values: Mapping[str, Sequence[Any]], k: int) -> Surface | Exception:
         """The surface of point ``k`` from its surface-side ``paths``: its ``surface``, then the ``set:`` and
         swept ``surface.`` paths; validated (:attr:`_validates`). Not physical: the exception."""
-        from tailright.profiles.schema import validate_surface
+        from tailright.profiles.validation import validate_surface
 
         point = {p.path: values[p.path][k] for p in paths}
         surface = self.surfaces[point["surface"]] if "surface" in point else self.surface

@@ -17,14 +17,14 @@ The points are the product of the axis groups (a plain axis is a group of one pa
 key starting with ``zip`` is a group of several paths of equal length), in the order
 written, the first axis varying slowest. Axis paths are
 
-* parameter paths (:data:`tailright.profiles.schema.PARAMETER_PATHS`: ``tail.length``,
+* parameter paths (:data:`tailright.profiles.parameters.PARAMETER_PATHS`: ``tail.length``,
   ``surface.mu_body``, ...), values with units as in ``--set``;
 * ``surface``: surface profile names or paths (``[wood, tile]``), applied before the
   parameter paths, so ``surface.mu_tail`` can still override the chosen surface;
 * ``robot``: robot profile names or paths, replacing the spec's ``robot`` (first of all);
 * ``motor``, ``tail``, ``shell``: profile names or paths swapped into the robot (``motor: catalog``:
   every catalog motor, :func:`tailright.profiles.catalog.catalog`)
-  (:func:`tailright.profiles.schema.with_component`: a motor swap changes the body mass by the
+  (:func:`tailright.profiles.variants.with_component`: a motor swap changes the body mass by the
   motor-mass difference), after the ``robot`` axis and before the parameter paths, so
   ``motor.voltage`` or ``motor.gear_ratio`` apply to the swapped motor;
 * ``options.<name>``: a model option (``options.initial_slip``, ``options.flight``);
@@ -69,15 +69,9 @@ from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.schema import (
-    COMPONENTS,
-    PARAMETER_PATHS,
-    Robot,
-    Surface,
-    profile_data,
-    with_component,
-    with_parameters,
-)
+from tailright.profiles.parameters import PARAMETER_PATHS
+from tailright.profiles.schema import Robot, Surface, profile_data
+from tailright.profiles.variants import COMPONENTS, with_component, with_parameters
 from tailright.sweep.axes import (
     PROFILE_AXES,
     SAMPLING_METHODS,
@@ -556,7 +550,7 @@ class _SetBlock:
         """``base`` with the parts swapped in, checked with the parameter paths (on ``surface``); the
         parameter paths themselves are applied per point (:class:`Resolver`)."""
         from tailright.errors import ProfileError
-        from tailright.profiles.schema import validate
+        from tailright.profiles.validation import validate
 
         for kind, part in self.parts.items():
             base = with_component(base, kind, part)
@@ -800,10 +794,10 @@ def _check_physical(
     path: str, distribution: Any, robot: Robot, surface: Surface, fixed: Mapping[str, float], source: str, key: str
 ) -> None:
     """Refuse a distribution whose ends (:meth:`~tailright.sweep.uncertain.Distribution.ends`) are not
-    physical on the base profiles (:func:`~tailright.profiles.schema.validate`), saying how likely such a
+    physical on the base profiles (:func:`~tailright.profiles.validation.validate`), saying how likely such a
     draw is (for normal and lognormal, found by bisection on the quantile)."""
     from tailright.errors import ProfileError
-    from tailright.profiles.schema import validate
+    from tailright.profiles.validation import validate
 
     def problem(value: Any) -> str | None:
         try:
