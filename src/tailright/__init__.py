@@ -1,7 +1,7 @@
 """tailright: size and evaluate a ground-contact tail for self-righting legged robots.
 
 Implements the models of Casarez & Fearing, "Dynamic Terrestrial Self-Righting
-with a Minimal Tail" (see ``shared/paper``).
+with a Minimal Tail", IROS 2017 (the README's "Citing" gives the reference).
 
 The public API is importable from here; the heavier parts (numpy, scipy, numba,
 pint) load on first use, so ``import tailright`` stays light::

@@ -1,8 +1,9 @@
-"""The one place that knows about units.
+"""Quantities with units: text such as ``"583 g*cm^2"`` parsed into SI floats, SI floats converted for display.
 
-A single pint registry parses quantities such as ``"583 g*cm^2"`` into SI floats.
-Nothing outside :mod:`tailright.units` and :mod:`tailright.profiles` sees pint;
-pint is imported lazily so that ``tailright --help`` stays fast.
+The common units convert with pint's own factors (generated below), any other unit through a single pint
+registry. This is the only module that imports pint (lazily, so that ``tailright --help`` stays fast); the
+unit a value is shown in is its caller's choice (a parameter path's display unit:
+:mod:`tailright.profiles.parameters`).
 
 The units of the shipped profiles, specs and table columns (:data:`TABLE_UNITS`,
 :data:`DISPLAY_UNITS`) convert with pint's own factors, generated into this file
