@@ -33,7 +33,8 @@ REFERENCE_COUNT = 12
 def _drive_parameters(controller: str) -> dict[str, float]:
     """The drive fields of Parameters for the paper robot with ``controller`` and the 1-cell LiPo."""
     from tailright.physics.motor import drive_of
-    from tailright.profiles.load import load_component, load_robot
+    from tailright.profiles.load import load_robot
+    from tailright.profiles.overrides import load_component
     from tailright.profiles.variants import with_component
 
     robot = load_robot("velociroach")

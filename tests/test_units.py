@@ -16,7 +16,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.load import load_profile_of_kind, parse_override
+from tailright.profiles.load import load_profile_of_kind
+from tailright.profiles.overrides import parse_override
 from tailright.units import parse_quantity, split_quantity
 
 GRAMMAR_ERROR = "expected a number and a unit such as"

@@ -28,7 +28,7 @@ _LAZY = {
     "load_robot": "tailright.profiles.load",
     "load_surface": "tailright.profiles.load",
     "load_motor": "tailright.profiles.load",
-    "apply_overrides": "tailright.profiles.load",
+    "apply_overrides": "tailright.profiles.overrides",
     "size_motors": "tailright.design.motor_size",
     "TailrightInputError": "tailright.errors",
 }

@@ -204,7 +204,7 @@ def test_lp_150_motor_rights_as_a_leg_lands_upright_at_180_deg(robot: Robot, woo
     renamed after the leg that had just left the ground (its gap still on zero) and fired again at once:
     ~190 zero-length segments ending ``too_many_switches``. Both integrators must right it, log the same
     events (the leg's 26 ns hop after the tail's impact included) and close the ledger."""
-    from tailright.profiles.load import apply_overrides
+    from tailright.profiles.overrides import apply_overrides
 
     r, s = apply_overrides(robot, wood, ["motor=pololu-lp-6v-150"])
     fast = simulate_righting(r, s, physical("fast")).to_dict()
@@ -228,7 +228,7 @@ def test_the_motor_kink_does_not_refire_at_its_own_root(robot: Robot, motor: str
     integrator's root left it at +1e-12 rad/s with the relative acceleration negative, the next segment
     was oriented by that residual and the kink fired again at once (``too_many_switches``, reference only).
     The event is oriented by the relative acceleration at its own root: both integrators agree."""
-    from tailright.profiles.load import apply_overrides
+    from tailright.profiles.overrides import apply_overrides
 
     r, s = apply_overrides(robot, load_surface(surface), [f"motor={motor}"])
     fast = simulate_righting(r, s, physical("fast")).to_dict()

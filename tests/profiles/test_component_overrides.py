@@ -16,7 +16,8 @@ import pytest
 from tests.cli.helpers import assert_input_error
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.load import apply_overrides, load_motor, load_robot, load_surface, load_tail, parse_override
+from tailright.profiles.load import load_motor, load_robot, load_surface, load_tail
+from tailright.profiles.overrides import apply_overrides, parse_override
 from tailright.profiles.variants import motor_mass_change, with_component
 
 HEAVY_MOTOR = (

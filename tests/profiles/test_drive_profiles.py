@@ -8,14 +8,8 @@ from pathlib import Path
 import pytest
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.load import (
-    apply_overrides,
-    load_battery,
-    load_controller,
-    load_robot,
-    load_surface,
-    shipped_configs_dir,
-)
+from tailright.profiles.load import load_battery, load_controller, load_robot, load_surface, shipped_configs_dir
+from tailright.profiles.overrides import apply_overrides
 from tailright.profiles.parameters import get_parameter
 from tailright.profiles.schema import profile_data
 from tailright.profiles.variants import with_component

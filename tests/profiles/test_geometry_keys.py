@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from tailright.errors import ProfileError, TailrightInputError
-from tailright.profiles.load import apply_overrides, load_robot, load_surface, load_tail, parse_override
+from tailright.profiles.load import load_robot, load_surface, load_tail
+from tailright.profiles.overrides import apply_overrides, parse_override
 from tailright.profiles.parameters import PARAMETER_PATHS, column_name, display_value, get_parameter
 from tailright.profiles.schema import profile_data
 from tailright.profiles.validation import validate

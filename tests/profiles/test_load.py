@@ -10,16 +10,15 @@ import pytest
 from tailright.errors import ProfileError, TailrightInputError
 from tailright.profiles.load import (
     KINDS,
-    apply_overrides,
     list_profiles,
     load_any,
     load_motor,
     load_profile_of_kind,
     load_robot,
     load_surface,
-    parse_override,
     shipped_configs_dir,
 )
+from tailright.profiles.overrides import apply_overrides, parse_override
 from tailright.units import parse_quantity
 
 PAPER_SURFACES = {  # Table II: mu_body / mu_tail

@@ -20,7 +20,8 @@ import yaml
 
 from tailright.errors import TailrightInputError
 from tailright.physics.terrestrial import SimulationOptions, simulate_righting
-from tailright.profiles.load import apply_overrides, load_motor, load_robot, load_surface
+from tailright.profiles.load import load_motor, load_robot, load_surface
+from tailright.profiles.overrides import apply_overrides
 from tailright.sweep.run import column_types, run_sweep
 from tailright.sweep.spec import load_spec, parse_spec
 

@@ -155,7 +155,8 @@ def trajectory_inputs(
     with ``robot``/``surface``/``sets`` or the defaults, with a note.
     """
     from tailright.cli.common import err_console, resolve_inputs
-    from tailright.profiles.load import apply_overrides, load_robot, load_surface
+    from tailright.profiles.load import load_robot, load_surface
+    from tailright.profiles.overrides import apply_overrides
     from tailright.trajectories import robot_from_metadata, surface_from_metadata
 
     dirs = list(profiles) if profiles else None

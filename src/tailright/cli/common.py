@@ -184,7 +184,8 @@ def resolve_inputs(
 ) -> tuple[Robot, Surface]:
     """Load ``--robot`` and ``--surface`` (names or paths), put in ``--controller`` and ``--battery``, then
     apply ``--set`` overrides in order."""
-    from tailright.profiles.load import apply_overrides, load_component, load_robot, load_surface
+    from tailright.profiles.load import load_robot, load_surface
+    from tailright.profiles.overrides import apply_overrides, load_component
     from tailright.profiles.variants import with_component
 
     dirs = list(profiles) if profiles else None

@@ -243,7 +243,8 @@ def _show(
     """
     from rich.table import Table
 
-    from tailright.profiles.load import load_any, parse_override
+    from tailright.profiles.load import load_any
+    from tailright.profiles.overrides import parse_override
 
     kind, profile, path = load_any(name, profiles or None)
     if sets:
@@ -281,7 +282,8 @@ def _show(
 def _with_overrides(kind: str, profile: Any, sets: list[str], profiles: list[Path] | None = None) -> Any:
     """Apply ``--set`` to a robot (``body/shell/tail/motor.*``, ``motor=NAME``) or a surface (``surface.*``)."""
     from tailright.errors import TailrightInputError
-    from tailright.profiles.load import apply_overrides, load_robot, parse_override
+    from tailright.profiles.load import load_robot
+    from tailright.profiles.overrides import apply_overrides, parse_override
     from tailright.profiles.schema import Surface
 
     if kind not in ("robot", "surface"):

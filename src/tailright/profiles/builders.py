@@ -6,7 +6,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-from collections.abc import Sequence
+from collections.abc import Callable
 from typing import Any
 
 from tailright.errors import ProfileError
@@ -22,9 +22,8 @@ from tailright.profiles.fields import (
     quantity_field,
     text_field,
 )
-from tailright.profiles.files import PathLike
-from tailright.profiles.schema import CONTROLLER_KINDS, Battery, Body, Controller, Motor, Shell, Surface, Tail
-from tailright.profiles.validation import validate_terrain
+from tailright.profiles.schema import CONTROLLER_KINDS, Battery, Body, Controller, Motor, Robot, Shell, Surface, Tail
+from tailright.profiles.validation import validate_drive, validate_terrain
 
 # ------------------------------------------------------------------------------------
 # Builders: mapping -> dataclass
@@ -202,8 +201,14 @@ def build_battery(data: Any, ctx: FieldContext, default_name: str = "") -> Batte
     )
 
 
+BatteryResolver = Callable[[Any, FieldContext], Battery]
+"""How :func:`build_controller` turns its ``battery`` reference (a profile name, a path or an inline mapping,
+read in the controller's context) into a :class:`Battery`: the loader passes its
+:func:`~tailright.profiles.load.resolve_component` on its search path, so the builders never import the loader."""
+
+
 def build_controller(
-    data: Any, ctx: FieldContext, default_name: str = "", profiles_dirs: Sequence[PathLike] | None = None
+    data: Any, ctx: FieldContext, default_name: str = "", *, resolve_battery: BatteryResolver
 ) -> Controller:
     """A :class:`Controller` from a mapping (``kind``: open-loop, swing or reflex; gains with their units)."""
     data = check_keys(data, *CONTROLLER_KEYS, ctx, "controller")
@@ -225,11 +230,9 @@ def build_controller(
             values[key] = parse_parameter_quantity(path, data[key], source=ctx.source, key=ctx.key(key))
         else:
             values[key] = quantity_field(data, key, dimension, ctx, positive=False)
-    from tailright.profiles.load import resolve_component  # (a controller's battery: a profile reference)
-
     battery = None
     if data.get("battery") is not None:
-        battery = resolve_component("battery", data["battery"], ctx, profiles_dirs)
+        battery = resolve_battery(data["battery"], ctx)
     controller = Controller(
         name=text_field(data, "name", ctx, default_name),
         kind=kind,
@@ -237,9 +240,6 @@ def build_controller(
         source=text_field(data, "source", ctx),
         **values,
     )
-    from tailright.profiles.schema import Body, Robot, Shell, Tail
-    from tailright.profiles.validation import validate_drive
-
     probe = Robot(
         "probe", Body(1, 1, 1, 1), Shell(1, 1), Tail(1, 1, 1, 0), Motor("probe", 1, 1, 1), controller=controller
     )

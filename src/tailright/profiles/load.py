@@ -34,7 +34,8 @@ The package, one module per concept: :mod:`~tailright.profiles.files` (the searc
 :mod:`~tailright.profiles.builders` (a mapping -> a dataclass, per kind),
 :mod:`~tailright.profiles.index` (the named profiles of the search path), this module (loading by
 kind and name, robots and their component references) and :mod:`~tailright.profiles.overrides`
-(``--set``), whose public functions this module re-exports.
+(``--set``, on top of this module). The dataclasses are :mod:`~tailright.profiles.schema`'s, checked by
+:mod:`~tailright.profiles.validation`.
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ from tailright.errors import ProfileError
 from tailright.profiles.builders import (
     MOTOR_REF_KEYS,
     ROBOT_KEYS,
+    BatteryResolver,
     build_battery,
     build_body,
     build_controller,
@@ -100,7 +102,7 @@ def _load_from_file(kind: str, path: Path, name: str | None, profiles_dirs: Sequ
     if kind == "robot":
         return _build_robot(data, ctx, default_name, profiles_dirs)
     if kind == "controller":
-        return build_controller(data, ctx, default_name, profiles_dirs)
+        return build_controller(data, ctx, default_name, resolve_battery=_battery_resolver(profiles_dirs))
     builder = {
         "shell": build_shell,
         "tail": build_tail,
@@ -215,12 +217,17 @@ def resolve_component(kind: str, ref: Any, ctx: FieldContext, profiles_dirs: Seq
     if isinstance(ref, dict):
         name = f"{ctx.prefix or 'robot'}-{kind}"
         if kind == "controller":
-            return build_controller(ref, sub, name, profiles_dirs)
+            return build_controller(ref, sub, name, resolve_battery=_battery_resolver(profiles_dirs))
         builder = {"shell": build_shell, "tail": build_tail, "motor": build_motor, "battery": build_battery}[kind]
         return builder(ref, sub, name)
     raise ProfileError(
         f"expected a {kind} profile name, a path or an inline mapping, got {ref!r}", source=ctx.source, key=sub.prefix
     )
+
+
+def _battery_resolver(profiles_dirs: Sequence[PathLike] | None) -> BatteryResolver:
+    """A controller's ``battery`` reference resolved like a robot's parts, on the same search path."""
+    return lambda ref, ctx: resolve_component("battery", ref, ctx, profiles_dirs)
 
 
 def _motor_reference(ref: dict[str, Any], ctx: FieldContext, profiles_dirs: Sequence[PathLike] | None) -> Motor:
@@ -329,15 +336,11 @@ def load_any(name_or_path: PathLike, profiles_dirs: Sequence[PathLike] | None = 
     raise ProfileError(unknown_name_message("profile", name, known, entries, "known profiles"), key="NAME")
 
 
-# the --set layer, re-exported: callers import everything profile-related from here
-from tailright.profiles.overrides import apply_overrides, load_component, parse_override  # noqa: E402
-
 __all__ = [
     "ENV_VAR",
     "KINDS",
     "PathLike",
     "ProfileEntry",
-    "apply_overrides",
     "display_path",
     "find_profile",
     "folder_of",
@@ -346,7 +349,6 @@ __all__ = [
     "list_profiles",
     "load_any",
     "load_battery",
-    "load_component",
     "load_controller",
     "load_motor",
     "load_profile_of_kind",
@@ -354,7 +356,6 @@ __all__ = [
     "load_shell",
     "load_surface",
     "load_tail",
-    "parse_override",
     "parse_parameter_quantity",
     "read_yaml",
     "search_dirs",

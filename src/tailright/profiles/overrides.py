@@ -10,6 +10,7 @@ from typing import Any
 from tailright.errors import ProfileError, TailrightInputError
 from tailright.profiles.fields import parse_parameter_quantity
 from tailright.profiles.files import PathLike
+from tailright.profiles.load import load_profile_of_kind
 from tailright.profiles.parameters import PARAMETER_PATHS
 from tailright.profiles.schema import Robot, Surface
 from tailright.profiles.variants import COMPONENTS, with_component, with_parameters
@@ -60,8 +61,6 @@ def load_component(
 
     An unknown name is an error naming ``source`` and the component; a file's own errors name the file.
     """
-    from tailright.profiles.load import load_profile_of_kind  # (load re-exports this module's functions)
-
     try:
         return load_profile_of_kind(kind, ref, profiles_dirs)
     except ProfileError as exc:
