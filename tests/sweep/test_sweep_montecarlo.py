@@ -203,8 +203,13 @@ def test_each_trial_draws_its_terrain_seed_when_the_model_knows_the_path(monkeyp
     assert set(drawn.batch(0, 6).values[TERRAIN_SEED]) <= {1, 2, 3, 4}
 
 
-def test_without_the_terrain_seed_path_nothing_is_added() -> None:
-    assert TERRAIN_SEED not in spec(SMALL).trials.paths or TERRAIN_SEED in PARAMETER_PATHS
+def test_without_the_terrain_seed_path_nothing_is_added(monkeypatch: pytest.MonkeyPatch) -> None:
+    known = spec(SMALL)
+    assert TERRAIN_SEED in known.trials.paths, "the model knows the path: each trial draws a seed"
+    monkeypatch.delitem(PARAMETER_PATHS, TERRAIN_SEED)  # a model (or a version) without rough ground
+    s = spec(SMALL)
+    assert list(s.trials.paths) == ["surface.mu_tail", "tail.mass"], s.trials.paths
+    assert "terrain_seed" not in s.input_columns and TERRAIN_SEED not in s.batch(0, 6).values
 
 
 def test_jobs_1_and_2_give_bit_identical_trial_and_summary_tables(tmp_path: Path) -> None:
