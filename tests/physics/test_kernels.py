@@ -212,6 +212,7 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
     """For every mode at random states: M q_ddot = Q + sum J^T F, and J q_ddot + J_dot q_dot = 0 where active."""
     rng = np.random.default_rng(3)
     opt_states = (kernels.STICK, kernels.SLIDE_POS, kernels.SLIDE_NEG, kernels.OFF)
+    checked = {"solved": 0, "locked": 0, "stick": 0, "slide": 0}  # what the loop actually checked
     for _ in range(30):
         prm, z, symbolic, _ = _random_case(rng)
         table = np.zeros((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
@@ -228,6 +229,7 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
                 ok = kernels.solve_mode(prm, table, modes, z, kin, sol, np.zeros((n, n)), np.zeros(n), locked)
                 if not ok:
                     continue
+                checked["solved"] += 1
                 torque = sol[kernels.S_TORQUE]
                 mass = np.array(lam_mass(*symbolic[:-1], torque), dtype=float)
                 forces = np.array(lam_forces(*symbolic[:-1], torque), dtype=float).ravel()
@@ -241,17 +243,24 @@ def test_mode_solution_satisfies_balance_laws_and_constraints() -> None:
                         gap_acc = jn_row @ sol[:4] + kin[c, kernels.KIN_BIAS_N]
                         assert abs(gap_acc) < 1e-8 * (1 + np.abs(sol[:4]).max())
                     if modes[c] == kernels.STICK:
+                        checked["stick"] += 1
                         slip_acc = jt_row @ sol[:4] + kin[c, kernels.KIN_BIAS_T]
                         assert abs(slip_acc) < 1e-8 * (1 + np.abs(sol[:4]).max())
                     elif modes[c] != kernels.OFF:
+                        checked["slide"] += 1
                         sigma = 1.0 if modes[c] > 0 else -1.0
                         assert ft == pytest.approx(-table[c, kernels.C_MU] * sigma * fn, rel=1e-12, abs=1e-15)
                 if locked:  # no motor; an internal torque keeps theta_t_ddot = theta_b_ddot
+                    checked["locked"] += 1
                     assert torque == 0.0
                     assert sol[3] == pytest.approx(sol[2], rel=1e-9, abs=1e-9)
                     internal = (mass @ sol[:4] - forces - contact)[3]
                     contact += internal * np.array([0.0, 0.0, -1.0, 1.0])
                 np.testing.assert_allclose(mass @ sol[:4], forces + contact, rtol=1e-8, atol=1e-10)
+    # 30 states x 93 modes x (free, locked) = 5,580 tries: 4,380 solve (1,830 locked); 1,680 sticking and
+    # 6,960 sliding contacts checked. A solver that refused every mode would check nothing and pass.
+    least = {"solved": 4000, "locked": 1500, "stick": 1500, "slide": 6000}
+    assert all(checked[k] >= n for k, n in least.items()), f"checked {checked}, expected at least {least}"
 
 
 def test_borrowed_view_shares_the_owners_data_without_owning_it() -> None:
