@@ -84,7 +84,13 @@ def test_the_same_seed_gives_the_same_design_and_indices() -> None:
     assert np.array_equal(first, second)
     assert not np.array_equal(first, design(PROBLEM, 64, seed=4))
     y = ishigami(first.T)
-    assert indices(PROBLEM, "y", y, seed=3) == indices(PROBLEM, "y", y, seed=3)
+    found = indices(PROBLEM, "y", y, seed=3)
+    assert indices(PROBLEM, "y", y, seed=3) == found, "the same seed, the same bootstrap"
+    other = indices(PROBLEM, "y", y, seed=4)  # the seed drives the bootstrap of the intervals, not the estimates
+    assert [(v.S1, v.ST) for v in other.paths.values()] == [(v.S1, v.ST) for v in found.paths.values()]
+    assert None not in [v.S1_conf for v in found.paths.values()]
+    conf = [(v.S1_conf, v.ST_conf) for v in found.paths.values()]
+    assert [(v.S1_conf, v.ST_conf) for v in other.paths.values()] != conf, "another seed, other intervals"
 
 
 def test_a_base_size_that_is_not_a_power_of_two_is_refused() -> None:
