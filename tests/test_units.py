@@ -16,7 +16,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tailright.errors import TailrightInputError
-from tailright.profiles.load import load_profile_of_kind, parse_override
+from tailright.profiles.load import load_profile_of_kind
+from tailright.profiles.overrides import parse_override
 from tailright.units import parse_quantity, split_quantity
 
 GRAMMAR_ERROR = "expected a number and a unit such as"
@@ -216,6 +217,15 @@ def test_display_units_convert_to_the_bit_as_pint_does() -> None:
         for si in (0.0, 1.0, 0.09, 5.83e-05, 0.0295, math.pi / 7, -12.5, 3.7):
             expected = float(ureg.Quantity(si, units._si_of(unit)).to(unit).magnitude)
             assert units.convert(si, unit) == expected, (unit, si)
+
+
+def test_every_display_unit_of_a_parameter_path_converts_without_pint() -> None:
+    """``display_value`` (the parameter paths' error messages) converts with the generated factors only."""
+    import tailright.units as units
+    from tailright.profiles.parameters import PARAMETER_PATHS
+
+    shown = {unit for _, unit in PARAMETER_PATHS.values() if unit is not None}
+    assert shown <= set(units.DISPLAY_UNITS), sorted(shown - set(units.DISPLAY_UNITS))
 
 
 def test_a_table_unit_of_another_dimension_keeps_pints_message() -> None:

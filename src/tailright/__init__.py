@@ -1,7 +1,7 @@
 """tailright: size and evaluate a ground-contact tail for self-righting legged robots.
 
 Implements the models of Casarez & Fearing, "Dynamic Terrestrial Self-Righting
-with a Minimal Tail" (see ``shared/paper``).
+with a Minimal Tail", IROS 2017 (the README's "Citing" gives the reference).
 
 The public API is importable from here; the heavier parts (numpy, scipy, numba,
 pint) load on first use, so ``import tailright`` stays light::
@@ -28,7 +28,7 @@ _LAZY = {
     "load_robot": "tailright.profiles.load",
     "load_surface": "tailright.profiles.load",
     "load_motor": "tailright.profiles.load",
-    "apply_overrides": "tailright.profiles.load",
+    "apply_overrides": "tailright.profiles.overrides",
     "size_motors": "tailright.design.motor_size",
     "TailrightInputError": "tailright.errors",
 }

@@ -55,7 +55,7 @@ def swing_telemetry(robot: Any) -> Any:
     from its LiPo, with its trajectory."""
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
     from tailright.profiles.load import load_controller, load_surface
-    from tailright.profiles.schema import with_component
+    from tailright.profiles.variants import with_component
 
     swing = with_component(robot, "controller", load_controller("swing"))
     options = SimulationOptions(flight="physical", trajectory=True, max_time=0.4)
