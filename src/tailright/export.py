@@ -32,7 +32,7 @@ def read_frame(path: Path) -> tuple[Any, dict[str, Any]]:
     or one of its exports (a CSV with its sidecar, read back to the bit; a JSON document)."""
     import pyarrow.parquet as pq
 
-    from tailright.sweep.tables import METADATA_KEY
+    from tailright.io import METADATA_KEY
 
     source = str(path)
     if not path.is_file():
@@ -146,11 +146,11 @@ def write_table(table: Any, path: Path) -> list[Path]:
     """Write a tailright table (pyarrow, its provenance in the schema metadata) to ``path``: Parquet, or as
     its suffix says (:data:`FORMATS`, the provenance beside a CSV); returns the files written."""
     if path.suffix.lower() in FORMATS:
-        from tailright.sweep.tables import METADATA_KEY
+        from tailright.io import METADATA_KEY
 
         raw = (table.schema.metadata or {}).get(METADATA_KEY)
         return export(table.replace_schema_metadata(None).to_pandas(), json.loads(raw) if raw else {}, path)
-    from tailright.sweep.tables import write_atomically
+    from tailright.io import write_atomically
 
     write_atomically(table, path)
     return [path]

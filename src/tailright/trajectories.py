@@ -3,7 +3,7 @@
 A trajectory file is a Parquet table, one row per sample (``t_ms``, ``x_cm``, ... ``mode``,
 ``phase``: :meth:`tailright.physics.results.Trajectory.to_pandas`), whose schema metadata holds
 pandas' own key and the same ``tailright`` key as a sweep table
-(:mod:`tailright.sweep.tables`), with ``"kind": "trajectory"``:
+(:mod:`tailright.io`), with ``"kind": "trajectory"``:
 
 ``profiles``
     ``robot_ref`` and ``surface_ref`` as given (``--robot``, ``--surface``), ``overrides`` (the
@@ -55,7 +55,7 @@ def trajectory_metadata(
     from datetime import datetime
 
     from tailright import __version__
-    from tailright.sweep.tables import git_commit, library_versions
+    from tailright.io import git_commit, library_versions
 
     return {
         "kind": KIND,
@@ -82,7 +82,7 @@ def write_trajectory(frame: Any, path: Path, metadata: Mapping[str, Any]) -> Non
     """Write a trajectory DataFrame with its metadata to ``path`` (atomically, like sweep tables)."""
     import pyarrow as pa
 
-    from tailright.sweep.tables import table_schema, write_atomically
+    from tailright.io import table_schema, write_atomically
 
     kinds = {"float64": "float64", "int64": "int64", "bool": "bool"}
     columns = [(name, kinds.get(str(dtype), "string")) for name, dtype in frame.dtypes.items()]
@@ -97,7 +97,7 @@ def read_trajectory(path: Path, source: str = "--trajectory") -> tuple[Any, dict
     import pandas as pd
     import pyarrow.parquet as pq
 
-    from tailright.sweep.tables import METADATA_KEY, read_metadata
+    from tailright.io import METADATA_KEY, read_metadata
 
     where = f"{source} {path}"
     if not path.is_file():

@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 from tailright.animation import RobotOutline, tail_tip
 from tailright.cli import app
 from tailright.cli._maneuver import trajectory_inputs
-from tailright.sweep.tables import read_metadata
+from tailright.io import read_metadata
 from tailright.trajectories import read_trajectory
 from tests.cli.helpers import assert_input_error
 

@@ -119,8 +119,9 @@ def test_sweep_batch_rows_equal_single_runs(paper_robot: Robot) -> None:
     """The sweeps' compiled batch path builds the same rows as one simulate_righting per point."""
     import json
 
+    from tailright.io import columns_to_rows
     from tailright.sweep.models import MODELS, _terrestrial_row
-    from tailright.sweep.tables import columns_to_rows, rows_to_columns
+    from tailright.sweep.tables import rows_to_columns
 
     model = MODELS["terrestrial"]
     for flight in ("paper", "ballistic"):

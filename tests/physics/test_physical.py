@@ -403,8 +403,9 @@ def test_resolve_impact_matches_the_supervisor_on_two_legs() -> None:
 
 
 def test_sweep_batch_rows_carry_the_physical_columns(robot: Robot, wood: Surface) -> None:
+    from tailright.io import columns_to_rows
     from tailright.sweep.models import MODELS
-    from tailright.sweep.tables import columns_to_rows, rows_to_columns
+    from tailright.sweep.tables import rows_to_columns
 
     model = MODELS["terrestrial"]
     options = model.resolve_options({"flight": "physical"})

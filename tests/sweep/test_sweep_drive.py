@@ -40,7 +40,7 @@ def test_compiled_rows_equal_the_python_rows_with_each_controller(tmp_path: Path
         tmp_path,
     )
     points = [spec.resolve(p.values) for p in spec.points()]
-    from tailright.sweep.tables import columns_to_rows
+    from tailright.io import columns_to_rows
 
     batch = columns_to_rows(models.terrestrial_batch(points))  # (the cells a table holds)
     single = [models.terrestrial(*p) for p in points]

@@ -12,11 +12,11 @@ import pytest
 import yaml
 
 from tailright.errors import TailrightInputError
+from tailright.io import read_metadata
 from tailright.profiles.schema import PARAMETER_PATHS
 from tailright.sweep.montecarlo import summary_path
 from tailright.sweep.run import parts_dir, run_sweep
 from tailright.sweep.spec import TERRAIN_SEED, load_spec, parse_spec
-from tailright.sweep.tables import read_metadata
 
 ROOT = Path(__file__).resolve().parents[2]
 

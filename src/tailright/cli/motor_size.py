@@ -307,7 +307,7 @@ def _write_table(sizing: MotorSizing, path: Path) -> None:
 
     from tailright import __version__
     from tailright.export import write_table
-    from tailright.sweep.tables import rows_to_table, table_schema
+    from tailright.io import rows_to_table, table_schema
 
     rows = sizing.rows()
     kinds = {bool: "bool", int: "int64", float: "float64", str: "string"}

@@ -283,7 +283,7 @@ def _table_surface(path: Path) -> dict[str, Any]:
     """The surface a sweep table's metadata records (empty for a table without tailright metadata)."""
     import pyarrow.parquet as pq
 
-    from tailright.sweep.tables import METADATA_KEY, read_metadata
+    from tailright.io import METADATA_KEY, read_metadata
 
     if METADATA_KEY not in (pq.read_schema(path).metadata or {}):
         return {}
@@ -384,7 +384,7 @@ def _design_columns(path: Path) -> list[str]:
     """A Monte-Carlo trial table's design columns, from its metadata (none without it)."""
     import pyarrow.parquet as pq
 
-    from tailright.sweep.tables import METADATA_KEY, read_metadata
+    from tailright.io import METADATA_KEY, read_metadata
 
     if METADATA_KEY not in (pq.read_schema(path).metadata or {}):
         return []
@@ -407,8 +407,8 @@ def pareto_cmd(
     """The trials of an optimisation study, objective against objective, with the Pareto front."""
     from tailright.cli._maneuver import parse_size
     from tailright.errors import TailrightInputError
+    from tailright.io import read_metadata
     from tailright.plots import pareto_figure
-    from tailright.sweep.tables import read_metadata
 
     _check_out(out)
     frame = _table(table)

@@ -222,7 +222,7 @@ def info(
     from rich.table import Table
 
     from tailright.cli.common import from_option, print_json
-    from tailright.sweep.tables import read_metadata
+    from tailright.io import read_metadata
 
     with from_option("TABLE.parquet", file):
         meta = read_metadata(file)

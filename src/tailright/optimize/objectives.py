@@ -229,9 +229,9 @@ def monte_carlo_batch(spec: OptimizeSpec, design: Mapping[str, Any], *, index: i
 def monte_carlo_summary(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int = 0) -> MonteCarloSummary:
     """Run :func:`monte_carlo_batch` through the sweep's chunk runner and summarise it per surface with the
     sweep's own summary (the table ``tailright sweep`` writes as ``T.summary.parquet``)."""
+    from tailright.io import columns_to_rows, columns_to_table, table_schema
     from tailright.sweep.montecarlo import summarize
     from tailright.sweep.run import column_types, run_chunk
-    from tailright.sweep.tables import columns_to_rows, columns_to_table, table_schema
 
     batch = monte_carlo_batch(spec, design, index=index)
     columns = run_chunk(spec.sweep.resolver, batch)

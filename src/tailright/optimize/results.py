@@ -21,7 +21,7 @@ from tailright.optimize.spec import OptimizeSpec
 def provenance(spec: OptimizeSpec, info: Any, run: Mapping[str, Any]) -> dict[str, Any]:
     """The ``tailright`` metadata document of a trial table (the sweep tables' keys where they apply)."""
     from tailright import __version__
-    from tailright.sweep.tables import git_commit, library_versions
+    from tailright.io import git_commit, library_versions
 
     sweep = spec.sweep
     libraries = library_versions()
@@ -79,8 +79,8 @@ def write_results(
     """Write the trial table to ``out`` atomically: Parquet, or CSV/JSON by its suffix
     (:func:`tailright.export.write_table`)."""
     from tailright.export import write_table
+    from tailright.io import rows_to_table, table_schema
     from tailright.optimize.study import trial_columns
-    from tailright.sweep.tables import rows_to_table, table_schema
 
     schema = table_schema(trial_columns(spec), dict(metadata))
     write_table(rows_to_table(rows, schema), out)

@@ -51,7 +51,7 @@ class AxisPath:
 
     @property
     def column_type(self) -> str:
-        """The table column's type (:func:`tailright.sweep.tables.arrow_type` names)."""
+        """The table column's type (:func:`tailright.io.arrow_type` names)."""
         if self.profile:
             return "string"
         if self.integer:

@@ -21,8 +21,8 @@ from collections.abc import Iterator
 from typing import Any
 
 from tailright.errors import TailrightInputError
+from tailright.io import Column
 from tailright.sweep.spec import PointBatch, Resolver, SweepSpec
-from tailright.sweep.tables import Column
 
 TASK_RETRIES = 2
 """``retries=`` of each chunk's Dask task: reruns of a task that *raised* on a worker (a point's

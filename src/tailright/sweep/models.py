@@ -11,7 +11,7 @@ a model's results change, so that checkpoints and committed tables made by the o
 are not mistaken for the new one's.
 
 ``evaluate_batch`` runs a list of points and returns their outputs by column (one list or numpy
-array per output, :data:`tailright.sweep.tables.Column`); without a ``batch`` function of its own
+array per output, :data:`tailright.io.Column`); without a ``batch`` function of its own
 a model's rows are turned into columns. The terrestrial model's batch runs the compiled solver
 once per chunk and builds its columns straight from the result vectors and event logs.
 """

@@ -125,7 +125,7 @@ def write_summary(out: Path, design_columns: Sequence[tuple[str, str]], target: 
     import pyarrow.parquet as pq
 
     from tailright.export import write_table
-    from tailright.sweep.tables import columns_to_table, read_metadata, table_schema
+    from tailright.io import columns_to_table, read_metadata, table_schema
 
     metadata = dict(read_metadata(out))
     trials = pq.ParquetFile(out).read()

@@ -35,23 +35,18 @@ from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
-from tailright.sweep.cluster import _ClusterGone, _execute_dask, _quiet_distributed
-from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
-from tailright.sweep.tables import (
-    ID_COLUMNS,
-    PART_OPTIONS,
-    STATUS_COLUMNS,
+from tailright.io import (
     Column,
-    assemble,
     columns_to_table,
     git_commit,
     library_versions,
     read_metadata,
-    rows_to_columns,
-    scatter,
     table_schema,
     write_atomically,
 )
+from tailright.sweep.cluster import _ClusterGone, _execute_dask, _quiet_distributed
+from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
+from tailright.sweep.tables import ID_COLUMNS, PART_OPTIONS, STATUS_COLUMNS, assemble, rows_to_columns, scatter
 
 DEFAULT_MAX_POINTS = 1_000_000
 WORK_PER_WORKER_S = 2.0
@@ -218,7 +213,7 @@ def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
 def chunk_rows(resolver: Resolver, batch: PointBatch) -> list[dict[str, Any]]:
     """:func:`run_chunk`'s table rows, row by row (Python values, ``None`` for null), for callers that
     evaluate a few points and read them as rows (``tailright optimize``'s designs)."""
-    from tailright.sweep.tables import columns_to_rows
+    from tailright.io import columns_to_rows
 
     return columns_to_rows(run_chunk(resolver, batch))
 
