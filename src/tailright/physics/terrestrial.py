@@ -39,16 +39,16 @@ Flight models (``SimulationOptions.flight``):
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from tailright.physics import layout
+from tailright.physics.decode import RESULT_INDEX, decode_runs
+from tailright.physics.decode import label as label  # (tailright.physics.reference imports it from here)
 from tailright.physics.layout import FLIGHT_MODELS, Parameters, parameter_vector
-from tailright.physics.modes import Mode, slip_directions
-from tailright.physics.results import ROLLS, Event, RightingResult, RollResult, rights_first
+from tailright.physics.results import ROLLS, RightingResult, RollResult, rights_first
 from tailright.profiles.schema import CONTROLLER_KINDS, Robot, Surface
 
 SOLVERS = ("fast", "reference")
@@ -278,85 +278,7 @@ def simulate_many(parameters: list[Parameters], options: SimulationOptions) -> t
 
 # ------------------------------------------------------------------------------ decoding
 
-_R = {name: i for i, name in enumerate(layout.RESULTS)}
-_E = {name: i for i, name in enumerate(layout.EVENT_LOG)}
-
-
-def label(code: int) -> str:
-    """Text of an event log's before/after code: a mode's label or a special label."""
-    if code < 0:
-        return layout.LABELS[-code - 1]
-    return Mode(*layout.mode_states(code)).label
-
-
-def cause_name(slot: int, state: int) -> str:
-    """Text of an event log's cause."""
-    return "start" if slot < 0 else layout.event_slot_name(slot, state)
-
-
-def consistent_labels(mask: int) -> str:
-    """The modes of a consistent-mode bit mask (bit = the code of the shell and tail states), as text."""
-    states = [code for _, code in layout.CONTACT_STATES]
-    modes = itertools.product(states, repeat=2)  # the mode selection's order (shell, tail)
-    labels = [Mode(*mode).label for mode in modes if mask >> layout.mode_code(mode) & 1]
-    return ", ".join(labels) or "none"
-
-
-def decode_events(events: np.ndarray, n_events: int) -> list[Event]:
-    """The event log as :class:`Event` objects."""
-    return [
-        Event(
-            float(row[_E["time"]]),
-            cause_name(int(row[_E["cause"]]), int(row[_E["cause_state"]])),
-            label(int(row[_E["before"]])),
-            label(int(row[_E["after"]])),
-        )
-        for row in events[:n_events]
-    ]
-
-
-def detail_text(reason: str | None, options: SimulationOptions, consistent_mask: int, last_mode: str) -> str:
-    """The one-line explanation of a failure ``reason`` (``last_mode``: the last mode entered)."""
-    if reason in ("ambiguous_contact", "inconsistent_contact"):
-        return "consistent modes: " + consistent_labels(consistent_mask)
-    if reason == "stalled":
-        return f"the motor cannot move the robot in mode '{last_mode}'"
-    if reason == "timeout":
-        return f"not righted within {options.max_time:g} s"
-    if reason == "too_many_switches":
-        return f"more than {options.max_switches} mode switches"
-    if reason == "too_many_steps":
-        return f"more than {options.max_steps} integration steps (the step size collapsed?)"
-    if reason in ("shell_touchdown", "tail_touchdown"):
-        return f"the {reason.split('_')[0]} touched down (no impact model)"
-    if reason == "lifted_without_rotation":
-        return "the shell left the ground without forward body rotation; try --flight ballistic"
-    if reason == "integration_failed":
-        return "step size underflow"
-    if reason == "over_rotated":
-        return "the robot rolled on past its legs over the far shell edge"
-    if reason == "fell_back":
-        return "the robot fell back onto its shell"
-    if reason == "inconsistent_impact":
-        return "no impulses satisfy the plastic impact law with Coulomb friction"
-    return ""
-
-
-def integrated_modes(events: np.ndarray, n_events: int, reason: str | None) -> list[tuple[int, ...]]:
-    """The modes that were integrated: every mode entered and followed by another event (or by the
-    time limit or an integrator failure), as contact-state tuples."""
-    after = events[:n_events, _E["after"]].astype(int).tolist()
-    open_end = reason in ("timeout", "integration_failed", "too_many_steps")
-    return [layout.mode_states(code) for k, code in enumerate(after) if code >= 0 and (k + 1 < n_events or open_end)]
-
-
-def last_mode_label(events: np.ndarray, n_events: int) -> str:
-    """The label of the last entry of the log's after column that is not ``righted``."""
-    righted = -(layout.LABELS.index("righted") + 1)
-    for code in events[:n_events, _E["after"]].astype(int)[::-1].tolist():
-        if code != righted:
-            return label(code)
-    return "?"
+_R = RESULT_INDEX
 
 
 def _nan_to_none(value: float) -> float | None:
@@ -364,20 +286,16 @@ def _nan_to_none(value: float) -> float | None:
 
 
 def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -> RightingResult:
-    """A :class:`RightingResult` from a result vector and an event log (either integrator's)."""
-    n_events = int(result[_R["n_events"]])
-    reason = layout.REASONS[int(result[_R["reason"]])]
-    event_list = decode_events(events, n_events)
-    body_dirs, tail_dirs = slip_directions(Mode(*m) for m in integrated_modes(events, n_events, reason))
-    righted = bool(result[_R["righted"]])
-    physical = options.flight == "physical"
-    righting_time = _nan_to_none(result[_R["righting_time"]])
+    """A :class:`RightingResult` from a result vector and an event log (either integrator's), through the
+    decoder of many runs (:func:`tailright.physics.decode.decode_runs`)."""
+    runs = decode_runs(options, result[np.newaxis], events[np.newaxis])
+    body_dirs, tail_dirs = runs.slips[0]
     return RightingResult(
-        righted=righted,
-        righting_time=righting_time if (righted or physical) else None,
-        reason=None if righted else (reason or "unknown"),
+        righted=bool(runs.righted[0]),
+        righting_time=_nan_to_none(runs.righting_time[0]),
+        reason=runs.reasons[0],
         flight_model=options.flight,
-        events=event_list,
+        events=runs.events(0),
         contact_end_time=_nan_to_none(result[_R["contact_end_time"]]),
         shell_liftoff_time=_nan_to_none(result[_R["shell_liftoff_time"]]),
         body_angle_at_contact_end=_nan_to_none(result[_R["body_angle_at_contact_end"]]),
@@ -394,7 +312,7 @@ def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -
         tail_slip_directions=tail_dirs,
         switches=int(result[_R["switches"]]),
         final_time=float(result[_R["final_time"]]),
-        detail=detail_text(reason, options, int(result[_R["consistent_mask"]]), last_mode_label(events, n_events)),
+        detail=runs.details[0],
         trajectory=None,
         outcome=layout.OUTCOMES[int(result[_R["outcome"]])],
         first_180_time=_nan_to_none(result[_R["first_180_time"]]),

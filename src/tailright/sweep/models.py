@@ -18,6 +18,7 @@ once per chunk and builds its columns straight from the result vectors and event
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -416,84 +417,41 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
 def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
     """:func:`_terrestrial_row`'s values by column, from one compiled batch (no per-point result objects).
 
-    The numbers are whole-column numpy operations on the result vectors, the same operations
-    :func:`tailright.physics.terrestrial.decode` applies to one; the text columns come from the
-    event logs, each distinct event and each distinct event sequence decoded once.
+    The batch is decoded once (:func:`tailright.physics.decode.decode_runs`, the decoder of
+    :func:`tailright.physics.terrestrial.decode`); the numbers are whole-column numpy operations on
+    the result vectors, and the events' JSON is written once per distinct event.
     """
     import numpy as np
 
     from tailright.physics import layout
     from tailright.physics import terrestrial as tr
-    from tailright.physics.modes import Mode, slip_directions
+    from tailright.physics.decode import decode_runs
 
     results, logs = tr.simulate_many(parameters, simulation)
+    runs = decode_runs(simulation, results, logs)
     count = len(parameters)
-    col = {name: i for i, name in enumerate(layout.RESULTS)}
-    ev = {name: i for i, name in enumerate(layout.EVENT_LOG)}
     physical = simulation.flight == "physical"
-
-    def value(name: str) -> Any:
-        return results[:, col[name]]
-
-    righted = value("righted") != 0
-    righting_ms = value("righting_time") * 1e3
-    if not physical:
-        righting_ms[~righted] = np.nan  # (null: no righting time without righting)
-    reason_codes = value("reason").astype(np.int64).tolist()
-    masks = value("consistent_mask").astype(np.int64).tolist()
-    n_events = value("n_events").astype(np.int64)
+    value = runs.value
     losses = value("impact_loss") + value("lock_loss") if physical else 0.0
 
-    # the event logs, flattened: the logged events of point 0, then those of point 1, ...
-    logged = np.minimum(n_events, logs.shape[1])
-    width = int(logged.max(initial=0))
-    flat = logs[:, :width][np.arange(width) < logged[:, None]]
-    bounds = np.concatenate(([0], np.cumsum(logged))).tolist()
-    starts, ends = bounds[:-1], bounds[1:]
-    codes = flat[:, [ev["cause"], ev["cause_state"], ev["before"], ev["after"]]].astype(np.int64).T.tolist()
-    keys = list(zip(*codes, strict=True))
-    entries: dict[tuple[int, ...], str] = {}
-    for key in dict.fromkeys(keys):
-        cause, state, before, after = key
-        names = {"cause": tr.cause_name(cause, state), "before": tr.label(before), "after": tr.label(after)}
-        entries[key] = json.dumps(names, separators=(",", ":"))[1:]
-    texts = [
-        '{"t_ms":' + repr(t) + "," + entries[key]
-        for t, key in zip((flat[:, ev["time"]] * 1e3).tolist(), keys, strict=True)
-    ]
-    events = ["[" + ",".join(texts[a:b]) + "]" for a, b in zip(starts, ends, strict=True)]
-
-    # the slip directions and the last mode follow from a point's event codes alone: once per sequence
-    n_list = n_events.tolist()
-    sequences = [(tuple(keys[a:b]), n, code) for a, b, n, code in zip(starts, ends, n_list, reason_codes, strict=True)]
-    decoded: dict[tuple[Any, ...], tuple[str, str, str]] = {}
-    for k, sequence in enumerate(sequences):
-        if sequence not in decoded:
-            log = logs[k, : n_list[k]]
-            modes = tr.integrated_modes(log, n_list[k], layout.REASONS[reason_codes[k]])
-            body, tail = slip_directions(Mode(*m) for m in modes)
-            decoded[sequence] = (
-                ",".join(f"{d:+d}" for d in body),
-                ",".join(f"{d:+d}" for d in tail),
-                tr.last_mode_label(log, n_list[k]),
-            )
-    per_point = [decoded[sequence] for sequence in sequences]
-    detail_keys = list(zip(reason_codes, masks, (d[2] for d in per_point), strict=True))
-    details = {
-        key: tr.detail_text(layout.REASONS[key[0]], simulation, key[1], key[2]) or None
-        for key in dict.fromkeys(detail_keys)
+    entries = {
+        key: json.dumps({"cause": cause, "before": before, "after": after}, separators=(",", ":"))[1:]
+        for key, (cause, before, after) in runs.event_names.items()
     }
-    reasons = [
-        None if ok else (layout.REASONS[code] or "unknown")
-        for ok, code in zip(righted.tolist(), reason_codes, strict=True)
+    texts = [
+        '{"t_ms":' + repr(t * 1e3) + "," + entries[key]
+        for t, key in zip(runs.event_times, runs.event_keys, strict=True)
     ]
+    bounds = runs.event_bounds
+    events = ["[" + ",".join(texts[a:b]) + "]" for a, b in itertools.pairwise(bounds)]
+    slips = {slip: [",".join(f"{d:+d}" for d in part) for part in slip] for slip in dict.fromkeys(runs.slips)}
 
     motor, friction, change = value("motor_work"), value("friction_work"), value("energy_change")
     columns: Columns = {
-        "righted": righted,
-        "righting_time_ms": righting_ms,
-        "reason": reasons,
-        "detail": [details[key] for key in detail_keys],
+        "righted": np.array(runs.righted, dtype=np.bool_),
+        "righting_time_ms": np.array(runs.righting_time) * 1e3,
+        "reason": runs.reasons,
+        "detail": [detail or None for detail in runs.details],
         "flight_model": [simulation.flight] * count,
         "contact_end_ms": value("contact_end_time") * 1e3,
         "shell_liftoff_ms": value("shell_liftoff_time") * 1e3,
@@ -510,8 +468,8 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
         "friction_work_J": friction,
         "energy_change_J": change,
         "energy_residual_J": motor - friction - losses - change,
-        "body_slip_directions": [d[0] for d in per_point],
-        "tail_slip_directions": [d[1] for d in per_point],
+        "body_slip_directions": [slips[slip][0] for slip in runs.slips],
+        "tail_slip_directions": [slips[slip][1] for slip in runs.slips],
         "switches": value("switches").astype(np.int64),
         "final_time_ms": value("final_time") * 1e3,
         "events": events,
