@@ -120,7 +120,8 @@ def test_sweep_batch_rows_equal_single_runs(paper_robot: Robot) -> None:
     import json
 
     from tailright.io import columns_to_rows
-    from tailright.sweep.models import MODELS, _terrestrial_row
+    from tailright.sweep.models import MODELS
+    from tailright.sweep.models.terrestrial import _terrestrial_row
     from tailright.sweep.tables import rows_to_columns
 
     model = MODELS["terrestrial"]

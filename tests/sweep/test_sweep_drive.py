@@ -8,10 +8,15 @@ from pathlib import Path
 
 import pytest
 
-from tailright.sweep import models
+from tailright.sweep.models import terrestrial as terrestrial_model
 from tailright.sweep.spec import parse_spec
 
-DRIVE_COLUMNS = [name for name, _ in models._PHYSICAL_OUTPUTS[models._PHYSICAL_OUTPUTS.index(("attempts", "int64")) :]]
+DRIVE_COLUMNS = [
+    name
+    for name, _ in terrestrial_model._PHYSICAL_OUTPUTS[
+        terrestrial_model._PHYSICAL_OUTPUTS.index(("attempts", "int64")) :
+    ]
+]
 
 
 def _spec(text: str, tmp_path: Path):
@@ -42,8 +47,8 @@ def test_compiled_rows_equal_the_python_rows_with_each_controller(tmp_path: Path
     points = [spec.resolve(p.values) for p in spec.points()]
     from tailright.io import columns_to_rows
 
-    batch = columns_to_rows(models.terrestrial_batch(points))  # (the cells a table holds)
-    single = [models.terrestrial(*p) for p in points]
+    batch = columns_to_rows(terrestrial_model.terrestrial_batch(points))  # (the cells a table holds)
+    single = [terrestrial_model.terrestrial(*p) for p in points]
     for a, b in zip(batch, single, strict=True):
         for column in [*DRIVE_COLUMNS, "outcome", "righting_time_ms", "events"]:
             x, y = a[column], b[column]

@@ -127,7 +127,7 @@ def _id_by_definition(s: Any, values: dict[str, Any]) -> str:
     import json
 
     from tailright.profiles.schema import profile_data
-    from tailright.sweep.models import set_option
+    from tailright.sweep.models.model import set_option
 
     def canonical(data: Any) -> str:
         return json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
@@ -170,7 +170,7 @@ def test_a_column_is_displayed_as_its_values_one_by_one() -> None:
 def test_batch_resolution_equals_resolving_each_point_alone() -> None:
     """Each distinct robot and surface is built once per chunk: the same profiles, options and errors."""
     from tailright.profiles.schema import with_parameters
-    from tailright.sweep.models import set_option
+    from tailright.sweep.models.model import set_option
 
     s = spec(MIXED)
     batch = s.batch(0, s.count)

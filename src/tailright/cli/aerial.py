@@ -89,10 +89,10 @@ def aerial(
 
 
 def aerial_row(robot: Robot, surface: Surface, end_mass: float, include_tail_rod: bool = False) -> dict:
-    """The aerial model's row (:func:`tailright.sweep.models.aerial`; ``surface`` is unused by the model)
+    """The aerial model's row (:func:`tailright.sweep.models.aerial.aerial`; ``surface`` is unused by the model)
     with the robot, motor and tail length."""
     from tailright.sweep.models import MODELS
-    from tailright.sweep.models import aerial as aerial_model
+    from tailright.sweep.models.aerial import aerial as aerial_model
 
     options = MODELS["aerial"].resolve_options({"end_mass": end_mass, "include_tail_rod": include_tail_rod})
     row = aerial_model(robot, surface, options)

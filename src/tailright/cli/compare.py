@@ -78,7 +78,7 @@ def compare(
     from tailright.design.paper import paper_initial_slip
     from tailright.errors import TailrightInputError
     from tailright.sweep.models import MODELS
-    from tailright.sweep.models import terrestrial as terrestrial_model
+    from tailright.sweep.models.terrestrial import terrestrial as terrestrial_model
 
     masses = [m for m in (part.strip() for part in end_masses.split(",")) if m]
     if not masses:

@@ -523,7 +523,7 @@ def _slope_table(pairs: list[tuple[Any, Any]], slopes: list[float]) -> Any:
     import pandas as pd
 
     from tailright.physics.quasistatic import slope_limits
-    from tailright.sweep.models import quasi_static
+    from tailright.sweep.models.quasi_static import quasi_static
 
     rows = []
     for robot, surface in pairs:

@@ -58,7 +58,7 @@ def quasi_static(
     A negative limit is a downhill slope: level ground already fails.
     """
     from tailright.cli.common import print_json, resolve_inputs
-    from tailright.sweep.models import quasi_static as quasi_static_row
+    from tailright.sweep.models.quasi_static import quasi_static as quasi_static_row
 
     robot_profile, surface_profile = resolve_inputs(robot, surface, sets, profiles)
     data = {

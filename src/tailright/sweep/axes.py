@@ -17,7 +17,7 @@ from typing import Any
 
 from tailright.errors import TailrightInputError
 from tailright.profiles.schema import COMPONENTS, PARAMETER_PATHS, column_name
-from tailright.sweep.models import Model, OptionSpec
+from tailright.sweep.models.model import Model, OptionSpec
 from tailright.sweep.uncertain import Trials
 
 SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")

@@ -14,7 +14,7 @@ from typing import Any
 
 from tailright.profiles.schema import COMPONENTS, Robot, Surface, with_component, with_parameters
 from tailright.sweep.axes import AxisPath
-from tailright.sweep.models import set_option
+from tailright.sweep.models.model import set_option
 
 
 @dataclass(frozen=True)

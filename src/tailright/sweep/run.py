@@ -1,7 +1,7 @@
 """Run a sweep: chunks of points in local processes (joblib/loky) or on a Dask cluster, checkpointed, resumable.
 
 * The points are cut into chunks of a fixed size (the model's
-  :attr:`~tailright.sweep.models.Model.chunk_size` unless given). Chunk boundaries never
+  :attr:`~tailright.sweep.models.model.Model.chunk_size` unless given). Chunk boundaries never
   depend on ``jobs`` or the backend and every point is computed on its own, so the table's
   data are bit-identical however the sweep ran.
 * Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
@@ -152,7 +152,7 @@ def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
     """Local workers for ``points`` points of ``spec`` when ``--jobs`` is not given.
 
     All the cores for a big sweep; fewer, down to one (in-process), when the estimated work
-    (:meth:`~tailright.sweep.models.Model.work_seconds`) would not pay for starting them.
+    (:meth:`~tailright.sweep.models.model.Model.work_seconds`) would not pay for starting them.
     """
     cores = cores or os.cpu_count() or 1
     work = spec.model.work_seconds(spec.options, points)

@@ -28,7 +28,7 @@ written, the first axis varying slowest. Axis paths are
   motor-mass difference), after the ``robot`` axis and before the parameter paths, so
   ``motor.voltage`` or ``motor.gear_ratio`` apply to the swapped motor;
 * ``options.<name>``: a model option (``options.initial_slip``, ``options.flight``);
-* sweep-only paths of a model (:attr:`tailright.sweep.models.Model.option_paths`):
+* sweep-only paths of a model (:attr:`tailright.sweep.models.model.Model.option_paths`):
   ``aerial.end_mass`` (a mass) and ``aerial.end_mass_fraction`` (of the robot's total mass).
 
 For larger spaces, ``sampling: {method: sobol | lhs, n: 4096, seed: 1, bounds: {PATH: {low:
@@ -91,7 +91,8 @@ from tailright.sweep.axes import (
     axis_path,
     unit_sample,
 )
-from tailright.sweep.models import Model, get_model, set_option
+from tailright.sweep.models import get_model
+from tailright.sweep.models.model import Model, set_option
 from tailright.sweep.points import Point, PointBatch, Resolver
 from tailright.sweep.uncertain import Trials
 

@@ -8,7 +8,7 @@ swept inputs
     one column per swept path, units in the name (``tail_length_cm``, ``mu_body``,
     ``surface``, ``initial_slip_cm_s``, ``end_mass_fraction``).
 outputs
-    the model's row (:attr:`tailright.sweep.models.Model.outputs`), named as in the
+    the model's row (:attr:`tailright.sweep.models.model.Model.outputs`), named as in the
     model's JSON (``righted``, ``righting_time_ms``, ``required_torque_mNm``). An output
     with the same name as a swept input is left out (the input column holds it).
 ``status``, ``error``
