@@ -258,7 +258,7 @@ t1 = time.perf_counter()
 from tailright.sweep.spec import load_spec
 spec = load_spec(sys.argv[1])
 t2 = time.perf_counter()
-from tailright.sweep.run import run_chunk
+from tailright.sweep.chunk import run_chunk
 run_chunk(spec.resolver, spec.batch(0, 1))
 t3 = time.perf_counter()
 import pyarrow.parquet  # noqa: F401

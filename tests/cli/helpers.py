@@ -32,7 +32,7 @@ def run_cli(*args: str, cwd: Path | None = None, timeout: float = 600) -> subpro
 
 
 HOLD = ".hold-after-checkpoint"
-"""The file that holds a sweep after each checkpoint while it exists (``tailright.sweep.run.HOLD_ENV``)."""
+"""The file that holds a sweep after each checkpoint while it exists (``tailright.sweep.checkpoints.HOLD_ENV``)."""
 
 
 def release(folder: Path) -> None:
@@ -48,7 +48,7 @@ def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[sub
     The sweep is held after that checkpoint (the test hook ``TAILRIGHT_HOLD_AFTER_CHECKPOINT``) until
     :func:`release`: whatever the test sends it arrives while the sweep is still running, however fast or
     loaded the machine."""
-    from tailright.sweep.run import HOLD_ENV
+    from tailright.sweep.checkpoints import HOLD_ENV
 
     hold = folder / HOLD
     hold.touch()

@@ -7,7 +7,7 @@ import yaml
 
 from tailright.optimize.objectives import UNDEFINED_OBJECTIVES, evaluate_design
 from tailright.optimize.spec import parse_optimize_spec
-from tailright.sweep.run import chunk_rows
+from tailright.sweep.chunk import chunk_rows
 from tailright.sweep.spec import parse_spec
 
 SURFACES = ["wood", "loose-rocks"]

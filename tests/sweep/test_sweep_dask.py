@@ -221,24 +221,24 @@ def test_losing_the_only_worker_is_one_line_after_the_worker_timeout(tmp_path: P
 def test_distributed_log_is_quiet_during_a_sweep_and_its_errors_are_kept() -> None:
     import logging
 
-    from tailright.sweep.cluster import _quiet_distributed
+    from tailright.sweep.cluster import quiet_distributed
 
     seen: list[logging.LogRecord] = []
     collect = logging.Handler()
     collect.emit = seen.append  # type: ignore[method-assign]
     parent = logging.getLogger("distributed")
-    with _quiet_distributed():  # (imports distributed, which configures its loggers)
+    with quiet_distributed():  # (imports distributed, which configures its loggers)
         pass
     parent.addHandler(collect)
     try:
-        with _quiet_distributed():
+        with quiet_distributed():
             logging.getLogger("distributed.core").info("Connection to tcp://127.0.0.1:1 has been closed.")
             logging.getLogger("distributed.comm").warning("Reconnecting...")
             logging.getLogger("distributed.comm").error("a real error")
             assert seen == [], "nothing is printed while the sweep runs"
         assert [r.getMessage() for r in seen] == ["a real error"], "errors are logged at the end, the noise never"
         seen.clear()
-        with _quiet_distributed() as held:
+        with quiet_distributed() as held:
             logging.getLogger("distributed.comm").error("the scheduler is gone")
             held.drop()  # the sweep stopped because the cluster was lost: its one line says so
         assert seen == []

@@ -14,8 +14,9 @@ import yaml
 from tailright.errors import TailrightInputError
 from tailright.io import read_metadata
 from tailright.profiles.schema import PARAMETER_PATHS
+from tailright.sweep.checkpoints import parts_dir
 from tailright.sweep.montecarlo import summary_path
-from tailright.sweep.run import parts_dir, run_sweep
+from tailright.sweep.run import run_sweep
 from tailright.sweep.spec import TERRAIN_SEED, load_spec, parse_spec
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -11,7 +11,8 @@ import pytest
 import yaml
 
 from tailright.errors import TailrightInputError
-from tailright.sweep.run import auto_jobs, parts_dir, run_sweep
+from tailright.sweep.checkpoints import parts_dir
+from tailright.sweep.run import auto_jobs, run_sweep
 from tailright.sweep.spec import parse_spec
 
 QUASI_STATIC = """
@@ -213,7 +214,7 @@ def test_dask_local_cluster_equals_loky(tmp_path: Path) -> None:
 
 def test_an_in_process_sweep_leaves_the_garbage_collector_as_it_found_it(tmp_path: Path) -> None:
     """The first chunk runs with the collector paused and the solver's objects are frozen while the
-    chunks run (run._in_process); afterwards the caller's collector is as it was."""
+    chunks run (local._in_process); afterwards the caller's collector is as it was."""
     import gc
 
     s = spec(TERRESTRIAL)

@@ -414,7 +414,8 @@ def reporting_stops(target: Path, resume_command: str) -> Iterator[None]:
     """A sweep stopped by Ctrl-C or by a lost cluster: one line saying what was saved and the command that
     finishes it, and the exit status (:data:`EXIT_INTERRUPTED`, :data:`EXIT_CLUSTER_LOST`)."""
     from tailright.cli.common import report_error
-    from tailright.sweep.run import SweepClusterLost, SweepInterrupted, parts_dir
+    from tailright.sweep.checkpoints import parts_dir
+    from tailright.sweep.run import SweepClusterLost, SweepInterrupted
 
     try:
         yield

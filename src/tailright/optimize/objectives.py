@@ -3,7 +3,7 @@
 A design is a mapping of the spec's variables to values (SI floats or profile names). It is
 evaluated as the points ``{**design, surface: s}`` of the spec's evaluation space
 (:attr:`tailright.optimize.spec.OptimizeSpec.sweep`), through the sweep's own chunk runner
-(:func:`tailright.sweep.run.chunk_rows`: the compiled batch path of the terrestrial model, a point that
+(:func:`tailright.sweep.chunk.chunk_rows`: the compiled batch path of the terrestrial model, a point that
 raises becoming an error row), so a trial's per-surface rows are the rows ``tailright sweep`` writes
 for the same points, point ids included. The quasi-static margin, when a spec asks for it, runs the
 quasi-static model on the same resolved profiles (the same runner, the ``quasi-static`` model).
@@ -106,7 +106,7 @@ def surface_value(row: Mapping[str, Any], quantity: str) -> float | None:
 
 def evaluate_design(spec: OptimizeSpec, design: Mapping[str, Any], *, index: int = 0) -> Evaluation:
     """Evaluate ``design`` (variable path -> SI value or profile name) on every surface of ``spec``."""
-    from tailright.sweep.run import chunk_rows
+    from tailright.sweep.chunk import chunk_rows
 
     sweep = spec.sweep
     metrics: dict[str, float | None] = {}
@@ -230,8 +230,9 @@ def monte_carlo_summary(spec: OptimizeSpec, design: Mapping[str, Any], *, index:
     """Run :func:`monte_carlo_batch` through the sweep's chunk runner and summarise it per surface with the
     sweep's own summary (the table ``tailright sweep`` writes as ``T.summary.parquet``)."""
     from tailright.io import columns_to_rows, columns_to_table, table_schema
+    from tailright.sweep.chunk import run_chunk
     from tailright.sweep.montecarlo import summarize
-    from tailright.sweep.run import column_types, run_chunk
+    from tailright.sweep.run import column_types
 
     batch = monte_carlo_batch(spec, design, index=index)
     columns = run_chunk(spec.sweep.resolver, batch)
@@ -257,8 +258,8 @@ def _resolved_robot(spec: OptimizeSpec, design: Mapping[str, Any]) -> Any:
 
 def _quasi_static_margin(spec: OptimizeSpec, design: Mapping[str, Any], robot: Any) -> float | None:
     """Stall torque / the largest quasi-static required torque over the surfaces (``None``: not computable)."""
+    from tailright.sweep.chunk import chunk_rows
     from tailright.sweep.models import MODELS
-    from tailright.sweep.run import chunk_rows
 
     if robot is None:
         return None

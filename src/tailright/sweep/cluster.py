@@ -2,12 +2,12 @@
 
 dask.distributed is driven directly: one pure task per chunk (:func:`_dask_task`) submitted with
 ``Client.submit``, at most a few per thread of the cluster at a time, collected with ``as_completed``
-(:func:`_execute_dask`), never through joblib's Dask backend, which runs the tasks in the calling
+(:func:`execute_dask`), never through joblib's Dask backend, which runs the tasks in the calling
 process when the cluster has a single thread. The cluster is watched while the sweep runs
 (:class:`_ClusterWatch`): losing the scheduler, or every worker for ``worker_timeout`` seconds, raises
-:class:`_ClusterGone`, which :mod:`tailright.sweep.run` turns into
+:class:`ClusterGone`, which :mod:`tailright.sweep.run` turns into
 :class:`~tailright.sweep.run.SweepClusterLost` with the checkpoints kept. distributed's own log is held
-while the sweep runs (:func:`_quiet_distributed`).
+while the sweep runs (:func:`quiet_distributed`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,9 @@ from typing import Any
 
 from tailright.errors import TailrightInputError
 from tailright.io import Column
-from tailright.sweep.spec import PointBatch, Resolver, SweepSpec
+from tailright.sweep.chunk import chunk_task, error_message
+from tailright.sweep.points import PointBatch, Resolver
+from tailright.sweep.spec import SweepSpec
 
 TASK_RETRIES = 2
 """``retries=`` of each chunk's Dask task: reruns of a task that *raised* on a worker (a point's
@@ -33,24 +35,22 @@ _POLL_S = 0.05
 _HEALTH_S = 1.0
 
 
-class _ClusterGone(Exception):
-    """Raised inside :func:`_execute_dask`; :func:`~tailright.sweep.run.run_sweep` adds the checkpoint counts."""
+class ClusterGone(Exception):
+    """Raised inside :func:`execute_dask`; :func:`~tailright.sweep.run.run_sweep` adds the checkpoint counts."""
 
 
 def _dask_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column], dict[str, Any]]:
-    """A chunk's columns (:func:`tailright.sweep.run.run_chunk`) computed on a Dask worker, with where it
+    """A chunk's columns (:func:`tailright.sweep.chunk.run_chunk`) computed on a Dask worker, with where it
     ran (worker address, host, pid) for the metadata."""
     import socket
 
     from distributed import get_worker
 
-    from tailright.sweep.run import _task
-
-    chunk, columns = _task(resolver, chunk, batch)
+    chunk, columns = chunk_task(resolver, chunk, batch)
     return chunk, columns, {"address": get_worker().address, "host": socket.gethostname(), "pid": os.getpid()}
 
 
-def _execute_dask(
+def execute_dask(
     spec: SweepSpec,
     todo: list[tuple[int, int, int]],
     *,
@@ -66,7 +66,7 @@ def _execute_dask(
     submitted as they finish, so neither the client nor the scheduler holds a million-point
     sweep's points at once. Every second the loop checks the cluster (:class:`_ClusterWatch`): the
     client's connection (when it drops, distributed cancels every future with
-    ``scheduler-connection-lost``) and the worker count. Raises :class:`_ClusterGone` when the
+    ``scheduler-connection-lost``) and the worker count. Raises :class:`ClusterGone` when the
     scheduler is lost, when the cluster has had no worker for ``worker_timeout`` seconds, or when a
     chunk fails on the workers (:func:`_chunk_failure`).
     """
@@ -112,7 +112,7 @@ def _execute_dask(
 
 class _ClusterWatch:
     """The health of a Dask sweep's cluster: the client's connection and the worker count, checked at
-    most every :data:`_HEALTH_S` seconds; raises :class:`_ClusterGone` when the scheduler is lost or
+    most every :data:`_HEALTH_S` seconds; raises :class:`ClusterGone` when the scheduler is lost or
     the cluster has had no worker for ``worker_timeout`` seconds."""
 
     def __init__(self, client: Any, where: str, worker_timeout: float) -> None:
@@ -127,11 +127,11 @@ class _ClusterWatch:
         from concurrent.futures import CancelledError  # (what distributed raises; not asyncio's)
 
         if self.client.status != "running":
-            raise _ClusterGone(self.lost)
+            raise ClusterGone(self.lost)
         try:
             info = self.client.scheduler_info(n_workers=0)
         except (OSError, CancelledError):  # (the builtin TimeoutError is an OSError)
-            raise _ClusterGone(self.lost) from None
+            raise ClusterGone(self.lost) from None
         return int(info.get("n_workers", 0)), int(info.get("total_threads", 0))
 
     def start(self) -> int:
@@ -156,11 +156,11 @@ class _ClusterWatch:
             self.workerless_since = now
         elif now - self.workerless_since > self.worker_timeout:
             what = "lost its last worker" if self.had_workers else "has had no worker"
-            raise _ClusterGone(f"the Dask cluster {self.where} {what} (none for {self.worker_timeout:g} s)")
+            raise ClusterGone(f"the Dask cluster {self.where} {what} (none for {self.worker_timeout:g} s)")
         return None
 
 
-def _chunk_failure(chunk: int, status: str, result: Any, lost: str) -> _ClusterGone:
+def _chunk_failure(chunk: int, status: str, result: Any, lost: str) -> ClusterGone:
     """What a chunk's future that did not bring its columns says (``status``: the future's): cancelled
     (the scheduler's connection, or another reason), killed its workers, or raised ``TASK_RETRIES + 1``
     times."""
@@ -168,22 +168,20 @@ def _chunk_failure(chunk: int, status: str, result: Any, lost: str) -> _ClusterG
 
     from distributed import KilledWorker
 
-    from tailright.sweep.run import _message
-
     if status == "cancelled" or isinstance(result, CancelledError):
         reason = getattr(result, "reason", "scheduler-connection-lost")
-        return _ClusterGone(
+        return ClusterGone(
             lost
             if reason == "scheduler-connection-lost"
             else f"chunk {chunk} was cancelled on the Dask cluster ({reason})"
         )
     error = result[1] if isinstance(result, tuple) and len(result) == 3 else result
     if isinstance(error, KilledWorker):
-        return _ClusterGone(
+        return ClusterGone(
             f"chunk {chunk} killed {error.allowed_failures + 1} Dask workers "
             "(each died while running it; see the workers' logs)"
         )
-    return _ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): {_message(error)}")
+    return ClusterGone(f"chunk {chunk} failed on a Dask worker ({TASK_RETRIES + 1} tries): {error_message(error)}")
 
 
 def _stop_dask(client: Any, cluster: Any, running: dict[Any, int]) -> None:
@@ -220,7 +218,7 @@ class _HeldErrors(logging.Handler):
 
 
 @contextlib.contextmanager
-def _quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
+def quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
     """Silence distributed's log for the duration of a Dask sweep; keep its real errors.
 
     distributed logs connection changes (``Connection to ... has been closed``, reconnects,
@@ -273,4 +271,4 @@ def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
         ) from None
 
 
-__all__: list[str] = []
+__all__ = ["ClusterGone", "execute_dask", "quiet_distributed"]

@@ -6,12 +6,14 @@
   data are bit-identical however the sweep ran.
 * Each finished chunk is written, atomically, as ``TABLE.parquet.parts/chunk-NNNNNN.parquet``
   beside the output, with a ``manifest.json`` holding the spec's fingerprint. ``resume=True``
-  skips the chunks already there and refuses parts made by a different spec.
-* A chunk goes to its worker as a :class:`~tailright.sweep.spec.PointBatch` (the points' values
+  skips the chunks already there and refuses parts made by a different spec
+  (:mod:`tailright.sweep.checkpoints`).
+* A chunk goes to its worker as a :class:`~tailright.sweep.points.PointBatch` (the points' values
   by column, and their ids); workers only compute and return its columns
-  (:func:`run_chunk`); the parent process builds the tables and writes every file, so a dask
-  cluster needs no shared filesystem.
-* ``backend="dask"`` drives dask.distributed directly (:mod:`tailright.sweep.cluster`:
+  (:func:`tailright.sweep.chunk.run_chunk`); the parent process builds the tables and writes every
+  file, so a dask cluster needs no shared filesystem.
+* ``backend="loky"`` runs the chunks in this process or in local worker processes
+  (:mod:`tailright.sweep.local`); ``backend="dask"`` drives dask.distributed directly (:mod:`tailright.sweep.cluster`:
   ``Client.submit`` of one pure task per chunk, ``as_completed``), never joblib's Dask backend,
   which runs the tasks in the calling process when the cluster has a single thread. Every chunk
   runs on a worker of the cluster. Losing the scheduler, or every worker for ``worker_timeout``
@@ -22,15 +24,11 @@
 
 from __future__ import annotations
 
-import contextlib
-import json
 import os
 import shutil
 import time
-import warnings
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
-from datetime import UTC, datetime
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -44,19 +42,25 @@ from tailright.io import (
     table_schema,
     write_atomically,
 )
-from tailright.sweep.cluster import _ClusterGone, _execute_dask, _quiet_distributed
-from tailright.sweep.spec import PointBatch, Resolver, SweepSpec, chunks
-from tailright.sweep.tables import ID_COLUMNS, PART_OPTIONS, STATUS_COLUMNS, assemble, rows_to_columns, scatter
+from tailright.sweep.checkpoints import (
+    Checkpoints,
+    hold_after_checkpoint,
+    open_checkpoints,
+    part_path,
+    parts_dir,
+    saved_chunks,
+    timestamp,
+)
+from tailright.sweep.cluster import ClusterGone, execute_dask, quiet_distributed
+from tailright.sweep.local import execute_local, quiet_cancellation
+from tailright.sweep.spec import SweepSpec, chunks
+from tailright.sweep.tables import ID_COLUMNS, PART_OPTIONS, STATUS_COLUMNS, assemble
 
 DEFAULT_MAX_POINTS = 1_000_000
 WORK_PER_WORKER_S = 2.0
 """With ``jobs`` unset, a local sweep starts one worker per this much estimated work (up to the
 cores): a worker costs about 1 s to start (Python, numpy, numba and its cached solver)."""
-ASSEMBLY_MEMORY = 32 * 2**20
-"""Bytes of the chunk tables a run keeps in memory to assemble the output without reading their
-parts back (a 10,000-point terrestrial grid takes about 5 MB); the others are read from their parts."""
 BACKENDS: tuple[str, ...] = ("loky", "dask")
-MANIFEST = "manifest.json"
 DEFAULT_WORKER_TIMEOUT = 60.0
 """Seconds a Dask sweep waits while the cluster has no worker before it gives up."""
 
@@ -117,11 +121,6 @@ class SweepReport:
         return self.computed / self.compute_seconds if self.compute_seconds > 0 else float("inf")
 
 
-def parts_dir(out: Path) -> Path:
-    """Where the checkpoints of ``out`` live: ``TABLE.parquet.parts/``."""
-    return out.with_name(out.name + ".parts")
-
-
 def column_types(spec: SweepSpec) -> list[tuple[str, str]]:
     """The table's ``(column, type)`` list: ids, swept inputs, model outputs, status."""
     from tailright.sweep.montecarlo import SUCCESS_COLUMN, TRIAL_COLUMNS
@@ -159,170 +158,6 @@ def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
     return max(1, min(cores, int(work // WORK_PER_WORKER_S)))
 
 
-def run_chunk(resolver: Resolver, batch: PointBatch) -> dict[str, Column]:
-    """Evaluate one chunk of points; its table's columns (ids, swept inputs, outputs, status), by name.
-
-    A point that raises becomes an error row (status ``error``, the exception's message, no
-    outputs). Runs in the worker. Pure: the same points give the same columns in any process.
-    """
-    import numpy as np
-
-    from tailright.sweep.models import MODELS
-
-    model = MODELS[resolver.model_name]
-    count = len(batch)
-    columns: dict[str, Column] = {
-        "point_id": batch.point_ids,
-        "point_index": np.arange(batch.start, batch.start + count, dtype=np.int64),
-        **batch.trial_columns,
-    }
-    for axis in resolver.axis_paths:
-        columns[axis.column] = axis.display_column(batch.values[axis.path])
-    status: list[str] = ["ok"] * count
-    error: list[str | None] = [None] * count
-    resolved = resolver.resolve_batch(batch.values, count)
-    for k, point in enumerate(resolved):
-        if isinstance(point, Exception):
-            status[k], error[k] = "error", _message(point)
-    positions = [k for k, point in enumerate(resolved) if not isinstance(point, Exception)]
-    points = [resolved[k] for k in positions]
-    try:
-        outputs = model.evaluate_batch(points) if points else {}  # type: ignore[arg-type]
-    except Exception:  # one bad point in a batch: evaluate them one by one
-        rows: list[dict[str, Any]] = []
-        kept: list[int] = []
-        for k, (robot, surface, options) in zip(positions, points, strict=True):  # type: ignore[misc]
-            try:
-                rows.append(model.evaluate(robot, surface, options))
-                kept.append(k)
-            except Exception as exc:
-                status[k], error[k] = "error", _message(exc)
-        positions, outputs = kept, rows_to_columns(rows)
-    if len(positions) < count:
-        outputs = scatter([(positions, outputs)], count)
-    for name, column in outputs.items():
-        columns.setdefault(name, column)  # (an output named like a swept input: the input column holds it)
-    if batch.trial_columns:
-        from tailright.sweep.montecarlo import success
-
-        columns["success"] = success(outputs, status)
-    columns["status"], columns["error"] = status, error
-    return columns
-
-
-def chunk_rows(resolver: Resolver, batch: PointBatch) -> list[dict[str, Any]]:
-    """:func:`run_chunk`'s table rows, row by row (Python values, ``None`` for null), for callers that
-    evaluate a few points and read them as rows (``tailright optimize``'s designs)."""
-    from tailright.io import columns_to_rows
-
-    return columns_to_rows(run_chunk(resolver, batch))
-
-
-def _message(exc: BaseException) -> str:
-    text = " ".join(str(exc).split())
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
-
-
-def _task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
-    """One chunk's columns (the parent turns them into a table and writes it)."""
-    return chunk, run_chunk(resolver, batch)
-
-
-_GC_FROZEN = False
-
-
-def _ignore_interrupts() -> None:
-    """A local loky worker's initializer: Ctrl-C is the parent's to handle.
-
-    A terminal's Ctrl-C reaches the whole process group. Inside a task loky would hand the worker's
-    ``KeyboardInterrupt`` back quietly, but between tasks (loky's memory check after the first one)
-    the worker died printing a traceback under the parent's one-line "interrupted" message. The
-    parent stops its workers itself (closing the joblib generator terminates them), so the
-    workers ignore SIGINT from their start.
-    """
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _loky_task(resolver: Resolver, chunk: int, batch: PointBatch) -> tuple[int, dict[str, Column]]:
-    """:func:`_task` in a local loky worker: its first chunk with the collector paused
-    (:func:`_collector_paused`), then ``gc.freeze()`` once.
-
-    That takes the objects of the imports (numba's registries, the compiled solver) out of the
-    cyclic collector's reach, as ``gc.freeze`` is meant for, so the worker's shutdown at the end
-    of the sweep, which the parent waits for, takes 0.03 s instead of 0.3 s. Objects created
-    later are collected as usual. In-process (``--jobs 1``: the caller's process) the freeze is
-    undone after the last chunk (:func:`_in_process`); not done on Dask workers (long-lived
-    processes of somebody else's cluster).
-    """
-    global _GC_FROZEN
-    if _GC_FROZEN:
-        return _task(resolver, chunk, batch)
-    import gc
-
-    with _collector_paused():
-        result = _task(resolver, chunk, batch)
-    gc.freeze()
-    _GC_FROZEN = True
-    return result
-
-
-@contextlib.contextmanager
-def _collector_paused() -> Iterator[None]:
-    """The cyclic garbage collector paused (then restored as it was), for a process's first chunk.
-
-    That chunk imports numba and loads the compiled solver: some 100,000 objects that live as long as
-    the process. Collecting while they are made finds nothing to free and costs 0.1 s (two full
-    collections and a few hundred young ones); what the chunk leaves for the collector is collected
-    once it runs again.
-    """
-    import gc
-
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
-
-
-HOLD_ENV = "TAILRIGHT_HOLD_AFTER_CHECKPOINT"
-"""A file's path: while that file exists, the sweep waits after each chunk it checkpoints (before the next).
-
-A test hook, for the tests of an interrupted sweep: they create the file, start the sweep, signal it once the
-first checkpoint is on disk -- the sweep cannot finish first, however fast or loaded the machine -- and remove
-the file. Nothing else reads it; unset (the default) it costs one environment lookup per chunk."""
-
-
-def _hold_after_checkpoint() -> None:
-    """Wait while the file named by :data:`HOLD_ENV` exists (a Ctrl-C still interrupts the wait)."""
-    hold = os.environ.get(HOLD_ENV)
-    while hold and os.path.exists(hold):
-        time.sleep(0.01)
-
-
-def _part_path(parts: Path, chunk: int) -> Path:
-    return parts / f"chunk-{chunk:06d}.parquet"
-
-
-def _saved(parts: Path, all_chunks: list[tuple[int, int, int]]) -> int:
-    """The chunks checkpointed on disk, what ``--resume`` reuses (:meth:`_Checkpoints.read`). Counted there, not
-    from the run's own tally: a Ctrl-C between a chunk's atomic write and its tally had said one chunk fewer."""
-    return sum(1 for c, _, _ in all_chunks if _part_path(parts, c).exists())
-
-
-def _write_json_atomically(data: dict[str, Any], path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(data, indent=2, sort_keys=True, default=str) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
-
-
-def _now() -> str:
-    return datetime.now(UTC).isoformat(timespec="seconds")
-
-
 def check_size(spec: SweepSpec, max_points: int) -> None:
     """Refuse a spec with more than ``max_points`` points, saying how many it has."""
     if spec.count > max_points:
@@ -350,7 +185,7 @@ def run_sweep(
     """Run ``spec`` into the Parquet table ``out``.
 
     The steps: check the arguments; clear (``force``), refuse or resume what is at ``out``; open
-    the checkpoints (:func:`_open_checkpoints`); compute the missing chunks (:func:`_compute`);
+    the checkpoints (:func:`open_checkpoints`); compute the missing chunks (:func:`_compute`);
     assemble the table with its metadata (:func:`_metadata`), and a Monte-Carlo spec's summary.
 
     ``on_progress(done_points, total_points)`` is called as chunks finish (and once, right
@@ -379,10 +214,10 @@ def run_sweep(
         return _already_complete(spec, out, fingerprint)
     reference = _reference_path(out)
     new_parts = not parts.exists()
-    manifest = _open_checkpoints(spec, parts, fingerprint, size)
+    manifest = open_checkpoints(spec, parts, fingerprint, size)
 
     all_chunks = list(chunks(spec.count, size))
-    state = _Checkpoints.read(parts, all_chunks)
+    state = Checkpoints.read(parts, all_chunks)
     todo = [(c, start, stop) for c, start, stop in all_chunks if c not in state.done]
     workers = _workers(spec, backend, jobs, spec.count - state.reused, len(todo))
     run = _Run(
@@ -413,7 +248,7 @@ def run_sweep(
             **({"dask_workers": list(dask_workers)} if backend == "dask" else {}),
         },
     )
-    files = [_part_path(parts, c) for c, _, _ in all_chunks]
+    files = [part_path(parts, c) for c, _, _ in all_chunks]
     rows = assemble(files, reference, table_schema(column_types(spec), metadata), state.kept)
     if spec.trials is not None:
         from tailright.sweep.montecarlo import summary_path, write_summary
@@ -526,67 +361,6 @@ def _already_complete(spec: SweepSpec, out: Path, fingerprint: str) -> SweepRepo
     return SweepReport(out, spec.count, 0, spec.count, int(previous.get("error_count", 0)), 0.0, True)
 
 
-def _open_checkpoints(spec: SweepSpec, parts: Path, fingerprint: str, size: int) -> dict[str, Any]:
-    """Create the parts folder, or check that its checkpoints are this sweep's; its manifest, written."""
-    manifest = {
-        "spec_fingerprint": fingerprint,
-        "chunk_size": size,
-        "point_count": spec.count,
-        "model": spec.model.name,
-        "model_version": spec.model.version,
-        "spec_file": spec.source,
-        "started_at": _now(),
-    }
-    if parts.exists():
-        old = json.loads((parts / MANIFEST).read_text()) if (parts / MANIFEST).exists() else {}
-        for key in ("spec_fingerprint", "chunk_size", "point_count"):
-            if old.get(key) != manifest[key]:
-                raise TailrightInputError(
-                    f"the checkpoints in {parts} belong to a different sweep ({key} {old.get(key)} != "
-                    f"{manifest[key]}); pass --force to start over",
-                    source="--resume",
-                )
-        manifest["started_at"] = old.get("started_at", manifest["started_at"])
-        manifest["resumed_at"] = [*old.get("resumed_at", []), _now()]
-    parts.mkdir(parents=True, exist_ok=True)
-    _write_json_atomically(manifest, parts / MANIFEST)
-    return manifest
-
-
-@dataclass
-class _Checkpoints:
-    """What the parts folder holds as a run goes: chunks done, points done and reused, error rows, the
-    Dask workers that computed chunks, and the tables of parts kept in memory for the assembly."""
-
-    done: set[int]
-    reused: int
-    completed: int
-    errors: int
-    computed_by: dict[str, dict[str, Any]] = field(default_factory=dict)
-    kept: dict[Path, Any] = field(default_factory=dict)
-    """The tables of parts written by this run, up to :data:`ASSEMBLY_MEMORY` bytes."""
-    kept_bytes: int = 0
-
-    @classmethod
-    def read(cls, parts: Path, all_chunks: list[tuple[int, int, int]]) -> _Checkpoints:
-        """The chunks already checkpointed in ``parts`` (a resumed run), with their error rows."""
-        done = {c for c, _, _ in all_chunks if _part_path(parts, c).exists()}
-        reused = sum(stop - start for c, start, stop in all_chunks if c in done)
-        errors = sum(_errors_in(_part_path(parts, c)) for c in sorted(done))
-        return cls(done, reused, reused, errors)
-
-    def add(self, part: Path, chunk: int, table: Any, columns: dict[str, Column], where: dict[str, Any] | None) -> None:
-        """Count the chunk just written to ``part`` (its ``table``, computed on the Dask worker ``where``)."""
-        if self.kept_bytes + table.nbytes <= ASSEMBLY_MEMORY:
-            self.kept[part] = table
-            self.kept_bytes += table.nbytes
-        self.done.add(chunk)
-        self.completed += len(columns["status"])
-        self.errors += columns["status"].count("error")
-        if where is not None:
-            self.computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
-
-
 def _workers(spec: SweepSpec, backend: str, jobs: int | None, points: int, chunk_count: int) -> int | None:
     """The local worker processes for ``points`` points in ``chunk_count`` chunks (``jobs`` unset:
     :func:`auto_jobs`; ``-1``: every core; never more than the chunks); with Dask ``jobs`` as given
@@ -618,7 +392,7 @@ class _Run:
 
 def _compute(
     run: _Run,
-    state: _Checkpoints,
+    state: Checkpoints,
     todo: list[tuple[int, int, int]],
     workers: int | None,
     on_progress: Callable[[int, int], None] | None,
@@ -644,25 +418,25 @@ def _compute(
         worker_timeout=run.worker_timeout,
     )
     try:
-        with _quiet_cancellation(), _quiet_distributed(run.backend == "dask") as logs:
+        with quiet_cancellation(), quiet_distributed(run.backend == "dask") as logs:
             try:
                 for chunk, columns, where in results:
                     table = columns_to_table(columns, len(columns["status"]), schema)
-                    write_atomically(table, _part_path(parts, chunk), **PART_OPTIONS)
-                    state.add(_part_path(parts, chunk), chunk, table, columns, where)
+                    write_atomically(table, part_path(parts, chunk), **PART_OPTIONS)
+                    state.add(part_path(parts, chunk), chunk, table, columns, where)
                     if on_progress:
                         on_progress(state.completed, spec.count)
-                    _hold_after_checkpoint()
+                    hold_after_checkpoint()
                     last_written = time.perf_counter()
-            except _ClusterGone:
+            except ClusterGone:
                 logs.drop()  # distributed's own account of the loss: said in one line instead
                 raise
             finally:
                 results.close()  # stop the workers (loky) or cancel the futures (Dask) here, quietly
     except KeyboardInterrupt:
-        raise SweepInterrupted(_saved(parts, run.all_chunks), len(run.all_chunks), parts) from None
-    except _ClusterGone as exc:
-        raise SweepClusterLost(str(exc), _saved(parts, run.all_chunks), len(run.all_chunks), parts) from None
+        raise SweepInterrupted(saved_chunks(parts, run.all_chunks), len(run.all_chunks), parts) from None
+    except ClusterGone as exc:
+        raise SweepClusterLost(str(exc), saved_chunks(parts, run.all_chunks), len(run.all_chunks), parts) from None
     except TailrightInputError:  # (an unreachable --scheduler): leave no "interrupted run" behind
         if run.new_parts and not any(parts.glob("chunk-*.parquet")):
             shutil.rmtree(parts)
@@ -704,7 +478,7 @@ def _metadata(
         "run": run,
         "started_at": manifest["started_at"],
         "resumed_at": manifest.get("resumed_at", []),
-        "finished_at": _now(),
+        "finished_at": timestamp(),
         "error_count": errors,
     }
 
@@ -720,13 +494,6 @@ def _montecarlo_metadata(spec: SweepSpec, out: Path) -> dict[str, Any]:
         "design_columns": [name for name, _ in design_columns(spec)],
         "summary_table": summary_path(out).name,
     }
-
-
-def _errors_in(part: Path) -> int:
-    """Error rows of a checkpointed chunk (read back when resuming)."""
-    import pyarrow.parquet as pq
-
-    return pq.ParquetFile(part).read(columns=["status"]).column("status").to_pylist().count("error")
 
 
 def _asdict(obj: Any) -> dict[str, Any]:
@@ -758,61 +525,11 @@ def _execute(
     if not todo:
         return
     if backend == "dask":
-        yield from _execute_dask(
+        yield from execute_dask(
             spec, todo, jobs=jobs, scheduler=scheduler, key_prefix=key_prefix, worker_timeout=worker_timeout
         )
         return
-    resolver = spec.resolver
-    if jobs == 1:  # ``jobs``: the worker count run_sweep resolved; 1 is in-process (no start-up, same results)
-        yield from _in_process(resolver, spec, todo)
-        return
-    from joblib import Parallel, delayed, parallel_config
-
-    local = (delayed(_loky_task)(resolver, c, spec.batch(start, stop)) for c, start, stop in todo)
-    with parallel_config(backend="loky", n_jobs=jobs, initializer=_ignore_interrupts):
-        outputs = Parallel(return_as="generator_unordered", pre_dispatch="2*n_jobs")(local)
-        with contextlib.closing(outputs):
-            for chunk, rows in outputs:
-                yield chunk, rows, None
-
-
-def _in_process(
-    resolver: Resolver, spec: SweepSpec, todo: list[tuple[int, int, int]]
-) -> Iterator[tuple[int, dict[str, Column], None]]:
-    """The chunks computed in this process, the first with the garbage collector paused
-    (:func:`_collector_paused`) and then, unless the caller froze objects of its own, what it loaded
-    frozen (``gc.freeze``) until the last chunk is done: the collections between chunks then leave
-    numba's objects alone (0.06 s of full collections per sweep)."""
-    import gc
-
-    frozen = False
-    try:
-        for n, (c, start, stop) in enumerate(todo):
-            if n == 0:
-                with _collector_paused():
-                    columns = _task(resolver, c, spec.batch(start, stop))[1]
-                if gc.isenabled() and gc.get_freeze_count() == 0:
-                    gc.freeze()
-                    frozen = True
-            else:
-                columns = _task(resolver, c, spec.batch(start, stop))[1]
-            yield c, columns, None
-    finally:
-        if frozen:
-            gc.unfreeze()
-
-
-@contextlib.contextmanager
-def _quiet_cancellation() -> Iterator[None]:
-    """No joblib warning that stopping early (Ctrl-C) cancelled or discarded tasks: the
-    one-line message says what was saved. Other warnings pass."""
-    with warnings.catch_warnings():
-        warnings.filterwarnings(
-            "ignore",
-            message=r"\d+ tasks (have been successfully executed|which were still being processed)",
-            category=UserWarning,
-        )
-        yield
+    yield from execute_local(spec, todo, jobs)  # (``jobs``: the worker count run_sweep resolved; 1: in-process)
 
 
 __all__ = [
@@ -824,9 +541,6 @@ __all__ = [
     "SweepStopped",
     "auto_jobs",
     "check_size",
-    "chunk_rows",
     "column_types",
-    "parts_dir",
-    "run_chunk",
     "run_sweep",
 ]
