@@ -14,10 +14,11 @@ import yaml
 from tailright.errors import TailrightInputError
 from tailright.io import read_metadata
 from tailright.profiles.schema import PARAMETER_PATHS
+from tailright.sweep.blocks import TERRAIN_SEED
 from tailright.sweep.checkpoints import parts_dir
 from tailright.sweep.montecarlo import summary_path
 from tailright.sweep.run import run_sweep
-from tailright.sweep.spec import TERRAIN_SEED, load_spec, parse_spec
+from tailright.sweep.spec import load_spec, parse_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -182,12 +183,12 @@ def test_an_option_choice_gives_the_columns_of_every_option_it_can_draw() -> Non
 
 def test_each_trial_draws_its_terrain_seed_when_the_model_knows_the_path(monkeypatch: pytest.MonkeyPatch) -> None:
     # the rough-ground branch's path, as it will be: a dimensionless parameter the surface profile takes
-    import tailright.sweep.spec as spec_module
+    import tailright.sweep.blocks as blocks_module
 
     monkeypatch.setitem(PARAMETER_PATHS, TERRAIN_SEED, (None, None))
-    real = spec_module.with_parameters
+    real = blocks_module.with_parameters
     monkeypatch.setattr(
-        spec_module,
+        blocks_module,
         "with_parameters",
         lambda robot, surface, values, **kw: real(
             robot, surface, {k: v for k, v in values.items() if k != TERRAIN_SEED}, **kw
