@@ -312,6 +312,8 @@ def _resume_command(
     """The command that continues this sweep from its checkpoints: the same options, ``--resume``, no ``--force``."""
     import shlex
 
+    from tailright.sweep.run import DEFAULT_MAX_POINTS
+
     words = ["tailright", "sweep", str(spec), "--out", str(target)]
     if jobs is not None:
         words += ["--jobs", str(jobs)]
@@ -321,7 +323,7 @@ def _resume_command(
         words += ["--scheduler", scheduler]
     if worker_timeout is not None:
         words += ["--worker-timeout", f"{worker_timeout:g}"]
-    if max_points != 1_000_000:
+    if max_points != DEFAULT_MAX_POINTS:
         words += ["--max-points", str(max_points)]
     if chunk_size is not None:
         words += ["--chunk-size", str(chunk_size)]
