@@ -1,7 +1,7 @@
 """A sweep's axes: what a path means (:class:`AxisPath`), its values (:class:`Values`), and the groups of
 paths that move together (:class:`Group`: a grid axis, a zip, a qmc sample or the Monte-Carlo trials).
 
-:mod:`tailright.sweep.spec` parses a spec's ``axes:`` and ``sampling:`` blocks into groups with the
+:mod:`tailright.sweep.blocks` parses a spec's ``axes:`` and ``sampling:`` blocks into groups with the
 functions here (the spec reference: :mod:`tailright.sweep.spec`'s docstring); the names are importable
 from :mod:`tailright.sweep.spec` too.
 """
