@@ -14,8 +14,8 @@ from typer.testing import CliRunner
 
 from tailright.cli import app
 from tailright.cli._maneuver import trajectory_inputs
+from tailright.io import read_metadata
 from tailright.plots.outline import RobotOutline, tail_tip
-from tailright.sweep.tables import read_metadata
 from tailright.trajectories import read_trajectory
 from tests.cli.helpers import assert_input_error
 

@@ -1,7 +1,7 @@
 """A sweep's axes: what a path means (:class:`AxisPath`), its values (:class:`Values`), and the groups of
 paths that move together (:class:`Group`: a grid axis, a zip, a qmc sample or the Monte-Carlo trials).
 
-:mod:`tailright.sweep.spec` parses a spec's ``axes:`` and ``sampling:`` blocks into groups with the
+:mod:`tailright.sweep.blocks` parses a spec's ``axes:`` and ``sampling:`` blocks into groups with the
 functions here (the spec reference: :mod:`tailright.sweep.spec`'s docstring); the names are importable
 from :mod:`tailright.sweep.spec` too.
 """
@@ -18,7 +18,7 @@ from typing import Any
 from tailright.errors import TailrightInputError
 from tailright.profiles.parameters import PARAMETER_PATHS, column_name
 from tailright.profiles.variants import COMPONENTS
-from tailright.sweep.models import Model, OptionSpec
+from tailright.sweep.models.model import Model, OptionSpec
 from tailright.sweep.uncertain import Trials
 
 SAMPLING_METHODS: tuple[str, ...] = ("sobol", "lhs")
@@ -52,7 +52,7 @@ class AxisPath:
 
     @property
     def column_type(self) -> str:
-        """The table column's type (:func:`tailright.sweep.tables.arrow_type` names)."""
+        """The table column's type (:func:`tailright.io.arrow_type` names)."""
         if self.profile:
             return "string"
         if self.integer:
