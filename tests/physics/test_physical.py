@@ -342,7 +342,7 @@ def test_both_legs_landing_at_once_is_one_joint_impact() -> None:
     legs = (kernels.CONTACT_LEG_MINUS, kernels.CONTACT_LEG_PLUS)
     assert all(abs(kin[c, kernels.KIN_POS_N]) < 1e-12 for c in legs)
     before = kernels.mechanical_energy(prm, z)
-    loss = hybrid._jump(prm, opt, table, z, hs, True)
+    loss = hybrid.jump(prm, opt, table, z, hs, True)
     kernels.contact_kinematics(prm, table, z, 2, kin)
     for c in legs:  # both legs stop; no leg bounces, nothing spins up
         assert abs(kernels.gap_rate(kin, c, z)) <= 1e-9
@@ -371,7 +371,7 @@ def test_an_impact_never_adds_energy(drop: float, spin: float, slide: float, mu:
     hs = np.zeros(kernels.N_HYBRID)
     hs[kernels.H_LOCKED] = 1.0
     before = kernels.mechanical_energy(prm, z)
-    loss = hybrid._jump(prm, opt, table, z, hs, True)
+    loss = hybrid.jump(prm, opt, table, z, hs, True)
     assert not math.isnan(loss), "the plastic impact law has a consistent solution"
     assert loss >= -1e-15 and kernels.mechanical_energy(prm, z) <= before + 1e-15
     kin = np.zeros((kernels.N_CONTACTS, kernels.N_KINEMATICS))
@@ -394,7 +394,7 @@ def test_resolve_impact_matches_the_supervisor_on_two_legs() -> None:
     direct = resolve_impact(m, z[4:8], normal, tangent, p.mu_tail, bilateral_rows=np.array([0.0, 0.0, -1.0, 1.0]))
     hs = np.zeros(kernels.N_HYBRID)
     hs[kernels.H_LOCKED] = 1.0
-    loss = hybrid._jump(prm, opt, table, z, hs, True)
+    loss = hybrid.jump(prm, opt, table, z, hs, True)
     np.testing.assert_allclose(z[4:8], direct.velocity, rtol=1e-9, atol=1e-12)
     assert loss == pytest.approx(direct.energy_loss, rel=1e-9, abs=1e-15)
 

@@ -81,25 +81,15 @@ def _until_pinned():
     robot, surface = _case()
     prm = parameter_vector(Parameters.from_profiles(robot, surface))
     options = SimulationOptions(flight="physical", max_time=0.8)
-    opt = option_vector(options)
-    table = np.empty((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
-    z = np.empty(kernels.N_STATE)
-    hs = np.empty(kernels.N_HYBRID)
-    stats = np.empty(kernels.N_STATS)
-    modes = np.zeros(kernels.N_CONTACTS, dtype=np.int64)
-    events = np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
-    hybrid.start(prm, opt, table, z, hs, stats)
-    while hybrid.select(prm, opt, table, z, hs, modes, events) == hybrid.CONTINUE:
-        if hs[kernels.H_WINDUP] != 0.0:
-            return prm, opt, table, z, hs, modes, stats
-        status, fired, t, h, steps = integrate_segment(
-            prm, table, modes, hs, opt, hs[kernels.H_TIME], z, hs[kernels.H_STEP], stats
-        )
-        hs[kernels.H_STEP] = h
-        hs[kernels.H_STEPS] += steps
+    run = hybrid.RunState(prm, option_vector(options), np.zeros((event_log_rows(options), kernels.N_EVENT_LOG)))
+
+    def segment(run: hybrid.RunState) -> tuple[int, int, float]:
+        status, fired, t = hybrid.compiled_segment(run)
         assert status == STATUS_EVENT
-        if hybrid.after_segment(prm, opt, table, z, hs, modes, events, status, fired, t) == hybrid.END:
-            break
+        return status, fired, t
+
+    if not hybrid.supervise(run, segment, stop=lambda run: run.hs[kernels.H_WINDUP] != 0.0):
+        return run.prm, run.opt, run.table, run.z, run.hs, run.modes, run.stats
     raise AssertionError("the integral never slid on the anti-windup surface")
 
 

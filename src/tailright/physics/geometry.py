@@ -74,17 +74,3 @@ def support_height_array(
     angles = np.ascontiguousarray(body_angle, dtype=np.float64)
     h, dh, d2h = support_curve(angles.ravel(), major_radius, minor_radius, offset)
     return h.reshape(angles.shape), dh.reshape(angles.shape), d2h.reshape(angles.shape)
-
-
-def contact_offset(body_angle: float, major_radius: float, minor_radius: float, offset: float) -> tuple[float, float]:
-    """Body contact point relative to the body C.o.M., r_P,b/G,b of eq. (4) (edge pivot past 90 deg)."""
-    h, dh, _ = support_height(body_angle, major_radius, minor_radius, offset)
-    return (-dh, -h)
-
-
-def initial_tail_angle(tail_length: float, minor_radius: float, offset: float) -> float:
-    """Tail contact angle theta_t0 at theta_b = 0, eq. (6): l_t sin(theta_t0) = -(r_h + h_c)."""
-    reach = minor_radius + offset
-    if tail_length <= reach:
-        raise ValueError(f"tail length {tail_length} m does not reach the ground (needs > r_h + h_c = {reach} m)")
-    return -math.asin(reach / tail_length)

@@ -71,11 +71,13 @@ class Parameters:
     """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
     pivot_y: float = 0.0
     """Tail pivot, body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m)."""
-    leg_span: float = 0.075
+    leg_span: float = math.nan
     """Distance between the leg tips, body points (-leg_span/2, leg_height) and (+leg_span/2, leg_height)
-    (m; default Table I's overall width)."""
-    leg_height: float = 0.0225
-    """Leg-tip height above the body C.o.M. in the body frame (m; default half Table I's height)."""
+    (m). No default here: the robot's body profile has it (``Body.leg_tip_span``: Table I's width unless
+    given), and :func:`Parameters.from_profiles` takes it from there."""
+    leg_height: float = math.nan
+    """Leg-tip height above the body C.o.M. in the body frame (m; ``Body.leg_tip_height``, half Table I's
+    height unless given)."""
     # the tail's drive (issue 12, :mod:`tailright.physics.motor`); the defaults are eq. (19) itself
     electrical: float = 0.0
     """1: the electrical model (DC motor, gearbox, battery, controller); 0: the paper's torque law, eq. (19)."""
@@ -461,6 +463,58 @@ def _constant(prefix: str, name: str) -> str:
     return prefix + re.sub(r"[^A-Za-z0-9]+", "_", name).upper().strip("_")
 
 
+WORKSPACE: tuple[tuple[str, tuple[str, ...], str], ...] = (
+    ("kinematics", ("N_CONTACTS", "N_KINEMATICS"), "the contacts' kinematics of the last evaluation"),
+    ("solution", ("N_SOLUTION",), "the mode's solution at the step's start and at its stages"),
+    ("solution_new", ("N_SOLUTION",), "the mode's solution at the step's end"),
+    ("solution_mid", ("N_SOLUTION",), "the mode's solution at a dense-output point (midpoint, root search)"),
+    ("system", ("N_UNKNOWNS", "N_UNKNOWNS"), "the mode's augmented linear system"),
+    ("rhs", ("N_UNKNOWNS",), "its right-hand side"),
+    ("stages", ("7", "N_STATE"), "the Dormand-Prince stages k_1 .. k_7"),
+    ("stage_state", ("N_STATE",), "the state at a stage (and at the midpoint)"),
+    ("state_new", ("N_STATE",), "the state at the step's end"),
+    ("state_root", ("N_STATE",), "the dense output at a root-search point"),
+    ("derivative", ("N_STATE",), "the right-hand side at a dense-output point"),
+    ("stage_derivative", ("N_STATE",), "the right-hand side at a stage"),
+    ("dense", ("N_STATE", "4"), "the dense-output coefficients K^T P"),
+    ("events_old", ("N_EVENTS",), "the event values at the step's start (shifted)"),
+    ("events_new", ("N_EVENTS",), "the event values at the step's end (unshifted)"),
+    ("events_probe", ("N_EVENTS",), "the event values at a dense-output point (unshifted)"),
+    ("events_shift", ("N_EVENTS",), "each event function's shift: its value at the segment start when negative"),
+    ("events_start", ("N_EVENTS",), "the event values at the segment start (unshifted)"),
+)
+"""The compiled integrator's scratch, one flat float buffer per segment (MuJoCo's ``mjData`` arena): each entry
+is ``(name, shape, meaning)``; its offset is the generated constant ``W_<NAME>`` and the buffer's length is
+``N_WORKSPACE``. The integrator takes views of it by these offsets (:func:`tailright.physics.kernels.vector_view`,
+:func:`~tailright.physics.kernels.matrix_view`) instead of one argument per array."""
+
+
+def _sizes() -> dict[str, int]:
+    """The sizes the workspace's shapes are written in (the generated ``N_*`` constants)."""
+    return {
+        "N_CONTACTS": len(CONTACTS),
+        "N_KINEMATICS": len(KINEMATICS),
+        "N_SOLUTION": 4 + 2 * len(CONTACTS) + 1 + len(DRIVE_SOLUTION),
+        "N_UNKNOWNS": 4 + 2 * len(CONTACTS) + 1,
+        "N_STATE": 8 + 1 + len(CONTACTS) + len(DRIVE_STATE),
+        "N_EVENTS": EVENT_SLOTS_PER_CONTACT * len(CONTACTS) + len(GLOBAL_EVENTS),
+    }
+
+
+def workspace_offsets() -> tuple[dict[str, int], int]:
+    """Offset of each :data:`WORKSPACE` entry, and the buffer's length."""
+    sizes = _sizes()
+    offsets: dict[str, int] = {}
+    total = 0
+    for name, shape, _ in WORKSPACE:
+        offsets[name] = total
+        count = 1
+        for dim in shape:
+            count *= sizes[dim] if dim in sizes else int(dim)
+        total += count
+    return offsets, total
+
+
 def generated_constants() -> str:
     """The literal constants of :mod:`tailright.physics.kernels` (the generated block's body)."""
     lines: list[str] = []
@@ -482,8 +536,8 @@ def generated_constants() -> str:
     for i, name in enumerate(FLIGHT_MODELS):
         lines.append(f"{_constant('FLIGHT_', name)} = {i}")
     lines.append("# outcome codes (layout.OUTCOMES)")
-    for i, name in enumerate(OUTCOMES):
-        lines.append(f"{_constant('OUTCOME_', name or 'none')} = {i}")
+    for i, outcome in enumerate(OUTCOMES):
+        lines.append(f"{_constant('OUTCOME_', outcome or 'none')} = {i}")
     block("result vector (layout.RESULTS)", "R_", RESULTS, "N_RESULTS")
     lines.append("# reason codes (layout.REASONS)")
     for i, reason in enumerate(REASONS):
@@ -508,12 +562,17 @@ def generated_constants() -> str:
     lines.append(f"N_CONTACTS = {len(CONTACTS)}")
     lines.append("# state: q (4), q_dot (4), motor work, friction work per contact, the drive's (layout.DRIVE_STATE)")
     lines.append("N_Q = 4")
+    lines.append("Z_RATES = 4")
+    lines.append("Z_MOTOR_WORK = 8")
+    lines.append("Z_FRICTION_WORK = 9")
     n_mechanical = 8 + 1 + len(CONTACTS)
     lines.append(f"N_STATE_MECHANICAL = {n_mechanical}")
     for i, name in enumerate(DRIVE_STATE):
         lines.append(f"{_constant('Z_', name)} = {n_mechanical + i}")
     lines.append(f"N_STATE = {n_mechanical + len(DRIVE_STATE)}")
     lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque, the drive's (DRIVE_SOLUTION)")
+    lines.append("S_FORCE_T = 4")
+    lines.append("S_FORCE_N = 5")
     lines.append(f"S_TORQUE = {4 + 2 * len(CONTACTS)}")
     for i, name in enumerate(DRIVE_SOLUTION):
         lines.append(f"{_constant('S_', name)} = {4 + 2 * len(CONTACTS) + 1 + i}")
@@ -530,6 +589,11 @@ def generated_constants() -> str:
         lines.append(f"{_constant('EV_', name)} = {n_contact_slots + i}")
     lines.append(f"N_EVENTS = {n_contact_slots + len(GLOBAL_EVENTS)}")
     lines.append(f"N_MODES = {len(CONTACT_STATES) ** len(CONTACTS)}")
+    lines.append("# the integrator's workspace (layout.WORKSPACE): offsets into one flat buffer")
+    offsets, total = workspace_offsets()
+    for name, offset in offsets.items():
+        lines.append(f"{_constant('W_', name)} = {offset}")
+    lines.append(f"N_WORKSPACE = {total}")
     return "\n".join(lines) + "\n"
 
 
@@ -613,11 +677,28 @@ BEGIN = "# --- BEGIN GENERATED by tailright.physics.layout (python -m tailright.
 END = "# --- END GENERATED"
 
 DEPENDENCIES: dict[str, tuple[str, ...]] = {
-    "kernels.py": (),
-    "integrate.py": ("kernels.py",),
-    "hybrid.py": ("kernels.py", "integrate.py", "impact.py", "outcome.py"),
+    "kernels/constants.py": (),
+    "kernels/borrow.py": ("kernels/constants.py",),
+    "kernels/shell.py": ("kernels/constants.py",),
+    "kernels/points.py": ("kernels/constants.py", "kernels/shell.py"),
+    "kernels/terrain.py": ("kernels/constants.py", "kernels/points.py"),
+    "kernels/drive.py": ("kernels/constants.py",),
+    "kernels/contacts.py": ("kernels/constants.py", "kernels/terrain.py", "kernels/drive.py"),
+    "kernels/dynamics.py": ("kernels/contacts.py", "kernels/drive.py"),
+    "kernels/consistency.py": ("kernels/dynamics.py",),
+    "kernels/events.py": ("kernels/consistency.py",),
+    "integrate.py": ("kernels/events.py", "kernels/borrow.py"),
+    "impact.py": ("kernels/dynamics.py",),
+    "hybrid/state.py": ("kernels/events.py", "kernels/borrow.py"),
+    "hybrid/decision.py": ("hybrid/state.py", "outcome.py"),
+    "hybrid/jumps.py": ("hybrid/decision.py", "impact.py"),
+    "hybrid/control.py": ("hybrid/jumps.py",),
+    "hybrid/result.py": ("hybrid/control.py",),
+    "hybrid/supervisor.py": ("hybrid/result.py", "integrate.py"),
 }
-"""Compiled modules and the compiled modules they call (numba's cache only watches a function's own file)."""
+"""Compiled modules and the compiled modules they call directly (numba's cache only watches a function's own
+file). Each generated digest covers the files listed, whose own digest blocks cover theirs, so a change
+anywhere below a module changes its digest: write the modules in this (dependency) order."""
 
 
 def _digest(files: tuple[str, ...]) -> str:
@@ -629,12 +710,13 @@ def _digest(files: tuple[str, ...]) -> str:
 
 def expected_block(module: str) -> str:
     """The generated block ``module`` must contain (kernels: the constants; callers: a digest)."""
-    if module == "kernels.py":
+    if module == "kernels/constants.py":
         body = generated_constants()
     else:
         deps = DEPENDENCIES[module]
         body = (
-            f"# digest of {', '.join(deps)}: a change there changes this file, so numba recompiles it\n"
+            f"# digest of {', '.join(deps)}\n"
+            "# (a change there changes this file, so numba recompiles it)\n"
             f'DEPENDENCY_DIGEST = "{_digest(deps)}"\n'
         )
     return f"{BEGIN}\n{body}{END}\n"

@@ -18,12 +18,13 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-STICK = 0
-SLIDE_POS = 1
-SLIDE_NEG = -1
-OFF = 2
+from tailright.physics.layout import CONTACT_STATES as _DECLARED
 
-CONTACT_STATES = (STICK, SLIDE_POS, SLIDE_NEG, OFF)
+_CODES = dict(_DECLARED)
+STICK, SLIDE_POS, SLIDE_NEG, OFF = _CODES["stick"], _CODES["slide_pos"], _CODES["slide_neg"], _CODES["off"]
+"""The contact-state codes, as declared once in :data:`tailright.physics.layout.CONTACT_STATES`."""
+
+CONTACT_STATES = tuple(code for _, code in _DECLARED)
 
 _BODY_NAMES = {STICK: "roll", SLIDE_POS: "slip+", SLIDE_NEG: "slip-", OFF: "off"}
 _TAIL_NAMES = {STICK: "stick", SLIDE_POS: "slip+", SLIDE_NEG: "slip-", OFF: "off"}

@@ -123,9 +123,9 @@ class _Segment:
     dense: Callable[[float], np.ndarray]
 
 
-def _event_functions(evaluator: _Evaluator, z0: np.ndarray) -> list[Callable[[float, np.ndarray], float]]:
+def _event_functions(evaluator: _Evaluator, z0: np.ndarray) -> list[Callable[..., float]]:
     shift = np.minimum(evaluator.events(z0), 0.0).copy()
-    fns = []
+    fns: list[Callable[..., float]] = []
     for i in range(kernels.N_EVENTS):
 
         def event(_t: float, y: np.ndarray, _i: int = i) -> float:
@@ -157,7 +157,7 @@ def _segment(
     evaluator = _Evaluator(prm, opt, table, modes.copy(), hs.copy(), z)
     evaluator.calls = calls
     n = evaluator.n
-    weight = (prm[kernels.P_BODY_MASS] + prm[kernels.P_TAIL_MASS]) * prm[kernels.P_GRAVITY]
+    weight = kernels.robot_weight(prm)
     contact_phase = bool(np.any(modes != kernels.OFF))
     seg_modes = evaluator.args[2]
     _sample(prm, stats, t0, evaluator.solution(z[:n]), seg_modes, weight, contact_phase)
@@ -326,29 +326,26 @@ def _double_crossing(evaluator: _Evaluator, z_start: np.ndarray, sol: Any, t_end
 
 def simulate_reference(p: Parameters, options: SimulationOptions) -> RightingResult:
     """One maneuver: the hybrid supervisor's loop with scipy's integrator."""
-    prm = parameter_vector(p)
-    opt = option_vector(options)
-    table = np.empty((kernels.N_CONTACTS, kernels.N_CONTACT_ROW))
-    z = np.empty(kernels.N_STATE)
-    hs = np.empty(kernels.N_HYBRID)
-    stats = np.empty(kernels.N_STATS)
-    modes = np.zeros(kernels.N_CONTACTS, dtype=np.int64)
-    events = np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
+    run = hybrid.RunState(
+        parameter_vector(p), option_vector(options), np.zeros((event_log_rows(options), kernels.N_EVENT_LOG))
+    )
     segments: list[_Segment] = []
     calls = [CALLS_PER_STEP * options.max_steps]
-    hybrid.start(prm, opt, table, z, hs, stats)
-    while hybrid.select(prm, opt, table, z, hs, modes, events) == hybrid.CONTINUE:
-        z_start = z.copy()
-        status, fired, t, segment = _segment(prm, opt, table, z, hs, modes, stats, options, calls)
+
+    def scipy_segment(run: hybrid.RunState) -> tuple[int, int, float]:
+        z_start = run.z.copy()
+        status, fired, t, segment = _segment(
+            run.prm, run.opt, run.table, run.z, run.hs, run.modes, run.stats, options, calls
+        )
         if segment is not None:
             segments.append(segment)
         else:
-            z[:] = z_start
-        if hybrid.after_segment(prm, opt, table, z, hs, modes, events, status, fired, t) == hybrid.END:
-            break
-    result = np.empty(kernels.N_RESULTS)
-    hybrid.finish(prm, opt, z, hs, modes, events, stats, result)
-    decoded = decode(options, result, events)
+            run.z[:] = z_start
+        return status, fired, t
+
+    hybrid.supervise(run, scipy_segment)
+    prm, opt, table, z, hs, modes = run.prm, run.opt, run.table, run.z, run.hs, run.modes
+    decoded = decode(options, run.result, run.events)
     if not options.trajectory:
         return decoded
     electrical = bool(prm[kernels.P_ELECTRICAL] != 0.0)
@@ -370,7 +367,7 @@ def _final_sample(
     a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
     b = np.empty(kernels.N_UNKNOWNS)
     dz = np.empty(kernels.N_STATE)
-    if problem != 0:
+    if problem != kernels.SELECTED:
         chosen = modes
     elif not kernels.evaluate(prm, table, chosen, z, hs, kin, sol, a, b, dz):
         sol[:] = 0.0
@@ -434,12 +431,11 @@ def _trajectory(
             phases.append(phase)
     if kinematic:
         # the paper's kinematic flight: constant angular velocities from the end of the contact phase
+        assert contact_end is not None and result.righting_time is not None  # kinematic says so
         flight = _times(options, contact_end, result.righting_time, last=True)
         for tk in flight[1:] if (options.sample_every is None or options.event_rows) else flight:
-            zk = z_end.copy()
-            dt = tk - contact_end
-            zk[2] += zk[6] * dt
-            zk[3] += zk[7] * dt
+            zk = np.empty_like(z_end)
+            hybrid.paper_flight_state(z_end, tk - contact_end, zk)
             times.append(float(tk))
             states.append(zk)
             sols.append(np.zeros(kernels.N_SOLUTION))

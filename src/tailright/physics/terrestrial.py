@@ -180,10 +180,17 @@ def check_parameters(p: Parameters, options: SimulationOptions | None = None) ->
     """Input errors the kernels would only report as NaN: a tail that cannot reach the ground (eq. 6);
     the reflex outside the physical maneuver (it swings until the robot is upright, which only the
     physical maneuver follows)."""
-    reach = p.minor_radius + p.shell_offset + p.pivot_y
+    from tailright.physics.kernels import inverted_reach
+
+    reach = inverted_reach(p.minor_radius, p.shell_offset, p.pivot_y)
     if p.tail_length <= reach:
         raise ValueError(
             f"tail length {p.tail_length} m does not reach the ground (needs > r_h + h_c + pivot_y = {reach} m)"
+        )
+    if options is not None and options.flight == "physical" and not (p.leg_span > 0.0 and p.leg_height > 0.0):
+        raise ValueError(
+            f"the physical maneuver lands on the legs: leg_span and leg_height must be positive lengths (m), got "
+            f"{p.leg_span!r} and {p.leg_height!r} (Parameters.from_profiles takes them from the body profile)"
         )
     if options is not None and p.controller == CONTROLLER_KINDS.index("reflex") and options.flight != "physical":
         raise ValueError(
