@@ -30,7 +30,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-FAST_SOLVER_MODULE = Path(__file__).resolve().parent / "physics" / "hybrid.py"
+FAST_SOLVER_MODULE = Path(__file__).resolve().parent / "physics" / "hybrid" / "supervisor.py"
 """Source file of the compiled terrestrial solver."""
 
 FAST_SOLVER_ENTRY_POINTS: tuple[str, ...] = ("simulate_core",)

@@ -7,15 +7,15 @@ import itertools
 
 import pytest
 
-from tailright.physics import kernels, layout
+from tailright.physics import codegen, kernels, layout
 
 
-@pytest.mark.parametrize("module", list(layout.DEPENDENCIES))
+@pytest.mark.parametrize("module", list(codegen.DEPENDENCIES))
 def test_generated_blocks_are_current(module: str) -> None:
     """numba freezes globals and caches per file: the kernels' constants and the callers' dependency
-    digests must be regenerated (``python -m tailright.physics.layout``) after a change."""
-    assert layout.current_block(module) == layout.expected_block(module), (
-        f"{module}: stale generated block; run `python -m tailright.physics.layout`"
+    digests must be regenerated (``python -m tailright.physics.codegen``) after a change."""
+    assert codegen.current_block(module) == codegen.expected_block(module), (
+        f"{module}: stale generated block; run `python -m tailright.physics.codegen`"
     )
 
 

@@ -318,7 +318,7 @@ def test_a_tail_as_long_as_the_shell_is_wide_stops_reaching_in_a_window_narrower
 def test_coincident_contacts_without_a_moment_leave_the_tail_unloaded():
     """``L = 0`` (tip at the shell contact): ``F_t.E2 L = W x_G`` is 0 = 0 with ``x_G = 0`` (the shell carries the
     load, not ``inf``) and unsolvable otherwise."""
-    from tailright.physics.quasistatic import _unlevered_tail_normal
+    from tailright.physics.quasistatic.torque import _unlevered_tail_normal
 
     assert _unlevered_tail_normal(0.0) == 0.0
     assert _unlevered_tail_normal(1e-18) == math.inf

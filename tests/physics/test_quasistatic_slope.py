@@ -336,7 +336,7 @@ def table_ii_limits(paper_robot):
 
 @pytest.mark.parametrize("name", TABLE_II)
 def test_slope_limits_hold_at_the_limit_and_fail_just_past_it(paper_robot, table_ii_limits, name):
-    from tailright.physics.quasistatic import _slope_failure
+    from tailright.physics.quasistatic.slopes import _slope_failure
 
     surface = load_surface(name)
     limits = table_ii_limits[name]
