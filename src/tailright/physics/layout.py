@@ -10,30 +10,30 @@ do. What each slot of those arrays means is declared here, once:
 * :data:`CONTACTS` -- the contacts (a geometry kind and a friction coefficient each), and from
   them the contact-state, force and event-slot layouts;
 * :data:`REASONS` and :data:`LABELS` -- the codes of failure reasons and of the special
-  "before"/"after" entries of the event log.
+  "before"/"after" entries of the event log;
+* :data:`HYBRID`, :data:`STATS`, :data:`EVENT_LOG` -- the supervisor's state, the force statistics, the
+  event log; :data:`WORKSPACE` -- the compiled integrator's scratch (one buffer, ``mjData``-style).
 
 Packing (:func:`parameter_vector`), decoding (:mod:`tailright.physics.terrestrial`), JSON keys
 and table columns all follow from these tuples. numba freezes module globals when it compiles
 and its on-disk cache only watches the file a function is defined in, so the integer constants
-are *generated into* :mod:`tailright.physics.kernels` as literals (``python -m
-tailright.physics.layout`` rewrites the block), and each compiled module that calls into
-another carries the digest of the sources it depends on, so editing a kernel invalidates the
-cache of its callers too. ``tests/physics/test_layout.py`` fails when a block is stale.
+are *generated into* :mod:`tailright.physics.kernels.constants` as literals, and each compiled
+module that calls into another carries the digest of the sources it depends on, so editing a kernel
+invalidates the cache of its callers too (the generator: :mod:`tailright.physics.codegen`,
+``python -m tailright.physics.codegen`` rewrites the blocks). ``tests/physics/test_layout.py`` fails when
+a block is stale.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import math
-import re
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from tailright.profiles.schema import CONTROLLER_KINDS, GRAVITY
+from tailright.profiles.schema import GRAVITY
 
 if TYPE_CHECKING:
     from tailright.profiles.schema import Robot, Surface
@@ -71,11 +71,13 @@ class Parameters:
     """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
     pivot_y: float = 0.0
     """Tail pivot, body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m)."""
-    leg_span: float = 0.075
+    leg_span: float = math.nan
     """Distance between the leg tips, body points (-leg_span/2, leg_height) and (+leg_span/2, leg_height)
-    (m; default Table I's overall width)."""
-    leg_height: float = 0.0225
-    """Leg-tip height above the body C.o.M. in the body frame (m; default half Table I's height)."""
+    (m). No default here: the robot's body profile has it (``Body.leg_tip_span``: Table I's width unless
+    given), and :func:`Parameters.from_profiles` takes it from there."""
+    leg_height: float = math.nan
+    """Leg-tip height above the body C.o.M. in the body frame (m; ``Body.leg_tip_height``, half Table I's
+    height unless given)."""
     # the tail's drive (issue 12, :mod:`tailright.physics.motor`); the defaults are eq. (19) itself
     electrical: float = 0.0
     """1: the electrical model (DC motor, gearbox, battery, controller); 0: the paper's torque law, eq. (19)."""
@@ -457,80 +459,56 @@ EVENT_LOG: tuple[str, ...] = ("time", "cause", "cause_state", "before", "after")
 mode it ended, the mode (code) or label before, and after."""
 
 
-def _constant(prefix: str, name: str) -> str:
-    return prefix + re.sub(r"[^A-Za-z0-9]+", "_", name).upper().strip("_")
+WORKSPACE: tuple[tuple[str, tuple[str, ...], str], ...] = (
+    ("kinematics", ("N_CONTACTS", "N_KINEMATICS"), "the contacts' kinematics of the last evaluation"),
+    ("solution", ("N_SOLUTION",), "the mode's solution at the step's start and at its stages"),
+    ("solution_new", ("N_SOLUTION",), "the mode's solution at the step's end"),
+    ("solution_mid", ("N_SOLUTION",), "the mode's solution at a dense-output point (midpoint, root search)"),
+    ("system", ("N_UNKNOWNS", "N_UNKNOWNS"), "the mode's augmented linear system"),
+    ("rhs", ("N_UNKNOWNS",), "its right-hand side"),
+    ("stages", ("7", "N_STATE"), "the Dormand-Prince stages k_1 .. k_7"),
+    ("stage_state", ("N_STATE",), "the state at a stage (and at the midpoint)"),
+    ("state_new", ("N_STATE",), "the state at the step's end"),
+    ("state_root", ("N_STATE",), "the dense output at a root-search point"),
+    ("derivative", ("N_STATE",), "the right-hand side at a dense-output point"),
+    ("stage_derivative", ("N_STATE",), "the right-hand side at a stage"),
+    ("dense", ("N_STATE", "4"), "the dense-output coefficients K^T P"),
+    ("events_old", ("N_EVENTS",), "the event values at the step's start (shifted)"),
+    ("events_new", ("N_EVENTS",), "the event values at the step's end (unshifted)"),
+    ("events_probe", ("N_EVENTS",), "the event values at a dense-output point (unshifted)"),
+    ("events_shift", ("N_EVENTS",), "each event function's shift: its value at the segment start when negative"),
+    ("events_start", ("N_EVENTS",), "the event values at the segment start (unshifted)"),
+)
+"""The compiled integrator's scratch, one flat float buffer per segment (MuJoCo's ``mjData`` arena): each entry
+is ``(name, shape, meaning)``; its offset is the generated constant ``W_<NAME>`` and the buffer's length is
+``N_WORKSPACE``. The integrator takes views of it by these offsets (:func:`tailright.physics.kernels.vector_view`,
+:func:`~tailright.physics.kernels.matrix_view`) instead of one argument per array."""
 
 
-def generated_constants() -> str:
-    """The literal constants of :mod:`tailright.physics.kernels` (the generated block's body)."""
-    lines: list[str] = []
+def _sizes() -> dict[str, int]:
+    """The sizes the workspace's shapes are written in (the generated ``N_*`` constants)."""
+    return {
+        "N_CONTACTS": len(CONTACTS),
+        "N_KINEMATICS": len(KINEMATICS),
+        "N_SOLUTION": 4 + 2 * len(CONTACTS) + 1 + len(DRIVE_SOLUTION),
+        "N_UNKNOWNS": 4 + 2 * len(CONTACTS) + 1,
+        "N_STATE": 8 + 1 + len(CONTACTS) + len(DRIVE_STATE),
+        "N_EVENTS": EVENT_SLOTS_PER_CONTACT * len(CONTACTS) + len(GLOBAL_EVENTS),
+    }
 
-    def block(title: str, prefix: str, names: tuple[str, ...], count: str) -> None:
-        lines.append(f"# {title}")
-        for i, name in enumerate(names):
-            lines.append(f"{_constant(prefix, name)} = {i}")
-        lines.append(f"{count} = {len(names)}")
 
-    block("parameter vector (layout.Parameters)", "P_", PARAMETERS, "N_PARAMETERS")
-    lines.append("# the rough ground's random Fourier features after the parameters (layout.TERRAIN_MODES)")
-    lines.append(f"N_TERRAIN_MODES = {TERRAIN_MODES}")
-    lines.append(f"P_TERRAIN_WAVENUMBERS = {len(PARAMETERS)}")
-    lines.append(f"P_TERRAIN_PHASES = {len(PARAMETERS) + TERRAIN_MODES}")
-    lines.append(f"N_PARAMETER_VECTOR = {len(PARAMETERS) + 2 * TERRAIN_MODES}")
-    block("option vector (layout.OPTIONS)", "O_", OPTIONS, "N_OPTIONS")
-    lines.append("# flight models (layout.FLIGHT_MODELS)")
-    for i, name in enumerate(FLIGHT_MODELS):
-        lines.append(f"{_constant('FLIGHT_', name)} = {i}")
-    lines.append("# outcome codes (layout.OUTCOMES)")
-    for i, name in enumerate(OUTCOMES):
-        lines.append(f"{_constant('OUTCOME_', name or 'none')} = {i}")
-    block("result vector (layout.RESULTS)", "R_", RESULTS, "N_RESULTS")
-    lines.append("# reason codes (layout.REASONS)")
-    for i, reason in enumerate(REASONS):
-        lines.append(f"{_constant('REASON_', reason or 'none')} = {i}")
-    lines.append("# special event-log labels (layout.LABELS)")
-    for i, label in enumerate(LABELS):
-        lines.append(f"{_constant('LABEL_', label.split(' ')[0])} = {-(i + 1)}")
-    lines.append("# contact states (layout.CONTACT_STATES)")
-    for name, code in CONTACT_STATES:
-        lines.append(f"{name.upper()} = {code}")
-    lines.append("# contact geometry kinds (layout.CONTACT_KINDS)")
-    for i, kind in enumerate(CONTACT_KINDS):
-        lines.append(f"{_constant('KIND_', kind)} = {i}")
-    block("contact table row (layout.CONTACT_ROW)", "C_", CONTACT_ROW, "N_CONTACT_ROW")
-    block("contact kinematics row (layout.KINEMATICS)", "KIN_", KINEMATICS, "N_KINEMATICS")
-    block("hybrid supervisor state (layout.HYBRID)", "H_", HYBRID, "N_HYBRID")
-    block("force statistics (layout.STATS)", "ST_", STATS, "N_STATS")
-    block("event log row (layout.EVENT_LOG)", "E_", EVENT_LOG, "N_EVENT_LOG")
-    lines.append("# contacts (layout.CONTACTS)")
-    for i, (name, _, _) in enumerate(CONTACTS):
-        lines.append(f"{_constant('CONTACT_', name)} = {i}")
-    lines.append(f"N_CONTACTS = {len(CONTACTS)}")
-    lines.append("# state: q (4), q_dot (4), motor work, friction work per contact, the drive's (layout.DRIVE_STATE)")
-    lines.append("N_Q = 4")
-    n_mechanical = 8 + 1 + len(CONTACTS)
-    lines.append(f"N_STATE_MECHANICAL = {n_mechanical}")
-    for i, name in enumerate(DRIVE_STATE):
-        lines.append(f"{_constant('Z_', name)} = {n_mechanical + i}")
-    lines.append(f"N_STATE = {n_mechanical + len(DRIVE_STATE)}")
-    lines.append("# mode solution: q_ddot (4), (F.E1, F.E2) per contact, motor torque, the drive's (DRIVE_SOLUTION)")
-    lines.append(f"S_TORQUE = {4 + 2 * len(CONTACTS)}")
-    for i, name in enumerate(DRIVE_SOLUTION):
-        lines.append(f"{_constant('S_', name)} = {4 + 2 * len(CONTACTS) + 1 + i}")
-    lines.append(f"N_SOLUTION = {4 + 2 * len(CONTACTS) + 1 + len(DRIVE_SOLUTION)}")
-    lines.append("# controller codes (profiles.schema.CONTROLLER_KINDS)")
-    for i, name in enumerate(CONTROLLER_KINDS):
-        lines.append(f"{_constant('CONTROL_', name)} = {i}")
-    lines.append("# unknowns of a mode: q_ddot, two per contact, the lock's internal torque")
-    lines.append(f"N_UNKNOWNS = {4 + 2 * len(CONTACTS) + 1}")
-    lines.append("# event slots (layout.EVENT_SLOTS_PER_CONTACT, layout.GLOBAL_EVENTS)")
-    lines.append(f"EVENT_SLOTS_PER_CONTACT = {EVENT_SLOTS_PER_CONTACT}")
-    n_contact_slots = EVENT_SLOTS_PER_CONTACT * len(CONTACTS)
-    for i, name in enumerate(GLOBAL_EVENTS):
-        lines.append(f"{_constant('EV_', name)} = {n_contact_slots + i}")
-    lines.append(f"N_EVENTS = {n_contact_slots + len(GLOBAL_EVENTS)}")
-    lines.append(f"N_MODES = {len(CONTACT_STATES) ** len(CONTACTS)}")
-    return "\n".join(lines) + "\n"
+def workspace_offsets() -> tuple[dict[str, int], int]:
+    """Offset of each :data:`WORKSPACE` entry, and the buffer's length."""
+    sizes = _sizes()
+    offsets: dict[str, int] = {}
+    total = 0
+    for name, shape, _ in WORKSPACE:
+        offsets[name] = total
+        count = 1
+        for dim in shape:
+            count *= sizes[dim] if dim in sizes else int(dim)
+        total += count
+    return offsets, total
 
 
 # ------------------------------------------------------------------------------ packing
@@ -604,62 +582,3 @@ def event_slot_name(slot: int, state: int) -> str:
     if local == 1:
         return f"{contact}_cone_pos" if state == stick else f"{contact}_slip_stop"
     return f"{contact}_cone_neg"
-
-
-# ------------------------------------------------------------------------------ generated blocks
-
-_PHYSICS = Path(__file__).resolve().parent
-BEGIN = "# --- BEGIN GENERATED by tailright.physics.layout (python -m tailright.physics.layout); do not edit"
-END = "# --- END GENERATED"
-
-DEPENDENCIES: dict[str, tuple[str, ...]] = {
-    "kernels.py": (),
-    "integrate.py": ("kernels.py",),
-    "hybrid.py": ("kernels.py", "integrate.py", "impact.py", "outcome.py"),
-}
-"""Compiled modules and the compiled modules they call (numba's cache only watches a function's own file)."""
-
-
-def _digest(files: tuple[str, ...]) -> str:
-    sha = hashlib.sha256()
-    for name in files:
-        sha.update((_PHYSICS / name).read_bytes())
-    return sha.hexdigest()[:16]
-
-
-def expected_block(module: str) -> str:
-    """The generated block ``module`` must contain (kernels: the constants; callers: a digest)."""
-    if module == "kernels.py":
-        body = generated_constants()
-    else:
-        deps = DEPENDENCIES[module]
-        body = (
-            f"# digest of {', '.join(deps)}: a change there changes this file, so numba recompiles it\n"
-            f'DEPENDENCY_DIGEST = "{_digest(deps)}"\n'
-        )
-    return f"{BEGIN}\n{body}{END}\n"
-
-
-def current_block(module: str) -> str:
-    """The generated block as it stands in ``module``."""
-    text = (_PHYSICS / module).read_text()
-    start, end = text.index(BEGIN), text.index(END)
-    return text[start : end + len(END)] + "\n"
-
-
-def write_blocks() -> list[str]:
-    """Rewrite every stale generated block, in dependency order; returns the modules changed."""
-    changed = []
-    for module in DEPENDENCIES:
-        path = _PHYSICS / module
-        text = path.read_text()
-        start, end = text.index(BEGIN), text.index(END) + len(END) + 1
-        new = text[:start] + expected_block(module) + text[end:]
-        if new != text:
-            path.write_text(new)
-            changed.append(module)
-    return changed
-
-
-if __name__ == "__main__":  # pragma: no cover
-    print("rewrote:", ", ".join(write_blocks()) or "nothing (all blocks current)")
