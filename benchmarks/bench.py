@@ -53,8 +53,9 @@ def fig6b_cases() -> list[tuple[Any, Any]]:
 def terrestrial_throughput(repeats: int, copies: int) -> dict[str, float]:
     """Simulations per second on one core (warm process), compiled batch and through the Python API."""
     from tailright.physics import hybrid
+    from tailright.physics.api import simulate_righting
     from tailright.physics.layout import Parameters, parameter_vector
-    from tailright.physics.terrestrial import SimulationOptions, option_vector, simulate_righting
+    from tailright.physics.options import SimulationOptions, option_vector
 
     cases = fig6b_cases()
     options = SimulationOptions()
@@ -84,7 +85,8 @@ def terrestrial_throughput(repeats: int, copies: int) -> dict[str, float]:
 
 def terrestrial_accuracy() -> dict[str, float]:
     """Largest righting-time difference fast vs reference (rtol 1e-10) over Fig. 6b and Table II."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.load import load_robot
     from tailright.profiles.schema import Surface
 

@@ -66,7 +66,8 @@ def cases(count: int, seed: int) -> list[tuple[str, Any, dict[str, Any]]]:
 def run_cases(items: list[tuple[str, Any, dict[str, Any]]]) -> dict[str, np.ndarray]:
     """Raw outputs of every case: fast batch per group, and the reference driver for the first few."""
     from tailright.physics import layout
-    from tailright.physics.terrestrial import SimulationOptions, simulate_many, simulate_parameters
+    from tailright.physics.api import simulate_many, simulate_parameters
+    from tailright.physics.options import SimulationOptions
 
     arrays: dict[str, np.ndarray] = {}
     for group in GROUPS:

@@ -59,7 +59,8 @@ def random_designs(count: int, seed: int) -> list[tuple[str, Any]]:
 def run(designs: list[tuple[str, Any]], **options: Any) -> list[dict[str, Any]]:
     """Each design's outcome, reason and times under ``SimulationOptions(flight="physical", **options)``."""
     from tailright.physics import layout
-    from tailright.physics.terrestrial import SimulationOptions, simulate_many
+    from tailright.physics.api import simulate_many
+    from tailright.physics.options import SimulationOptions
 
     simulation = SimulationOptions(flight="physical", **options)
     results, _ = simulate_many([p for _, p in designs], simulation)

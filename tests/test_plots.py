@@ -11,7 +11,8 @@ from PIL import Image
 
 from tailright import plots
 from tailright.errors import TailrightInputError
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics.api import simulate_righting
+from tailright.physics.options import SimulationOptions
 from tailright.plots.animation import animate, frame_indices
 from tailright.plots.outline import RobotOutline, shell_contact_point, shell_outline
 from tailright.profiles.schema import Robot, Surface

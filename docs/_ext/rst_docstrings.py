@@ -1,7 +1,7 @@
 """A griffe extension for the API reference: tailright's reST-flavoured docstrings as Markdown.
 
 The docstrings are written for readers of the source (and ``help()``): Sphinx roles such as
-``:func:`~tailright.physics.terrestrial.simulate_righting``` and reST literal blocks introduced
+``:func:`~tailright.physics.api.simulate_righting``` and reST literal blocks introduced
 by ``::``. mkdocstrings renders Markdown, where both would show as raw text, so before a
 docstring is parsed this extension rewrites
 

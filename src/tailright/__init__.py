@@ -20,8 +20,8 @@ __version__ = "0.1.0"
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
 
 _LAZY = {
-    "simulate_righting": "tailright.physics.terrestrial",
-    "SimulationOptions": "tailright.physics.terrestrial",
+    "simulate_righting": "tailright.physics.api",
+    "SimulationOptions": "tailright.physics.options",
     "RightingResult": "tailright.physics.results",
     "quasi_static_torque": "tailright.physics.quasistatic",
     "aerial_righting": "tailright.physics.aerial",

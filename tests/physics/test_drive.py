@@ -13,9 +13,10 @@ from hypothesis import strategies as st
 
 from tailright.errors import ProfileError
 from tailright.physics import kernels
+from tailright.physics.api import simulate_righting
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.motor import drive_of, motor_constants
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics.options import SimulationOptions
 from tailright.profiles.catalog import catalog
 from tailright.profiles.load import load_battery, load_controller, load_robot, load_surface
 from tailright.profiles.schema import Motor

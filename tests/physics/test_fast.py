@@ -11,8 +11,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tailright.physics import hybrid, kernels
+from tailright.physics.api import simulate_righting
 from tailright.physics.layout import REASONS, Parameters, parameter_vector
-from tailright.physics.terrestrial import SimulationOptions, option_vector, simulate_righting
+from tailright.physics.options import SimulationOptions, option_vector
 from tailright.profiles.schema import Robot, Surface
 
 from .test_terrestrial import robots_and_surfaces

@@ -15,7 +15,7 @@ import pytest
 
 from tailright.physics import hybrid, integrate, kernels, reference
 from tailright.physics.layout import Parameters, parameter_vector
-from tailright.physics.terrestrial import SimulationOptions, event_log_rows, option_vector
+from tailright.physics.options import SimulationOptions, event_log_rows, option_vector
 from tailright.profiles.load import load_robot, load_surface
 
 
@@ -103,7 +103,8 @@ def test_the_reference_witness_finds_two_crossings_inside_one_scipy_step() -> No
 
 
 SMOKE = """
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics.options import SimulationOptions
+from tailright.physics.api import simulate_righting
 from tailright.profiles.load import load_robot, load_surface
 robot, wood = load_robot("velociroach"), load_surface("wood")
 paper = simulate_righting(robot, wood, SimulationOptions(flight="paper"))

@@ -12,9 +12,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tailright.physics import hybrid, kernels
+from tailright.physics.api import simulate_righting
 from tailright.physics.impact import resolve_impact
 from tailright.physics.layout import Parameters, parameter_vector
-from tailright.physics.terrestrial import SimulationOptions, option_vector, simulate_righting
+from tailright.physics.options import SimulationOptions, option_vector
 from tailright.profiles.load import load_robot, load_surface
 from tailright.profiles.schema import Robot, Surface
 

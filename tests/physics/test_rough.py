@@ -11,14 +11,9 @@ import numpy as np
 import pytest
 
 from tailright.physics import kernels
+from tailright.physics.api import mirrored, simulate_parameters, simulate_righting, simulate_roll
 from tailright.physics.layout import TERRAIN_MODES, Parameters, parameter_vector, terrain_coefficients
-from tailright.physics.terrestrial import (
-    SimulationOptions,
-    mirrored,
-    simulate_parameters,
-    simulate_righting,
-    simulate_roll,
-)
+from tailright.physics.options import SimulationOptions
 from tailright.profiles.load import load_robot, load_surface
 
 PAPER_SLIP = 0.125  # m/s, the starred Table II rows' initial velocity

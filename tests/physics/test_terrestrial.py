@@ -11,9 +11,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tailright.physics import kernels
+from tailright.physics.api import simulate_righting
 from tailright.physics.layout import Parameters, parameter_vector
 from tailright.physics.modes import SLIDE_NEG, SLIDE_POS
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics.options import SimulationOptions
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
 
 PAPER_SLIP = 0.125  # m/s, the initial horizontal velocity of the starred Table II rows
@@ -316,8 +317,8 @@ def test_the_reference_solver_locates_the_shell_force_peak_between_its_samples()
     """Fig. 5's shell normal force peak is flat: the largest sample's time depends on where the steps fall (a few
     tenths of a ms; a printed 34.8 or 34.9 ms by machine), so the reference solver locates the maximum itself. An
     independent check: the largest of a dense trajectory sampled every microsecond around it."""
+    from tailright.physics.api import simulate_parameters
     from tailright.physics.layout import Parameters
-    from tailright.physics.terrestrial import simulate_parameters
     from tailright.profiles.load import load_robot, load_surface
 
     p = Parameters.from_profiles(load_robot("velociroach"), load_surface("wood"))

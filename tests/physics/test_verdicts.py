@@ -14,8 +14,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tailright.physics import kernels
+from tailright.physics.api import simulate_parameters
 from tailright.physics.layout import Parameters, parameter_vector
-from tailright.physics.terrestrial import SimulationOptions, simulate_parameters
+from tailright.physics.options import SimulationOptions
 from tailright.profiles.load import load_controller, load_robot, load_surface
 from tailright.profiles.variants import with_component, with_parameters
 

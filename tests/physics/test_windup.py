@@ -16,9 +16,10 @@ import numpy as np
 import pytest
 
 from tailright.physics import hybrid, kernels
+from tailright.physics.api import simulate_righting
 from tailright.physics.integrate import STATUS_EVENT, integrate_segment
 from tailright.physics.layout import Parameters, parameter_vector
-from tailright.physics.terrestrial import SimulationOptions, event_log_rows, option_vector, simulate_righting
+from tailright.physics.options import SimulationOptions, event_log_rows, option_vector
 from tailright.profiles.load import load_controller, load_motor, load_robot, load_surface
 from tailright.profiles.variants import with_component, with_parameters
 

@@ -19,7 +19,8 @@ import pytest
 import yaml
 
 from tailright.errors import TailrightInputError
-from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+from tailright.physics.api import simulate_righting
+from tailright.physics.options import SimulationOptions
 from tailright.profiles.load import load_motor, load_robot, load_surface
 from tailright.profiles.overrides import apply_overrides
 from tailright.sweep.run import column_types, run_sweep

@@ -110,7 +110,8 @@ def maneuver_frame(
     from tailright.cli.simulate import check_controller_flight, parse_initial_slip
 
     check_controller_flight(robot_profile, flight.value)
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
 
     slip = parse_initial_slip(initial_slip)
     result = simulate_righting(

@@ -305,7 +305,8 @@ def compile_notice(
 def warm_fast_solver(robot: Any, surface: Any) -> None:
     """Load the compiled terrestrial solver (compiling it on first use) before a command's real work,
     with :func:`compile_notice` when numba has to compile it."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
 
     with compile_notice():  # 1 ms of the maneuver: enough to load (or compile) the whole solver
         simulate_righting(robot, surface, SimulationOptions(solver="fast", max_time=1e-3))

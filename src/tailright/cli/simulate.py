@@ -177,7 +177,8 @@ def simulate(
     """Simulate one righting maneuver and print a summary and the event sequence."""
     from tailright.cli.common import parse_option_quantity, print_json, resolve_inputs, terrain_note, with_terrain_seed
     from tailright.errors import TailrightInputError
-    from tailright.physics.terrestrial import SimulationOptions, simulate_roll
+    from tailright.physics.api import simulate_roll
+    from tailright.physics.options import SimulationOptions
 
     robot_profile, surface_profile = resolve_inputs(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery

@@ -475,7 +475,8 @@ def evaluate_motor(
     mass changes by the difference of the motor masses, and when it does the quasi-static
     requirements are computed again for the heavier or lighter robot.
     """
-    from tailright.physics.terrestrial import SimulationOptions, simulate_roll
+    from tailright.physics.api import simulate_roll
+    from tailright.physics.options import SimulationOptions
 
     candidate = with_component(robot, "motor", motor)
     mass_change = motor_mass_change(robot, motor)

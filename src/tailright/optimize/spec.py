@@ -746,7 +746,7 @@ def _check_drive(
     controller_key: str,
 ) -> None:
     """Checks of the tail drive that every trial would otherwise fail on. The reflex needs the physical
-    maneuver (:func:`tailright.physics.terrestrial.check_parameters`). A ``controller.*`` / ``battery.*``
+    maneuver (:func:`tailright.physics.options.check_parameters`). A ``controller.*`` / ``battery.*``
     variable needs the part it sets on every design, and must be a value that part uses: the open-loop
     controller has no gains (a gain variable would change nothing), only the reflex has a period.
     Checked by setting the range's ends on each robot as a design would."""

@@ -44,7 +44,6 @@ def _constant(prefix: str, name: str) -> str:
     return prefix + re.sub(r"[^A-Za-z0-9]+", "_", name).upper().strip("_")
 
 
-
 def generated_constants() -> str:
     """The literal constants of :mod:`tailright.physics.kernels` (the generated block's body)."""
     lines: list[str] = []

@@ -3,7 +3,7 @@
 One decoder for one run and for many (:func:`decode_runs`): the reasons, the one-line details, the
 slip directions and the events' texts of ``n`` runs, each distinct event and each distinct event
 sequence decoded once, beside the result vectors' columns (:meth:`DecodedRuns.value`).
-:func:`tailright.physics.terrestrial.decode` makes a :class:`~tailright.physics.results.RightingResult`
+:func:`tailright.physics.decode.decode` makes a :class:`~tailright.physics.results.RightingResult`
 of one run from it; the sweep's terrestrial model (:mod:`tailright.sweep.models.terrestrial`) makes
 its table columns of a compiled batch from it, with whole-column numpy operations.
 """
@@ -21,10 +21,10 @@ import numpy as np
 
 from tailright.physics import layout
 from tailright.physics.modes import Mode, slip_directions
-from tailright.physics.results import Event
+from tailright.physics.results import Event, RightingResult
 
 if TYPE_CHECKING:
-    from tailright.physics.terrestrial import SimulationOptions
+    from tailright.physics.options import SimulationOptions
 
 RESULT_INDEX = {name: i for i, name in enumerate(layout.RESULTS)}
 """Result-vector column of each name of :data:`tailright.physics.layout.RESULTS`."""
@@ -206,3 +206,62 @@ def decode_runs(options: SimulationOptions, results: np.ndarray, logs: np.ndarra
 
 
 __all__ = ["DecodedRuns", "decode_runs", "detail_text", "label"]
+
+
+# ------------------------------------------------------------------------------ one run
+
+_R = RESULT_INDEX
+
+
+def _nan_to_none(value: float) -> float | None:
+    return None if math.isnan(value) else float(value)
+
+
+def decode(options: SimulationOptions, result: np.ndarray, events: np.ndarray) -> RightingResult:
+    """A :class:`RightingResult` from a result vector and an event log (either integrator's), through the
+    decoder of many runs (:func:`tailright.physics.decode.decode_runs`)."""
+    runs = decode_runs(options, result[np.newaxis], events[np.newaxis])
+    body_dirs, tail_dirs = runs.slips[0]
+    return RightingResult(
+        righted=bool(runs.righted[0]),
+        righting_time=_nan_to_none(runs.righting_time[0]),
+        reason=runs.reasons[0],
+        flight_model=options.flight,
+        events=runs.events(0),
+        contact_end_time=_nan_to_none(result[_R["contact_end_time"]]),
+        shell_liftoff_time=_nan_to_none(result[_R["shell_liftoff_time"]]),
+        body_angle_at_contact_end=_nan_to_none(result[_R["body_angle_at_contact_end"]]),
+        body_normal_peak=float(result[_R["body_normal_peak"]]),
+        body_normal_peak_time=float(result[_R["body_normal_peak_time"]]),
+        body_tangential_range=(float(result[_R["body_tangential_min"]]), float(result[_R["body_tangential_max"]])),
+        tail_normal_min=float(result[_R["tail_normal_min"]]),
+        tail_normal_max=float(result[_R["tail_normal_max"]]),
+        tail_tangential_range=(float(result[_R["tail_tangential_min"]]), float(result[_R["tail_tangential_max"]])),
+        motor_work=float(result[_R["motor_work"]]),
+        friction_work=float(result[_R["friction_work"]]),
+        energy_change=float(result[_R["energy_change"]]),
+        body_slip_directions=body_dirs,
+        tail_slip_directions=tail_dirs,
+        switches=int(result[_R["switches"]]),
+        final_time=float(result[_R["final_time"]]),
+        detail=runs.details[0],
+        trajectory=None,
+        outcome=layout.OUTCOMES[int(result[_R["outcome"]])],
+        first_180_time=_nan_to_none(result[_R["first_180_time"]]),
+        turns=int(result[_R["turns"]]),
+        travel=float(result[_R["travel"]]),
+        decided_time=_nan_to_none(result[_R["decided_time"]]),
+        settle_time=_nan_to_none(result[_R["settle_time"]]),
+        lock_time=_nan_to_none(result[_R["lock_time"]]),
+        impacts=int(result[_R["impacts"]]),
+        impact_loss=float(result[_R["impact_loss"]]),
+        lock_loss=float(result[_R["lock_loss"]]),
+        attempts=int(result[_R["attempts"]]),
+        battery_energy=_nan_to_none(result[_R["battery_energy"]]),
+        joule_loss=_nan_to_none(result[_R["joule_loss"]]),
+        drivetrain_loss=_nan_to_none(result[_R["drivetrain_loss"]]),
+        peak_current=_nan_to_none(result[_R["peak_current"]]),
+        min_terminal_voltage=_nan_to_none(result[_R["min_terminal_voltage"]]),
+        hold_time=_nan_to_none(result[_R["hold_time"]]),
+        hold_work=_nan_to_none(result[_R["hold_work"]]),
+    )

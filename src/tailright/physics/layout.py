@@ -14,7 +14,7 @@ do. What each slot of those arrays means is declared here, once:
 * :data:`HYBRID`, :data:`STATS`, :data:`EVENT_LOG` -- the supervisor's state, the force statistics, the
   event log; :data:`WORKSPACE` -- the compiled integrator's scratch (one buffer, ``mjData``-style).
 
-Packing (:func:`parameter_vector`), decoding (:mod:`tailright.physics.terrestrial`), JSON keys
+Packing (:func:`parameter_vector`), decoding (:mod:`tailright.physics.decode`), JSON keys
 and table columns all follow from these tuples. numba freezes module globals when it compiles
 and its on-disk cache only watches the file a function is defined in, so the integer constants
 are *generated into* :mod:`tailright.physics.kernels.constants` as literals, and each compiled
@@ -66,7 +66,7 @@ class Parameters:
     terrain_seed: float = 0.0
     """Seed of the rough ground's profile (a whole number, :func:`terrain_coefficients`)."""
     terrain_mirror: float = 0.0
-    """1: the profile mirrored, h(-x) (the downhill roll, :func:`tailright.physics.terrestrial.mirrored`)."""
+    """1: the profile mirrored, h(-x) (the downhill roll, :func:`tailright.physics.api.mirrored`)."""
     pivot_x: float = 0.0
     """Tail pivot, body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m)."""
     pivot_y: float = 0.0

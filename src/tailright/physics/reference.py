@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from tailright.physics import hybrid, kernels, layout
+from tailright.physics.decode import decode, label
 from tailright.physics.integrate import (
     ON_BOUNDARY,
     STATUS_EVENT,
@@ -35,8 +36,8 @@ from tailright.physics.integrate import (
     simultaneous_cause,
 )
 from tailright.physics.layout import Parameters, parameter_vector
+from tailright.physics.options import SimulationOptions, event_log_rows, option_vector
 from tailright.physics.results import RightingResult, Trajectory
-from tailright.physics.terrestrial import SimulationOptions, decode, event_log_rows, label, option_vector
 
 FIRST_STEP = 1e-6
 """First step of every segment (s)."""

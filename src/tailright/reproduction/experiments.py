@@ -69,7 +69,8 @@ def experiment_rows(table2: Any, robot: Any) -> list[ExperimentRow]:
     """Table II's measurements beside the paper-rule simulation (the committed ``table2`` sweep), the same rule
     with the ``swing`` controller from its battery, and the physical maneuver without and with it; the initial
     slip of each surface is the table's (the paper's 12.5 cm/s on the starred rows)."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.load import load_controller, load_surface
     from tailright.profiles.variants import with_component
 
@@ -109,7 +110,8 @@ def experiment_rows(table2: Any, robot: Any) -> list[ExperimentRow]:
 
 def sensitivity_rows(robot: Any) -> list[tuple[float, float, float, float]]:
     """Wood with the swing controller: (R_b ohm, i_s A, paper-rule ms, physical ms) over the two unsourced values."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.load import load_controller, load_surface
     from tailright.profiles.variants import with_component, with_parameters
 
@@ -271,7 +273,8 @@ def experiment_section(
 
 def reflex_note(robot: Any) -> tuple[str, int] | None:
     """(the reflex's wood result as text, the attempts a 22 mN·m motor needs) for the report."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.load import load_controller, load_surface
     from tailright.profiles.variants import with_component, with_parameters
 

@@ -43,7 +43,8 @@ def run_tables(specs: str | Path, work: str | Path) -> dict[str, Any]:
 
 def wood_maneuver(robot: Any) -> Any:
     """The Fig. 5 maneuver: the robot on wood (μ_b 0.4, μ_t 0.5), from rest, with its trajectory."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.schema import Surface
 
     wood = Surface(name="wood", mu_body=0.4, mu_tail=0.5, source="Casarez & Fearing, Table II")
@@ -53,7 +54,8 @@ def wood_maneuver(robot: Any) -> Any:
 def swing_telemetry(robot: Any) -> Any:
     """The wood maneuver of Fig. 8 as the experiments ran it: the physical maneuver with the ``swing`` controller
     from its LiPo, with its trajectory."""
-    from tailright.physics.terrestrial import SimulationOptions, simulate_righting
+    from tailright.physics.api import simulate_righting
+    from tailright.physics.options import SimulationOptions
     from tailright.profiles.load import load_controller, load_surface
     from tailright.profiles.variants import with_component
 

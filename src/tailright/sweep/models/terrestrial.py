@@ -5,7 +5,7 @@ compiled batches.
 :func:`terrestrial_batch` runs the points of a chunk whose options select the compiled integrator in one
 compiled call per distinct option set, and builds their columns straight from the result vectors and event
 logs (:func:`tailright.physics.decode.decode_runs`). The options' defaults are the solver's own
-(:class:`~tailright.physics.terrestrial.SimulationOptions`).
+(:class:`~tailright.physics.options.SimulationOptions`).
 """
 
 from __future__ import annotations
@@ -20,16 +20,17 @@ from typing import Any
 import numpy as np
 
 from tailright.physics import layout
+from tailright.physics.api import mirrored, simulate_many, simulate_roll
 from tailright.physics.decode import decode_runs
 from tailright.physics.layout import FLIGHT_MODELS, UNTIL, Parameters
+from tailright.physics.options import SOLVERS, SimulationOptions
 from tailright.physics.results import ROLLS, rights_first
-from tailright.physics.terrestrial import SOLVERS, SimulationOptions, mirrored, simulate_many, simulate_roll
 from tailright.profiles.schema import Robot, Surface
 from tailright.sweep.models.model import Columns, Model, OptionSpec, Row
 from tailright.sweep.tables import rows_to_columns, scatter
 
 _SOLVER_DEFAULTS: dict[str, Any] = {f.name: f.default for f in dataclasses.fields(SimulationOptions)}
-"""The solver's defaults (:class:`~tailright.physics.terrestrial.SimulationOptions`' fields): the defaults of the
+"""The solver's defaults (:class:`~tailright.physics.options.SimulationOptions`' fields): the defaults of the
 model options that set them."""
 
 _TERRESTRIAL_OUTPUTS: tuple[tuple[str, str], ...] = (
@@ -106,13 +107,13 @@ def _is_rolled(options: Mapping[str, Any]) -> bool:
 
 def _simulation_options(options: Mapping[str, Any]) -> SimulationOptions:
     """The solver options of a point: every model option that is a field of
-    :class:`~tailright.physics.terrestrial.SimulationOptions` (``roll`` is not)."""
+    :class:`~tailright.physics.options.SimulationOptions` (``roll`` is not)."""
     solver = {name: options[name] for name in _SOLVER_OPTIONS if name != "until"}
     return SimulationOptions(**solver, until=options.get("until", _SOLVER_DEFAULTS["until"]))
 
 
 def terrestrial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
-    """One terrestrial righting simulation (:func:`tailright.physics.terrestrial.simulate_righting`).
+    """One terrestrial righting simulation (:func:`tailright.physics.api.simulate_righting`).
 
     The row is ``RightingResult.to_dict()`` (the JSON of ``tailright simulate --json``) with
     the slip-direction lists as text (``"+1,-1"``) and the events as a JSON string.
@@ -143,7 +144,7 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
     """Many terrestrial points: :func:`terrestrial`'s rows, by column.
 
     Points whose options select the compiled integrator run through its batch path
-    (:func:`tailright.physics.terrestrial.simulate_many`: one compiled call per distinct option
+    (:func:`tailright.physics.api.simulate_many`: one compiled call per distinct option
     set, columns built straight from the result vectors and event logs, :func:`_compiled_columns`);
     the others one by one.
     """
@@ -224,7 +225,7 @@ def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
     """:func:`_terrestrial_row`'s values by column, from one compiled batch (no per-point result objects).
 
     The batch is decoded once (:func:`tailright.physics.decode.decode_runs`, the decoder of
-    :func:`tailright.physics.terrestrial.decode`); the numbers are whole-column numpy operations on
+    :func:`tailright.physics.decode.decode`); the numbers are whole-column numpy operations on
     the result vectors, and the events' JSON is written once per distinct event.
     """
     results, logs = simulate_many(parameters, simulation)
@@ -320,7 +321,7 @@ def _terrestrial_settings(options: Mapping[str, Any]) -> dict[str, Any]:
     settings = dataclasses.asdict(simulation)
     settings["effective_rtol"] = simulation.effective_rtol
     settings["effective_atol"] = simulation.effective_atol
-    settings["model"] = "tailright.physics.terrestrial.simulate_righting"
+    settings["model"] = "tailright.physics.api.simulate_righting"
     return settings
 
 
