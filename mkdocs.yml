@@ -81,6 +81,7 @@ nav:
   - Performance: performance.md
   - Development: development.md
   - Changelog: changelog.md
+  - Development history: history.md
   - API reference:
       - api/index.md
       - tailright: api/tailright.md
