@@ -17,11 +17,9 @@ warnings and errors go to stderr (:data:`err_console`).
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import math
 import sys
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
@@ -30,6 +28,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 from rich.console import Console
 from rich.markup import escape
+
+from tailright.jsonable import jsonable
 
 if TYPE_CHECKING:
     from tailright.profiles.schema import Robot, Surface
@@ -231,27 +231,6 @@ def parse_option_quantity(text: str, dimension: str, option: str, *, unit: str) 
     )
 
 
-def jsonable(value: Any) -> Any:
-    """``value`` as plain JSON data: dataclasses become objects, paths strings, NaN/inf ``null``."""
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return jsonable(dataclasses.asdict(value))
-    if isinstance(value, Mapping):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, set, frozenset)):
-        return [jsonable(v) for v in value]
-    if isinstance(value, Path):
-        return str(value)
-    if isinstance(value, bool) or value is None or isinstance(value, (int, str)):
-        return value
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if hasattr(value, "item") and callable(value.item):  # numpy scalars, without importing numpy
-        return jsonable(value.item())
-    if hasattr(value, "tolist") and callable(value.tolist):  # numpy arrays
-        return jsonable(value.tolist())
-    return str(value)
-
-
 def print_json(data: Any) -> None:
     """Write ``data`` as one JSON document on stdout (the only thing a ``--json`` command prints there)."""
     sys.stdout.write(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n")
@@ -332,7 +311,6 @@ __all__ = [
     "describe_workers",
     "err_console",
     "from_option",
-    "jsonable",
     "out_console",
     "print_json",
     "report_error",

@@ -51,6 +51,7 @@ from pathlib import Path
 from typing import Any
 
 from tailright.errors import TailrightInputError
+from tailright.jsonable import jsonable
 from tailright.optimize.objectives import evaluate_design, violation_columns
 from tailright.optimize.spec import OptimizeSpec
 
@@ -401,8 +402,6 @@ def run_worker(
 
 
 def _record(trial: Any, evaluation: Any) -> None:
-    from tailright.cli.common import jsonable
-
     trial.set_user_attr("row", jsonable(evaluation.row))
     for name, value in evaluation.violations.items():
         trial.set_constraint(name, value)
