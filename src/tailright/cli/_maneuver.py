@@ -8,7 +8,7 @@ from typing import Annotated, Any
 import typer
 
 from tailright.cli.common import SURFACE_NAMES
-from tailright.cli.simulate import Flight
+from tailright.cli.maneuver_options import Flight, check_controller_flight, parse_initial_slip
 
 TrajectoryOpt = Annotated[
     Path | None,
@@ -107,8 +107,6 @@ def maneuver_frame(
     robot_profile, surface_profile = resolve_inputs(
         robot or DEFAULT_ROBOT, surface or DEFAULT_SURFACE, sets, profiles, controller=controller, battery=battery
     )
-    from tailright.cli.simulate import check_controller_flight, parse_initial_slip
-
     check_controller_flight(robot_profile, flight.value)
     from tailright.physics.terrestrial import SimulationOptions, simulate_righting
 

@@ -7,7 +7,7 @@ from typing import Annotated
 import typer
 
 from tailright.cli.common import JsonOpt, ProfilesOpt, RobotOpt, SetOpt
-from tailright.cli.simulate import Flight
+from tailright.cli.maneuver_options import Flight
 from tailright.design.motor_size import DEFAULT_FLIGHT
 
 EPILOG = """Examples:

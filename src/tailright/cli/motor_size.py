@@ -21,7 +21,7 @@ from tailright.cli.common import (
     TerrainSeedOpt,
 )
 from tailright.cli.compare import PaperSlipOpt
-from tailright.cli.simulate import Flight
+from tailright.cli.maneuver_options import Flight
 from tailright.design.motor_size import DEFAULT_FLIGHT
 
 if TYPE_CHECKING:
@@ -260,7 +260,7 @@ def motor_size(
         rank_by=rank_by.value,
         roll=roll.value,
     )
-    from tailright.cli.simulate import check_controller_flight
+    from tailright.cli.maneuver_options import check_controller_flight
 
     check_controller_flight(robot_profile, flight.value)
     if rank_by.value == "battery_energy" and not robot_profile.has_drive:

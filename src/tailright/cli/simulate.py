@@ -23,6 +23,7 @@ from tailright.cli.common import (
     err_console,
     out_console,
 )
+from tailright.cli.maneuver_options import Flight, check_controller_flight, parse_initial_slip
 
 EPILOG = """Examples:
 
@@ -44,14 +45,6 @@ EPILOG = """Examples:
 
   tailright simulate --set tail.length=15cm --out traj.parquet --force      (replace an existing file)
 """
-
-
-class Flight(StrEnum):
-    """Flight models after the shell leaves the ground."""
-
-    paper = "paper"
-    ballistic = "ballistic"
-    physical = "physical"
 
 
 FLIGHT_HELP = (
@@ -285,27 +278,6 @@ def simulate(
         _render(data, robot_profile.name, surface_profile)
     if out is not None:
         err_console.print(f"trajectory written to [bold]{out}[/]")
-
-
-def check_controller_flight(robot: object, flight: str) -> None:
-    """The reflex swings until the robot is upright, which only ``--flight physical`` follows."""
-    from tailright.errors import TailrightInputError
-
-    controller = getattr(robot, "controller", None)
-    if controller is not None and controller.kind == "reflex" and flight != "physical":
-        raise TailrightInputError(
-            f"the reflex controller needs --flight physical (it swings until the robot is upright), got {flight}",
-            source="--controller",
-        )
-
-
-def parse_initial_slip(text: str) -> float:
-    """``--initial-slip`` (``"12.5cm/s"``; a bare ``0`` is accepted) -> m/s."""
-    from tailright.cli.common import parse_option_quantity
-
-    if text.strip() in ("0", "0.0"):
-        return 0.0
-    return parse_option_quantity(text, "velocity", "--initial-slip", unit="cm/s")
 
 
 def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:
