@@ -8,7 +8,7 @@ raises becoming an error row), so a trial's per-surface rows are the rows ``tail
 for the same points, point ids included. The quasi-static margin, when a spec asks for it, runs the
 quasi-static model on the same resolved profiles (the same runner, the ``quasi-static`` model).
 
-Metrics (:func:`tailright.optimize.spec.metric_names`):
+Metrics (:func:`tailright.optimize.metrics.metric_names`):
 
 * ``worst.X`` / ``mean.X``: the largest / the mean of the per-surface output ``X`` over the surfaces.
   A surface where the robot does not right has no righting or settle time, and a surface whose point
@@ -42,14 +42,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from tailright.design.motor_size import surface_column
-from tailright.optimize.spec import (
-    DRIVE_OUTPUTS,
-    MONTE_CARLO_METRICS,
-    PER_SURFACE,
-    Constraint,
-    OptimizeSpec,
-    metric_column,
-)
+from tailright.optimize.goals import Constraint
+from tailright.optimize.metrics import DRIVE_OUTPUTS, MONTE_CARLO_METRICS, PER_SURFACE, metric_column
+from tailright.optimize.spec import OptimizeSpec
 from tailright.sweep.montecarlo import TIMES
 from tailright.sweep.spec import PointBatch
 

@@ -25,9 +25,9 @@ every controller a design can have (the open-loop controller has no gains); ``co
 Monte-Carlo (``examples/optimize-robust.yaml``): ``uncertain:`` (the sweep's block, passed to the sweep
 parser unchanged: its distributions, checks and errors), ``samples:`` (trials per surface) and
 ``uncertain_seed:`` (the draws' seed; ``seed:`` stays the sampler's) make every design ``samples`` trials
-per surface, with the outputs :data:`MONTE_CARLO_METRICS` (``worst.success_probability``, ...) and the
-constraint ``{success_probability: P}``. Every design gets the same draws (common random numbers), and
-the rough surfaces stay rough, a terrain seed drawn per trial.
+per surface, with the outputs :data:`~tailright.optimize.metrics.MONTE_CARLO_METRICS`
+(``worst.success_probability``, ...) and the constraint ``{success_probability: P}``. Every design gets the
+same draws (common random numbers), and the rough surfaces stay rough, a terrain seed drawn per trial.
 
 Other keys: ``profiles`` (folders), ``set`` (parameter paths and parts held fixed, as in sweeps),
 ``options`` (the terrestrial model's options: ``initial_slip``, ``max_time``, ...), ``sampler``
@@ -40,14 +40,16 @@ parameter paths and the motor names are validated exactly as a sweep validates t
 design is evaluated as the sweep points (design, surface) would be (:mod:`tailright.optimize.objectives`).
 
 Errors are one line naming the spec file and the key (``optimize.yaml: variables.tail.length: ...``).
+
+The parts of a spec each have their module: :mod:`~tailright.optimize.variables` (the ``variables:``
+block), :mod:`~tailright.optimize.goals` (objectives and constraints), :mod:`~tailright.optimize.metrics`
+(the outputs they name) and :mod:`~tailright.optimize.checks` (the robots' checks before the first trial).
 """
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
-import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -56,7 +58,16 @@ from typing import Any
 
 from tailright.design.paper import PAPER_SURFACES
 from tailright.errors import TailrightInputError
-from tailright.sweep.spec import AxisPath, SweepSpec, axis_path, check_top_keys, parse_spec
+from tailright.optimize.checks import (
+    DRIVE_PARTS,
+    check_drive,
+    check_gear_ratios,
+    check_motor_masses,
+    drive_robots,
+)
+from tailright.optimize.goals import Constraint, Objective, parse_constraints, parse_objectives
+from tailright.optimize.variables import Variable, parse_variables, profile_names, si_axes
+from tailright.sweep.spec import SweepSpec, check_top_keys, parse_spec
 
 TOP_KEYS: tuple[str, ...] = (
     "robot",
@@ -78,216 +89,9 @@ TOP_KEYS: tuple[str, ...] = (
     "samples",
     "uncertain_seed",
 )
-FLIGHTS: tuple[str, ...] = ("paper", "ballistic", "physical")
 DEFAULT_FLIGHT = "physical"
 DEFAULT_TRIALS = 100
 SAMPLERS: tuple[str, ...] = ("tpe", "nsga2", "random")
-CHOICE_KINDS: tuple[str, ...] = ("motor", "tail", "shell", "controller", "battery")
-"""Variables whose values are profiles (a choice, ``{choice: [...]}``); ``motor`` also takes ``catalog``."""
-DRIVE_PARTS: tuple[str, ...] = ("controller", "battery")
-"""Top-level keys naming the tail drive's parts (as ``set: {controller: swing}`` does)."""
-
-MONTE_CARLO_NOTE = (
-    "is an output of the Monte-Carlo evaluation: add an uncertain: block with samples: and uncertain_seed: "
-    "(as in examples/optimize-robust.yaml)"
-)
-DRIVE_NOTE = (
-    "is an output of the electrical drive: name a battery or a PID controller "
-    "(controller: swing, battery: lipo-1s-300mah)"
-)
-
-
-# --------------------------------------------------------------------------------------
-# Metrics: what a trial measures (objectives and constraints name these)
-
-PER_SURFACE: dict[str, bool] = {
-    "righting_time_ms": False,
-    "settle_time_ms": True,
-    "decided_time_ms": True,
-    "motor_work_J": False,
-    "friction_work_J": False,
-    "impact_loss_J": True,
-    "lock_loss_J": True,
-    "battery_energy_J": True,
-    "peak_current_A": True,
-}
-"""Per-surface outputs of the terrestrial model (sweep columns) that ``worst.X`` / ``mean.X`` aggregate;
-the value says whether the output needs ``flight: physical``. ``worst`` is the largest over the surfaces."""
-DRIVE_OUTPUTS: tuple[str, ...] = ("battery_energy_J", "peak_current_A")
-"""Per-surface outputs of the electrical drive (issue 12: null on the ideal torque law): they need a
-battery or a PID controller on every design (:attr:`tailright.profiles.schema.Robot.has_drive`)."""
-AGGREGATES: tuple[str, ...] = ("worst", "mean")
-DESIGN_METRICS: dict[str, str] = {
-    "added_mass_g": "tail mass + motor mass (g): what the righting system adds to the robot",
-    "tail_mass_g": "tail mass (g)",
-    "motor_mass_g": "motor mass (g)",
-    "righted_surfaces": "number of surfaces on which the robot rights",
-    "quasi_static_margin": "stall torque / the largest quasi-static required torque over the surfaces (section II.C)",
-    "peak_power_W": "the motor's peak mechanical power tau_s omega_nl / 4 (W)",
-}
-MONTE_CARLO_METRICS: dict[str, str] = {
-    "worst.success_probability": "the smallest success probability over the surfaces",
-    "mean.success_probability": "the mean success probability over the surfaces",
-    "worst.success_ci_low": "the smallest Wilson 95 % lower bound of the success probability over the surfaces",
-}
-"""The outputs of a Monte-Carlo evaluation (an ``uncertain:`` block): ``worst`` is the worst case, here the
-smallest (of times, the largest)."""
-PENDING_METRICS: dict[str, str] = {
-    "success_probability": MONTE_CARLO_NOTE,
-    "success_ci_low": MONTE_CARLO_NOTE,
-}
-"""Outputs that need a block the spec does not have: an objective or constraint on them is a one-line
-error that says which block to add."""
-
-
-def metric_names(physical: bool = True, drive: bool = True, monte_carlo: bool = False) -> list[str]:
-    """Every metric a trial can report (``worst.settle_time_ms``, ``added_mass_g``, ...)."""
-    names = [
-        f"{a}.{q}"
-        for q, needs_physical in PER_SURFACE.items()
-        if (physical or not needs_physical) and (drive or q not in DRIVE_OUTPUTS)
-        for a in AGGREGATES
-    ]
-    if monte_carlo:
-        names += list(MONTE_CARLO_METRICS)
-    return names + list(DESIGN_METRICS)
-
-
-def metric_column(name: str) -> str:
-    """The table column of a metric: ``worst.settle_time_ms`` -> ``worst_settle_time_ms``."""
-    return name.replace(".", "_")
-
-
-def check_metric(
-    name: Any, *, flight: str, source: str, key: str, drive: bool = False, monte_carlo: bool = False
-) -> str:
-    """``name`` if it is a metric this spec can compute, else a one-line error (with a suggestion).
-
-    ``drive``: whether every design runs the electrical drive (the drive's outputs need it);
-    ``monte_carlo``: whether the spec has an ``uncertain:`` block (the success probability needs it)."""
-    if not isinstance(name, str) or not name.strip():
-        raise TailrightInputError(
-            f"expected an output name such as worst.settle_time_ms, got {name!r}", source=source, key=key
-        )
-    name = name.strip()
-    base = name.split(".", 1)[1] if name.startswith(tuple(f"{a}." for a in AGGREGATES)) else name
-    if base in PENDING_METRICS and not monte_carlo:
-        raise TailrightInputError(f"{name!r} {PENDING_METRICS[base]}", source=source, key=key)
-    if base in PENDING_METRICS and name not in MONTE_CARLO_METRICS:
-        raise TailrightInputError(
-            f"no output {name!r}; the success outputs: {', '.join(MONTE_CARLO_METRICS)}", source=source, key=key
-        )
-    if name in PER_SURFACE:
-        raise TailrightInputError(
-            f"{name!r} is per surface: write worst.{name} (the largest over the surfaces) or mean.{name}",
-            source=source,
-            key=key,
-        )
-    physical = flight == "physical"
-    if name in metric_names(physical, drive, monte_carlo):
-        return name
-    if name in metric_names(True, drive):
-        raise TailrightInputError(
-            f"{name!r} is an output of the physical maneuver: set flight: physical", source=source, key=key
-        )
-    if name in metric_names(True, True):
-        raise TailrightInputError(f"{name!r} {DRIVE_NOTE}", source=source, key=key)
-    known = metric_names(physical, drive, monte_carlo)
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    raise TailrightInputError(f"no output {name!r}{hint}; outputs: {', '.join(known)}", source=source, key=key)
-
-
-# --------------------------------------------------------------------------------------
-# The parts of a spec
-
-
-@dataclass(frozen=True)
-class Variable:
-    """One design variable: a parameter path (or option) with a range or a list, or a profile choice.
-
-    Values are SI floats (``low``, ``high``, ``step``) or profile names (``choices``); the Optuna
-    parameter is named by the path and holds the SI value (or the name).
-    """
-
-    path: str
-    axis: AxisPath
-    low: float | None = None
-    high: float | None = None
-    step: float | None = None
-    log: bool = False
-    integer: bool = False
-    choices: tuple[Any, ...] = ()
-
-    @property
-    def column(self) -> str:
-        """The table column (``tail_length_cm``, ``motor``, ``gear_ratio``)."""
-        return self.axis.column
-
-    @property
-    def is_choice(self) -> bool:
-        return bool(self.choices)
-
-    def distribution(self) -> Any:
-        """The Optuna distribution of this variable."""
-        from optuna.distributions import CategoricalDistribution, FloatDistribution, IntDistribution
-
-        if self.is_choice:
-            return CategoricalDistribution(list(self.choices))
-        assert self.low is not None and self.high is not None
-        if self.integer:
-            return IntDistribution(int(self.low), int(self.high), log=self.log, step=int(self.step or 1))
-        return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
-
-    def canonical(self) -> dict[str, Any]:
-        if self.is_choice:
-            return {"path": self.path, "choices": list(self.choices)}
-        return {
-            "path": self.path,
-            "low": self.low,
-            "high": self.high,
-            "step": self.step,
-            "log": self.log,
-            "integer": self.integer,
-        }
-
-
-@dataclass(frozen=True)
-class Objective:
-    """A metric and its direction (``minimize`` or ``maximize``)."""
-
-    metric: str
-    direction: str
-
-    @property
-    def column(self) -> str:
-        return metric_column(self.metric)
-
-    @property
-    def sign(self) -> float:
-        """+1 to minimise, -1 to maximise: ``sign * value`` is minimised."""
-        return 1.0 if self.direction == "minimize" else -1.0
-
-
-@dataclass(frozen=True)
-class Constraint:
-    """One constraint; its value is a violation, feasible when <= 0.
-
-    ``kind``: ``righted_all`` (surfaces not righted), ``mass_budget`` (added mass - budget, g),
-    ``quasi_static_margin`` (safety factor - margin), ``bound`` (``metric`` above ``limit`` for
-    ``sense="max"``, below it for ``"min"``, in the metric's unit).
-    """
-
-    name: str
-    kind: str
-    metric: str | None = None
-    limit: float | None = None
-    sense: str = "max"
-
-    @property
-    def column(self) -> str:
-        """The table column of the violation: ``violation_righted_all``, ``violation_mass_budget``."""
-        return f"violation_{self.name.replace('.', '_')}"
 
 
 @dataclass
@@ -309,7 +113,7 @@ class OptimizeSpec:
     description: str = ""
     drive: bool = False
     """Whether every design runs the electrical drive (a battery or a PID controller): the drive's
-    outputs (:data:`DRIVE_OUTPUTS`) are defined."""
+    outputs (:data:`~tailright.optimize.metrics.DRIVE_OUTPUTS`) are defined."""
 
     @property
     def monte_carlo(self) -> bool:
@@ -394,8 +198,9 @@ def parse_optimize_spec(
     model = get_model("terrestrial")
 
     flight = data.get("flight", DEFAULT_FLIGHT)
-    if flight not in FLIGHTS:
-        raise TailrightInputError(f"expected one of {', '.join(FLIGHTS)}, got {flight!r}", source=source, key="flight")
+    flights = model.options["flight"].choices  # the flight rules of the evaluation model
+    if flight not in flights:
+        raise TailrightInputError(f"expected one of {', '.join(flights)}, got {flight!r}", source=source, key="flight")
     options = data.get("options") or {}
     if not isinstance(options, Mapping):
         raise TailrightInputError(f"expected a mapping of model options, got {options!r}", source=source, key="options")
@@ -405,92 +210,31 @@ def parse_optimize_spec(
         )
 
     surfaces = _surfaces(data.get("surfaces"), source)
-    raw_variables = data.get("variables")
-    if not isinstance(raw_variables, Mapping) or not raw_variables:
-        raise TailrightInputError(
-            "expected a mapping of design variables (parameter paths, motor) to ranges", source=source, key="variables"
-        )
-
-    variables: list[Variable] = []
-    sweep_axes: dict[str, Any] = {"surface": list(surfaces)}
-    choice_keys: dict[str, str] = {"axes.surface": "surfaces"}
-    for raw_path, raw in raw_variables.items():
-        path = str(raw_path)
-        key = f"variables.{path}"
-        if path in ("surface", "robot"):
-            raise TailrightInputError(
-                f"{path!r} is not a design variable: the robot is the spec's robot:, the surfaces its surfaces:",
-                source=source,
-                key=key,
-            )
-        axis = axis_path(path, model, source=source, key=key)
-        if axis.kind == "option" and path == "options.flight":
-            raise TailrightInputError("the flight rule is not a design variable", source=source, key=key)
-        if axis.profile:
-            names = _choice_names(path, raw, source, key, profiles_dirs, base_dir)
-            sweep_axes[path] = names
-            choice_keys[f"axes.{path}"] = f"{key}.choice"
-            variables.append(Variable(path, axis, choices=tuple(names)))
-        else:
-            variable = _numeric_variable(path, axis, raw, source, key)
-            variables.append(variable)
-            # the sweep parser validates the path once more and records it as an axis of the space
-            sweep_axes[path] = list(variable.choices) if variable.is_choice else [variable.low, variable.high]
-
-    sweep_data: dict[str, Any] = {
-        "model": "terrestrial",
-        "robot": data.get("robot", "velociroach"),
-        "surface": surfaces[0],
-        "options": {**options, "flight": flight},
-        "axes": _si_axes(sweep_axes, variables),
-    }
-    for key in ("profiles", "set", "description"):
-        if key in data:
-            sweep_data[key] = data[key]
-    sweep_data["set"] = _with_drive_parts(data, source)
-    choice_keys.update({f"set.{part}": part for part in DRIVE_PARTS if part in data})
-    if monte_carlo:  # the sweep's own block: the parser validates it (its seed: is our uncertain_seed:)
-        sweep_data["uncertain"] = data["uncertain"]
-        for key, sweep_key in (("samples", "samples"), ("uncertain_seed", "seed")):
-            if key in data:
-                sweep_data[sweep_key] = data[key]
-        choice_keys["seed"] = "uncertain_seed"
-    fixed = sweep_data.get("set")
-    if (
-        flight == "physical"
-        and not monte_carlo
-        and (fixed is None or isinstance(fixed, Mapping))
-        and not any(str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {}))
-    ):
-        # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
-        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile. A Monte-Carlo
-        # evaluation runs them rough: every trial draws its terrain seed (the sweep's rule), the same for every design
-        sweep_data["set"] = {**(fixed or {}), "surface.roughness": "0 m"}
+    variables, variable_axes, variable_keys = parse_variables(
+        data.get("variables"), model, source, profiles_dirs, base_dir
+    )
+    sweep_axes: dict[str, Any] = {"surface": list(surfaces), **variable_axes}
+    choice_keys: dict[str, str] = {"axes.surface": "surfaces", **variable_keys}
+    sweep_data, sweep_keys = _sweep_data(
+        data, flight, options, surfaces, si_axes(sweep_axes, variables), source, monte_carlo
+    )
+    choice_keys.update(sweep_keys)
     try:
         sweep = parse_spec(sweep_data, source=source, text=text, base_dir=base_dir, profiles_dirs=profiles_dirs)
     except TailrightInputError as exc:
         raise _renamed(exc, choice_keys) from None
-    _check_profiles(sweep, variables, source)
-    drive_robots = _drive_robots(sweep)
-    raw_set = data.get("set")
-    controller_key = (
-        "variables.controller.choice"
-        if "controller" in sweep.components
-        else "controller"
-        if "controller" in data
-        else "set.controller"
-        if isinstance(raw_set, Mapping) and "controller" in raw_set
-        else "robot"
-    )  # where the spec names its controller (the robot file's own: robot)
-    _check_drive(sweep, variables, drive_robots, flight, source, controller_key)
-    drive = all(robot.has_drive for _, robot in drive_robots)
+    check_gear_ratios(sweep, variables, source)
+    robots = drive_robots(sweep)
+    controller_key = _controller_key(sweep, data)
+    check_drive(sweep, variables, robots, flight, source, controller_key)
+    drive = all(robot.has_drive for _, robot in robots)
 
-    objectives = _objectives(data.get("objectives"), flight, drive, source, monte_carlo)
-    constraints = _constraints(data.get("constraints"), flight, drive, source, monte_carlo)
+    objectives = parse_objectives(data.get("objectives"), flight, drive, source, monte_carlo)
+    constraints = parse_constraints(data.get("constraints"), flight, drive, source, monte_carlo)
     if any(o.metric in ("added_mass_g", "motor_mass_g") for o in objectives) or any(
         c.kind == "mass_budget" or c.metric in ("added_mass_g", "motor_mass_g") for c in constraints
     ):
-        _check_motor_masses(sweep, variables, source)
+        check_motor_masses(sweep, variables, source)
 
     trials = data.get("trials", DEFAULT_TRIALS)
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
@@ -521,157 +265,65 @@ def parse_optimize_spec(
 def _surfaces(raw: Any, source: str) -> list[str]:
     if raw is None:
         return list(PAPER_SURFACES)
-    return _names(raw, "surface", source, "surfaces", "expected a list of surface names or files")
+    return profile_names(raw, "surface", source, "surfaces", "expected a list of surface names or files")
 
 
-def _names(raw: Any, kind: str, source: str, key: str, empty: str) -> list[str]:
-    """A non-empty list of distinct profile names or files (one name alone is a list of one)."""
-    items = [raw] if isinstance(raw, str) else raw
-    if not isinstance(items, list) or not items:
-        raise TailrightInputError(empty, source=source, key=key)
-    names: list[str] = []
-    for i, item in enumerate(items):
-        if not isinstance(item, str) or not item.strip():
-            raise TailrightInputError(
-                f"expected a {kind} profile name or file, got {item!r}", source=source, key=f"{key}[{i}]"
-            )
-        if item.strip() in names:
-            raise TailrightInputError(f"{item!r} is listed twice", source=source, key=f"{key}[{i}]")
-        names.append(item.strip())
-    return names
+def _sweep_data(
+    data: Mapping[str, Any],
+    flight: str,
+    options: Mapping[str, Any],
+    surfaces: Sequence[str],
+    axes: dict[str, Any],
+    source: str,
+    monte_carlo: bool,
+) -> tuple[dict[str, Any], dict[str, str]]:
+    """The sweep spec of the evaluation space (the terrestrial model over the surfaces and the variables'
+    ``axes``), and the sweep parser's keys of it named as this spec names them (``set.controller`` ->
+    ``controller``)."""
+    sweep_data: dict[str, Any] = {
+        "model": "terrestrial",
+        "robot": data.get("robot", "velociroach"),
+        "surface": surfaces[0],
+        "options": {**options, "flight": flight},
+        "axes": axes,
+    }
+    for key in ("profiles", "set", "description"):
+        if key in data:
+            sweep_data[key] = data[key]
+    sweep_data["set"] = _with_drive_parts(data, source)
+    choice_keys = {f"set.{part}": part for part in DRIVE_PARTS if part in data}
+    if monte_carlo:  # the sweep's own block: the parser validates it (its seed: is our uncertain_seed:)
+        sweep_data["uncertain"] = data["uncertain"]
+        for key, sweep_key in (("samples", "samples"), ("uncertain_seed", "seed")):
+            if key in data:
+                sweep_data[sweep_key] = data[key]
+        choice_keys["seed"] = "uncertain_seed"
+    fixed = sweep_data.get("set")
+    if (
+        flight == "physical"
+        and not monte_carlo
+        and (fixed is None or isinstance(fixed, Mapping))
+        and not any(str(path) in ("surface.roughness", "surface.terrain_seed") for path in (fixed or {}))
+    ):
+        # rough surfaces on their mean plane, as in motor-size: one random profile would rank the designs by
+        # its luck; set surface.terrain_seed (or surface.roughness) to run them on a rough profile. A Monte-Carlo
+        # evaluation runs them rough: every trial draws its terrain seed (the sweep's rule), the same for every design
+        sweep_data["set"] = {**(fixed or {}), "surface.roughness": "0 m"}
+    return sweep_data, choice_keys
 
 
-def _choice_names(
-    path: str, raw: Any, source: str, key: str, profiles_dirs: Sequence[str | Path] | None, base_dir: Path | None
-) -> list[str]:
-    """The profile names of a ``motor``/``tail``/``shell`` variable: a list, ``{choice: [...]}`` or
-    ``{choice: catalog}`` (motors; ``line:`` keeps one motor line)."""
-    line = None
-    if isinstance(raw, Mapping):
-        allowed = ("choice", "line") if path == "motor" else ("choice",)
-        for k in raw:
-            if k not in allowed:
-                raise TailrightInputError(
-                    f"unknown key; a {path} variable is {{choice: [...]}}"
-                    + (" or {choice: catalog, line: LINE}" if path == "motor" else ""),
-                    source=source,
-                    key=f"{key}.{k}",
-                )
-        if "choice" not in raw:
-            raise TailrightInputError("missing key: the profiles to choose from", source=source, key=f"{key}.choice")
-        line = raw.get("line")
-        raw = raw["choice"]
-    if raw == "catalog":
-        if path != "motor":
-            raise TailrightInputError(
-                "only the motor has a catalog; list the profiles", source=source, key=f"{key}.choice"
-            )
-        from tailright.profiles.catalog import catalog
-
-        dirs = [str(d) for d in (profiles_dirs or [])]
-        names = [m.name for m in catalog(dirs or None, line)]
-        if not names:
-            raise TailrightInputError(f"the catalog has no motor of line {line!r}", source=source, key=f"{key}.line")
-        return names
-    if line is not None:
-        raise TailrightInputError("line: goes with choice: catalog", source=source, key=f"{key}.line")
-    return _names(raw, path, source, f"{key}.choice", f"expected a list of {path} profile names or files, or catalog")
-
-
-RANGE_KEYS: tuple[str, ...] = ("from", "to", "step", "log", "integer")
-
-
-def _numeric_variable(path: str, axis: AxisPath, raw: Any, source: str, key: str) -> Variable:
-    """``{from, to}`` (+ ``step``, ``log``, ``integer``) or ``{choice: [values]}`` of a number path."""
-    if not axis.numeric:
-        raise TailrightInputError(f"{path!r} is not a number: give {{choice: [...]}}", source=source, key=key)
-    if isinstance(raw, list) or (isinstance(raw, Mapping) and "choice" in raw):
-        items = raw if isinstance(raw, list) else raw["choice"]
-        if isinstance(raw, Mapping) and set(raw) != {"choice"}:
-            raise TailrightInputError("a choice takes no other keys", source=source, key=key)
-        if not isinstance(items, list) or not items:
-            raise TailrightInputError("expected a non-empty list of values", source=source, key=f"{key}.choice")
-        values = [axis.parse(v, source=source, key=f"{key}.choice[{i}]") for i, v in enumerate(items)]
-        if len(set(values)) != len(values):
-            raise TailrightInputError("a value is listed twice", source=source, key=f"{key}.choice")
-        return Variable(path, axis, choices=tuple(values))
-    if not isinstance(raw, Mapping):
-        raise TailrightInputError(
-            f"expected a range {{from, to}} (optional step, log, integer) or {{choice: [...]}}, got {raw!r}",
-            source=source,
-            key=key,
-        )
-    for k in raw:
-        if k not in RANGE_KEYS:
-            close = difflib.get_close_matches(str(k), RANGE_KEYS, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise TailrightInputError(
-                f"unknown range key{hint}; a range is {{from, to}} with optional step, log, integer",
-                source=source,
-                key=f"{key}.{k}",
-            )
-    for k in ("from", "to"):
-        if k not in raw:
-            raise TailrightInputError("missing range key; a range is {from, to}", source=source, key=f"{key}.{k}")
-    low = float(axis.parse(raw["from"], source=source, key=f"{key}.from"))
-    high = float(axis.parse(raw["to"], source=source, key=f"{key}.to"))
-    if not high > low:
-        raise TailrightInputError(
-            f"empty range: from ({raw['from']}) must be below to ({raw['to']}); a fixed value goes in set:",
-            source=source,
-            key=key,
-        )
-    for flag in ("log", "integer"):
-        if flag in raw and not isinstance(raw[flag], bool):
-            raise TailrightInputError(f"expected true or false, got {raw[flag]!r}", source=source, key=f"{key}.{flag}")
-    log, integer = bool(raw.get("log", False)), bool(raw.get("integer", False))
-    if integer:
-        if axis.dimension is not None:
-            raise TailrightInputError(
-                f"{path!r} has a unit: integer ranges are for plain numbers (use step:)",
-                source=source,
-                key=f"{key}.integer",
-            )
-        if not (low.is_integer() and high.is_integer()):
-            raise TailrightInputError("an integer range needs whole-number bounds", source=source, key=key)
-    if log and low <= 0:
-        raise TailrightInputError("a log range needs a positive from", source=source, key=f"{key}.from")
-    step = None
-    if "step" in raw:
-        if log:
-            raise TailrightInputError("a range takes step or log, not both", source=source, key=f"{key}.step")
-        step = float(axis.parse(raw["step"], source=source, key=f"{key}.step"))
-        if not step > 0:
-            raise TailrightInputError("expected a positive step", source=source, key=f"{key}.step")
-        count = (high - low) / step
-        if abs(count - round(count)) > 1e-9 * max(1.0, count) or (integer and not step.is_integer()):
-            raise TailrightInputError(
-                f"the step must divide the range ({raw['from']} to {raw['to']}) into whole steps",
-                source=source,
-                key=f"{key}.step",
-            )
-    elif integer:
-        step = 1.0
-    return Variable(path, axis, low=low, high=high, step=step, log=log, integer=integer)
-
-
-def _si_axes(axes: Mapping[str, Any], variables: Sequence[Variable]) -> dict[str, Any]:
-    """The sweep axes with numeric variables as their SI bounds written back with SI units, so the
-    sweep parser re-reads exactly the values validated here."""
-    from tailright.units import DIMENSIONS
-
-    result = dict(axes)
-    for variable in variables:
-        if variable.is_choice and variable.axis.profile:
-            continue
-        values = list(variable.choices) if variable.is_choice else [variable.low, variable.high]
-        dimension = variable.axis.dimension
-        if dimension is None:
-            result[variable.path] = values
-        else:
-            unit = DIMENSIONS[dimension][0]
-            result[variable.path] = [f"{float(v)!r} {unit}" for v in values]
-    return result
+def _controller_key(sweep: SweepSpec, data: Mapping[str, Any]) -> str:
+    """Where the spec names its controller (the robot file's own: ``robot``): the key its errors name."""
+    raw_set = data.get("set")
+    return (
+        "variables.controller.choice"
+        if "controller" in sweep.components
+        else "controller"
+        if "controller" in data
+        else "set.controller"
+        if isinstance(raw_set, Mapping) and "controller" in raw_set
+        else "robot"
+    )
 
 
 def _renamed(exc: TailrightInputError, keys: Mapping[str, str]) -> TailrightInputError:
@@ -685,22 +337,6 @@ def _renamed(exc: TailrightInputError, keys: Mapping[str, str]) -> TailrightInpu
     message = re.sub(r"\baxes\.surface\b", "surfaces", exc.message)
     message = re.sub(r"\baxes\.", "variables.", message)
     return type(exc)(message, source=exc.source, key=key or None)
-
-
-def _check_profiles(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
-    """Checks a sweep makes per point but an optimiser wants before the first trial."""
-    gear = next((v for v in variables if v.path == "motor.gear_ratio"), None)
-    if gear is None:
-        return
-    motors = sweep.components.get("motor") or {"": sweep.robot.motor}
-    for name, motor in motors.items():
-        if motor.gear_ratio is None:
-            key = "variables.motor.choice" if name else "robot"
-            raise TailrightInputError(
-                f"motor {motor.name!r} has no gear_ratio, so variables.motor.gear_ratio cannot re-gear it",
-                source=source,
-                key=key,
-            )
 
 
 def _with_drive_parts(data: Mapping[str, Any], source: str) -> dict[str, Any]:
@@ -718,213 +354,6 @@ def _with_drive_parts(data: Mapping[str, Any], source: str) -> dict[str, Any]:
             raise TailrightInputError(f"the {part} is named twice: here and in variables:", source=source, key=part)
         fixed[part] = data[part]
     return fixed
-
-
-def _drive_robots(sweep: SweepSpec) -> list[tuple[str, Any]]:
-    """``(label, robot)`` for every controller and battery a design can have: the spec's robot (with
-    its ``set:`` parts) with each choice of a ``controller`` / ``battery`` variable swapped in."""
-    from tailright.profiles.schema import with_component
-
-    robots: list[tuple[list[str], Any]] = [([], sweep.robot)]
-    for part in DRIVE_PARTS:
-        choices = sweep.components.get(part)
-        if choices:
-            robots = [
-                ([*label, f"{part} {name}"], with_component(robot, part, profile))
-                for label, robot in robots
-                for name, profile in choices.items()
-            ]
-    return [(f"with {', '.join(label)}: " if label else "", robot) for label, robot in robots]
-
-
-def _check_drive(
-    sweep: SweepSpec,
-    variables: Sequence[Variable],
-    robots: Sequence[tuple[str, Any]],
-    flight: str,
-    source: str,
-    controller_key: str,
-) -> None:
-    """Checks of the tail drive that every trial would otherwise fail on. The reflex needs the physical
-    maneuver (:func:`tailright.physics.terrestrial.check_parameters`). A ``controller.*`` / ``battery.*``
-    variable needs the part it sets on every design, and must be a value that part uses: the open-loop
-    controller has no gains (a gain variable would change nothing), only the reflex has a period.
-    Checked by setting the range's ends on each robot as a design would."""
-    from tailright.errors import ProfileError
-    from tailright.profiles.schema import validate, with_parameters
-
-    for label, robot in robots:
-        if robot.controller is not None and robot.controller.kind == "reflex" and flight != "physical":
-            raise TailrightInputError(
-                f"{label}the reflex controller needs flight: physical (it swings until the robot is upright)",
-                source=source,
-                key=controller_key,
-            )
-    for variable in variables:
-        part = variable.path.split(".", 1)[0]
-        if part not in DRIVE_PARTS or variable.axis.kind != "parameter":
-            continue
-        key = f"variables.{variable.path}"
-        values = variable.choices if variable.is_choice else (variable.low, variable.high)
-        for label, robot in robots:
-            if (robot.controller if part == "controller" else robot.supply) is None:
-                example = "controller: swing" if part == "controller" else "battery: lipo-1s-300mah"
-                what = "no controller" if part == "controller" else "no battery (the ideal source)"
-                raise TailrightInputError(
-                    f"{label}the robot has {what} for {variable.path} to set: name one ({example})",
-                    source=source,
-                    key=key,
-                )
-            for value in values:
-                try:
-                    validate(with_parameters(robot, sweep.surface, {variable.path: float(value)}, check=False)[0])
-                except ProfileError as exc:
-                    useless = " (a variable it does not use changes nothing)" if "does not use" in exc.message else ""
-                    raise TailrightInputError(f"{label}{exc.message}{useless}", source=source, key=key) from None
-
-
-def _check_motor_masses(sweep: SweepSpec, variables: Sequence[Variable], source: str) -> None:
-    motors = sweep.components.get("motor") or {"": sweep.robot.motor}
-    for name, motor in motors.items():
-        if motor.mass is None:
-            raise TailrightInputError(
-                f"motor {motor.name!r} has no mass, so added_mass_g cannot be computed",
-                source=source,
-                key="variables.motor.choice" if name else "robot",
-            )
-
-
-def _objectives(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bool = False) -> list[Objective]:
-    if not isinstance(raw, list) or not raw:
-        raise TailrightInputError(
-            "expected a list of objectives such as [{minimize: worst.settle_time_ms}]", source=source, key="objectives"
-        )
-    objectives: list[Objective] = []
-    for i, item in enumerate(raw):
-        key = f"objectives[{i}]"
-        if not isinstance(item, Mapping):
-            raise TailrightInputError(
-                f"an objective needs a direction: {{minimize: {item}}} or {{maximize: {item}}}",
-                source=source,
-                key=key,
-            )
-        directions = [k for k in item if k in ("minimize", "maximize")]
-        others = [k for k in item if k not in ("minimize", "maximize")]
-        if len(directions) != 1 or others:
-            raise TailrightInputError(
-                f"an objective is one direction and an output: {{minimize: OUTPUT}} or {{maximize: OUTPUT}}, "
-                f"got {dict(item)!r}",
-                source=source,
-                key=key,
-            )
-        direction = directions[0]
-        metric = check_metric(
-            item[direction],
-            flight=flight,
-            drive=drive,
-            monte_carlo=monte_carlo,
-            source=source,
-            key=f"{key}.{direction}",
-        )
-        if any(o.metric == metric for o in objectives):
-            raise TailrightInputError(f"{metric!r} is already an objective", source=source, key=key)
-        objectives.append(Objective(metric, direction))
-    return objectives
-
-
-NAMED_CONSTRAINTS: tuple[str, ...] = ("righted_all", "mass_budget", "quasi_static_margin", "success_probability")
-
-
-def _constraints(raw: Any, flight: str, drive: bool, source: str, monte_carlo: bool = False) -> list[Constraint]:
-    if raw is None:
-        return []
-    if not isinstance(raw, list):
-        raise TailrightInputError(
-            "expected a list of constraints such as [righted_all, {mass_budget: 12 g}]",
-            source=source,
-            key="constraints",
-        )
-    constraints: list[Constraint] = []
-    for i, item in enumerate(raw):
-        key = f"constraints[{i}]"
-        constraint = _constraint(item, flight, drive, source, key, monte_carlo)
-        if any(c.name == constraint.name for c in constraints):
-            raise TailrightInputError(f"{constraint.name!r} is constrained twice", source=source, key=key)
-        constraints.append(constraint)
-    return constraints
-
-
-def _constraint(item: Any, flight: str, drive: bool, source: str, key: str, monte_carlo: bool = False) -> Constraint:
-    from tailright.units import parse_quantity
-
-    if item == "righted_all":
-        return Constraint("righted_all", "righted_all")
-    if item == "success_probability" or (isinstance(item, Mapping) and "success_probability" in item):
-        if not monte_carlo:
-            raise TailrightInputError(f"success_probability {MONTE_CARLO_NOTE}", source=source, key=key)
-        value = item.get("success_probability") if isinstance(item, Mapping) else None
-        if (
-            not isinstance(item, Mapping)
-            or len(item) != 1
-            or isinstance(value, bool)
-            or not isinstance(value, (int, float))
-            or not 0 < value <= 1
-        ):
-            raise TailrightInputError(
-                f"expected {{success_probability: P}} with 0 < P <= 1 (the smallest over the surfaces), got {item!r}",
-                source=source,
-                key=key,
-            )
-        return Constraint(
-            "success_probability", "bound", metric="worst.success_probability", limit=float(value), sense="min"
-        )
-    if isinstance(item, str):
-        if item in ("mass_budget", "quasi_static_margin"):
-            example = "{mass_budget: 12 g}" if item == "mass_budget" else "{quasi_static_margin: 1.5}"
-            raise TailrightInputError(f"{item} needs a value: {example}", source=source, key=key)
-        close = difflib.get_close_matches(item, NAMED_CONSTRAINTS, n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise TailrightInputError(
-            f"unknown constraint {item!r}{hint}; constraints: righted_all, {{mass_budget: MASS}}, "
-            "{quasi_static_margin: FACTOR}, {success_probability: P}, {OUTPUT: {max: VALUE}} or "
-            "{OUTPUT: {min: VALUE}}",
-            source=source,
-            key=key,
-        )
-    if not isinstance(item, Mapping) or len(item) != 1:
-        raise TailrightInputError(f"expected one constraint per entry, got {item!r}", source=source, key=key)
-    ((name, value),) = item.items()
-    name = str(name)
-    if name == "righted_all":
-        raise TailrightInputError("righted_all takes no value: write it alone", source=source, key=key)
-    if name == "mass_budget":
-        budget = parse_quantity(value, "mass", source=source, key=f"{key}.mass_budget")
-        if not budget > 0:
-            raise TailrightInputError("expected a positive mass", source=source, key=f"{key}.mass_budget")
-        return Constraint("mass_budget", "mass_budget", metric="added_mass_g", limit=budget * 1e3)
-    if name == "quasi_static_margin":
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-            raise TailrightInputError(
-                f"expected a positive safety factor, got {value!r}", source=source, key=f"{key}.quasi_static_margin"
-            )
-        return Constraint(
-            "quasi_static_margin", "quasi_static_margin", metric="quasi_static_margin", limit=float(value), sense="min"
-        )
-    metric = check_metric(name, flight=flight, drive=drive, monte_carlo=monte_carlo, source=source, key=key)
-    if not isinstance(value, Mapping) or len(value) != 1 or next(iter(value)) not in ("max", "min"):
-        raise TailrightInputError(
-            f"expected {{max: VALUE}} or {{min: VALUE}} for {metric}, got {value!r}",
-            source=source,
-            key=f"{key}.{metric}",
-        )
-    ((sense, limit),) = value.items()
-    if isinstance(limit, bool) or not isinstance(limit, (int, float)) or not math.isfinite(limit):
-        raise TailrightInputError(
-            f"expected a plain number in the output's unit (the name's suffix), got {limit!r}",
-            source=source,
-            key=f"{key}.{metric}.{sense}",
-        )
-    return Constraint(f"{metric}.{sense}", "bound", metric=metric, limit=float(limit), sense=str(sense))
 
 
 def _sampler(raw: Any, n_objectives: int, source: str) -> tuple[str, dict[str, Any]]:
@@ -957,13 +386,7 @@ def _sampler(raw: Any, n_objectives: int, source: str) -> tuple[str, dict[str, A
 
 __all__ = [
     "PAPER_SURFACES",
-    "Constraint",
-    "Objective",
     "OptimizeSpec",
-    "Variable",
-    "check_metric",
     "load_optimize_spec",
-    "metric_column",
-    "metric_names",
     "parse_optimize_spec",
 ]

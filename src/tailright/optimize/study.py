@@ -582,8 +582,8 @@ def trial_rows(spec: OptimizeSpec, study: Any) -> list[dict[str, Any]]:
 
 def trial_columns(spec: OptimizeSpec) -> list[tuple[str, str]]:
     """The trial table's ``(column, type)`` list."""
+    from tailright.optimize.metrics import metric_column
     from tailright.optimize.objectives import metric_columns, surface_columns
-    from tailright.optimize.spec import metric_column
 
     columns: list[tuple[str, str]] = [("trial", "int64"), ("state", "string")]
     columns += [(v.column, v.axis.column_type) for v in spec.variables]
