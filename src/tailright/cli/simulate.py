@@ -194,7 +194,12 @@ def simulate(
     slip = parse_initial_slip(initial_slip)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
-    swing = parse_option_quantity(swing_angle or "180 deg", "angle", "--swing-angle", unit="deg")
+    defaults = SimulationOptions()
+    swing = (
+        parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg")
+        if swing_angle
+        else defaults.swing_angle
+    )
     if not swing > 0:
         raise TailrightInputError("expected a positive angle such as '180 deg'", source="--swing-angle")
     if not limit > 0:
@@ -227,7 +232,7 @@ def simulate(
         event_rows=bool(event_rows),
         solver=solver.value,
         swing_angle=swing,
-        until=(until or Until.decided).value,
+        until=until.value if until is not None else defaults.until,
     )
     solver_used = "fast" if options.uses_fast_path else "reference"
     if solver_used == "fast":

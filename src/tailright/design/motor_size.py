@@ -96,6 +96,14 @@ REASON_HELP: dict[str, str] = {
 """Readable forms of the terrestrial solver's failure reasons."""
 
 
+def _simulation_default(name: str) -> Any:
+    """The default of the field ``name`` of :class:`~tailright.physics.terrestrial.SimulationOptions`, read
+    when it is needed (the command line imports this module, and the physics brings numpy with it)."""
+    from tailright.physics.terrestrial import SimulationOptions
+
+    return getattr(SimulationOptions(), name)
+
+
 @dataclass(frozen=True)
 class SizingOptions:
     """How candidates are judged.
@@ -103,7 +111,8 @@ class SizingOptions:
     ``safety_factor`` multiplies the quasi-static required torque; ``max_mass`` (kg) and
     ``max_stall_current`` (A) are optional limits; ``initial_slip`` maps a surface name to
     its initial horizontal body velocity (m/s, default 0: from rest); ``flight``,
-    ``solver``, ``max_time`` (s) and ``roll`` go to the terrestrial solver.
+    ``solver``, ``max_time`` (s) and ``roll`` go to the terrestrial solver (``solver`` and ``max_time``
+    default to its own defaults, :class:`~tailright.physics.terrestrial.SimulationOptions`).
     """
 
     safety_factor: float = SAFETY_FACTOR
@@ -111,8 +120,8 @@ class SizingOptions:
     max_stall_current: float | None = None
     initial_slip: Mapping[str, float] = field(default_factory=dict)
     flight: str = DEFAULT_FLIGHT
-    solver: str = "fast"
-    max_time: float = 3.0
+    solver: str = field(default_factory=lambda: _simulation_default("solver"))
+    max_time: float = field(default_factory=lambda: _simulation_default("max_time"))
     rank_by: str = "righting_time"
     """The first ranking criterion after the safety factor (:data:`RANK_BY`)."""
     roll: str = "uphill"
