@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import config, njit, types
 from numba.core import cgutils
@@ -36,12 +38,12 @@ if config.DISABLE_JIT:  # type: ignore[attr-defined]  # numba.config sets it at 
 else:
 
     @intrinsic
-    def borrowed(typingctx, array):  # type: ignore[no-untyped-def]  # numba intrinsic signature
+    def borrowed(typingctx: Any, array: Any) -> Any:  # numba intrinsic: typing context, argument type
         """A view of ``array`` without its meminfo (no reference counting); see the note above."""
         if not isinstance(array, types.Array):
             return None
 
-        def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
             source = context.make_array(array)(context, builder, value=args[0])
             view = context.make_array(array)(context, builder)
             view.meminfo = cgutils.get_null_value(view.meminfo.type)
