@@ -23,9 +23,12 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias, Union
 
 from tailright.errors import TailrightInputError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 METADATA_KEY = b"tailright"
 """Schema-metadata key of tailright's provenance document."""
@@ -75,9 +78,10 @@ def pandas_metadata(schema: Any) -> bytes:
     if version is None or version.split(".")[0] not in ("1", "2") or None in types:
         pandas_schema = pa.Schema.from_pandas(schema.empty_table().to_pandas(), preserve_index=False)
         return (pandas_schema.metadata or {})[b"pandas"]
+    known = [t for t in types if t is not None]  # every one of them, by the test above
     columns = [
         {"name": f.name, "field_name": f.name, "pandas_type": kind, "numpy_type": dtype, "metadata": None}
-        for f, (kind, dtype) in zip(schema, types, strict=True)
+        for f, (kind, dtype) in zip(schema, known, strict=True)
     ]
     return json.dumps(
         {
@@ -100,7 +104,7 @@ def _installed_version(name: str) -> str | None:
         return None
 
 
-Column = Sequence[Any]
+Column: TypeAlias = Union[Sequence[Any], "np.ndarray"]
 """A table column: a list (``None`` is null) or a numpy array (a masked array for nulls); a float64
 column's non-finite values are nulls too."""
 

@@ -318,9 +318,13 @@ def _uncertain_axis(axis: AxisPath, spec: Any, source: str, key: str) -> tuple[A
             source=source,
             key=f"{key}.dist",
         )
+
+    def parse_value(value: Any, k: str, axis: AxisPath = axis) -> Any:
+        return axis.parse(value, source=source, key=k)
+
     distribution = parse_distribution(
         spec,
-        parse_value=lambda value, k, axis=axis: axis.parse(value, source=source, key=k),
+        parse_value=parse_value,
         numeric=axis.kind == "parameter",
         integer_only=axis.option is not None and axis.option.kind == "integer",
         source=source,

@@ -122,8 +122,10 @@ class Checkpoints:
             self.kept[part] = table
             self.kept_bytes += table.nbytes
         self.done.add(chunk)
-        self.completed += len(columns["status"])
-        self.errors += columns["status"].count("error")
+        status = columns["status"]
+        assert isinstance(status, list)  # run_chunk's status column: a list of names
+        self.completed += len(status)
+        self.errors += status.count("error")
         if where is not None:
             self.computed_by.setdefault(where["address"], {**where, "chunks": 0})["chunks"] += 1
 

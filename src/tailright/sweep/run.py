@@ -27,10 +27,10 @@ from __future__ import annotations
 import os
 import shutil
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from tailright.errors import TailrightInputError
 from tailright.io import (
@@ -158,7 +158,17 @@ def auto_jobs(spec: SweepSpec, points: int, cores: int | None = None) -> int:
     return max(1, min(cores, int(work // WORK_PER_WORKER_S)))
 
 
-def check_size(spec: SweepSpec, max_points: int) -> None:
+class CountedSpec(Protocol):
+    """A spec of ``count`` points read from ``source``: a sweep's, a sensitivity analysis's."""
+
+    @property
+    def count(self) -> int: ...
+
+    @property
+    def source(self) -> str: ...
+
+
+def check_size(spec: CountedSpec, max_points: int) -> None:
     """Refuse a spec with more than ``max_points`` points, saying how many it has."""
     if spec.count > max_points:
         raise TailrightInputError(
@@ -168,7 +178,7 @@ def check_size(spec: SweepSpec, max_points: int) -> None:
         )
 
 
-def run_sweep(
+def run_sweep(  # noqa: PLR0913  (public API: the options of `tailright sweep`, keyword-only)
     spec: SweepSpec,
     out: Path,
     *,
@@ -195,12 +205,12 @@ def run_sweep(
     :data:`DEFAULT_WORKER_TIMEOUT`; given, it needs the Dask backend); both keep the checkpoints.
     """
     started = time.perf_counter()
+    check_size(spec, max_points)
     size = _check_arguments(
         spec,
         out,
         backend=backend,
         scheduler=scheduler,
-        max_points=max_points,
         chunk_size=chunk_size,
         worker_timeout=worker_timeout,
         resume=resume,
@@ -281,15 +291,14 @@ def _check_arguments(
     *,
     backend: str,
     scheduler: str | None,
-    max_points: int,
     chunk_size: int | None,
     worker_timeout: float | None,
     resume: bool = False,
     force: bool = False,
 ) -> int:
-    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options); the chunk size to use.
+    """Refuse bad arguments of :func:`run_sweep` (named as the CLI options; the size of the spec is
+    checked before, :func:`check_size`); the chunk size to use.
     A ``worker_timeout`` given needs the Dask backend (the local workers have no cluster to lose)."""
-    check_size(spec, max_points)
     if backend not in BACKENDS:
         raise TailrightInputError(f"expected one of {', '.join(BACKENDS)}, got {backend!r}", source="--backend")
     if scheduler is not None and backend != "dask":
@@ -517,7 +526,7 @@ def _execute(
     scheduler: str | None,
     key_prefix: str,
     worker_timeout: float,
-) -> Iterator[tuple[int, dict[str, Column], dict[str, Any] | None]]:
+) -> Generator[tuple[int, dict[str, Column], dict[str, Any] | None], None, None]:
     """Yield ``(chunk, columns, where)`` as chunks finish (any order); ``where`` is the Dask worker, else ``None``.
 
     Close the generator to stop early: it stops the loky workers or cancels the Dask futures.

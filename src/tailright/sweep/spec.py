@@ -330,7 +330,7 @@ class SweepSpec:
 
     @cached_property
     def _surface_jsons(self) -> dict[str | None, str]:
-        table = {None: _canonical_json(profile_data(self.surface, terrain=self._terrain))}
+        table: dict[str | None, str] = {None: _canonical_json(profile_data(self.surface, terrain=self._terrain))}
         table.update(
             {name: _canonical_json(profile_data(s, terrain=self._terrain)) for name, s in self.surfaces.items()}
         )
@@ -341,7 +341,7 @@ class SweepSpec:
 
     def canonical(self) -> dict[str, Any]:
         """Everything that defines the points and their results (comments and layout excluded)."""
-        groups = []
+        groups: list[dict[str, Any]] = []
         for g in self.groups:
             if g.trials is not None:
                 groups.append({"paths": [p.path for p in g.paths], "uncertain": g.trials.canonical()})

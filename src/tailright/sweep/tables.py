@@ -60,14 +60,15 @@ def scatter(parts: Sequence[tuple[Sequence[int], Mapping[str, Column]]], rows: i
     out: dict[str, Column] = {}
     for name in names:
         pieces = [(positions, columns[name]) for positions, columns in parts if name in columns]
-        dtypes = {c.dtype for _, c in pieces if isinstance(c, np.ndarray)}
-        if len(dtypes) == 1 and all(isinstance(c, np.ndarray) for _, c in pieces):
+        arrays = [(positions, c) for positions, c in pieces if isinstance(c, np.ndarray)]
+        dtypes = {c.dtype for _, c in arrays}
+        if len(dtypes) == 1 and len(arrays) == len(pieces):
             data = np.zeros(rows, dtype=dtypes.pop())
             mask = np.ones(rows, dtype=np.bool_)
-            for positions, column in pieces:
+            for positions, array in arrays:
                 index = np.asarray(positions, dtype=np.intp)
-                data[index] = np.ma.getdata(column)
-                mask[index] = np.ma.getmaskarray(column)
+                data[index] = np.ma.getdata(array)
+                mask[index] = np.ma.getmaskarray(array)
             out[name] = np.ma.array(data, mask=mask)
             continue
         full: list[Any] = [None] * rows
