@@ -38,7 +38,7 @@ KIND = "trajectory"
 REQUIRED_COLUMNS = ("t_ms", "mode")
 
 
-def trajectory_metadata(
+def trajectory_metadata(  # noqa: PLR0913  (public API: the provenance fields, keyword-only)
     robot: Any,
     surface: Any,
     options: Any,
@@ -69,7 +69,11 @@ def trajectory_metadata(
             "robot": dataclasses.asdict(robot),
             "surface": dataclasses.asdict(surface),
         },
-        "options": dataclasses.asdict(options) if dataclasses.is_dataclass(options) else dict(options),
+        "options": (
+            dataclasses.asdict(options)
+            if dataclasses.is_dataclass(options) and not isinstance(options, type)
+            else dict(options)
+        ),
         "solver": solver,
         "requested_solver": requested_solver,
         "result": dict(result or {}),
@@ -150,7 +154,7 @@ def _build(cls: type, data: Mapping[str, Any], where: str) -> Any:
         value, kind = data[f.name], hints.get(f.name)
         if typing.get_origin(kind) in (typing.Union, types.UnionType):  # ``Controller | None``: the dataclass
             kind = next((a for a in typing.get_args(kind) if dataclasses.is_dataclass(a)), kind)
-        if dataclasses.is_dataclass(kind) and isinstance(value, Mapping):
+        if isinstance(kind, type) and dataclasses.is_dataclass(kind) and isinstance(value, Mapping):
             value = _build(kind, value, f"{where}.{f.name}")
         elif isinstance(value, list) and typing.get_origin(kind) is tuple:
             value = tuple(value)

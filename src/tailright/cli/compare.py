@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -83,7 +83,8 @@ def compare(
     masses = [m for m in (part.strip() for part in end_masses.split(",")) if m]
     if not masses:
         raise TailrightInputError("expected at least one end mass, e.g. 2.6%,10.3%", source="--end-masses")
-    terrestrial, aerial = [], []
+    terrestrial: list[dict[str, Any]] = []
+    aerial: list[dict[str, Any]] = []
     robot_profile = None
     for name in surfaces or ["wood"]:
         robot_profile, surface_profile = resolve_inputs(robot, name, sets, profiles)

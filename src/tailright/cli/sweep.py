@@ -233,7 +233,7 @@ def sweep(
         f"wrote [bold]{report.out}[/]: {counted(report.points, 'point')}{reused}{errors} in {report.seconds:.1f} s"
         + (f" ({report.rate:.1f} points/s, {_ran_on(report)})" if report.computed else "")
     )
-    if summary_table is not None:
+    if summary_table is not None and loaded.trials is not None:  # (a summary table: a Monte-Carlo sweep)
         out_console.print(
             f"wrote [bold]{summary_table}[/]: success probability of "
             f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each"

@@ -93,9 +93,10 @@ def _writer(suffix: str, fps: float) -> Any:
     if suffix == ".mp4":
         if not mpl_animation.writers.is_available("ffmpeg"):
             raise TailrightInputError("MP4 needs ffmpeg on PATH; install it or write a .gif", source="--out")
-        writer: Any = mpl_animation.FFMpegWriter(fps=fps)
+        # matplotlib's stubs say ``fps: int``; both writers take any positive rate (a float here)
+        writer: Any = mpl_animation.FFMpegWriter(fps=fps)  # type: ignore[arg-type]
     else:
-        writer = mpl_animation.PillowWriter(fps=fps)
+        writer = mpl_animation.PillowWriter(fps=fps)  # type: ignore[arg-type]
     return writer
 
 
@@ -200,7 +201,7 @@ def _scene(outline: RobotOutline, x: Any, y: Any, view: Callable[[Any], Any], ti
     )  # fmt: skip
 
 
-def animate(
+def animate(  # noqa: PLR0913  (public API: keyword options of the movie)
     frame: Any,
     outline: RobotOutline,
     out: str | Path,

@@ -9,9 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from tailright.errors import TailrightInputError
+
+if TYPE_CHECKING:
+    from matplotlib.typing import RcKeyType
 
 INSTALL_HINT = "plotting needs matplotlib: pip install 'tailright[plot]'"
 FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
@@ -41,7 +44,7 @@ def save_figure(figure: Any, path: str | Path, *, dpi: int = DEFAULT_DPI) -> Pat
     target.parent.mkdir(parents=True, exist_ok=True)
     # No software version or date in the file: the same data give the same bytes.
     metadata: dict[str, Any] = {"Software": None} if suffix == ".png" else {"Date": None, "Creator": None}
-    extra: dict[str, Any] = {"svg.hashsalt": "tailright"} if suffix == ".svg" else {}
+    extra: dict[RcKeyType, Any] = {"svg.hashsalt": "tailright"} if suffix == ".svg" else {}
     import matplotlib
 
     with matplotlib.rc_context(extra):

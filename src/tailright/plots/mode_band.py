@@ -29,7 +29,7 @@ def _mode_band(band_ax: Any, figure: Any, t: Any, modes: Sequence[str]) -> None:
     import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
 
-    colors = plt.get_cmap("Pastel1").colors
+    colors = plt.get_cmap("Pastel1").colors  # type: ignore[attr-defined]  # a ListedColormap: RGB triples
     palette: dict[str, Any] = {}
     intervals = mode_intervals(t, modes)
     span = float(t[-1] - t[0]) if len(t) else 0.0

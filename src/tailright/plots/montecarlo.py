@@ -40,6 +40,7 @@ def success_figure(
             )
         x, y = [*varying, None, None][:2]
     if y is not None:
+        assert x is not None  # a y comes with an x: given, or the first of two varying columns
         return heatmap_figure(
             summary,
             x=x,

@@ -26,7 +26,6 @@ def _line_plot(
     title: str,
     size: tuple[float, float] | None,
     ok_column: str | None = None,
-    legend_title: str | None = None,
 ) -> tuple[Any, Any]:
     """One line per value of ``group``; points where ``ok_column`` is false drawn hollow (and excluded)."""
     groups = [group] if isinstance(group, str) else list(group)
@@ -287,11 +286,11 @@ def fig6b_figure(
         # a failure has no righting time: mark its tail length with a vertical band and a count,
         # never with a marker at some height that would read as a time
         reasons = sorted({str(r) for r in failed.get("reason", [])} - {"None", "nan"})
-        label = "not righted" + (f" ({', '.join(reasons)})" if reasons else "")
+        failure_label = "not righted" + (f" ({', '.join(reasons)})" if reasons else "")
         counts = rows.groupby(x).size()
         for length, group_rows in failed.groupby(x):
-            ax.axvline(length, color="crimson", linestyle=":", linewidth=1.5, label=label)
-            label = "_nolegend_"
+            ax.axvline(length, color="crimson", linestyle=":", linewidth=1.5, label=failure_label)
+            failure_label = "_nolegend_"
             ax.annotate(
                 f"{len(group_rows)} of {counts[length]} $\\mu$\nnot righted",
                 xy=(length, 0.5),

@@ -52,9 +52,9 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
             source=source,
             key="tail.com_distance",
         )
-    for key, value in (("body.leg_span", robot.body.leg_span), ("body.leg_height", robot.body.leg_height)):
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise ProfileError(f"expected a positive length, got {display_value(key, value)}", source=source, key=key)
+    for key, length in (("body.leg_span", robot.body.leg_span), ("body.leg_height", robot.body.leg_height)):
+        if length is not None and not (math.isfinite(length) and length > 0):
+            raise ProfileError(f"expected a positive length, got {display_value(key, length)}", source=source, key=key)
     for key, value in (("tail.pivot_x", robot.tail.pivot_x), ("tail.pivot_y", robot.tail.pivot_y)):
         if not math.isfinite(value):
             raise ProfileError(f"expected a finite length, got {value!r} m", source=source, key=key)

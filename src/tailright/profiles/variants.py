@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 from tailright.errors import ProfileError
 from tailright.profiles.parameters import split_path
@@ -44,11 +45,14 @@ def with_parameters(
     return robot, surface
 
 
-def _runs(values: dict[str, float]) -> list[tuple[str, dict[str, float]]]:
+def _runs(values: dict[str, float]) -> list[tuple[str, dict[str, Any]]]:
     """``values`` in order, consecutive paths of one part merged: ``(part, {field: value})``, one
     ``dataclasses.replace`` each; ``motor.voltage`` and ``motor.gear_ratio`` (which re-evaluate the
-    motor) are parts of their own."""
-    runs: list[tuple[str, dict[str, float]]] = []
+    motor) are parts of their own.
+
+    The values are floats; ``Any`` because a field named at run time goes to ``dataclasses.replace``,
+    whose fields of other types (names, tuples) the checker would match them against."""
+    runs: list[tuple[str, dict[str, Any]]] = []
     for path, value in values.items():
         group, leaf = split_path(path)
         if path in ("motor.voltage", "motor.gear_ratio"):
@@ -69,7 +73,8 @@ def _with_drive_value(robot: Robot, group: str, leaf: str, value: float) -> Robo
                 "the robot has no controller to set: choose one first (--controller swing, or --set controller=NAME)",
                 key=f"controller.{leaf}",
             )
-        return dataclasses.replace(robot, controller=dataclasses.replace(robot.controller, **{leaf: value}))
+        change: dict[str, Any] = {leaf: value}  # a field named at run time
+        return dataclasses.replace(robot, controller=dataclasses.replace(robot.controller, **change))
     battery = robot.supply
     if battery is None:
         raise ProfileError(
@@ -79,7 +84,8 @@ def _with_drive_value(robot: Robot, group: str, leaf: str, value: float) -> Robo
         )
     published = tuple(p for p in battery.published if p != leaf)
     assumed = tuple(p for p in battery.assumed if p != leaf)
-    changed = dataclasses.replace(battery, published=published, assumed=assumed, **{leaf: value})
+    field: dict[str, Any] = {leaf: value}  # a field named at run time
+    changed = dataclasses.replace(battery, published=published, assumed=assumed, **field)
     return dataclasses.replace(robot, battery=changed)
 
 
@@ -119,7 +125,8 @@ def with_component(robot: Robot, kind: str, profile: Shell | Tail | Motor | Cont
     if kind not in COMPONENTS:
         raise ValueError(f"unknown robot component {kind!r}; components: {', '.join(COMPONENTS)}")
     if kind != "motor":
-        return dataclasses.replace(robot, **{kind: profile})
+        part: dict[str, Any] = {kind: profile}  # a part named at run time
+        return dataclasses.replace(robot, **part)
     assert isinstance(profile, Motor)
     change = motor_mass_change(robot, profile)
     body = robot.body if not change else dataclasses.replace(robot.body, mass=robot.body.mass + change)

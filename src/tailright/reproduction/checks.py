@@ -58,7 +58,7 @@ class Check:
         return not self.passed and not self.expected_failure
 
 
-def numeric(
+def numeric(  # noqa: PLR0913  (public API: a check's fields, one call per paper number)
     key: str,
     source: str,
     quantity: str,

@@ -126,6 +126,7 @@ def sensitivity_rows(robot: Any) -> list[tuple[float, float, float, float]]:
             )
             paper = simulate_righting(candidate, wood, SimulationOptions(flight="paper")).righting_time
             physical = simulate_righting(candidate, wood, SimulationOptions(flight="physical")).righting_time
+            assert paper is not None and physical is not None  # the swing rights wood at every one of these
             out.append((resistance, stall, paper * 1e3, physical * 1e3))
     return out
 

@@ -118,8 +118,8 @@ class OutputIndices:
         """The sum of the first-order indices and its half-width (the conf values added in quadrature)."""
         if self.constant:
             return None
-        values = [v for v in self.paths.values() if v.S1 is not None and v.S1_conf is not None]
-        return sum(v.S1 for v in values), math.sqrt(sum(v.S1_conf**2 for v in values))
+        pairs = [(v.S1, v.S1_conf) for v in self.paths.values() if v.S1 is not None and v.S1_conf is not None]
+        return sum(s1 for s1, _ in pairs), math.sqrt(sum(conf**2 for _, conf in pairs))
 
 
 def indices(
