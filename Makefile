@@ -35,10 +35,12 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest
 
-## lint: ruff over the sources, tests and benchmarks: the lint rules and the formatting (ruff format --check)
+## lint: ruff over the sources, tests and benchmarks: the lint rules (complexity included) and the formatting
+##       (ruff format --check); then mypy over src/tailright (its settings: pyproject.toml's [tool.mypy])
 lint: $(STAMP)
 	$(PY) -m ruff check src tests benchmarks
 	$(PY) -m ruff format --check src tests benchmarks
+	$(PY) -m mypy
 
 ## tables: regenerate the paper's tables from sweeps/*.yaml into $(TABLES_DIR) (TABLES_DIR=sweeps updates the committed ones)
 ##         and, from those tables, the reproduction report $(REPORT_DIR)/README.md + PNGs (fails on an unexpected `fail` row)
