@@ -3,7 +3,7 @@ rooms of at most ~700 lines, functions of at most ~120, no import cycle, no upwa
 
 The layers, bottom to top (a module may import its own layer and those below, never above):
 
-    units, errors, jit_cache                          (neutral helpers)
+    units, errors, jsonable, jit_cache                (neutral helpers)
     profiles                                          (files -> frozen dataclasses in SI)
     physics                                           (pure functions over them)
     io, export, trajectories, design, sweep, sensitivity, optimize, plots   (clients of physics)
@@ -29,6 +29,7 @@ GENERATED = {"physics/kernels/constants.py"}
 LAYERS: dict[str, int] = {
     "units": 0,
     "errors": 0,
+    "jsonable": 0,
     "jit_cache": 0,
     "__main__": 5,
     "profiles": 1,

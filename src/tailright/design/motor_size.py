@@ -542,8 +542,8 @@ def _infeasibility(
     for run in evaluation.runs:
         if not run.righted:
             failures.setdefault(run.reason or "failed", []).append(run.surface)
-    for reason, names in failures.items():
-        reasons.append(f"{REASON_HELP.get(reason, reason)} on {', '.join(names)}")
+    for reason, surfaces in failures.items():
+        reasons.append(f"{REASON_HELP.get(reason, reason)} on {', '.join(surfaces)}")
     if options.max_mass is not None:
         if motor.mass is None:
             reasons.append(f"mass unknown (limit {options.max_mass * 1e3:g} g)")

@@ -255,7 +255,11 @@ def si_axes(axes: Mapping[str, Any], variables: Sequence[Variable]) -> dict[str,
     for variable in variables:
         if variable.is_choice and variable.axis.profile:
             continue
-        values = list(variable.choices) if variable.is_choice else [variable.low, variable.high]
+        if variable.is_choice:
+            values = list(variable.choices)
+        else:
+            assert variable.low is not None and variable.high is not None  # a range has both ends
+            values = [variable.low, variable.high]
         dimension = variable.axis.dimension
         if dimension is None:
             result[variable.path] = values
