@@ -58,3 +58,9 @@ def test_event_slot_names() -> None:
     assert layout.event_slot_name(4, kernels.STICK) == "tail_cone_pos"
     assert layout.event_slot_name(4, kernels.SLIDE_NEG) == "tail_slip_stop"
     assert layout.event_slot_name(kernels.EV_RIGHTED, -1) == "righted"
+
+
+def test_the_integrators_scratch_names_the_workspace_entries_in_order() -> None:
+    from tailright.physics.integrate import Scratch
+
+    assert Scratch._fields == tuple(name for name, _, _ in layout.WORKSPACE)

@@ -14,6 +14,7 @@ restarting right at an event). What happens at the event is the supervisor's bus
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -140,6 +141,56 @@ SIMULTANEOUS = 1e-9
 gaps by the tail length, forces by the weight, slips by sqrt(g l_t), angles in rad)."""
 
 
+class Scratch(NamedTuple):
+    """The integrator's scratch as named views of its one workspace buffer (layout.WORKSPACE, whose entries
+    these fields are, in order: ``tests/physics/test_layout.py`` holds them equal), made once per segment
+    (:func:`_scratch`) and handed to every piece of the integrator (inlined, so nothing is copied)."""
+
+    kinematics: np.ndarray
+    solution: np.ndarray
+    solution_new: np.ndarray
+    solution_mid: np.ndarray
+    system: np.ndarray
+    rhs: np.ndarray
+    stages: np.ndarray
+    stage_state: np.ndarray
+    state_new: np.ndarray
+    state_root: np.ndarray
+    derivative: np.ndarray
+    stage_derivative: np.ndarray
+    dense: np.ndarray
+    events_old: np.ndarray
+    events_new: np.ndarray
+    events_probe: np.ndarray
+    events_shift: np.ndarray
+    events_start: np.ndarray
+
+
+@njit(cache=True, inline="always")
+def _scratch(ws: np.ndarray) -> Scratch:
+    """The named views of the workspace ``ws`` (offsets ``W_*``, shapes from layout.WORKSPACE)."""
+    return Scratch(
+        matrix_view(ws, W_KINEMATICS, N_CONTACTS, N_KINEMATICS),
+        vector_view(ws, W_SOLUTION, N_SOLUTION),
+        vector_view(ws, W_SOLUTION_NEW, N_SOLUTION),
+        vector_view(ws, W_SOLUTION_MID, N_SOLUTION),
+        matrix_view(ws, W_SYSTEM, N_UNKNOWNS, N_UNKNOWNS),
+        vector_view(ws, W_RHS, N_UNKNOWNS),
+        matrix_view(ws, W_STAGES, 7, N_STATE),
+        vector_view(ws, W_STAGE_STATE, N_STATE),
+        vector_view(ws, W_STATE_NEW, N_STATE),
+        vector_view(ws, W_STATE_ROOT, N_STATE),
+        vector_view(ws, W_DERIVATIVE, N_STATE),
+        vector_view(ws, W_STAGE_DERIVATIVE, N_STATE),
+        matrix_view(ws, W_DENSE, N_STATE, 4),
+        vector_view(ws, W_EVENTS_OLD, N_EVENTS),
+        vector_view(ws, W_EVENTS_NEW, N_EVENTS),
+        vector_view(ws, W_EVENTS_PROBE, N_EVENTS),
+        vector_view(ws, W_EVENTS_SHIFT, N_EVENTS),
+        vector_view(ws, W_EVENTS_START, N_EVENTS),
+    )
+
+
 @njit(cache=True)
 def simultaneous_cause(values: np.ndarray, start: np.ndarray, shift: np.ndarray, fired: int) -> int:
     """The cause reported for an event ``fired``: the lowest slot whose (shifted) function is zero there
@@ -170,7 +221,7 @@ def _dense(z_old: np.ndarray, h: float, dense: np.ndarray, theta: float, out: np
         out[i] = z_old[i] + h * (dense[i, 0] * p1 + dense[i, 1] * p2 + dense[i, 2] * p3 + dense[i, 3] * p4)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _error_norm(
     z: np.ndarray, z_new: np.ndarray, stages: np.ndarray, h: float, n_active: int, rtol: float, atol: float
 ) -> float:
@@ -187,7 +238,7 @@ def _error_norm(
     return math.sqrt(err / n_active)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rk_step(
     prm: np.ndarray,
     table: np.ndarray,
@@ -197,30 +248,30 @@ def _rk_step(
     z: np.ndarray,
     h: float,
     n_active: int,
-    ws: np.ndarray,
+    s: Scratch,
 ) -> float:
     """One Dormand-Prince 5(4) step of ``h`` from ``z`` (its first stage ``k_1`` already in the workspace's
     stages): the stages, the 5th-order state at the step's end (``state_new``, its solution in
     ``solution_new``, its right-hand side the stage ``k_7``) and the error norm (:data:`REJECTED_ERROR` when
     the right-hand side failed or is not finite)."""
-    kin = matrix_view(ws, W_KINEMATICS, N_CONTACTS, N_KINEMATICS)
-    sol = vector_view(ws, W_SOLUTION, N_SOLUTION)
-    sol_new = vector_view(ws, W_SOLUTION_NEW, N_SOLUTION)
-    a = matrix_view(ws, W_SYSTEM, N_UNKNOWNS, N_UNKNOWNS)
-    b = vector_view(ws, W_RHS, N_UNKNOWNS)
-    k_stages = matrix_view(ws, W_STAGES, 7, N_STATE)
-    zs = vector_view(ws, W_STAGE_STATE, N_STATE)
-    z_new = vector_view(ws, W_STATE_NEW, N_STATE)
-    dz_stage = vector_view(ws, W_STAGE_DERIVATIVE, N_STATE)
-    for s in range(1, 6):
+    kin = s.kinematics
+    sol = s.solution
+    sol_new = s.solution_new
+    a = s.system
+    b = s.rhs
+    k_stages = s.stages
+    zs = s.stage_state
+    z_new = s.state_new
+    dz_stage = s.stage_derivative
+    for stage in range(1, 6):
         for i in range(n_active):
             acc = 0.0
-            for j in range(s):
-                acc += _A[s, j] * k_stages[j, i]
+            for j in range(stage):
+                acc += _A[stage, j] * k_stages[j, i]
             zs[i] = z[i] + h * acc
         evaluate(prm, table, modes, zs, hs, kin, sol, a, b, dz_stage)
         for i in range(n_active):  # copied, not a row view: a view costs two atomic refcount updates
-            k_stages[s, i] = dz_stage[i]
+            k_stages[stage, i] = dz_stage[i]
     for i in range(n_active):
         acc = 0.0
         for j in range(6):
@@ -235,7 +286,7 @@ def _rk_step(
     return err
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dense_coefficients(stages: np.ndarray, dense: np.ndarray, n_active: int) -> None:
     """The dense output's coefficients ``K^T P`` of an accepted step."""
     for i in range(n_active):
@@ -246,7 +297,7 @@ def _dense_coefficients(stages: np.ndarray, dense: np.ndarray, n_active: int) ->
             dense[i, c] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _event_at(
     prm: np.ndarray,
     table: np.ndarray,
@@ -257,24 +308,24 @@ def _event_at(
     h: float,
     theta: float,
     n_active: int,
-    ws: np.ndarray,
+    s: Scratch,
     kinds: np.ndarray,
 ) -> None:
     """Every event function at the dense output ``theta`` of the step: the state in ``state_root``, its
     solution in ``solution_mid``, the (unshifted) values in ``events_probe``."""
-    kin = matrix_view(ws, W_KINEMATICS, N_CONTACTS, N_KINEMATICS)
-    sol_mid = vector_view(ws, W_SOLUTION_MID, N_SOLUTION)
-    a = matrix_view(ws, W_SYSTEM, N_UNKNOWNS, N_UNKNOWNS)
-    b = vector_view(ws, W_RHS, N_UNKNOWNS)
-    z_root = vector_view(ws, W_STATE_ROOT, N_STATE)
-    dz_ws = vector_view(ws, W_DERIVATIVE, N_STATE)
-    g_tmp = vector_view(ws, W_EVENTS_PROBE, N_EVENTS)
-    dense = matrix_view(ws, W_DENSE, N_STATE, 4)
+    kin = s.kinematics
+    sol_mid = s.solution_mid
+    a = s.system
+    b = s.rhs
+    z_root = s.state_root
+    dz_ws = s.derivative
+    g_tmp = s.events_probe
+    dense = s.dense
     _dense(z, h, dense, theta, z_root, n_active)
     evaluate_with_events(prm, table, modes, z_root, hs, opt, kin, sol_mid, a, b, dz_ws, g_tmp, kinds)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _locate_event(
     slot: int,
     f_lo: float,
@@ -287,14 +338,14 @@ def _locate_event(
     z: np.ndarray,
     h: float,
     n_active: int,
-    ws: np.ndarray,
+    s: Scratch,
     kinds: np.ndarray,
 ) -> float:
     """Where in the step (``theta`` in (0, 1]) event function ``slot`` first crosses zero, given its shifted
     values at the step's start ``f_lo`` (>= 0) and end ``f_hi`` (<= 0): bracketed by sampling when it
     started on its boundary, then the Illinois method (modified regula falsi) on the dense output."""
-    shift = vector_view(ws, W_EVENTS_SHIFT, N_EVENTS)
-    g_tmp = vector_view(ws, W_EVENTS_PROBE, N_EVENTS)
+    shift = s.events_shift
+    g_tmp = s.events_probe
     gn = f_hi
     a_lo = 0.0
     a_hi = 1.0
@@ -303,7 +354,7 @@ def _locate_event(
         for k in range(1, BRACKET_SAMPLES + 1):
             th = k / BRACKET_SAMPLES
             if k < BRACKET_SAMPLES:
-                _event_at(prm, table, modes, hs, opt, z, h, th, n_active, ws, kinds)
+                _event_at(prm, table, modes, hs, opt, z, h, th, n_active, s, kinds)
                 fk = g_tmp[slot] - shift[slot]
             else:
                 fk = gn
@@ -324,7 +375,7 @@ def _locate_event(
             th = a_hi
             for _ in range(BRACKET_HALVINGS):
                 th *= 0.5
-                _event_at(prm, table, modes, hs, opt, z, h, th, n_active, ws, kinds)
+                _event_at(prm, table, modes, hs, opt, z, h, th, n_active, s, kinds)
                 fk = g_tmp[slot] - shift[slot]
                 if fk > 0.0:
                     a_lo = th
@@ -339,7 +390,7 @@ def _locate_event(
             th = a_hi
             break
         th = (a_lo * f_hi - a_hi * f_lo) / (f_hi - f_lo)
-        _event_at(prm, table, modes, hs, opt, z, h, th, n_active, ws, kinds)
+        _event_at(prm, table, modes, hs, opt, z, h, th, n_active, s, kinds)
         fm = g_tmp[slot] - shift[slot]
         if fm > 0.0:
             a_lo = th
@@ -361,7 +412,7 @@ def _locate_event(
     return a_hi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _earliest_event(
     prm: np.ndarray,
     table: np.ndarray,
@@ -374,15 +425,15 @@ def _earliest_event(
     n_events: int,
     first_disabled: int,
     last_disabled: int,
-    ws: np.ndarray,
+    s: Scratch,
     kinds: np.ndarray,
 ) -> tuple[int, float]:
     """The accepted step's earliest event: ``(slot, theta)``, or ``(-1, 2.0)`` when no event function went from
     >= 0 at the step's start to <= 0 at its end (the disabled contacts' slots and, without a PID, the
     controller's are not searched)."""
-    g_old = vector_view(ws, W_EVENTS_OLD, N_EVENTS)
-    g_new = vector_view(ws, W_EVENTS_NEW, N_EVENTS)
-    shift = vector_view(ws, W_EVENTS_SHIFT, N_EVENTS)
+    g_old = s.events_old
+    g_new = s.events_new
+    shift = s.events_shift
     earliest = 2.0
     fired = -1
     for i in range(n_events):
@@ -391,14 +442,14 @@ def _earliest_event(
         gn = g_new[i] - shift[i]
         if not (g_old[i] >= 0.0 and gn <= 0.0):
             continue
-        th = _locate_event(i, g_old[i], gn, prm, table, modes, hs, opt, z, h, n_active, ws, kinds)
+        th = _locate_event(i, g_old[i], gn, prm, table, modes, hs, opt, z, h, n_active, s, kinds)
         if th < earliest:
             earliest = th
             fired = i
     return fired, earliest
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sample(
     stats: np.ndarray, t: float, sol: np.ndarray, modes: np.ndarray, weight: float, contact: bool, electrical: bool
 ) -> None:
@@ -408,7 +459,7 @@ def _sample(
         sample_drive(stats, sol)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _active_entries(prm: np.ndarray, table: np.ndarray) -> tuple[int, int]:
     """``(n_contacts, n_active)``: the enabled contacts (a prefix of the rows) and the state entries in use.
 
@@ -451,23 +502,24 @@ def _integrate_segment_borrowed(
     stats = borrowed(stats)
     ws = borrowed(ws)
     kinds = borrowed(kinds)
-    kin = matrix_view(ws, W_KINEMATICS, N_CONTACTS, N_KINEMATICS)
-    sol = vector_view(ws, W_SOLUTION, N_SOLUTION)
-    sol_new = vector_view(ws, W_SOLUTION_NEW, N_SOLUTION)
-    sol_mid = vector_view(ws, W_SOLUTION_MID, N_SOLUTION)
-    a = matrix_view(ws, W_SYSTEM, N_UNKNOWNS, N_UNKNOWNS)
-    b = vector_view(ws, W_RHS, N_UNKNOWNS)
-    k_stages = matrix_view(ws, W_STAGES, 7, N_STATE)
-    zs = vector_view(ws, W_STAGE_STATE, N_STATE)
-    z_new = vector_view(ws, W_STATE_NEW, N_STATE)
-    z_root = vector_view(ws, W_STATE_ROOT, N_STATE)
-    dz_ws = vector_view(ws, W_DERIVATIVE, N_STATE)
-    dense = matrix_view(ws, W_DENSE, N_STATE, 4)
-    g_old = vector_view(ws, W_EVENTS_OLD, N_EVENTS)
-    g_new = vector_view(ws, W_EVENTS_NEW, N_EVENTS)
-    g_tmp = vector_view(ws, W_EVENTS_PROBE, N_EVENTS)
-    shift = vector_view(ws, W_EVENTS_SHIFT, N_EVENTS)
-    g_start = vector_view(ws, W_EVENTS_START, N_EVENTS)
+    s = _scratch(ws)
+    kin = s.kinematics
+    sol = s.solution
+    sol_new = s.solution_new
+    sol_mid = s.solution_mid
+    a = s.system
+    b = s.rhs
+    k_stages = s.stages
+    zs = s.stage_state
+    z_new = s.state_new
+    z_root = s.state_root
+    dz_ws = s.derivative
+    dense = s.dense
+    g_old = s.events_old
+    g_new = s.events_new
+    g_tmp = s.events_probe
+    shift = s.events_shift
+    g_start = s.events_start
     max_step = opt[O_MAX_STEP]
     max_time = opt[O_MAX_TIME]
     weight = robot_weight(prm)
@@ -510,7 +562,7 @@ def _integrate_segment_borrowed(
         if steps >= step_budget:
             return STATUS_STEP_LIMIT, -1, t, h, steps
         h = min(h, max_step, max_time - t)
-        err = _rk_step(prm, table, modes, hs, opt, z, h, n_active, ws)
+        err = _rk_step(prm, table, modes, hs, opt, z, h, n_active, s)
         if err > 1.0:
             h *= max(STEP_FACTOR_MIN, STEP_SAFETY * err**ERROR_EXPONENT)
             if h < MIN_STEP:
@@ -520,7 +572,7 @@ def _integrate_segment_borrowed(
         _dense_coefficients(k_stages, dense, n_active)
         event_values(prm, table, modes, z_new, kin, sol_new, hs, opt, g_new, kinds)
         fired, earliest = _earliest_event(
-            prm, table, modes, hs, opt, z, h, n_active, n_events, first_disabled, last_disabled, ws, kinds
+            prm, table, modes, hs, opt, z, h, n_active, n_events, first_disabled, last_disabled, s, kinds
         )
         if fired >= 0:
             t_fire = t + earliest * h
