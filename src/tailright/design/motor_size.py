@@ -14,7 +14,7 @@ For every candidate motor
   torque``. The design target is ``margin >= safety_factor`` (default :data:`SAFETY_FACTOR`,
   1.5: the quasi-static model ignores the dynamic loads, the gearbox losses at low speed and
   the spread of the measured friction coefficients, so a bare margin of 1 is thin).
-* **Outcome and righting time** (section II.D, issue 11): the terrestrial solver on each
+* **Outcome and righting time** (section II.D): the terrestrial solver on each
   surface, from rest (or with a per-surface initial slip, such as the paper's 12.5 cm/s on
   Table II's starred surfaces: :data:`tailright.design.paper.PAPER_INITIAL_SLIP`). By default
   the solver runs the physical maneuver (``flight="physical"``: impacts, the tail lock,

@@ -37,7 +37,7 @@ PER_SURFACE: dict[str, bool] = {
 """Per-surface outputs of the terrestrial model (sweep columns) that ``worst.X`` / ``mean.X`` aggregate;
 the value says whether the output needs ``flight: physical``. ``worst`` is the largest over the surfaces."""
 DRIVE_OUTPUTS: tuple[str, ...] = ("battery_energy_J", "peak_current_A")
-"""Per-surface outputs of the electrical drive (issue 12: null on the ideal torque law): they need a
+"""Per-surface outputs of the electrical drive (null on the ideal torque law): they need a
 battery or a PID controller on every design (:attr:`tailright.profiles.schema.Robot.has_drive`)."""
 AGGREGATES: tuple[str, ...] = ("worst", "mean")
 DESIGN_METRICS: dict[str, str] = {

@@ -15,7 +15,7 @@ A spec (``examples/optimize.yaml``)::
     trials: 200
     seed: 1
 
-The tail drive (issue 12): ``controller: swing`` (or ``reflex``, ``open-loop``, a file) and ``battery:
+The tail drive: ``controller: swing`` (or ``reflex``, ``open-loop``, a file) and ``battery:
 lipo-1s-300mah`` name its parts, as ``set: {controller: swing}`` does; ``controller.kp`` and the other
 ``controller.*`` / ``battery.*`` parameter paths are variables like any other, checked up front on
 every controller a design can have (the open-loop controller has no gains); ``controller`` and

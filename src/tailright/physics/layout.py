@@ -78,7 +78,7 @@ class Parameters:
     leg_height: float = math.nan
     """Leg-tip height above the body C.o.M. in the body frame (m; ``Body.leg_tip_height``, half Table I's
     height unless given)."""
-    # the tail's drive (issue 12, :mod:`tailright.physics.motor`); the defaults are eq. (19) itself
+    # the tail's drive (:mod:`tailright.physics.motor`); the defaults are eq. (19) itself
     electrical: float = 0.0
     """1: the electrical model (DC motor, gearbox, battery, controller); 0: the paper's torque law, eq. (19)."""
     controller: float = 0.0
@@ -405,7 +405,7 @@ force statistics): what caused the last switch and from which mode, the bookkeep
 ``edge`` is the shell region of the segment (0 the arc, 1 the edge (-r_w, -h_c), 2 the edge (+r_w, -h_c))
 and ``region_lo``/``region_hi`` its body-angle bounds; ``locked``, ``swing_target``, the balance angles
 and barriers (computed at the lock), ``passed_far`` and ``decision`` (outcome.decide's code) are the
-physical maneuver's. The drive's (issue 12): ``holding`` (the PID's tail within tolerance of its
+physical maneuver's. The drive's: ``holding`` (the PID's tail within tolerance of its
 target, the lock's part), ``basins`` (balance angles and barriers known: at the lock or the hold),
 ``reference`` (the PID's target, tail angle relative to the body), ``attempts`` (swings started), the
 reflex's ``swinging`` (1 while inverted), ``next_step`` (time of its next reference step), ``target``

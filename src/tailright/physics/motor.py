@@ -1,4 +1,4 @@
-"""The tail's DC motor: eq. (19) at full effort, and the motor, gearbox and supply behind it (issue 12).
+"""The tail's DC motor: eq. (19) at full effort, and the motor, gearbox and supply behind it.
 
 :func:`motor_torque` is eq. (19) (the compiled kernel, re-exported for the models outside the
 hybrid core). The rest of this module derives the electrical model's constants.

@@ -6,7 +6,7 @@ plastic impacts). The robot can then only leave the basin it is in by climbing o
 *barrier*: the potential energy of a *balance configuration*, in which the combined C.o.M.
 lies directly above (along gravity) a shell edge on the ground.
 
-Frames (issue 11, section 2): ground frame ``E1`` along the ground, ``E2`` its upward normal,
+Frames: ground frame ``E1`` along the ground, ``E2`` its upward normal,
 angles counterclockwise; gravity in the ground frame ``g (sin a, -cos a)`` for the slope ``a``.
 The body frame equals the ground frame at ``theta_b = 0`` (inverted); the shell's edges are the
 body points ``(-r_w, -h_c)`` (the one the robot pivots over near 90 deg) and ``(+r_w, -h_c)``
@@ -122,7 +122,7 @@ def decide(
     near_angle: float,
     far_angle: float,
 ) -> int:
-    """The outcome rule of issue 11, section 4, with basins repeating every turn.
+    """The physical maneuver's outcome rule, with basins repeating every turn.
 
     Undecided while ``energy`` reaches either barrier. Below both, the robot cannot leave its basin
     (:func:`upright_turn`): ``RIGHTED`` in an upright one, whichever turn; in an inverted one

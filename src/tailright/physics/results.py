@@ -144,7 +144,7 @@ class RightingResult:
     final_time: float
     detail: str = ""
     outcome: str | None = None
-    """``--flight physical`` only: ``righted``, ``not_righted`` or ``timeout`` (issue 11's outcome rule);
+    """``--flight physical`` only: ``righted``, ``not_righted`` or ``timeout`` (the physical maneuver's outcome rule);
     ``None`` under the paper's and the ballistic flight rules, which end at 180 deg or earlier."""
     decided_time: float | None = None
     """When the outcome was decided (s): energy below both barriers of a basin whose verdict is certain, or
@@ -247,7 +247,7 @@ class RightingResult:
                 impact_loss_J=self.impact_loss,
                 lock_loss_J=self.lock_loss,
             )
-        if physical or self.battery_energy is not None:  # the drive's outputs (issue 12)
+        if physical or self.battery_energy is not None:  # the drive's outputs
             data.update(
                 attempts=self.attempts,
                 hold_time_ms=ms(self.hold_time),
@@ -283,7 +283,7 @@ def rights_first(
 
 @dataclass(frozen=True)
 class RollResult:
-    """A maneuver in a chosen roll direction (issue 13): ``result`` is ``direction``'s; with ``roll="best"``
+    """A maneuver in a chosen roll direction: ``result`` is ``direction``'s; with ``roll="best"``
     both directions' results are kept."""
 
     roll: str

@@ -148,7 +148,7 @@ def slope_figure(
     motor_label: str = "motor stall torque",
     size: tuple[float, float] | None = None,
 ) -> Any:
-    """Quasi-static required torque against slope, one line per surface (issue 13).
+    """Quasi-static required torque against slope, one line per surface.
 
     ``table`` is a quasi-static table with ``slope_deg``, ``required_torque_mNm``, ``feasible`` and
     ``shell_in_cone`` (a sweep over ``surface.slope``, or what ``tailright plot slope`` computes), grouped

@@ -21,7 +21,7 @@ field                  paper       meaning
 ``Surface.mu_tail``    mu_t        tail-tip-ground Coulomb friction
 =====================  ==========  =====================================
 
-Beyond Table I (issue 11's physical maneuver; each default is the paper's robot):
+Beyond Table I (the physical maneuver; each default is the paper's robot):
 
 =========================  ==========================================================
 ``Body.leg_span``          distance between the two leg tips (default: ``width``, 7.5 cm)
@@ -33,7 +33,7 @@ Beyond Table I (issue 11's physical maneuver; each default is the paper's robot)
 ``Surface.terrain_seed``   seed of the rough ground's profile (a whole number, default 0)
 =========================  ==========================================================
 
-Beyond the paper's model (issue 12, the tail's drive; each default is "not used", so a robot
+Beyond the paper's model (the tail's drive; each default is "not used", so a robot
 without them runs the paper's ideal torque-speed line, eq. 19):
 
 ==============================  =====================================================
@@ -67,13 +67,13 @@ _LATER = {"omitted_at_default": True}
 profiles) is the same as before they existed."""
 
 _TERRAIN = {"omitted_at_default": True, "terrain": True}
-"""Field metadata of the rough ground's figures (issue 13): besides being left out at their default,
+"""Field metadata of the rough ground's figures: besides being left out at their default,
 :func:`profile_data` leaves them out when asked (``terrain=False``: the paper's and the ballistic flight,
 which keep the mean plane, so they cannot change those results), so the rocks' assumed roughness
 leaves the ids of Table II's rows as they were."""
 
 _ELECTRICAL = {"omitted_at_default": True, "electrical": True}
-"""Field metadata of the motor figures only the electrical model reads (issue 12): besides being left
+"""Field metadata of the motor figures only the electrical model reads: besides being left
 out at their default, :func:`profile_data` leaves them out of a robot that has no drive (no controller,
 no battery), whose results they cannot change; so the paper's motor can state an assumed stall current
 without changing the ids of the tables made before it did."""
@@ -254,7 +254,7 @@ inverted, holding once upright)."""
 
 @dataclass(frozen=True)
 class Controller:
-    """The tail controller and its motor driver (issue 12).
+    """The tail controller and its motor driver.
 
     The PID acts on the tail angle relative to the body, ``theta_t - theta_b``, and commands the motor
     voltage (positive: clockwise, the righting direction): ``u = kp e + ki I + kd de/dt`` with

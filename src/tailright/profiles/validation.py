@@ -143,7 +143,7 @@ _REFLEX_FIELDS = ("period", "amplitude", "centre")
 
 
 def validate_drive(robot: Robot, *, source: str | None = None) -> None:
-    """Checks of the motor's electrical figures, the controller and the battery (issue 12); keys as parameter paths."""
+    """Checks of the motor's electrical figures, the controller and the battery; keys as parameter paths."""
     motor = robot.motor
     for key, value in (
         ("motor.stall_current", motor.stall_current),

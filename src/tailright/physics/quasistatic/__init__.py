@@ -47,7 +47,7 @@ Statics, solved in closed form (``W = m g``):
 
       tau = -l_t (c F_t.E2 - s F_t.E1) + m_t g l_G,t (c cos alpha + s sin alpha).
 
-Where the sweep of body angle runs (issue 13). The robot is held between a *start angle* and
+Where the sweep of body angle runs. The robot is held between a *start angle* and
 the *critical angle* ``theta_b*``, where the system C.o.M. passes over the shell contact along
 gravity (``x_G`` turns negative) and gravity tips the robot onto its legs (the paper, II.C).
 On level ground and uphill ``x_G(0) > 0`` and the sweep starts inverted, at 0. On a downhill

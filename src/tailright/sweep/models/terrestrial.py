@@ -83,7 +83,7 @@ _PHYSICAL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("min_terminal_voltage_V", "float64"),
 )
 """The physical maneuver's outputs (``RightingResult.to_dict``'s extra keys under ``flight: physical``), the
-tail drive's last (issue 12; null on the ideal torque law)."""
+tail drive's last (null on the ideal torque law)."""
 
 
 _ROLL_OUTPUTS: tuple[tuple[str, str], ...] = (
