@@ -32,24 +32,17 @@ def _push_state() -> hybrid.RunState:
 
 def _step(run: hybrid.RunState, z: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
     """One compiled DOPRI5 step of ``h`` from ``z``: (the 5th-order end state, the dense-output coefficients)."""
-    ws = np.zeros(kernels.N_WORKSPACE)
-    stages = ws[kernels.W_STAGES : kernels.W_STAGES + 7 * kernels.N_STATE].reshape(7, kernels.N_STATE)
-    kin = ws[kernels.W_KINEMATICS : kernels.W_KINEMATICS + kernels.N_CONTACTS * kernels.N_KINEMATICS]
-    sol = np.empty(kernels.N_SOLUTION)
-    a = np.empty((kernels.N_UNKNOWNS, kernels.N_UNKNOWNS))
-    b = np.empty(kernels.N_UNKNOWNS)
-    dz = np.empty(kernels.N_STATE)
+    scratch = integrate._scratch(np.zeros(kernels.N_WORKSPACE))
     kernels.evaluate(
-        run.prm, run.table, run.modes, z, run.hs, kin.reshape(kernels.N_CONTACTS, kernels.N_KINEMATICS), sol, a, b, dz
-    )
-    stages[0] = dz
+        run.prm, run.table, run.modes, z, run.hs, scratch.kinematics, scratch.solution, scratch.system,
+        scratch.rhs, scratch.stages[0],
+    )  # fmt: skip
     n = kernels.N_STATE_MECHANICAL
-    err = integrate._rk_step(run.prm, run.table, run.modes, run.hs, run.opt, z, h, n, ws)
+    err = integrate._rk_step(run.prm, run.table, run.modes, run.hs, run.opt, z, h, n, scratch)
     assert err < 1e10, "the step's right-hand side failed"
     dense = np.zeros((kernels.N_STATE, 4))
-    integrate._dense_coefficients(stages, dense, n)
-    z_new = ws[kernels.W_STATE_NEW : kernels.W_STATE_NEW + kernels.N_STATE].copy()
-    return z_new, dense
+    integrate._dense_coefficients(scratch.stages, dense, n)
+    return scratch.state_new.copy(), dense
 
 
 def _fine(run: hybrid.RunState, z: np.ndarray, h: float, parts: int = 64) -> np.ndarray:
