@@ -212,14 +212,11 @@ def test_both_solvers_agree_and_never_crash(controller, stall_torque, slope, piv
             assert abs(r.electrical_residual) <= 1e-8
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known disagreement (found by the fuzz above, randomised, on 2026-12-22; the same on the code before "
-    "issue 22): after a leg impact that leaves leg- slipping with zero slip velocity, the reference driver fires "
-    "leg_minus_slip_stop at the segment start again and again (too_many_switches at 1.18 s) where the compiled "
-    "integrator brackets it just after the start and goes on (out_of_attempts at 1.5 s)",
-)
 def test_the_reference_driver_does_not_loop_on_a_slip_stop_at_a_segment_start() -> None:
+    """Found by the fuzz above (randomised): after a leg impact that leaves leg- slipping with its slip velocity
+    held at zero by the other contacts, the reference driver fired ``leg_minus_slip_stop`` at the segment start
+    again and again (``too_many_switches`` at 1.18 s). A function that stays on its boundary a whole first step
+    later has no crossing: it is muted for the segment, as the compiled integrator never fires it."""
     robot = with_component(load_robot("velociroach"), "controller", load_controller("reflex"))
     p = dataclasses.replace(
         Parameters.from_profiles(robot, load_surface("wood")),
@@ -230,7 +227,8 @@ def test_the_reference_driver_does_not_loop_on_a_slip_stop_at_a_segment_start() 
     )
     fast = _physical(p, max_time=1.5)
     reference = _physical(p, max_time=1.5, solver="reference")
-    assert (fast.outcome, fast.reason) == (reference.outcome, reference.reason)
+    assert (fast.outcome, fast.reason) == (reference.outcome, reference.reason) == ("not_righted", "out_of_attempts")
+    assert reference.switches < 100, reference.switches
 
 
 def test_a_robot_rocking_on_its_back_with_a_slip_every_swing_is_proved_over_rotated() -> None:

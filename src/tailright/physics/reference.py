@@ -124,18 +124,37 @@ class _Segment:
     dense: Callable[[float], np.ndarray]
 
 
-def _event_functions(evaluator: _Evaluator, z0: np.ndarray) -> list[Callable[..., float]]:
+def _event_functions(
+    evaluator: _Evaluator, z0: np.ndarray, muted: frozenset[int] = frozenset()
+) -> list[Callable[..., float]]:
+    """The event functions of a segment for ``solve_ivp``, each shifted to start >= 0; a ``muted`` slot is
+    constant (it sits on its boundary for the whole segment: :data:`ON_BOUNDARY_FOR_GOOD`)."""
     shift = np.minimum(evaluator.events(z0), 0.0).copy()
     fns: list[Callable[..., float]] = []
     for i in range(kernels.N_EVENTS):
 
         def event(_t: float, y: np.ndarray, _i: int = i) -> float:
+            if _i in muted:
+                return 1.0
             return float(evaluator.events(y)[_i] - shift[_i])
 
         event.terminal = True  # type: ignore[attr-defined]
         event.direction = -1  # type: ignore[attr-defined]
         fns.append(event)
     return fns
+
+
+ON_BOUNDARY_FOR_GOOD = 1e-12
+"""An event function (scaled, as :data:`~tailright.physics.integrate.SIMULTANEOUS`) within this of its start
+value a whole first step after a segment start is held on its boundary, not crossing it."""
+
+
+def _stays_on_boundary(evaluator: _Evaluator, z0: np.ndarray, sol: Any, slot: int, t_probe: float) -> bool:
+    """Whether event function ``slot`` is still on its start value (to :data:`ON_BOUNDARY_FOR_GOOD`) at
+    ``t_probe``, on the dense output ``sol`` of the segment from ``z0``."""
+    start = evaluator.events(z0)[slot]
+    later = evaluator.events(sol.sol(t_probe))[slot]
+    return bool(abs(later - start) <= ON_BOUNDARY_FOR_GOOD)
 
 
 def _segment(
@@ -165,9 +184,10 @@ def _segment(
     remaining = options.max_time - t0
     if not remaining > 0.0:  # the supervisor switched at the time limit itself: nothing is left to integrate
         return STATUS_TIMEOUT, -1, t0, None
-    first_step = min(FIRST_STEP, options.max_step, remaining)
+    first_step = first_used = min(FIRST_STEP, options.max_step, remaining)
     start_values = evaluator.events(z[:n]) - np.minimum(evaluator.events(z[:n]), 0.0)
     first: tuple[Any, list[tuple[float, int]]] | None = None
+    muted: set[int] = set()
     while True:
         try:
             sol = solve_ivp(
@@ -179,7 +199,7 @@ def _segment(
                 atol=options.effective_atol,
                 max_step=options.max_step,
                 first_step=first_step,
-                events=_event_functions(evaluator, z[:n]),
+                events=_event_functions(evaluator, z[:n], frozenset(muted)),
                 dense_output=True,
             )
         except _StepBudget:
@@ -205,6 +225,14 @@ def _segment(
             break
         if first_step <= MIN_FIRST_STEP:
             sol, fired_events = first
+            if i_first not in muted and _stays_on_boundary(evaluator, z[:n], sol, i_first, t0 + first_used):
+                # it fires at the start at every first step and is still on its boundary (to rounding) a whole
+                # first step later: it never becomes positive, so it has no crossing after it was positive (the
+                # compiled integrator's rule) -- a slip velocity held at zero by the other contacts. Firing it would
+                # be a zero-progress switch the mode selection answers with the same mode, again and again.
+                muted.add(i_first)
+                first_step, first = first_used, None
+                continue
             break
         first_step *= FIRST_STEP_REDUCTION
     if fired_events and min(fired_events)[0] >= options.max_time - ROOT_XTOL:
