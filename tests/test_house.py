@@ -1,5 +1,5 @@
 """The house rules that keep the code base one a newcomer can hold in their head (docs/development.md):
-rooms of at most ~700 lines, functions of at most ~120, no import cycle, no upward import.
+rooms of at most ~700 lines, functions of at most ~120 (signature included), no import cycle, no upward import.
 
 The layers, bottom to top (a module may import its own layer and those below, never above):
 
@@ -109,9 +109,8 @@ def test_each_room_is_small(name: str) -> None:
     tree = ast.parse(path.read_text())
     for node in ast.walk(tree):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-            body = node.body[1:] if ast.get_docstring(node) and len(node.body) > 1 else node.body
-            length = node.end_lineno - body[0].lineno + 1  # the body, without signature and docstring
-            assert length <= MAX_FUNCTION_LINES, f"{rel}: {node.name} has a {length}-line body"
+            length = node.end_lineno - node.lineno + 1  # the whole function, its signature included
+            assert length <= MAX_FUNCTION_LINES, f"{rel}: {node.name} is {length} lines"
 
 
 def test_every_top_level_module_has_a_layer() -> None:

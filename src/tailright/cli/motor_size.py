@@ -116,74 +116,86 @@ def mean_plane_note(surfaces: list[Any], flight: str) -> None:
         )
 
 
+SurfacesOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--surface",
+        "-s",
+        metavar="NAME|PATH",
+        help="Surface to right on (repeatable) \\[default: Table II's seven].",
+    ),
+]
+SafetyFactorOpt = Annotated[
+    float,
+    typer.Option(
+        "--safety-factor", min=0.01, help="Stall torque must be at least this times the quasi-static requirement."
+    ),
+]
+VoltageOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--voltage", metavar="VOLTAGE", help="Drive every motor at this voltage \\[default: its catalog voltage]."
+    ),
+]
+MaxStallCurrentOpt = Annotated[
+    str | None, typer.Option("--max-stall-current", metavar="CURRENT", help="Largest stall current allowed.")
+]
+GearRatiosOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--gear-ratios",
+        metavar="LOW:HIGH",
+        help="Also evaluate a continuous gear-ratio family of one motor line over this range.",
+    ),
+]
+RatioPointsOpt = Annotated[
+    int, typer.Option("--ratio-points", min=2, help="Gear ratios sampled in the family (log-spaced).")
+]
+LineOpt = Annotated[
+    str | None,
+    typer.Option("--line", metavar="NAME", help="Motor line of the family \\[default: the robot's motor's line]."),
+]
+FlightOpt = Annotated[
+    Flight,
+    typer.Option(
+        "--flight",
+        help="physical: the whole maneuver (impacts, the tail lock, landing; a motor is judged by its outcome). "
+        "paper: the paper's rule, which ends at 180 deg (reproduces the paper's ranking). "
+        "ballistic: see tailright simulate --help.",
+    ),
+]
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        metavar="FILE.parquet|FILE.csv|FILE.json",
+        help="Write every evaluated motor as a table (a .csv with its provenance in FILE.csv.json).",
+    ),
+]
+RankByOpt = Annotated[
+    RankBy,
+    typer.Option(
+        "--rank-by",
+        help="Rank feasible motors first by their worst righting time (180 deg), their worst settle time "
+        "(at rest on the legs), or the most battery energy a maneuver draws (needs --controller or --battery).",
+    ),
+]
+
+
 def motor_size(
     robot: RobotOpt = "velociroach",
-    surfaces: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--surface",
-            "-s",
-            metavar="NAME|PATH",
-            help="Surface to right on (repeatable) \\[default: Table II's seven].",
-        ),
-    ] = None,
-    safety_factor: Annotated[
-        float,
-        typer.Option(
-            "--safety-factor", min=0.01, help="Stall torque must be at least this times the quasi-static requirement."
-        ),
-    ] = 1.5,
-    voltage: Annotated[
-        str | None,
-        typer.Option(
-            "--voltage", metavar="VOLTAGE", help="Drive every motor at this voltage \\[default: its catalog voltage]."
-        ),
-    ] = None,
+    surfaces: SurfacesOpt = None,
+    safety_factor: SafetyFactorOpt = 1.5,
+    voltage: VoltageOpt = None,
     max_mass: Annotated[str | None, typer.Option("--max-mass", metavar="MASS", help="Heaviest motor allowed.")] = None,
-    max_stall_current: Annotated[
-        str | None, typer.Option("--max-stall-current", metavar="CURRENT", help="Largest stall current allowed.")
-    ] = None,
-    gear_ratios: Annotated[
-        str | None,
-        typer.Option(
-            "--gear-ratios",
-            metavar="LOW:HIGH",
-            help="Also evaluate a continuous gear-ratio family of one motor line over this range.",
-        ),
-    ] = None,
-    ratio_points: Annotated[
-        int, typer.Option("--ratio-points", min=2, help="Gear ratios sampled in the family (log-spaced).")
-    ] = 40,
-    line: Annotated[
-        str | None,
-        typer.Option("--line", metavar="NAME", help="Motor line of the family \\[default: the robot's motor's line]."),
-    ] = None,
+    max_stall_current: MaxStallCurrentOpt = None,
+    gear_ratios: GearRatiosOpt = None,
+    ratio_points: RatioPointsOpt = 40,
+    line: LineOpt = None,
     paper_slip: PaperSlipOpt = False,
-    flight: Annotated[
-        Flight,
-        typer.Option(
-            "--flight",
-            help="physical: the whole maneuver (impacts, the tail lock, landing; a motor is judged by its outcome). "
-            "paper: the paper's rule, which ends at 180 deg (reproduces the paper's ranking). "
-            "ballistic: see tailright simulate --help.",
-        ),
-    ] = _DEFAULT_FLIGHT,
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            metavar="FILE.parquet|FILE.csv|FILE.json",
-            help="Write every evaluated motor as a table (a .csv with its provenance in FILE.csv.json).",
-        ),
-    ] = None,
-    rank_by: Annotated[
-        RankBy,
-        typer.Option(
-            "--rank-by",
-            help="Rank feasible motors first by their worst righting time (180 deg), their worst settle time "
-            "(at rest on the legs), or the most battery energy a maneuver draws (needs --controller or --battery).",
-        ),
-    ] = RankBy.righting_time,
+    flight: FlightOpt = _DEFAULT_FLIGHT,
+    out: OutOpt = None,
+    rank_by: RankByOpt = RankBy.righting_time,
     controller: ControllerOpt = None,
     battery: BatteryOpt = None,
     sets: SetOpt = None,
@@ -201,11 +213,11 @@ def motor_size(
         warm_fast_solver,
         with_terrain_seed,
     )
-    from tailright.design.motor_size import SizingOptions, family_base, log_spaced_ratios, size_motors
+    from tailright.design.motor_size import SizingOptions, size_motors
     from tailright.design.paper import PAPER_INITIAL_SLIP, PAPER_SURFACES
     from tailright.errors import TailrightInputError
     from tailright.export import TABLE_SUFFIXES
-    from tailright.profiles.catalog import catalog, gear_ratio_family, motor_line
+    from tailright.profiles.catalog import catalog
 
     if out is not None and out.suffix not in TABLE_SUFFIXES:
         raise TailrightInputError(
@@ -232,25 +244,7 @@ def motor_size(
     motors = catalog(dirs)
     if volts is not None:
         motors = [m.at_voltage(volts) for m in motors]
-    family, family_line, base_name = [], None, None
-    if gear_ratios is not None:
-        low, high = _parse_ratios(gear_ratios)
-        family_line = line or robot_profile.motor.line
-        if not family_line:
-            raise TailrightInputError("the robot's motor belongs to no line: name one with --line", source="--line")
-        members = motor_line(family_line, dirs)
-        if not members:
-            known = sorted({m.line for m in catalog(dirs) if m.line})
-            raise TailrightInputError(
-                f"no catalog motor of line {family_line!r}; lines: {', '.join(known)}", source="--line"
-            )
-        base = family_base(members, robot_profile.motor.gear_ratio)
-        base_name = base.name
-        if volts is not None:
-            base = base.at_voltage(volts)
-        family = gear_ratio_family(base, log_spaced_ratios(low, high, ratio_points))
-    elif line is not None:
-        raise TailrightInputError("--line names the motor line of a --gear-ratios family", source="--line")
+    family, family_line, base_name = _gear_family(gear_ratios, line, ratio_points, robot_profile, dirs, volts)
     options = SizingOptions(
         safety_factor=safety_factor,
         max_mass=_positive(max_mass, "mass", "--max-mass"),
@@ -299,6 +293,43 @@ def motor_size(
         print_json(data)
     else:
         _render(sizing)
+
+
+def _gear_family(
+    gear_ratios: str | None,
+    line: str | None,
+    ratio_points: int,
+    robot_profile: Any,
+    dirs: list[Any] | None,
+    volts: float | None,
+) -> tuple[list[Any], str | None, str | None]:
+    """``(family, its line, the catalog motor it re-gears)`` of ``--gear-ratios`` (empty without it)."""
+    from tailright.design.motor_size import family_base, log_spaced_ratios
+    from tailright.errors import TailrightInputError
+    from tailright.profiles.catalog import catalog, gear_ratio_family, motor_line
+
+    family: list[Any] = []
+    family_line: str | None = None
+    base_name: str | None = None
+    if gear_ratios is not None:
+        low, high = _parse_ratios(gear_ratios)
+        family_line = line or robot_profile.motor.line
+        if not family_line:
+            raise TailrightInputError("the robot's motor belongs to no line: name one with --line", source="--line")
+        members = motor_line(family_line, dirs)
+        if not members:
+            known = sorted({m.line for m in catalog(dirs) if m.line})
+            raise TailrightInputError(
+                f"no catalog motor of line {family_line!r}; lines: {', '.join(known)}", source="--line"
+            )
+        base = family_base(members, robot_profile.motor.gear_ratio)
+        base_name = base.name
+        if volts is not None:
+            base = base.at_voltage(volts)
+        family = gear_ratio_family(base, log_spaced_ratios(low, high, ratio_points))
+    elif line is not None:
+        raise TailrightInputError("--line names the motor line of a --gear-ratios family", source="--line")
+    return family, family_line, base_name
 
 
 def _write_table(sizing: MotorSizing, path: Path) -> None:

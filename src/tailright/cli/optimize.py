@@ -46,44 +46,52 @@ def register(app: typer.Typer) -> None:
     )(optimize)
 
 
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        "-o",
+        metavar="RESULTS.parquet|.csv|.json",
+        help="Trial table (a .csv with its provenance in RESULTS.csv.json) \\[default: SPEC with .parquet].",
+    ),
+]
+TrialsOpt = Annotated[
+    int | None, typer.Option("--trials", "-n", metavar="N", help="Trial budget \\[default: the spec's trials].")
+]
+JobsOpt = Annotated[
+    int, typer.Option("--jobs", "-j", metavar="N", help="Worker processes filling the study (1: in-process).")
+]
+StorageOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--storage",
+        metavar="URL",
+        help="Study storage: sqlite:///FILE, a database URL, or "
+        "journal:FILE \\[default: sqlite next to the output, RESULTS.optuna.db].",
+    ),
+]
+StudyOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--study",
+        metavar="NAME",
+        help="Study name in the storage; an existing study of the same "
+        "spec is joined (other machines fill it too) \\[default: the spec's file name].",
+    ),
+]
+ResumeOpt = Annotated[
+    bool, typer.Option("--resume", help="Continue the stored study (after a kill: lost trials are retried).")
+]
+
+
 def optimize(
     spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Optimisation spec (variables, objectives).")],
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            "-o",
-            metavar="RESULTS.parquet|.csv|.json",
-            help="Trial table (a .csv with its provenance in RESULTS.csv.json) \\[default: SPEC with .parquet].",
-        ),
-    ] = None,
-    trials: Annotated[
-        int | None, typer.Option("--trials", "-n", metavar="N", help="Trial budget \\[default: the spec's trials].")
-    ] = None,
-    jobs: Annotated[
-        int, typer.Option("--jobs", "-j", metavar="N", help="Worker processes filling the study (1: in-process).")
-    ] = 1,
-    storage: Annotated[
-        str | None,
-        typer.Option(
-            "--storage",
-            metavar="URL",
-            help="Study storage: sqlite:///FILE, a database URL, or "
-            "journal:FILE \\[default: sqlite next to the output, RESULTS.optuna.db].",
-        ),
-    ] = None,
-    study: Annotated[
-        str | None,
-        typer.Option(
-            "--study",
-            metavar="NAME",
-            help="Study name in the storage; an existing study of the same "
-            "spec is joined (other machines fill it too) \\[default: the spec's file name].",
-        ),
-    ] = None,
-    resume: Annotated[
-        bool, typer.Option("--resume", help="Continue the stored study (after a kill: lost trials are retried).")
-    ] = False,
+    out: OutOpt = None,
+    trials: TrialsOpt = None,
+    jobs: JobsOpt = 1,
+    storage: StorageOpt = None,
+    study: StudyOpt = None,
+    resume: ResumeOpt = False,
     force: Annotated[bool, typer.Option("--force", help="Delete the stored study and the table, start over.")] = False,
     top: Annotated[int, typer.Option("--top", metavar="N", help="Best designs to show.")] = 10,
     profiles: ProfilesOpt = None,

@@ -40,67 +40,76 @@ def register(app: typer.Typer) -> None:
     )(sensitivity)
 
 
+SpecOpt = Annotated[
+    Path, typer.Argument(metavar="SPEC.yaml", help="Sensitivity spec (a sweep spec with ranges and samples: N).")
+]
+OutputsOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--output",
+        metavar="NAME",
+        help="Output to analyse (repeatable): success (1 where the robot rights) or a numeric table column "
+        "(righting_time_ms, settle_time_ms, motor_work_J, ...) \\[default: righting_time_ms, settle_time_ms "
+        "(flight: physical), success].",
+    ),
+]
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        "-o",
+        metavar="TABLE.parquet|.csv|.json",
+        help="Table of the evaluated design (a .csv with its provenance in TABLE.csv.json) "
+        "\\[default: SPEC with .parquet].",
+    ),
+]
+JobsOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--jobs", "-j", metavar="N", help="Parallel workers, -1 for all cores \\[default: as for tailright sweep]."
+    ),
+]
+BackendOpt = Annotated[
+    str, typer.Option("--backend", metavar="loky|dask", help="Where the points run (as for tailright sweep).")
+]
+SchedulerOpt = Annotated[
+    str | None,
+    typer.Option("--scheduler", metavar="tcp://HOST:PORT", help="Dask scheduler address (with --backend dask)."),
+]
+ResumeOpt = Annotated[
+    bool,
+    typer.Option(
+        "--resume",
+        help="Complete an interrupted design from its checkpoints; a complete table is "
+        "re-analysed without computing anything.",
+    ),
+]
+MaxPointsOpt = Annotated[
+    int, typer.Option("--max-points", metavar="N", help="Refuse designs with more points than this.")
+]
+ResamplesOpt = Annotated[
+    int, typer.Option("--resamples", metavar="N", help="Bootstrap resamples of the 95 % confidence intervals.")
+]
+PlotOpt = Annotated[
+    Path | None,
+    typer.Option("--plot", metavar="FILE.png|FILE.svg", help="Also draw the indices as bars (needs the plot extra)."),
+]
+DryRunOpt = Annotated[bool, typer.Option("--dry-run", help="Validate the spec and print the design's size only.")]
+
+
 def sensitivity(
-    spec: Annotated[
-        Path, typer.Argument(metavar="SPEC.yaml", help="Sensitivity spec (a sweep spec with ranges and samples: N).")
-    ],
-    outputs: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--output",
-            metavar="NAME",
-            help="Output to analyse (repeatable): success (1 where the robot rights) or a numeric table column "
-            "(righting_time_ms, settle_time_ms, motor_work_J, ...) \\[default: righting_time_ms, settle_time_ms "
-            "(flight: physical), success].",
-        ),
-    ] = None,
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            "-o",
-            metavar="TABLE.parquet|.csv|.json",
-            help="Table of the evaluated design (a .csv with its provenance in TABLE.csv.json) "
-            "\\[default: SPEC with .parquet].",
-        ),
-    ] = None,
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "--jobs", "-j", metavar="N", help="Parallel workers, -1 for all cores \\[default: as for tailright sweep]."
-        ),
-    ] = None,
-    backend: Annotated[
-        str, typer.Option("--backend", metavar="loky|dask", help="Where the points run (as for tailright sweep).")
-    ] = "loky",
-    scheduler: Annotated[
-        str | None,
-        typer.Option("--scheduler", metavar="tcp://HOST:PORT", help="Dask scheduler address (with --backend dask)."),
-    ] = None,
-    resume: Annotated[
-        bool,
-        typer.Option(
-            "--resume",
-            help="Complete an interrupted design from its checkpoints; a complete table is "
-            "re-analysed without computing anything.",
-        ),
-    ] = False,
+    spec: SpecOpt,
+    outputs: OutputsOpt = None,
+    out: OutOpt = None,
+    jobs: JobsOpt = None,
+    backend: BackendOpt = "loky",
+    scheduler: SchedulerOpt = None,
+    resume: ResumeOpt = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing table and its checkpoints.")] = False,
-    max_points: Annotated[
-        int, typer.Option("--max-points", metavar="N", help="Refuse designs with more points than this.")
-    ] = 1_000_000,
-    resamples: Annotated[
-        int, typer.Option("--resamples", metavar="N", help="Bootstrap resamples of the 95 % confidence intervals.")
-    ] = 1000,
-    plot: Annotated[
-        Path | None,
-        typer.Option(
-            "--plot", metavar="FILE.png|FILE.svg", help="Also draw the indices as bars (needs the plot extra)."
-        ),
-    ] = None,
-    dry_run: Annotated[
-        bool, typer.Option("--dry-run", help="Validate the spec and print the design's size only.")
-    ] = False,
+    max_points: MaxPointsOpt = 1_000_000,
+    resamples: ResamplesOpt = 1000,
+    plot: PlotOpt = None,
+    dry_run: DryRunOpt = False,
     profiles: ProfilesOpt = None,
     as_json: JsonOpt = False,
 ) -> None:

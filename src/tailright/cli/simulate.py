@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -24,6 +24,9 @@ from tailright.cli.common import (
     out_console,
 )
 from tailright.cli.maneuver_options import Flight, check_controller_flight, parse_initial_slip
+
+if TYPE_CHECKING:
+    from tailright.physics.options import SimulationOptions
 
 EPILOG = """Examples:
 
@@ -77,6 +80,85 @@ def register(app: typer.Typer) -> None:
     )
 
 
+FlightOpt = Annotated[
+    Flight,
+    typer.Option("--flight", help=FLIGHT_HELP),
+]
+InitialSlipOpt = Annotated[
+    str,
+    typer.Option(
+        "--initial-slip",
+        metavar="VELOCITY",
+        help="Initial horizontal body velocity, positive = +E1 (the paper used 12.5cm/s on carpet and rocks).",
+    ),
+]
+SolverOpt = Annotated[
+    Solver,
+    typer.Option(
+        "--solver",
+        help="Which integrator drives the one compiled physics core. reference: scipy DOP853 at rtol 1e-10 "
+        "(one maneuver in ~0.05 s). fast: the compiled Dormand-Prince 5(4) loop used by sweeps (~0.4 ms; the "
+        "first use on a machine compiles for one to four minutes on 2 cores). Both agree to 0.1 ms. With --out "
+        "the run uses reference (the fast solver records no trajectory): a note says so and the file's "
+        "metadata records it.",
+    ),
+]
+SwingAngleOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--swing-angle",
+        metavar="ANGLE",
+        help="--flight physical: how far the tail swings relative to the body before it locks "
+        "(the experiments' open-loop command) \\[default: 180 deg]; with --controller swing, the PID's step.",
+    ),
+]
+UntilOpt = Annotated[
+    Until | None,
+    typer.Option(
+        "--until",
+        help="--flight physical: stop once a not-righted outcome is proved (decided; a righted robot is "
+        "always followed to rest), or follow every run to rest or --max-time (rest: the outcome read off the "
+        "final state) \\[default: decided].",
+    ),
+]
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        metavar="FILE.parquet|FILE.csv",
+        help="Write the sampled trajectory here, with its provenance (robot, surface, --set, options, "
+        "versions) in the file's metadata (a .csv: in FILE.csv.json beside it); animate and plot trajectory "
+        "draw the robot from the Parquet file.",
+    ),
+]
+SampleStepOpt = Annotated[
+    str,
+    typer.Option(
+        "--sample-step",
+        metavar="TIME",
+        help="Trajectory sample spacing within each segment (about this; both segment ends kept, so an event's "
+        "time appears twice).",
+    ),
+]
+SampleEveryOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--sample-every",
+        metavar="TIME",
+        help="Sample the trajectory exactly every TIME from t = 0 (strictly increasing times, each from the "
+        "integrator's dense output: ready for np.interp / interp1); replaces --sample-step.",
+    ),
+]
+EventRowsOpt = Annotated[
+    bool | None,
+    typer.Option(
+        "--event-rows/--no-event-rows",
+        help="With --sample-every: also keep the rows at each event (its time twice, before and after the "
+        "jump, and the state after the last one) \\[default: --no-event-rows].",
+    ),
+]
+
+
 def simulate(
     robot: RobotOpt = "velociroach",
     surface: SurfaceOpt = "wood",
@@ -84,94 +166,25 @@ def simulate(
     profiles: ProfilesOpt = None,
     controller: ControllerOpt = None,
     battery: BatteryOpt = None,
-    flight: Annotated[
-        Flight,
-        typer.Option("--flight", help=FLIGHT_HELP),
-    ] = Flight.paper,
-    initial_slip: Annotated[
-        str,
-        typer.Option(
-            "--initial-slip",
-            metavar="VELOCITY",
-            help="Initial horizontal body velocity, positive = +E1 (the paper used 12.5cm/s on carpet and rocks).",
-        ),
-    ] = "0 m/s",
-    solver: Annotated[
-        Solver,
-        typer.Option(
-            "--solver",
-            help="Which integrator drives the one compiled physics core. reference: scipy DOP853 at rtol 1e-10 "
-            "(one maneuver in ~0.05 s). fast: the compiled Dormand-Prince 5(4) loop used by sweeps (~0.4 ms; the "
-            "first use on a machine compiles for one to four minutes on 2 cores). Both agree to 0.1 ms. With --out "
-            "the run uses reference (the fast solver records no trajectory): a note says so and the file's "
-            "metadata records it.",
-        ),
-    ] = Solver.reference,
+    flight: FlightOpt = Flight.paper,
+    initial_slip: InitialSlipOpt = "0 m/s",
+    solver: SolverOpt = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
-    swing_angle: Annotated[
-        str | None,
-        typer.Option(
-            "--swing-angle",
-            metavar="ANGLE",
-            help="--flight physical: how far the tail swings relative to the body before it locks "
-            "(the experiments' open-loop command) \\[default: 180 deg]; with --controller swing, the PID's step.",
-        ),
-    ] = None,
-    until: Annotated[
-        Until | None,
-        typer.Option(
-            "--until",
-            help="--flight physical: stop once a not-righted outcome is proved (decided; a righted robot is "
-            "always followed to rest), or follow every run to rest or --max-time (rest: the outcome read off the "
-            "final state) \\[default: decided].",
-        ),
-    ] = None,
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            metavar="FILE.parquet|FILE.csv",
-            help="Write the sampled trajectory here, with its provenance (robot, surface, --set, options, "
-            "versions) in the file's metadata (a .csv: in FILE.csv.json beside it); animate and plot trajectory "
-            "draw the robot from the Parquet file.",
-        ),
-    ] = None,
+    swing_angle: SwingAngleOpt = None,
+    until: UntilOpt = None,
+    out: OutOpt = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing --out file.")] = False,
-    sample_step: Annotated[
-        str,
-        typer.Option(
-            "--sample-step",
-            metavar="TIME",
-            help="Trajectory sample spacing within each segment (about this; both segment ends kept, so an event's "
-            "time appears twice).",
-        ),
-    ] = "0.5 ms",
-    sample_every: Annotated[
-        str | None,
-        typer.Option(
-            "--sample-every",
-            metavar="TIME",
-            help="Sample the trajectory exactly every TIME from t = 0 (strictly increasing times, each from the "
-            "integrator's dense output: ready for np.interp / interp1); replaces --sample-step.",
-        ),
-    ] = None,
-    event_rows: Annotated[
-        bool | None,
-        typer.Option(
-            "--event-rows/--no-event-rows",
-            help="With --sample-every: also keep the rows at each event (its time twice, before and after the "
-            "jump, and the state after the last one) \\[default: --no-event-rows].",
-        ),
-    ] = None,
+    sample_step: SampleStepOpt = "0.5 ms",
+    sample_every: SampleEveryOpt = None,
+    event_rows: EventRowsOpt = None,
     terrain_seed: TerrainSeedOpt = None,
     roll: RollOpt = Roll.uphill,
     as_json: JsonOpt = False,
 ) -> None:
     """Simulate one righting maneuver and print a summary and the event sequence."""
-    from tailright.cli.common import parse_option_quantity, print_json, resolve_inputs, terrain_note, with_terrain_seed
+    from tailright.cli.common import print_json, resolve_inputs, terrain_note, with_terrain_seed
     from tailright.errors import TailrightInputError
     from tailright.physics.api import simulate_roll
-    from tailright.physics.options import SimulationOptions
 
     robot_profile, surface_profile = resolve_inputs(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
@@ -192,48 +205,8 @@ def simulate(
             "drop --out or --roll",
             source=f"--roll {roll.value}",
         )
-    slip = parse_initial_slip(initial_slip)
-    limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
-    step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
-    defaults = SimulationOptions()
-    swing = (
-        parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg")
-        if swing_angle
-        else defaults.swing_angle
-    )
-    if not swing > 0:
-        raise TailrightInputError("expected a positive angle such as '180 deg'", source="--swing-angle")
-    if not limit > 0:
-        raise TailrightInputError("expected a positive time", source="--max-time")
-    if not step > 0:
-        raise TailrightInputError("expected a positive time", source="--sample-step")
-    if out is not None and out.suffix not in (".parquet", ".csv"):
-        raise TailrightInputError(f"expected a .parquet or .csv file name, got {str(out)!r}", source="--out")
-    every = None if sample_every is None else parse_option_quantity(sample_every, "time", "--sample-every", unit="ms")
-    if every is not None and not every > 0:
-        raise TailrightInputError("expected a positive time such as '1 ms'", source="--sample-every")
-    if (every is not None or event_rows is not None) and out is None:
-        raise TailrightInputError(
-            "samples a trajectory file: add --out FILE.parquet|FILE.csv",
-            source="--sample-every" if every is not None else "--event-rows",
-        )
-    if event_rows is not None and every is None:
-        raise TailrightInputError(
-            "chooses the event rows of --sample-every's grid (the default spacing keeps them)", source="--event-rows"
-        )
-    if out is not None and out.exists() and not force:
-        raise TailrightInputError("already exists; pass --force to overwrite it", source=f"--out {out}")
-    options = SimulationOptions(
-        flight=flight.value,
-        initial_slip=slip,
-        max_time=limit,
-        trajectory=out is not None,
-        sample_step=step,
-        sample_every=every,
-        event_rows=bool(event_rows),
-        solver=solver.value,
-        swing_angle=swing,
-        until=until.value if until is not None else defaults.until,
+    options = _simulation_options(
+        flight, initial_slip, max_time, sample_step, swing_angle, sample_every, event_rows, out, force, solver, until
     )
     solver_used = "fast" if options.uses_fast_path else "reference"
     if solver_used == "fast":
@@ -284,6 +257,70 @@ def simulate(
         _render(data, robot_profile.name, surface_profile)
     if out is not None:
         err_console.print(f"trajectory written to [bold]{out}[/]")
+
+
+def _simulation_options(
+    flight: Flight,
+    initial_slip: str,
+    max_time: str,
+    sample_step: str,
+    swing_angle: str | None,
+    sample_every: str | None,
+    event_rows: bool | None,
+    out: Path | None,
+    force: bool,
+    solver: Solver,
+    until: Until | None,
+) -> SimulationOptions:
+    """The run's options from the command's, each checked (one line naming the option when it is wrong)."""
+    from tailright.cli.common import parse_option_quantity
+    from tailright.errors import TailrightInputError
+    from tailright.physics.options import SimulationOptions
+
+    slip = parse_initial_slip(initial_slip)
+    limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
+    step = parse_option_quantity(sample_step, "time", "--sample-step", unit="ms")
+    defaults = SimulationOptions()
+    swing = (
+        parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg")
+        if swing_angle
+        else defaults.swing_angle
+    )
+    if not swing > 0:
+        raise TailrightInputError("expected a positive angle such as '180 deg'", source="--swing-angle")
+    if not limit > 0:
+        raise TailrightInputError("expected a positive time", source="--max-time")
+    if not step > 0:
+        raise TailrightInputError("expected a positive time", source="--sample-step")
+    if out is not None and out.suffix not in (".parquet", ".csv"):
+        raise TailrightInputError(f"expected a .parquet or .csv file name, got {str(out)!r}", source="--out")
+    every = None if sample_every is None else parse_option_quantity(sample_every, "time", "--sample-every", unit="ms")
+    if every is not None and not every > 0:
+        raise TailrightInputError("expected a positive time such as '1 ms'", source="--sample-every")
+    if (every is not None or event_rows is not None) and out is None:
+        raise TailrightInputError(
+            "samples a trajectory file: add --out FILE.parquet|FILE.csv",
+            source="--sample-every" if every is not None else "--event-rows",
+        )
+    if event_rows is not None and every is None:
+        raise TailrightInputError(
+            "chooses the event rows of --sample-every's grid (the default spacing keeps them)", source="--event-rows"
+        )
+    if out is not None and out.exists() and not force:
+        raise TailrightInputError("already exists; pass --force to overwrite it", source=f"--out {out}")
+    options = SimulationOptions(
+        flight=flight.value,
+        initial_slip=slip,
+        max_time=limit,
+        trajectory=out is not None,
+        sample_step=step,
+        sample_every=every,
+        event_rows=bool(event_rows),
+        solver=solver.value,
+        swing_angle=swing,
+        until=until.value if until is not None else defaults.until,
+    )
+    return options
 
 
 def _fmt(value: float | None, spec: str = ".1f", unit: str = "") -> str:

@@ -51,69 +51,78 @@ def register(app: typer.Typer) -> None:
     )(sweep)
 
 
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        "-o",
+        metavar="TABLE.parquet|.csv|.json",
+        help="Output table: Parquet, or CSV (its provenance in TABLE.csv.json) or JSON; a Monte-Carlo "
+        "summary beside it in the same format \\[default: SPEC with .parquet].",
+    ),
+]
+JobsOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--jobs",
+        "-j",
+        metavar="N",
+        help="Parallel workers, -1 for all cores \\[default: all cores once the sweep has about 2 s of "
+        "work per worker, fewer (down to in-process) for a small sweep].",
+    ),
+]
+BackendOpt = Annotated[
+    str,
+    typer.Option(
+        "--backend",
+        metavar="loky|dask",
+        help="loky: local worker processes (joblib); dask: every chunk on a Dask cluster (dask.distributed). "
+        "With dask, --jobs is the most chunks on the cluster at once \\[default: two per worker thread].",
+    ),
+]
+SchedulerOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="Dask scheduler address (with --backend dask; without it a local cluster of --jobs workers).",
+    ),
+]
+WorkerTimeoutOpt = Annotated[
+    float | None,
+    typer.Option(
+        "--worker-timeout",
+        metavar="SECONDS",
+        help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker this long "
+        "\\[default: 60].",
+    ),
+]
+ResumeOpt = Annotated[
+    bool,
+    typer.Option("--resume", help="Complete an interrupted sweep from its checkpoints (TABLE.parquet.parts/)."),
+]
+MaxPointsOpt = Annotated[
+    int, typer.Option("--max-points", metavar="N", help="Refuse specs with more points than this.")
+]
+ChunkSizeOpt = Annotated[
+    int | None,
+    typer.Option("--chunk-size", metavar="N", help="Points per task and checkpoint \\[default: per model]."),
+]
+DryRunOpt = Annotated[bool, typer.Option("--dry-run", help="Validate the spec and print the point count only.")]
+
+
 def sweep(
     spec: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="Sweep spec (model, robot, surface, axes).")],
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            "-o",
-            metavar="TABLE.parquet|.csv|.json",
-            help="Output table: Parquet, or CSV (its provenance in TABLE.csv.json) or JSON; a Monte-Carlo "
-            "summary beside it in the same format \\[default: SPEC with .parquet].",
-        ),
-    ] = None,
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "--jobs",
-            "-j",
-            metavar="N",
-            help="Parallel workers, -1 for all cores \\[default: all cores once the sweep has about 2 s of "
-            "work per worker, fewer (down to in-process) for a small sweep].",
-        ),
-    ] = None,
-    backend: Annotated[
-        str,
-        typer.Option(
-            "--backend",
-            metavar="loky|dask",
-            help="loky: local worker processes (joblib); dask: every chunk on a Dask cluster (dask.distributed). "
-            "With dask, --jobs is the most chunks on the cluster at once \\[default: two per worker thread].",
-        ),
-    ] = "loky",
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            metavar="tcp://HOST:PORT",
-            help="Dask scheduler address (with --backend dask; without it a local cluster of --jobs workers).",
-        ),
-    ] = None,
-    worker_timeout: Annotated[
-        float | None,
-        typer.Option(
-            "--worker-timeout",
-            metavar="SECONDS",
-            help="With --backend dask: give up (exit 75, chunks kept) once the cluster has had no worker this long "
-            "\\[default: 60].",
-        ),
-    ] = None,
-    resume: Annotated[
-        bool,
-        typer.Option("--resume", help="Complete an interrupted sweep from its checkpoints (TABLE.parquet.parts/)."),
-    ] = False,
+    out: OutOpt = None,
+    jobs: JobsOpt = None,
+    backend: BackendOpt = "loky",
+    scheduler: SchedulerOpt = None,
+    worker_timeout: WorkerTimeoutOpt = None,
+    resume: ResumeOpt = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing table and its checkpoints.")] = False,
-    max_points: Annotated[
-        int, typer.Option("--max-points", metavar="N", help="Refuse specs with more points than this.")
-    ] = 1_000_000,
-    chunk_size: Annotated[
-        int | None,
-        typer.Option("--chunk-size", metavar="N", help="Points per task and checkpoint \\[default: per model]."),
-    ] = None,
-    dry_run: Annotated[
-        bool, typer.Option("--dry-run", help="Validate the spec and print the point count only.")
-    ] = False,
+    max_points: MaxPointsOpt = 1_000_000,
+    chunk_size: ChunkSizeOpt = None,
+    dry_run: DryRunOpt = False,
     profiles: ProfilesOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
@@ -204,6 +213,17 @@ def sweep(
         finally:
             if started:
                 _stop(progress, erase=stopped_early)
+    _print_report(report, loaded, backend, as_json)
+
+
+SUMMARY_SHOWN = 20
+"""Design points of a Monte-Carlo summary printed when the sweep ends (``table show`` prints any)."""
+
+
+def _print_report(report: Any, loaded: Any, backend: str, as_json: bool) -> None:
+    """What a finished sweep says: the JSON, or a line per table written (and a Monte-Carlo summary's values)."""
+    from tailright.cli.common import print_json
+
     data = {
         "table": str(report.out),
         "points": report.points,
@@ -239,10 +259,6 @@ def sweep(
             f"{counted(loaded.design_spec.count, 'design point')}, {loaded.trials.samples:,} trials each"
         )
         _print_summary(summary_table)
-
-
-SUMMARY_SHOWN = 20
-"""Design points of a Monte-Carlo summary printed when the sweep ends (``table show`` prints any)."""
 
 
 def _print_summary(path: Path) -> None:

@@ -476,6 +476,40 @@ def _active_entries(prm: np.ndarray, table: np.ndarray) -> tuple[int, int]:
     return n_contacts, N_STATE_MECHANICAL - N_CONTACTS + n_contacts
 
 
+@njit(cache=True, inline="always")
+def _start_events(s: Scratch) -> None:
+    """Every event slot 1 to begin with: a disabled contact's slots stay so (kernels.conditions skips them)."""
+    for i in range(N_EVENTS):
+        s.events_old[i] = 1.0
+        s.events_new[i] = 1.0
+        s.events_probe[i] = 1.0
+
+
+@njit(cache=True, inline="always")
+def _start_segment(
+    prm: np.ndarray,
+    table: np.ndarray,
+    modes: np.ndarray,
+    hs: np.ndarray,
+    opt: np.ndarray,
+    z: np.ndarray,
+    s: Scratch,
+    kinds: np.ndarray,
+) -> None:
+    """The segment's start: the work states at ``z``, its first stage ``k_1``, and the event functions oriented
+    (each >= 0 at the start: shifted by its value if it starts below, the unshifted values kept)."""
+    for i in range(N_STATE):
+        s.stage_state[i] = z[i]
+        s.state_new[i] = z[i]
+        s.state_root[i] = z[i]
+    evaluate(prm, table, modes, z, hs, s.kinematics, s.solution, s.system, s.rhs, s.stages[0])
+    event_values(prm, table, modes, z, s.kinematics, s.solution, hs, opt, s.events_old, kinds)
+    for i in range(N_EVENTS):
+        s.events_start[i] = s.events_old[i]
+        s.events_shift[i] = min(s.events_old[i], 0.0)
+        s.events_old[i] -= s.events_shift[i]
+
+
 @njit(cache=True)
 def _integrate_segment_borrowed(
     prm: np.ndarray,
@@ -530,26 +564,12 @@ def _integrate_segment_borrowed(
     electrical = prm[P_ELECTRICAL] != 0.0
     n_contacts, n_active = _active_entries(prm, table)
 
-    for i in range(N_EVENTS):  # a disabled contact's slots stay 1 (kernels.conditions skips them)
-        g_old[i] = 1.0
-        g_new[i] = 1.0
-        g_tmp[i] = 1.0
+    _start_events(s)
     first_disabled = n_contacts * EVENT_SLOTS_PER_CONTACT
     last_disabled = N_CONTACTS * EVENT_SLOTS_PER_CONTACT
     # the controllers' own slots are the last ones; without a PID they stay 1 and are not searched
     n_events = N_EVENTS if prm[P_CONTROLLER] != CONTROL_OPEN_LOOP else EV_REFERENCE_STEP
-    for i in range(N_STATE):
-        zs[i] = z[i]
-        z_new[i] = z[i]
-        z_root[i] = z[i]
-
-    # orient the event functions: each is >= 0 at the start (shifted by its value if it starts below)
-    evaluate(prm, table, modes, z, hs, kin, sol, a, b, k_stages[0])
-    event_values(prm, table, modes, z, kin, sol, hs, opt, g_old, kinds)
-    for i in range(N_EVENTS):
-        g_start[i] = g_old[i]
-        shift[i] = min(g_old[i], 0.0)
-        g_old[i] -= shift[i]
+    _start_segment(prm, table, modes, hs, opt, z, s, kinds)
     _sample(stats, t, sol, modes, weight, contact_phase, electrical)
 
     steps = 0
