@@ -239,6 +239,7 @@ def sweep_wall_times(folder: Path, side: int, large_mus: int, repeats: int) -> d
     out["grid_peak_rss_MiB_jobs1"] = rss["big", 1]
     out["grid_peak_rss_MiB_jobs2"] = rss["big", 2]
     out["parallel_efficiency_2_jobs"] = walls["big", 1] / (2 * walls["big", 2])
+    out["grid_speedup_2_jobs"] = walls["big", 1] / walls["big", 2]
     marginal = {j: (walls["big", j] - walls["small", j]) / (n_big - n_small) for j in (1, 2)}
     for jobs in (1, 2):
         out[f"startup_s_jobs{jobs}"] = walls["small", jobs] - marginal[jobs] * n_small
@@ -383,6 +384,73 @@ def startup_times(repeats: int) -> dict[str, float]:
     }
 
 
+def _grid_spec_with(folder: Path, name: str, side: int, options: str) -> Path:
+    """The ``side x side`` tail length x uniform friction grid of :func:`_grid_spec` with ``options``."""
+    text = _grid_spec(folder, name, side, side).read_text()
+    return _write_spec(folder, name, text.replace("axes:\n", f"options: {{{options}}}\naxes:\n", 1))
+
+
+def physical_sweeps(folder: Path, side: int, repeats: int) -> dict[str, float]:
+    """Points per second of the ``side x side`` grid (10,000 points) through ``tailright sweep --jobs 1`` (fresh
+    processes, start-up included), under the paper rule and the physical maneuver (``until: decided``, the
+    default: a righted robot followed to rest for its settle time; ``until: outcome``: stopped once the outcome
+    is proved), in one run, alternating; medians of ``repeats``. ``physical_outcome_to_paper_points`` is the
+    issue's ratio (target >= 0.5)."""
+    specs = {
+        "paper": _grid_spec_with(folder, "paper.yaml", side, "flight: paper"),
+        "physical": _grid_spec_with(folder, "physical.yaml", side, "flight: physical"),
+        "physical_outcome": _grid_spec_with(folder, "outcome.yaml", side, "flight: physical, until: outcome"),
+    }
+    walls: dict[str, list[float]] = {name: [] for name in specs}
+    for _ in range(repeats):
+        for name, spec in specs.items():
+            walls[name].append(_sweep(spec, folder / f"{name}.parquet", 1)[0])
+    points = side * side
+    rates = {name: points / statistics.median(times) for name, times in walls.items()}
+    return {
+        "sweep_paper_points_per_s": rates["paper"],
+        "sweep_physical_points_per_s": rates["physical"],
+        "sweep_physical_outcome_points_per_s": rates["physical_outcome"],
+        "physical_to_paper_points": rates["physical"] / rates["paper"],
+        "physical_outcome_to_paper_points": rates["physical_outcome"] / rates["paper"],
+    }
+
+
+_PYTHON_LOOP = "import time; t = time.perf_counter(); sum(range(10**8)); print(time.perf_counter() - t)"
+"""The issue's yardstick of this machine's speed: a pure-Python ``sum(range(10**8))``."""
+
+
+def cold_compile(folder: Path) -> dict[str, float]:
+    """A new user's first run: the demo sweep (``sweeps/fig6b.yaml``) then a physical ``simulate`` with an empty
+    numba cache (``NUMBA_CACHE_DIR`` a new folder: numba compiles the solver), beside the same two commands
+    warm, and the pure-Python yardstick (:data:`_PYTHON_LOOP`); ``cold_first_run_over_python_loop`` is the
+    issue's ratio (target <= 8)."""
+    loop = min(float(subprocess.run([sys.executable, "-c", _PYTHON_LOOP], capture_output=True, text=True,
+                                     check=True).stdout) for _ in range(3))  # fmt: skip
+    cache = folder / "numba-cache"
+    cache.mkdir()
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    commands = [
+        [*TAILRIGHT, "sweep", str(ROOT / "sweeps" / "fig6b.yaml"), "--out", str(folder / "demo.parquet"), "--force"],
+        [*TAILRIGHT, "simulate", "--flight", "physical", "--solver", "fast", "--json"],
+    ]
+    out: dict[str, float] = {"python_loop_s": loop}
+    for label in ("cold", "warm"):
+        start = time.perf_counter()
+        for command in commands:
+            subprocess.run(command, check=True, capture_output=True, text=True, cwd=ROOT, env=env)
+        out[f"{label}_first_run_s"] = time.perf_counter() - start
+    out["cold_first_run_over_python_loop"] = out["cold_first_run_s"] / loop
+    return out
+
+
+def test_suite_time() -> dict[str, float]:
+    """Wall time of ``make test`` (the README's test command) in this checkout."""
+    start = time.perf_counter()
+    subprocess.run(["make", "test"], check=True, capture_output=True, text=True, cwd=ROOT)
+    return {"make_test_s": time.perf_counter() - start}
+
+
 TARGETS = {
     "terrestrial_core_sims_per_s": (">=", 3900.0),  # the hand-specialised core of b6691da on this VM
     "max_righting_time_diff_ms": ("<=", 0.1),
@@ -391,6 +459,9 @@ TARGETS = {
     "grid_wall_s_jobs2": ("<=", 3.5),
     "parallel_efficiency_2_jobs": (">=", 0.85),
     "grid_nonkernel_cpu_s_jobs1": ("<=", 1.0),  # everything but the compiled kernels, start-up included
+    "grid_speedup_2_jobs": (">=", 1.6),  # issue 23
+    "physical_outcome_to_paper_points": (">=", 0.5),  # issue 23
+    "cold_first_run_over_python_loop": ("<=", 8.0),  # issue 23
     "stream_peak_rss_MiB": ("<", 1024.0),
     "help_s": ("<", 0.5),
     "simulate_s": ("<", 2.0),
@@ -401,6 +472,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="small sizes: check that the benchmark runs")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
+    parser.add_argument("--no-tests", action="store_true", help="skip timing `make test` (the full run times it)")
     args = parser.parse_args()
     quick = args.quick
     results: dict[str, float] = {}
@@ -426,7 +498,15 @@ def main() -> None:
             ("start-up breakdown", lambda: startup_breakdown(folder)),
             ("1,000,000-point stream", lambda: streaming_memory(folder, points=400 if quick else 1_000_000)),
             ("start-up", lambda: startup_times(repeats=1 if quick else 5)),
+            (
+                "physical maneuver vs paper rule, 10,000-point sweeps",
+                lambda: physical_sweeps(folder, side=10 if quick else 100, repeats=1 if quick else 3),
+            ),
         ]
+        if not quick:  # minutes each: a cold compile of the solver, the whole test suite
+            steps.append(("cold first run (empty numba cache)", lambda: cold_compile(folder)))
+            if not args.no_tests:
+                steps.append(("make test", test_suite_time))
         for label, step in steps:
             print(f"... {label}", file=sys.stderr, flush=True)
             results.update(step())

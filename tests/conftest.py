@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import builtins
+import os
 
 import pytest
 from hypothesis import settings
@@ -11,8 +12,31 @@ from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
 
 # No per-example deadline: a property test asserts a property, not a speed (speed lives in `make bench`);
 # on a loaded machine hypothesis's default 200 ms deadline failed examples that were right.
-settings.register_profile("tailright", deadline=None)
-settings.load_profile("tailright")
+# Derandomized: every property test draws the same examples on every run, in any order, in any xdist worker
+# (a test passes anywhere or fails everywhere). To explore new examples: HYPOTHESIS_PROFILE=explore.
+settings.register_profile("tailright", deadline=None, derandomize=True)
+settings.register_profile("explore", deadline=None, derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "tailright"))
+
+
+def _no_local_constants() -> None:
+    """Keep hypothesis's examples a function of the test alone.
+
+    Hypothesis (>= 6.131) also draws "local constants": literals it scans from every module of this project
+    imported so far (``hypothesis.internal.conjecture.providers._get_local_constants``). That set grows with
+    whatever earlier tests imported, so even a derandomized test drew different examples by test order and
+    by how pytest-xdist split the suite. Its internal hook is replaced by an empty set (the documented
+    strategies and their own constants are unchanged); under the ``explore`` profile it stays."""
+    if os.environ.get("HYPOTHESIS_PROFILE") == "explore":
+        return
+    from hypothesis.internal.conjecture import providers
+
+    if hasattr(providers, "_get_local_constants") and hasattr(providers, "Constants"):
+        empty = providers.Constants()
+        providers._get_local_constants = lambda: empty
+
+
+_no_local_constants()
 
 
 def table_i_robot() -> Robot:

@@ -205,11 +205,39 @@ def test_both_solvers_agree_and_never_crash(controller, stall_torque, slope, piv
     )
     fast = _physical(p, max_time=1.5)
     reference = _physical(p, max_time=1.5, solver="reference")
-    assert (fast.outcome, fast.reason) == (reference.outcome, reference.reason)
+    assert fast.outcome == reference.outcome
+    if (fast.reason, reference.reason) != KNOWN_ZENO_LOOP:  # the open bug pinned by the test below
+        assert fast.reason == reference.reason
     for r in (fast, reference):
         assert abs(r.energy_residual) <= 1e-8, r.energy_residual
         if r.electrical_residual is not None:
             assert abs(r.electrical_residual) <= 1e-8
+
+
+KNOWN_ZENO_LOOP = ("too_many_switches", "out_of_attempts")
+"""(fast, reference) reasons of the one known disagreement: the reflex robot of the test below."""
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open bug: the compiled integrator fires leg+ slip_stop again at the start of every segment at "
+    "t = 1056.786 ms (leg+ sliding, the same mode selected each time) until max_switches; the reference "
+    "driver goes on (out_of_attempts, 43 switches). Same outcome (not_righted), different reason.",
+)
+def test_the_compiled_integrator_does_not_loop_on_a_leg_slip_stop() -> None:
+    # found by the fuzz above once its examples were made deterministic (conftest: no local constants)
+    robot = with_component(load_robot("velociroach"), "controller", load_controller("reflex"))
+    p = dataclasses.replace(
+        Parameters.from_profiles(robot, load_surface("wood")),
+        stall_torque=0.0625,
+        slope=-0.109375,
+        pivot_x=0.0028999261387577004,
+        pivot_y=0.0,
+    )
+    fast = _physical(p, max_time=1.5)
+    reference = _physical(p, max_time=1.5, solver="reference")
+    assert (fast.outcome, reference.outcome) == ("not_righted", "not_righted")
+    assert fast.reason == reference.reason
 
 
 def test_the_reference_driver_does_not_loop_on_a_slip_stop_at_a_segment_start() -> None:

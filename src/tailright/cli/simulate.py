@@ -64,6 +64,7 @@ class Until(StrEnum):
 
     decided = "decided"
     rest = "rest"
+    outcome = "outcome"
 
 
 class Solver(StrEnum):
@@ -117,8 +118,9 @@ UntilOpt = Annotated[
     typer.Option(
         "--until",
         help="--flight physical: stop once a not-righted outcome is proved (decided; a righted robot is "
-        "always followed to rest), or follow every run to rest or --max-time (rest: the outcome read off the "
-        "final state) \\[default: decided].",
+        "always followed to rest), follow every run to rest or --max-time (rest: the outcome read off the "
+        "final state), or stop once any outcome is proved (outcome: a righted run has no settle time) "
+        "\\[default: decided].",
     ),
 ]
 OutOpt = Annotated[

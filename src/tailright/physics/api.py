@@ -124,23 +124,48 @@ def simulate_many(parameters: list[Parameters], options: SimulationOptions) -> t
     Returns the result vectors (n, layout.RESULTS) and the event logs (n, rows, layout.EVENT_LOG);
     row k is bit-identical to :func:`simulate_fast` on ``parameters[k]``.
     """
-    from tailright.physics import hybrid
-
-    if not options.uses_fast_path:
-        raise ValueError("simulate_many runs the compiled integrator: solver='fast' without a trajectory")
+    _require_fast_path(options)
     for p in parameters:
         check_parameters(p, options)
-    results = np.empty((len(parameters), len(layout.RESULTS)))
-    events = np.zeros((len(parameters), event_log_rows(options), len(layout.EVENT_LOG)))
-    hybrid.simulate_batch_with_events(layout.parameter_matrix(parameters), option_vector(options), results, events)
+    return simulate_matrix(layout.parameter_matrix(parameters), options)
+
+
+def simulate_profiles(pairs: list[tuple[Robot, Surface]], options: SimulationOptions) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`simulate_many` of ``Parameters.from_profiles(robot, surface)`` for each pair, without a
+    :class:`Parameters` per pair (:func:`~tailright.physics.layout.profile_matrix`: each distinct robot and
+    surface is read once); the same results. The checks (:func:`check_parameters`) read only the robot's fields:
+    each distinct robot is checked once."""
+    _require_fast_path(options)
+    matrix, robots = layout.profile_matrix(pairs)
+    for p in robots:
+        check_parameters(p, options)
+    return simulate_matrix(matrix, options)
+
+
+def simulate_matrix(matrix: np.ndarray, options: SimulationOptions) -> tuple[np.ndarray, np.ndarray]:
+    """The compiled batch over parameter vectors (rows of ``matrix``, already checked)."""
+    from tailright.physics import hybrid
+
+    _require_fast_path(options)
+    count = matrix.shape[0]
+    results = np.empty((count, len(layout.RESULTS)))
+    events = np.zeros((count, event_log_rows(options), len(layout.EVENT_LOG)))
+    hybrid.simulate_batch_with_events(matrix, option_vector(options), results, events)
     return results, events
+
+
+def _require_fast_path(options: SimulationOptions) -> None:
+    if not options.uses_fast_path:
+        raise ValueError("simulate_many runs the compiled integrator: solver='fast' without a trajectory")
 
 
 __all__ = [
     "SimulationOptions",
     "mirrored",
     "simulate_many",
+    "simulate_matrix",
     "simulate_parameters",
+    "simulate_profiles",
     "simulate_righting",
     "simulate_roll",
 ]

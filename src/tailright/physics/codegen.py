@@ -35,6 +35,7 @@ from tailright.physics.layout import (
     RESULTS,
     STATS,
     TERRAIN_MODES,
+    UNTIL,
     workspace_offsets,
 )
 from tailright.profiles.schema import CONTROLLER_KINDS
@@ -64,6 +65,9 @@ def generated_constants() -> str:
     lines.append("# flight models (layout.FLIGHT_MODELS)")
     for i, name in enumerate(FLIGHT_MODELS):
         lines.append(f"{_constant('FLIGHT_', name)} = {i}")
+    lines.append("# where the physical maneuver stops (layout.UNTIL)")
+    for i, name in enumerate(UNTIL):
+        lines.append(f"{_constant('UNTIL_', name)} = {i}")
     lines.append("# outcome codes (layout.OUTCOMES)")
     for i, outcome in enumerate(OUTCOMES):
         lines.append(f"{_constant('OUTCOME_', outcome or 'none')} = {i}")

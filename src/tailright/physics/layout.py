@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -113,32 +114,7 @@ class Parameters:
     @classmethod
     def from_profiles(cls, robot: Robot, surface: Surface) -> Parameters:
         """Collect the parameters of a robot on a surface (its drive: :func:`tailright.physics.motor.drive_of`)."""
-        from tailright.physics.motor import drive_of
-
-        return cls(
-            **dataclasses.asdict(drive_of(robot)),
-            body_mass=robot.body.mass,
-            body_inertia=robot.body.inertia,
-            tail_mass=robot.tail.mass,
-            tail_inertia=robot.tail.inertia,
-            tail_length=robot.tail.length,
-            tail_com_distance=robot.tail.com_distance,
-            major_radius=robot.shell.major_radius,
-            minor_radius=robot.shell.minor_radius,
-            shell_offset=robot.shell.offset,
-            stall_torque=robot.motor.stall_torque,
-            no_load_speed=robot.motor.no_load_speed,
-            mu_body=surface.mu_body,
-            mu_tail=surface.mu_tail,
-            slope=surface.slope,
-            roughness=surface.roughness,
-            roughness_length=surface.roughness_length,
-            terrain_seed=surface.terrain_seed,
-            pivot_x=robot.tail.pivot_x,
-            pivot_y=robot.tail.pivot_y,
-            leg_span=robot.body.leg_tip_span,
-            leg_height=robot.body.leg_tip_height,
-        )
+        return cls(**robot_parameters(robot), **surface_parameters(surface))
 
     @property
     def total_mass(self) -> float:
@@ -151,12 +127,58 @@ class Parameters:
         return self.total_mass * self.gravity
 
 
+def robot_parameters(robot: Robot) -> dict[str, float]:
+    """The fields of :class:`Parameters` that the robot gives: body, tail, shell, motor, legs and its drive
+    (:func:`tailright.physics.motor.drive_of`)."""
+    from tailright.physics.motor import drive_of
+
+    drive = drive_of(robot)
+    return {
+        **{field.name: getattr(drive, field.name) for field in dataclasses.fields(drive)},
+        "body_mass": robot.body.mass,
+        "body_inertia": robot.body.inertia,
+        "tail_mass": robot.tail.mass,
+        "tail_inertia": robot.tail.inertia,
+        "tail_length": robot.tail.length,
+        "tail_com_distance": robot.tail.com_distance,
+        "major_radius": robot.shell.major_radius,
+        "minor_radius": robot.shell.minor_radius,
+        "shell_offset": robot.shell.offset,
+        "stall_torque": robot.motor.stall_torque,
+        "no_load_speed": robot.motor.no_load_speed,
+        "pivot_x": robot.tail.pivot_x,
+        "pivot_y": robot.tail.pivot_y,
+        "leg_span": robot.body.leg_tip_span,
+        "leg_height": robot.body.leg_tip_height,
+    }
+
+
+SURFACE_FIELDS: tuple[str, ...] = ("mu_body", "mu_tail", "slope", "roughness", "roughness_length", "terrain_seed")
+"""The fields of :class:`Parameters` a surface gives (:func:`surface_parameters`: the Surface's attributes of
+the same names)."""
+
+
+def surface_parameters(surface: Surface) -> dict[str, float]:
+    """The fields of :class:`Parameters` that the surface gives: friction, slope and the rough ground."""
+    return {name: getattr(surface, name) for name in SURFACE_FIELDS}
+
+
 PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Parameters))
 """The parameter vector, in order (then the rough ground's :data:`TERRAIN_MODES` wavenumbers and phases)."""
 
 TERRAIN_MODES = 32
 """Random Fourier features of the rough ground's profile (:func:`terrain_coefficients`): the parameter
 vector ends with their wavenumbers, then their phases."""
+
+_SURFACE_COLUMNS = np.array(
+    [
+        PARAMETERS.index(name)
+        for name in ("mu_body", "mu_tail", "slope", "roughness", "roughness_length", "terrain_seed")
+    ]
+    + list(range(len(PARAMETERS), len(PARAMETERS) + 2 * TERRAIN_MODES))
+)
+"""The columns of the parameter vector a surface sets (:func:`surface_parameters` and the rough ground's
+coefficients): :func:`profile_matrix` gathers them per surface."""
 
 OPTIONS: tuple[str, ...] = (
     "flight",  # 0 paper, 1 ballistic, 2 physical (FLIGHT_MODELS order)
@@ -179,10 +201,13 @@ OPTIONS: tuple[str, ...] = (
 accepted integration steps of one maneuver at most, over all its segments; ``until``: the index of
 :data:`UNTIL` -- where the physical maneuver stops)."""
 
-UNTIL: tuple[str, ...] = ("decided", "rest")
+UNTIL: tuple[str, ...] = ("decided", "rest", "outcome")
 """Where a physical maneuver stops: ``decided`` -- as soon as a not-righted outcome is proved (a righted one
-is always followed to rest); ``rest`` -- always integrated on to rest (or the time limit), the outcome read
-off the robot's final state."""
+is always followed to rest: its settle time); ``rest`` -- always integrated on to rest (or the time limit), the
+outcome read off the robot's final state; ``outcome`` -- as soon as the outcome is proved, a righted one too
+(once the tail is locked, the energy below both barriers in a certain basin, and the body past 180 deg: the
+righting time known). Under ``outcome`` a righted run has no settle time, and its totals (impacts, losses,
+work, travel, final time) cover the run up to the decision. Codes: the index (``opt[O_UNTIL]``)."""
 
 FLIGHT_MODELS: tuple[str, ...] = ("paper", "ballistic", "physical")
 """``paper``: the contact phase ends when the shell lifts, then constant rates to 180 deg (the paper's
@@ -550,6 +575,43 @@ def parameter_matrix(parameters: list[Parameters]) -> np.ndarray:
         if p.roughness > 0.0:
             matrix[k, len(PARAMETERS) :] = terrain_coefficients(p)
     return matrix
+
+
+def profile_matrix(pairs: Sequence[tuple[Robot, Surface]]) -> tuple[np.ndarray, list[Parameters]]:
+    """:func:`parameter_matrix` of ``Parameters.from_profiles(robot, surface)`` for each pair, and the
+    parameters of each distinct robot (on the first pair's surface, for :func:`check_parameters`-style checks of
+    the robot's fields).
+
+    The same numbers without one :class:`Parameters` per row: a sweep's chunk shares few robot and surface
+    objects (a 100 x 100 grid: 100 of each), so each distinct robot's vector and each distinct surface's
+    columns (its fields and the rough ground's coefficients, :func:`terrain_coefficients`) are built once,
+    by identity, and the rows are gathered from them.
+    """
+    robots: dict[int, int] = {}
+    surfaces: dict[int, int] = {}
+    robot_rows: list[np.ndarray] = []
+    robot_parameters_list: list[Parameters] = []
+    surface_rows: list[np.ndarray] = []
+    robot_index = np.empty(len(pairs), dtype=np.int64)
+    surface_index = np.empty(len(pairs), dtype=np.int64)
+    if not pairs:
+        return np.zeros((0, len(PARAMETERS) + 2 * TERRAIN_MODES)), []
+    first_robot, first_surface = pairs[0]
+    for k, (robot, surface) in enumerate(pairs):
+        r = robots.get(id(robot))
+        if r is None:
+            r = robots[id(robot)] = len(robot_rows)
+            p = Parameters.from_profiles(robot, first_surface)
+            robot_parameters_list.append(p)
+            robot_rows.append(parameter_vector(p))
+        s = surfaces.get(id(surface))
+        if s is None:
+            s = surfaces[id(surface)] = len(surface_rows)
+            surface_rows.append(parameter_vector(Parameters.from_profiles(first_robot, surface))[_SURFACE_COLUMNS])
+        robot_index[k], surface_index[k] = r, s
+    matrix = np.array(robot_rows)[robot_index]
+    matrix[:, _SURFACE_COLUMNS] = np.array(surface_rows)[surface_index]
+    return matrix, robot_parameters_list
 
 
 def mode_code(states: tuple[int, ...]) -> int:

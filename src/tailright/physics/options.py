@@ -48,7 +48,8 @@ class SimulationOptions:
     the tail swings relative to the body before it locks (the experiments' open-loop 180 deg).
     ``until`` (physical maneuver only) is where the run stops: ``decided`` ends it as soon as a
     not-righted outcome is proved (a righted robot is always followed to rest); ``rest`` integrates
-    every run on to rest or ``max_time`` and reads the outcome off the final state.
+    every run on to rest or ``max_time`` and reads the outcome off the final state; ``outcome`` ends it as
+    soon as any outcome is proved, a righted one included (no settle time; layout.UNTIL).
     """
 
     flight: str = "paper"

@@ -72,6 +72,10 @@ N_OPTIONS = 15
 FLIGHT_PAPER = 0
 FLIGHT_BALLISTIC = 1
 FLIGHT_PHYSICAL = 2
+# where the physical maneuver stops (layout.UNTIL)
+UNTIL_DECIDED = 0
+UNTIL_REST = 1
+UNTIL_OUTCOME = 2
 # outcome codes (layout.OUTCOMES)
 OUTCOME_NONE = 0
 OUTCOME_RIGHTED = 1

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from tailright.physics import layout
-from tailright.physics.api import mirrored, simulate_many, simulate_roll
+from tailright.physics.api import mirrored, simulate_many, simulate_profiles, simulate_roll
 from tailright.physics.decode import decode_runs
 from tailright.physics.layout import FLIGHT_MODELS, UNTIL, Parameters
 from tailright.physics.options import SOLVERS, SimulationOptions
@@ -159,14 +159,12 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
         indices.sort()
         simulation = _simulation_options(points[indices[0]][2])
         roll = points[indices[0]][2].get("roll", "uphill")
-        if simulation.uses_fast_path:
+        if simulation.uses_fast_path and roll == "uphill":
+            pairs = [(points[k][0], points[k][1]) for k in indices]
+            parts.append((indices, _compiled_columns(simulate_profiles(pairs, simulation), simulation)))
+        elif simulation.uses_fast_path:
             parameters = [Parameters.from_profiles(points[k][0], points[k][1]) for k in indices]
-            columns = (
-                _compiled_columns(parameters, simulation)
-                if roll == "uphill"
-                else _rolled_columns(parameters, simulation, roll)
-            )
-            parts.append((indices, columns))
+            parts.append((indices, _rolled_columns(parameters, simulation, roll)))
         else:
             rows = [terrestrial(points[k][0], points[k][1], points[k][2]) for k in indices]
             parts.append((indices, rows_to_columns(rows)))
@@ -179,7 +177,7 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
     """:func:`_compiled_columns` of the downhill roll (the mirrored parameters) or of the best of both,
     with the roll's columns (:data:`_ROLL_OUTPUTS`), as :func:`terrestrial` gives them one by one."""
     count = len(parameters)
-    down = _compiled_columns([mirrored(p) for p in parameters], simulation)
+    down = _compiled_columns(simulate_many([mirrored(p) for p in parameters], simulation), simulation)
     nulls: list[Any] = [None] * count
     if roll == "downhill":
         return {
@@ -190,7 +188,7 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
             "downhill_righted": down["righted"],
             "downhill_righting_time_ms": down["righting_time_ms"],
         }
-    up = _compiled_columns(parameters, simulation)
+    up = _compiled_columns(simulate_many(parameters, simulation), simulation)
     directions = [
         rights_first(ur, ut, dr, dt)
         for ur, ut, dr, dt in zip(
@@ -221,16 +219,17 @@ def _rolled_columns(parameters: list[Any], simulation: Any, roll: str) -> Column
     return columns
 
 
-def _compiled_columns(parameters: list[Any], simulation: Any) -> Columns:
-    """:func:`_terrestrial_row`'s values by column, from one compiled batch (no per-point result objects).
+def _compiled_columns(batch: tuple[np.ndarray, np.ndarray], simulation: Any) -> Columns:
+    """:func:`_terrestrial_row`'s values by column, from one compiled batch (``(results, logs)`` of
+    :func:`~tailright.physics.api.simulate_many`; no per-point result objects).
 
     The batch is decoded once (:func:`tailright.physics.decode.decode_runs`, the decoder of
     :func:`tailright.physics.decode.decode`); the numbers are whole-column numpy operations on
     the result vectors, and the events' JSON is written once per distinct event.
     """
-    results, logs = simulate_many(parameters, simulation)
+    results, logs = batch
     runs = decode_runs(simulation, results, logs)
-    count = len(parameters)
+    count = len(results)
     physical = simulation.flight == "physical"
     value = runs.value
     losses = value("impact_loss") + value("lock_loss") if physical else 0.0
@@ -413,8 +412,8 @@ MODEL = Model(
             "until",
             "choice",
             _SOLVER_DEFAULTS["until"],
-            "physical flight: stop once a not-righted outcome is proved (decided), or always follow the run "
-            "to rest or max_time (rest)",
+            "physical flight: stop once a not-righted outcome is proved (decided), always follow the run "
+            "to rest or max_time (rest), or stop once any outcome is proved (outcome: no settle time)",
             choices=UNTIL,
             hashed_at_default=False,
         ),
