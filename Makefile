@@ -23,11 +23,14 @@ $(STAMP): pyproject.toml setup.py | $(PY)
 	@echo "== installing tailright and its extras into $(VENV) (pip; a few minutes on a fresh machine)"
 	$(PY) -m pip install $(PIP_FLAGS) --upgrade pip
 	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize,sensitivity]"
+	@echo "== compiling the solver once into numba's cache (2-4 minutes of CPU on a fresh machine; later runs load it)"
+	$(PY) -m tailright.physics.warm
 	@touch $(STAMP)
 
 ## demo: the main job: the paper's Fig. 6b sweep (terrestrial righting time vs tail length and mu)
 demo: $(STAMP)
-	@echo "== the Fig. 6b sweep: on a fresh machine numba first compiles the solver (one to four minutes on 2 cores), then the 30 points take about a second"
+	@$(PY) -m tailright.physics.warm  # a no-op (a second) unless the sources changed since the install compiled them
+	@echo "== the Fig. 6b sweep: 30 points, about a second"
 	$(VENV)/bin/tailright sweep sweeps/fig6b.yaml --out build/demo/fig6b.parquet --force
 	@echo "demo table: build/demo/fig6b.parquet (see: $(VENV)/bin/tailright table info build/demo/fig6b.parquet)"
 

@@ -468,6 +468,11 @@ TARGETS = {
 }
 
 
+SLOW_RESULTS = ("cold_first_run_over_python_loop", "make_test_s")
+"""Results of the steps that take minutes (a cold compile, the whole test suite): not measured by ``--quick``
+(nor ``make_test_s`` with ``--no-tests``); a record lists the ones it skipped."""
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="small sizes: check that the benchmark runs")
@@ -510,9 +515,11 @@ def main() -> None:
         for label, step in steps:
             print(f"... {label}", file=sys.stderr, flush=True)
             results.update(step())
+    skipped = [key for key in SLOW_RESULTS if key not in results]
     record = {
         "results": results,
-        "targets": {k: f"{op} {v:g}" for k, (op, v) in TARGETS.items()},
+        "targets": {k: f"{op} {v:g}" for k, (op, v) in TARGETS.items() if k in results},
+        "skipped": skipped,
         "quick": quick,
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),

@@ -28,6 +28,9 @@ def test_bench_quick_writes_every_measurement(tmp_path: Path) -> None:
     for key in record["targets"]:
         assert key in results, key
         assert results[key] == results[key], f"{key} is NaN"
+    # a quick run leaves out only the steps that take minutes (a cold compile, the test suite), and says so
+    assert record["skipped"] == ["cold_first_run_over_python_loop", "make_test_s"]
+    assert set(results) >= {"grid_speedup_2_jobs", "physical_outcome_to_paper_points", "sweep_physical_points_per_s"}
     assert results["verdict_mismatches"] == 0
     assert results["max_righting_time_diff_ms"] <= 0.1
     assert "target" in proc.stdout and "written to" in proc.stdout

@@ -7,7 +7,6 @@ import math
 import numpy as np
 from numba import njit
 
-from tailright.physics.kernels.borrow import BOOL, FLOAT
 from tailright.physics.kernels.constants import (
     HALF_PI,
     P_MAJOR_RADIUS,
@@ -111,7 +110,7 @@ def edge_region(body_angle: float, body_rate: float) -> bool:
     return body_angle > HALF_PI
 
 
-@njit((FLOAT, FLOAT, BOOL), cache=True)
+@njit(cache=True)
 def region_of(body_angle: float, body_rate: float, full_turn: bool) -> tuple[int, float, float]:
     """The shell region of a segment starting at this body angle, and its body-angle bounds.
 
