@@ -23,7 +23,7 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import typer
 from rich.console import Console
@@ -160,10 +160,66 @@ def terrain_note(surface: Surface, flight: str, terrain_seed: int | None = None)
         )
 
 
-out_console = Console()
+CONSOLE_ENVIRONMENT = (
+    "COLUMNS",
+    "LINES",
+    "JUPYTER_COLUMNS",
+    "JUPYTER_LINES",
+    "NO_COLOR",
+    "FORCE_COLOR",
+    "TTY_COMPATIBLE",
+    "TTY_INTERACTIVE",
+    "TERM",
+    "COLORTERM",
+)
+"""The environment variables a rich ``Console`` reads once, when it is made (its width, colours, terminal)."""
+
+
+class _StreamConsole:
+    """``Console()`` (or ``Console(stderr=True)``) made when first used, and made again when ``sys.stdout``
+    (``sys.stderr``) or one of :data:`CONSOLE_ENVIRONMENT` has changed since.
+
+    A console made at import would keep the ``$COLUMNS`` and the colour system of that moment for the
+    whole process; in a command line that is the same thing, but a program that runs several commands
+    in one process (the test suite, a notebook) would get the first command's width for every other.
+    One console per stream and environment: the one a progress bar is live on is the one the same
+    command prints through.
+    """
+
+    def __init__(self, *, stderr: bool) -> None:
+        self._stderr = stderr
+        self._made_for: tuple[Any, tuple[str | None, ...]] | None = None
+        self._console: Console | None = None
+        self._entered: list[Console] = []
+
+    def _current(self) -> Console:
+        import os
+
+        stream = sys.stderr if self._stderr else sys.stdout
+        environment = tuple(os.environ.get(name) for name in CONSOLE_ENVIRONMENT)
+        made_for = self._made_for
+        if self._console is None or made_for is None or made_for[0] is not stream or made_for[1] != environment:
+            self._console = Console(stderr=True) if self._stderr else Console()
+            self._made_for = (stream, environment)
+        return self._console
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._current(), name)
+
+    # (a live display enters its console: ``with console:`` finds no ``__enter__`` through ``__getattr__``)
+    def __enter__(self) -> Console:
+        console = self._current()
+        self._entered.append(console)
+        return console.__enter__()
+
+    def __exit__(self, *exc_info: Any) -> None:
+        self._entered.pop().__exit__(*exc_info)
+
+
+out_console: Console = cast("Console", _StreamConsole(stderr=False))
 """Console for data on stdout (tables)."""
 
-err_console = Console(stderr=True)
+err_console: Console = cast("Console", _StreamConsole(stderr=True))
 """Console for progress, warnings and errors on stderr."""
 
 
