@@ -23,6 +23,7 @@ without a traceback.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Sequence
 from typing import Annotated, Any
 
 import typer
@@ -103,17 +104,21 @@ for _name in COMMAND_MODULES:
     importlib.import_module(f"{__name__}.{_name}").register(app)
 
 
-def main() -> None:
+def main(args: Sequence[str] | None = None, *, prog_name: str | None = None) -> None:
     """Console-script entry point: run the app; bad input is one red line and exit status 2.
 
     That holds for the command line's own usage errors too (an unknown option, a value not
     among an option's choices, a missing argument): they are printed as one line with a
     pointer to ``--help`` instead of typer's boxed block, with click's exit status (2).
+
+    ``args`` (default: ``sys.argv[1:]``) and ``prog_name`` (default: click's guess from how the
+    process was started, ``tailright`` or ``python -m tailright``) let a program run a command in
+    its own process, as the test suite does.
     """
     from tailright.errors import TailrightInputError
 
     try:
-        status = app(standalone_mode=False)
+        status = app(args=args, prog_name=prog_name, standalone_mode=False)
     except TailrightInputError as exc:
         from tailright.cli.common import report_error
 
@@ -140,6 +145,19 @@ def main() -> None:
         raise SystemExit(exc.exit_code) from None
     if isinstance(status, int) and status != 0:
         raise SystemExit(status)
+
+
+def exit_status(status: object) -> int:
+    """The process's exit status for a ``SystemExit`` code, as Python sets it: ``None`` is 0, a number
+    is itself, anything else (``SystemExit("message")``) is printed on stderr and is 1."""
+    import sys
+
+    if status is None:
+        return 0
+    if isinstance(status, int):
+        return status
+    print(status, file=sys.stderr)
+    return 1
 
 
 def entry() -> None:
@@ -176,13 +194,7 @@ def entry() -> None:
         status = exc.code
     finally:
         gc.freeze()
-    if status is None:
-        code = 0
-    elif isinstance(status, int):
-        code = status
-    else:  # SystemExit("message"): Python prints it and exits 1
-        print(status, file=sys.stderr)
-        code = 1
+    code = exit_status(status)
     try:
         shutdown_threads = getattr(threading, "_shutdown", None)
         if shutdown_threads is not None:
@@ -197,4 +209,4 @@ def entry() -> None:
         os._exit(code)
 
 
-__all__ = ["COMMAND_MODULES", "app", "entry", "main"]
+__all__ = ["COMMAND_MODULES", "app", "entry", "exit_status", "main"]
