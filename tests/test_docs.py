@@ -437,14 +437,9 @@ def _keys(data: Any) -> set[str]:
 
 
 def _json(*args: str, folder: Path) -> Any:
-    result = subprocess.run(
-        [str(BIN / "tailright"), *args, "--json"],
-        cwd=folder,
-        env=_environment(),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    from tests.cli.helpers import run_cli  # (in this process: what is tested is the JSON, not the process)
+
+    result = run_cli(*args, "--json", cwd=folder)
     assert result.returncode == 0, (args, result.stderr)
     return json.loads(result.stdout)
 

@@ -9,23 +9,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 
-from .helpers import assert_input_error
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=300
-    )
+from .helpers import assert_input_error, run_cli
 
 
 def _parameters(*args: str) -> dict[str, dict]:

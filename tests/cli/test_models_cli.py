@@ -3,14 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
-
-def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "tailright", *args], capture_output=True, text=True, timeout=180)
+from .helpers import run_cli as run
 
 
 def run_json(*args: str) -> dict:

@@ -3,22 +3,18 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
+from .helpers import run_cli as run
+
 COLUMNS = (
     "motor", "voltage_V", "gear_ratio", "stall_torque_mNm", "no_load_speed_rad_s", "required_torque_mNm", "margin",
     "feasible", "reason", "worst_righting_time_ms", "mean_righting_time_ms", "peak_power_W", "mass_g", "rank",
 )  # fmt: skip
-
-
-def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "tailright", *args], capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")

@@ -16,24 +16,10 @@ import pytest
 
 from tailright.optimize.pareto import dominates
 
-from .helpers import assert_input_error
+from .helpers import assert_input_error, cli_environment, run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "optimize.yaml"
-
-
-def command(*args: str) -> list[str]:
-    return [sys.executable, "-m", "tailright", *args]
-
-
-def env() -> dict[str, str]:
-    environment = {**os.environ, "COLUMNS": "200"}
-    environment.pop("TAILRIGHT_PROFILES", None)
-    return environment
-
-
-def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(command(*args), capture_output=True, text=True, cwd=cwd, env=env(), timeout=timeout)
 
 
 def metadata(path: Path) -> dict:
@@ -210,7 +196,11 @@ def _kill_mid_trial(args: list[str], storage: str) -> bool:
     """Start the study, SIGKILL the command and its workers once some trials are done and one is running;
     whether a trial was still running when they died (the poll can miss the moment: the caller retries)."""
     process = subprocess.Popen(
-        command(*args), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env(), start_new_session=True
+        [sys.executable, "-m", "tailright", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=cli_environment(),
+        start_new_session=True,
     )
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline:

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 from PIL import Image
+
+from .helpers import run_cli as run
 
 OUTCOME_KEYS = (
     "outcome",
@@ -24,14 +24,6 @@ OUTCOME_KEYS = (
 
 PAPER_RANKING = ["pololu-hp-6v-30", "pololu-lp-6v-50", "pololu-lp-6v-75", "pololu-hp-30", "pololu-lp-6v-30"]
 """``motor-size --flight paper`` on the paper's robot: the ranked motors, best first (docs: Motor sizing, issue 4)."""
-
-
-def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=600
-    )
 
 
 def _json(*args: str) -> dict:
@@ -153,20 +145,11 @@ def test_plot_and_animate_mark_the_physical_maneuver(tmp_path: Path) -> None:
 
 
 def test_simulate_swing_angle_changes_the_lock_and_is_checked() -> None:
-    import json
-    import subprocess
-    import sys
+    def physical(*args: str) -> subprocess.CompletedProcess[str]:
+        return run("simulate", "--flight", "physical", *args)
 
-    def run(*args: str) -> subprocess.CompletedProcess[str]:
-        return subprocess.run(
-            [sys.executable, "-m", "tailright", "simulate", "--flight", "physical", *args],
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
-
-    short, full = (json.loads(run("--swing-angle", a, "--json").stdout) for a in ("120 deg", "180 deg"))
+    short, full = (json.loads(physical("--swing-angle", a, "--json").stdout) for a in ("120 deg", "180 deg"))
     assert short["lock_time_ms"] < full["lock_time_ms"]
-    bad = run("--swing-angle", "-3 deg")
+    bad = physical("--swing-angle", "-3 deg")
     assert bad.returncode == 2
     assert bad.stderr.strip().splitlines() == ["error: --swing-angle: expected a positive angle such as '180 deg'"]

@@ -12,6 +12,8 @@ from typer.testing import CliRunner
 
 from tailright.cli import app, main
 
+from .helpers import run_cli
+
 SWEEPS = Path(__file__).resolve().parents[2] / "sweeps"
 runner = CliRunner()
 
@@ -49,12 +51,7 @@ def test_plot_svg_by_suffix(tmp_path: Path) -> None:
 
 def test_plot_trajectory_from_a_simulation_and_from_a_file(tmp_path: Path) -> None:
     traj = tmp_path / "traj.parquet"
-    proc = subprocess.run(
-        [sys.executable, "-m", "tailright", "simulate", "-s", "tile", "--out", str(traj), "--json"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_cli("simulate", "-s", "tile", "--out", str(traj), "--json")
     assert proc.returncode == 0, proc.stderr
     for args, name in (
         (["--trajectory", str(traj)], "file.png"),
@@ -83,7 +80,7 @@ def test_bad_suffix_and_missing_table_are_one_line_errors(tmp_path: Path) -> Non
         ["plot", "fig6b", str(tmp_path / "missing.parquet"), "--out", str(tmp_path / "x.png")],
         ["animate", "--out", str(tmp_path / "x.png")],
     ):
-        proc = subprocess.run([sys.executable, "-m", "tailright", *args], capture_output=True, text=True, timeout=120)
+        proc = run_cli(*args)
         assert proc.returncode == 2, proc.stderr
         assert proc.stderr.startswith("error:") and proc.stderr.count("\n") == 1, proc.stderr
 

@@ -1,32 +1,25 @@
-"""The real CLI (``python -m tailright``) on real files: profiles list/show and bad input.
+"""The real CLI on real files: profiles list/show and bad input.
 
 Bad input must give exit status 2 and one ``error:`` line on stderr naming the file and
-the key, never a traceback. Every case runs the same entry point a user runs.
+the key, never a traceback. Every case runs through the entry point's handling of errors
+(``tailright.cli.main``, in this process: ``helpers.run_cli``); one bad file goes through
+``python -m tailright`` itself.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from .helpers import assert_input_error
+from .helpers import assert_input_error, run_cli, spawn_cli
 
 BODY = "body:\n  mass: 76.7 g\n  inertia: 583 g*cm^2\n  width: 7.5 cm\n  height: 4.5 cm\n"
 PARTS = "shell: velociroach-shell\ntail: carbon-9cm\nmotor: pololu-hp-30\n"
 TAIL = "mass: 0.8 g\ninertia: 135 g*cm^2\nlength: 9 cm\ncom_distance: 1.5 cm\n"
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=60
-    )
 
 
 # (file, kind folder, text, fragments expected in the one-line error besides the file name)
@@ -92,6 +85,14 @@ def test_bad_profile_file_is_one_line_exit_2(
     path.write_text(text)
     result = run_cli("profiles", "show", str(path), cwd=tmp_path)
     assert_input_error(result, f"{folder}/{filename}", *fragments)
+
+
+def test_a_bad_file_is_one_line_exit_2_from_the_real_entry_point(tmp_path: Path) -> None:
+    filename, folder, text, fragments = next(b for b in BAD_FILES if b[0] == "python-tag.yaml")
+    path = tmp_path / folder / filename
+    path.parent.mkdir(parents=True)
+    path.write_text(text)
+    assert_input_error(spawn_cli("profiles", "show", str(path), cwd=tmp_path), f"{folder}/{filename}", *fragments)
 
 
 def test_there_are_at_least_twelve_distinct_bad_files() -> None:

@@ -3,15 +3,11 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 
-
-def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "tailright", *args], capture_output=True, text=True, timeout=120)
+from .helpers import run_cli as run
 
 
 def test_simulate_json_is_one_object_with_the_documented_keys() -> None:

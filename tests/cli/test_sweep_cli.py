@@ -14,17 +14,9 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from .helpers import assert_input_error, release, sweep_at_first_checkpoint
+from .helpers import assert_input_error, cli_environment, release, run_cli, spawn_cli, sweep_at_first_checkpoint
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=timeout
-    )
 
 
 def data(path: Path):
@@ -54,6 +46,13 @@ def test_bad_spec_is_one_line_naming_file_and_key(tmp_path: Path, text: str, key
     (tmp_path / "bad.yaml").write_text(text)
     result = run_cli("sweep", "bad.yaml", "--out", "t.parquet", cwd=tmp_path)
     assert_input_error(result, "bad.yaml", key, fragment)
+    assert not (tmp_path / "t.parquet").exists()
+
+
+def test_a_bad_spec_is_one_line_from_the_real_entry_point(tmp_path: Path) -> None:
+    text, key, fragment = BAD_SPECS[0]
+    (tmp_path / "bad.yaml").write_text(text)
+    assert_input_error(spawn_cli("sweep", "bad.yaml", "--out", "t.parquet", cwd=tmp_path), "bad.yaml", key, fragment)
     assert not (tmp_path / "t.parquet").exists()
 
 
@@ -97,7 +96,6 @@ def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path)
     full = run_cli("sweep", "s.yaml", "--out", "full.parquet", "--jobs", "1", "--chunk-size", "10", cwd=tmp_path)
     assert full.returncode == 0, full.stderr
 
-    env = {**os.environ, "COLUMNS": "200"}
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -113,7 +111,7 @@ def test_sigkill_mid_run_then_resume_equals_an_uninterrupted_run(tmp_path: Path)
             "10",
         ],
         cwd=tmp_path,
-        env=env,
+        env=cli_environment(),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,

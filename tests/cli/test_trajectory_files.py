@@ -4,8 +4,6 @@ its provenance, and ``animate``/``plot trajectory --trajectory`` draw the robot 
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -18,10 +16,7 @@ from tailright.io import read_metadata
 from tailright.plots.outline import RobotOutline, tail_tip
 from tailright.trajectories import read_trajectory
 from tests.cli.helpers import assert_input_error
-
-
-def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "tailright", *args], capture_output=True, text=True, timeout=300)
+from tests.cli.helpers import run_cli as run
 
 
 @pytest.fixture(scope="module")

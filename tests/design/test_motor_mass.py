@@ -4,15 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from tailright.design.motor_size import SizingOptions, size_motors, surface_requirements
 from tailright.profiles.load import load_motor, load_robot, load_surface
+from tests.cli.helpers import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -58,12 +57,9 @@ def test_cli_shows_the_mass_and_the_body_mass_change(tmp_path: Path) -> None:
     (tmp_path / "motors" / "heavy-30.yaml").write_text(
         "name: heavy-30\nstall_torque: 40 mN*m\nno_load_speed: 80 rad/s\nvoltage: 3.7 V\ngear_ratio: 30\nmass: 25 g\n"
     )
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
 
     def run(*args: str) -> subprocess.CompletedProcess[str]:
-        command = [sys.executable, "-m", "tailright", "motor-size", "-s", "wood", "--profiles", str(tmp_path), *args]
-        return subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
+        return run_cli("motor-size", "-s", "wood", "--profiles", str(tmp_path), *args)
 
     text = run()
     assert text.returncode == 0, text.stderr

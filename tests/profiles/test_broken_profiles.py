@@ -7,13 +7,10 @@ robot's tail by name read every file in ``tails/``, and one broken file stopped 
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from tests.cli.helpers import assert_input_error
+from tests.cli.helpers import assert_input_error, run_cli
 
 from tailright.errors import ProfileError
 from tailright.profiles.catalog import catalog
@@ -34,14 +31,6 @@ def folder(tmp_path: Path) -> Path:
     (tmp_path / "tails" / "malformed.yaml").write_text("mass: [0.8 g\nlength: 9 cm\n")
     (tmp_path / "motors" / "broken-line.yaml").write_text("motors:\n  - {gear_ratio: 30}\n")
     return tmp_path
-
-
-def run_cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=120
-    )
 
 
 def test_other_lookups_skip_the_broken_file(folder: Path) -> None:

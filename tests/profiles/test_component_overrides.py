@@ -7,13 +7,10 @@ difference of the motor masses; the stock motor gives exactly the paper's robot.
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from tests.cli.helpers import assert_input_error
+from tests.cli.helpers import assert_input_error, run_cli
 
 from tailright.errors import TailrightInputError
 from tailright.profiles.load import load_motor, load_robot, load_surface, load_tail
@@ -123,14 +120,6 @@ def test_bad_component_overrides_are_one_line(override: str, fragment: str) -> N
 def test_parse_override_returns_component_references_as_text() -> None:
     assert parse_override("motor = pololu-hp-6v-30") == ("motor", "pololu-hp-6v-30")
     assert parse_override("motor.gear_ratio=50") == ("motor.gear_ratio", 50.0)
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
-    return subprocess.run(
-        [sys.executable, "-m", "tailright", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=120
-    )
 
 
 @pytest.mark.parametrize(

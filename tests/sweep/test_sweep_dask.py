@@ -19,6 +19,8 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
+from tests.cli.helpers import run_cli
+
 from .dask_cluster import DaskProcesses, cpu_seconds
 
 pytest.importorskip("distributed")
@@ -115,9 +117,7 @@ def test_every_chunk_runs_on_the_worker_of_a_one_thread_cluster(tmp_path: Path, 
     meta = json.loads(pq.read_schema(tmp_path / "dask.parquet").metadata[b"tailright"])
     assert meta["run"]["dask_workers"] == report["dask_workers"] and meta["run"]["scheduler"] == address
 
-    local = run(
-        tailright("sweep", "s.yaml", "--out", "local.parquet", "--jobs", "1", "--chunk-size", "2"), cwd=tmp_path
-    )
+    local = run_cli("sweep", "s.yaml", "--out", "local.parquet", "--jobs", "1", "--chunk-size", "2", cwd=tmp_path)
     assert local.returncode == 0, local.stderr
     assert data(tmp_path / "dask.parquet").equals(data(tmp_path / "local.parquet")), "Dask and in-process differ"
 
@@ -127,9 +127,7 @@ def test_losing_the_scheduler_is_one_line_and_resume_on_a_new_one_completes_the_
     tmp_path: Path, dask_processes
 ) -> None:
     (tmp_path / "s.yaml").write_text(SLOW)
-    clean = run(
-        tailright("sweep", "s.yaml", "--out", "clean.parquet", "--jobs", "1", "--chunk-size", "1"), cwd=tmp_path
-    )
+    clean = run_cli("sweep", "s.yaml", "--out", "clean.parquet", "--jobs", "1", "--chunk-size", "1", cwd=tmp_path)
     assert clean.returncode == 0, clean.stderr
     scheduler, address = dask_processes.scheduler()
     dask_processes.worker(address)

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
+
+from tests.cli.helpers import run_cli
 
 PHYSICAL_COLUMNS = ["outcome", "decided_time_ms", "settle_time_ms", "lock_time_ms", "impacts", "impact_loss_J"]
 
@@ -16,12 +16,7 @@ def _sweep(tmp_path: Path, body: str) -> pd.DataFrame:
     spec = tmp_path / "spec.yaml"
     spec.write_text("model: terrestrial\nrobot: velociroach\nsurface: wood\n" + body)
     out = tmp_path / "out.parquet"
-    proc = subprocess.run(
-        [sys.executable, "-m", "tailright", "sweep", str(spec), "--out", str(out), "--jobs", "1"],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    proc = run_cli("sweep", str(spec), "--out", str(out), "--jobs", "1")
     assert proc.returncode == 0, proc.stderr
     return pd.read_parquet(out)
 

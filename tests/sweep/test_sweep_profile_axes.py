@@ -7,9 +7,6 @@ string column, and a motor swap changes the body mass by the motor-mass differen
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +22,7 @@ from tailright.profiles.load import load_motor, load_robot, load_surface
 from tailright.profiles.overrides import apply_overrides
 from tailright.sweep.run import column_types, run_sweep
 from tailright.sweep.spec import load_spec, parse_spec
+from tests.cli.helpers import run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 HEAVY_MOTOR = (
@@ -142,16 +140,8 @@ def test_cli_sweep_of_two_motors_by_two_tail_lengths_end_to_end(folder: Path) ->
     spec_path.write_text(
         "model: terrestrial\nprofiles: [.]\naxes:\n  motor: [pololu-hp-30, heavy-30]\n  tail.length: [9 cm, 12 cm]\n"
     )
-    env = {**os.environ, "COLUMNS": "200"}
-    env.pop("TAILRIGHT_PROFILES", None)
     out = folder / "motors.parquet"
-    result = subprocess.run(
-        [sys.executable, "-m", "tailright", "sweep", str(spec_path), "--out", str(out), "--jobs", "1"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=300,
-    )
+    result = run_cli("sweep", str(spec_path), "--out", str(out), "--jobs", "1")
     assert result.returncode == 0, result.stderr
     table = pd.read_parquet(out)
     assert list(table["motor"]) == ["pololu-hp-30", "pololu-hp-30", "heavy-30", "heavy-30"]
