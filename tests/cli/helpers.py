@@ -174,7 +174,10 @@ def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[sub
 
     The sweep is held after that checkpoint (the test hook ``TAILRIGHT_HOLD_AFTER_CHECKPOINT``) until
     :func:`release`: whatever the test sends it arrives while the sweep is still running, however fast or
-    loaded the machine."""
+    loaded the machine. With ``--jobs N`` (N > 1) it is also yielded only once its N loky workers ignore
+    SIGINT (their initializer has run, read from ``/proc``): one worker may finish a chunk while another is
+    still importing, and a Ctrl-C then is that worker's ``KeyboardInterrupt`` traceback, a race of
+    start-up that the tests of a running sweep are not about."""
     from tailright.sweep.checkpoints import HOLD_ENV
 
     hold = folder / HOLD
@@ -182,6 +185,7 @@ def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[sub
     env = {**os.environ, "COLUMNS": "300", HOLD_ENV: str(hold)}
     env.pop("TAILRIGHT_PROFILES", None)
     out = list(args)[list(args).index("--out") + 1]
+    jobs = int(list(args)[list(args).index("--jobs") + 1]) if "--jobs" in args else 1
     proc = subprocess.Popen(
         [sys.executable, "-m", "tailright", *args],
         cwd=folder,
@@ -194,12 +198,33 @@ def sweep_at_first_checkpoint(folder: Path, args: Sequence[str]) -> Iterator[sub
     parts = folder / f"{out}.parts"
     try:
         deadline = time.monotonic() + 120
-        while not list(parts.glob("chunk-*.parquet")):
+        while not list(parts.glob("chunk-*.parquet")) or _workers_interruptible(proc.pid, jobs):
             assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no checkpoint after 120 s"
+            assert time.monotonic() < deadline, "no checkpoint (or workers not started) after 120 s"
             time.sleep(0.02)
         yield proc
     finally:
         release(folder)
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
+
+
+def _workers_interruptible(pid: int, jobs: int) -> bool:
+    """Whether fewer than ``jobs`` loky workers of process ``pid`` ignore SIGINT yet (never, for one job
+    or without ``/proc``)."""
+    proc = Path("/proc")
+    if jobs <= 1 or not (proc / "self" / "status").exists():
+        return False
+    ready = 0
+    for stat in proc.glob("[0-9]*/stat"):
+        try:
+            if int(stat.read_text().rsplit(")", 1)[1].split()[1]) != pid:
+                continue
+            if b"LokyProcess" not in (stat.parent / "cmdline").read_bytes():
+                continue
+            status = (stat.parent / "status").read_text()
+        except (OSError, IndexError, ValueError):
+            continue
+        ignored = next((line.split()[1] for line in status.splitlines() if line.startswith("SigIgn:")), "0")
+        ready += bool(int(ignored, 16) & (1 << (signal.SIGINT - 1)))
+    return ready < jobs
