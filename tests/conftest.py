@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import builtins
 import os
+import subprocess
+from pathlib import Path
 
 import pytest
 from hypothesis import settings
 
 from tailright.profiles.schema import Body, Motor, Robot, Shell, Surface, Tail
+
+ROOT = Path(__file__).resolve().parent.parent
 
 # No per-example deadline: a property test asserts a property, not a speed (speed lives in `make bench`);
 # on a loaded machine hypothesis's default 200 ms deadline failed examples that were right.
@@ -74,3 +78,17 @@ def no_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
         return real_import(name, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "__import__", fake_import)
+
+
+@pytest.fixture(scope="session")
+def committed_report(tmp_path_factory: pytest.TempPathFactory) -> tuple[subprocess.CompletedProcess[str], Path]:
+    """``tailright reproduce --out REPORT --tables sweeps --json``, run once per test process (in it:
+    ``tests.cli.helpers.run_cli``): the reproduction report of the committed tables, with its figures, and
+    the command's JSON summary. Its Monte-Carlo section alone is 700 simulations (some 10 s); the tests of
+    the committed report, of the command and of its JSON keys read this one run and change nothing in it."""
+    from tests.cli.helpers import run_cli
+
+    out = tmp_path_factory.mktemp("committed-report") / "report"
+    result = run_cli("reproduce", "--out", str(out), "--tables", str(ROOT / "sweeps"), "--json")
+    assert result.returncode == 0, result.stderr
+    return result, out

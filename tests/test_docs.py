@@ -445,7 +445,7 @@ def _json(*args: str, folder: Path) -> Any:
 
 
 @pytest.mark.slow
-def test_every_json_key_of_every_command_is_documented(tmp_path: Path) -> None:
+def test_every_json_key_of_every_command_is_documented(tmp_path: Path, committed_report) -> None:
     shutil.copytree(ROOT / "sweeps", tmp_path / "sweeps")
     runs = [
         ("simulate",),
@@ -460,7 +460,6 @@ def test_every_json_key_of_every_command_is_documented(tmp_path: Path) -> None:
         ("table", "check", "t.parquet", "sweeps/table2.parquet"),
         ("profiles", "list"),
         ("profiles", "show", "velociroach"),
-        ("reproduce", "--out", "report", "--tables", "sweeps", "--no-figures"),
         ("sensitivity", "sens.yaml", "--dry-run"),
         ("sensitivity", "sens.yaml", "--output", "righting_time_ms", "--output", "success"),
     ]
@@ -469,7 +468,7 @@ def test_every_json_key_of_every_command_is_documented(tmp_path: Path) -> None:
         "samples: 8\n",
         encoding="utf-8",
     )
-    keys: set[str] = set()
+    keys = _keys(json.loads(committed_report[0].stdout))  # tailright reproduce --tables sweeps --json
     for args in runs:
         keys |= _keys(_json(*args, folder=tmp_path))
     metadata = _json("table", "info", "t.parquet", folder=tmp_path)["metadata"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -97,10 +98,10 @@ def test_without_matplotlib_the_cli_prints_the_install_hint(no_matplotlib, monke
     assert not (tmp_path / "x.png").exists()
 
 
-def test_reproduce_from_the_committed_tables(tmp_path: Path) -> None:
-    out = tmp_path / "report"
-    result = invoke("reproduce", "--out", str(out), "--tables", str(SWEEPS))
-    assert "36 rows" in result.output and "0 unexpected" in result.output
+def test_reproduce_from_the_committed_tables(committed_report) -> None:
+    result, out = committed_report  # (tailright reproduce --out REPORT --tables sweeps --json: tests/conftest.py)
+    summary = json.loads(result.stdout)
+    assert summary["rows"] == 36 and summary["unexpected_failures"] == [], summary
     assert sorted(p.name for p in out.iterdir()) == [
         "README.md",
         "fig4a.png",

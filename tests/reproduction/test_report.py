@@ -4,9 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tailright.profiles.load import load_robot
-from tailright.reproduction import load_tables, write_report
-
 ROOT = Path(__file__).resolve().parents[2]
 REPORT = ROOT / "report" / "README.md"
 
@@ -20,16 +17,10 @@ def test_report_quotes_the_captions_and_embeds_the_figures() -> None:
     assert sum(p.stat().st_size for p in REPORT.parent.glob("*.png")) < 500_000, "keep the committed PNGs small"
 
 
-def test_committed_report_is_current(tmp_path: Path) -> None:
-    """Regenerating the Markdown from the committed tables gives the committed bytes (no time stamps)."""
-    fresh = write_report(
-        tmp_path, load_tables(ROOT / "sweeps"), load_robot("velociroach"), inputs=_inputs_line(), figures=False
-    )
-    assert fresh.readme.read_text(encoding="utf-8") == REPORT.read_text(encoding="utf-8"), (
+def test_committed_report_is_current(committed_report) -> None:
+    """Regenerating the Markdown from the committed tables (``tailright reproduce --tables sweeps``, as
+    ``make tables`` does from its fresh ones) gives the committed bytes (no time stamps)."""
+    _, fresh = committed_report
+    assert (fresh / "README.md").read_text(encoding="utf-8") == REPORT.read_text(encoding="utf-8"), (
         "report/README.md is stale: run `make tables`"
     )
-
-
-def _inputs_line() -> str:
-    line = next(ln for ln in REPORT.read_text(encoding="utf-8").splitlines() if ln.startswith("Inputs: "))
-    return line[len("Inputs: ") :]
