@@ -34,9 +34,14 @@ demo: $(STAMP)
 	$(VENV)/bin/tailright sweep sweeps/fig6b.yaml --out build/demo/fig6b.parquet --force
 	@echo "demo table: build/demo/fig6b.parquet (see: $(VENV)/bin/tailright table info build/demo/fig6b.parquet)"
 
-## test: the whole test suite (slow tests included)
+## test: the whole test suite (slow tests included), on $(TEST_JOBS) pytest-xdist workers (auto: one per CPU core;
+##       TEST_JOBS=0 runs it in one process). The solver is compiled into numba's cache first, in one process (a
+##       no-op, a second, unless the sources changed since the install compiled them), so that the workers start on
+##       a full cache instead of compiling the same functions side by side.
+TEST_JOBS ?= auto
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m tailright.physics.warm
+	$(PY) -m pytest -n $(TEST_JOBS)
 
 ## lint: ruff over the sources, tests and benchmarks: the lint rules (complexity included) and the formatting
 ##       (ruff format --check); then mypy over src/tailright (its settings: pyproject.toml's [tool.mypy])

@@ -55,6 +55,13 @@ def table_i_robot() -> Robot:
     )
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The tests marked ``slow`` first, each group in its usual order: on several pytest-xdist workers
+    (``make test``) the long end-to-end runs start early, so that no worker is left running one alone
+    at the end while the others wait."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture(scope="session")
 def paper_robot() -> Robot:
     """The Table I robot (m_b 76.7 g, J_b 583 g cm^2, l_t 9 cm, tau_s 29.5 mN m, ...); frozen, so shared."""
