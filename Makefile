@@ -37,11 +37,12 @@ demo: $(STAMP)
 ## test: the whole test suite (slow tests included), on $(TEST_JOBS) pytest-xdist workers (auto: one per CPU core;
 ##       TEST_JOBS=0 runs it in one process). The solver is compiled into numba's cache first, in one process (a
 ##       no-op, a second, unless the sources changed since the install compiled them), so that the workers start on
-##       a full cache instead of compiling the same functions side by side.
+##       a full cache instead of compiling the same functions side by side; a test file runs on one worker
+##       (--dist loadfile: its module fixtures are made once, a kernel it compiles is compiled once).
 TEST_JOBS ?= auto
 test: $(STAMP)
 	$(PY) -m tailright.physics.warm
-	$(PY) -m pytest -n $(TEST_JOBS)
+	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile
 
 ## lint: ruff over the sources, tests and benchmarks: the lint rules (complexity included) and the formatting
 ##       (ruff format --check); then mypy over src/tailright (its settings: pyproject.toml's [tool.mypy])
