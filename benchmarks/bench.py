@@ -447,7 +447,10 @@ def cold_compile(folder: Path) -> dict[str, float]:
 def test_suite_time() -> dict[str, float]:
     """Wall time of ``make test`` (the README's test command) in this checkout."""
     start = time.perf_counter()
-    subprocess.run(["make", "test"], check=True, capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run(["make", "test"], capture_output=True, text=True, cwd=ROOT)
+    if proc.returncode != 0:  # reported, not raised: the other measurements are kept
+        print(proc.stdout[-3000:] + proc.stderr[-3000:], file=sys.stderr)
+        return {"make_test_failed": 1.0}
     return {"make_test_s": time.perf_counter() - start}
 
 
