@@ -4,9 +4,7 @@ sweeps' parameter rows built once per robot and surface against one ``Parameters
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,16 +16,13 @@ from tailright.physics.options import SimulationOptions, event_log_rows, option_
 from tailright.profiles.load import load_robot, load_surface
 from tailright.profiles.variants import with_parameters
 
-ROOT = Path(__file__).resolve().parents[2]
+from .audit_helpers import audit_module
+
 R = {name: k for k, name in enumerate(layout.RESULTS)}
 
 
 def _audit_designs(count: int, seed: int) -> list[Parameters]:
-    spec = importlib.util.spec_from_file_location("verdicts", ROOT / "benchmarks" / "verdicts.py")
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    spec.loader.exec_module(module)
-    return [p for _, p in module.random_designs(count, seed)]
+    return [p for _, p in audit_module().random_designs(count, seed)]
 
 
 def _grid_designs() -> list[Parameters]:

@@ -4,9 +4,7 @@ decision that is not proved, the outcome at rest by what carries the weight, tim
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,16 +18,12 @@ from tailright.physics.options import SimulationOptions
 from tailright.profiles.load import load_controller, load_robot, load_surface
 from tailright.profiles.variants import with_component, with_parameters
 
-ROOT = Path(__file__).resolve().parents[2]
+from .audit_helpers import audit_module
 
 
 def _audit():
     """``benchmarks/verdicts.py``: the random design family of the issue and the audit's runner."""
-    spec = importlib.util.spec_from_file_location("verdicts", ROOT / "benchmarks" / "verdicts.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return audit_module()
 
 
 def _paper(surface: str = "wood", **values: float) -> Parameters:

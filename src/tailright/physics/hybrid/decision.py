@@ -174,7 +174,7 @@ def stops_here(opt: np.ndarray, hs: np.ndarray) -> bool:
     (no motor work after the lock: the energy can only fall, so the robot stays in the basin the proof
     names) and the body has been at 180 deg (the righting time is known)."""
     verdict = hs[H_DECISION]
-    if verdict == 0.0:
+    if verdict == UNDECIDED:
         return False
     until = opt[O_UNTIL]
     if verdict != RIGHTED:
