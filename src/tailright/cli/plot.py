@@ -15,6 +15,7 @@ from tailright.cli._maneuver import (
     ManeuverSurfaceOpt,
     TrajectoryOpt,
 )
+from tailright.cli._measured import MeasuredOpt
 from tailright.cli.common import BatteryOpt, ControllerOpt, ProfilesOpt, RobotOpt, SetOpt
 
 EPILOG = """Examples:
@@ -46,11 +47,14 @@ EXAMPLES = {
         "tailright plot trajectory --trajectory traj.parquet --out fig5.svg      (the robot the file records)",
         "tailright plot trajectory -s polystyrene --set tail.length=12cm --out poly.png --size 10x8",
         "tailright plot trajectory --flight physical --out physical.png      (impacts, tail lock, landing marked)",
+        "tailright plot trajectory --flight physical --measured telemetry.csv --out compare.png      "
+        "(measured traces and their RMS deviation)",
     ),
     "telemetry": _examples(
         "tailright plot telemetry --out telemetry.png      (the swing PID on wood, from the 1S LiPo)",
         "tailright plot telemetry --controller reflex --set motor.stall_torque=22mN*m --out reflex.png",
         "tailright plot telemetry --trajectory traj.parquet --out telemetry.svg      (a simulate --out file)",
+        "tailright plot telemetry --measured telemetry.csv --out compare.png      (measured angles, current, voltage)",
     ),
     "fig4a": _examples(
         "tailright plot fig4a sweeps/fig4a.parquet --out fig4a.png",
@@ -151,19 +155,27 @@ def trajectory_cmd(
     profiles: ProfilesOpt = None,
     flight: FlightOpt = Flight.paper,
     initial_slip: InitialSlipOpt = "0 m/s",
+    measured: MeasuredOpt = None,
     size: SizeOpt = "8x8",
     dpi: DpiOpt = 100,
 ) -> None:
-    """Fig. 5 layout: contact modes, body and tail angle, contact forces (x weight), motor torque vs time."""
+    """Fig. 5 layout: contact modes, body and tail angle, contact forces (x weight), motor torque vs time;
+    with --measured, the measured angles over the simulated ones and the body angle's RMS deviation."""
     from tailright.cli._maneuver import maneuver_frame, parse_size
     from tailright.plots.trajectory import trajectory_figure
 
     _check_out(out)
     figsize = parse_size(size)
+    telemetry = _read_measured(measured)
     frame, robot_profile, _surface, title, marks = maneuver_frame(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
-    _save(trajectory_figure(frame, weight=robot_profile.weight, title=title, size=figsize, marks=marks), out, dpi)
+    traces = _measured_frame(telemetry)
+    figure = trajectory_figure(
+        frame, weight=robot_profile.weight, title=title, size=figsize, marks=marks, measured=traces
+    )
+    _save(figure, out, dpi)
+    _print_measured(measured, telemetry, frame)
 
 
 @app.command("telemetry", epilog=EXAMPLES["telemetry"])
@@ -178,11 +190,13 @@ def telemetry_cmd(
     battery: BatteryOpt = None,
     flight: FlightOpt = Flight.physical,
     initial_slip: InitialSlipOpt = "0 m/s",
+    measured: MeasuredOpt = None,
     size: SizeOpt = "8x9",
     dpi: DpiOpt = 100,
 ) -> None:
     """Figs. 8 and 11 layout: tail angle with its reference and targets, body angle, voltages and currents vs time,
-    the inverted intervals shaded (the physical maneuver with a controller: swing by default)."""
+    the inverted intervals shaded (the physical maneuver with a controller: swing by default); with --measured,
+    the measured traces over the simulated ones and the body angle's RMS deviation."""
     import math
 
     from tailright.cli._maneuver import maneuver_frame, parse_size
@@ -190,6 +204,7 @@ def telemetry_cmd(
 
     _check_out(out)
     figsize = parse_size(size)
+    telemetry = _read_measured(measured)
     frame, robot_profile, surface_profile, title, marks = maneuver_frame(
         trajectory, robot, surface, sets, profiles, flight, initial_slip, controller=controller, battery=battery
     )
@@ -200,9 +215,37 @@ def telemetry_cmd(
     elif ctrl is not None and ctrl.kind == "swing":
         targets = [180.0]  # the experiments' step (the file or --swing-angle of simulate may differ)
     figure = telemetry_figure(
-        frame, slope=surface_profile.slope, targets_deg=targets, title=title, size=figsize, marks=marks
+        frame,
+        slope=surface_profile.slope,
+        targets_deg=targets,
+        title=title,
+        size=figsize,
+        marks=marks,
+        measured=_measured_frame(telemetry),
     )
     _save(figure, out, dpi)
+    _print_measured(measured, telemetry, frame)
+
+
+def _read_measured(path: Path | None) -> Any:
+    """The ``--measured`` telemetry (read before the maneuver runs: a bad file fails at once), or ``None``."""
+    from tailright.cli._measured import read_measured
+
+    return None if path is None else read_measured(path)
+
+
+def _measured_frame(telemetry: Any) -> Any:
+    from tailright.calibration.data import telemetry_frame
+
+    return None if telemetry is None else telemetry_frame(telemetry)
+
+
+def _print_measured(path: Path | None, telemetry: Any, frame: Any) -> None:
+    """The body angle's RMS deviation on stdout (after the figure's line on stderr)."""
+    from tailright.cli._measured import frame_summary, print_summary
+
+    if path is not None and telemetry is not None:
+        print_summary(frame_summary(path, telemetry, frame))
 
 
 @app.command("fig4a", epilog=EXAMPLES["fig4a"])

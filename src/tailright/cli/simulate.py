@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from tailright.cli._measured import MeasuredOpt
 from tailright.cli.common import (
     BatteryOpt,
     ControllerOpt,
@@ -27,6 +28,8 @@ from tailright.cli.maneuver_options import Flight, check_controller_flight, pars
 
 if TYPE_CHECKING:
     from tailright.physics.options import SimulationOptions
+    from tailright.physics.results import RollResult
+    from tailright.profiles.schema import Robot, Surface
 
 EPILOG = """Examples:
 
@@ -47,6 +50,8 @@ EPILOG = """Examples:
   tailright simulate -s wood --flight physical --controller reflex --set motor.stall_torque=22mN*m
 
   tailright simulate --set tail.length=15cm --out traj.parquet --force      (replace an existing file)
+
+  tailright simulate -s wood --flight physical --measured telemetry.csv      (RMS deviation of the body angle)
 """
 
 
@@ -176,6 +181,7 @@ def simulate(
     until: UntilOpt = None,
     out: OutOpt = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing --out file.")] = False,
+    measured: MeasuredOpt = None,
     sample_step: SampleStepOpt = "0.5 ms",
     sample_every: SampleEveryOpt = None,
     event_rows: EventRowsOpt = None,
@@ -184,9 +190,9 @@ def simulate(
     as_json: JsonOpt = False,
 ) -> None:
     """Simulate one righting maneuver and print a summary and the event sequence."""
+    from tailright.cli._measured import read_measured
     from tailright.cli.common import print_json, resolve_inputs, terrain_note, with_terrain_seed
     from tailright.errors import TailrightInputError
-    from tailright.physics.api import simulate_roll
 
     robot_profile, surface_profile = resolve_inputs(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
@@ -201,29 +207,32 @@ def simulate(
                 f"or drop {name}",
                 source=name,
             )
-    if out is not None and roll is not Roll.uphill:
-        raise TailrightInputError(
-            "a trajectory file draws the uphill roll only (a downhill run is computed as its mirror image); "
-            "drop --out or --roll",
-            source=f"--roll {roll.value}",
-        )
-    options = _simulation_options(
-        flight, initial_slip, max_time, sample_step, swing_angle, sample_every, event_rows, out, force, solver, until
-    )
-    solver_used = "fast" if options.uses_fast_path else "reference"
-    if solver_used == "fast":
-        from tailright.cli.common import compile_notice
-
-        with compile_notice():
-            rolled = simulate_roll(robot_profile, surface_profile, options, roll.value)
-    else:
-        if solver.value != solver_used:
-            err_console.print(
-                f"[yellow]note[/]: --out records a trajectory, which only the reference solver produces: "
-                f"this run (summary and file) uses --solver {solver_used}",
-                soft_wrap=True,
+    for path, name, what in (
+        (out, "--out", "a trajectory file draws"),
+        (measured, "--measured", "a measurement is compared with"),
+    ):
+        if path is not None and roll is not Roll.uphill:
+            raise TailrightInputError(
+                f"{what} the uphill roll only (a downhill run is computed as its mirror image); drop {name} or --roll",
+                source=f"--roll {roll.value}",
             )
-        rolled = simulate_roll(robot_profile, surface_profile, options, roll.value)
+    options = _simulation_options(
+        flight,
+        initial_slip,
+        max_time,
+        sample_step,
+        swing_angle,
+        sample_every,
+        event_rows,
+        out,
+        force,
+        solver,
+        until,
+        trajectory=out is not None or measured is not None,
+    )
+    telemetry = read_measured(measured) if measured is not None else None
+    solver_used = "fast" if options.uses_fast_path else "reference"
+    rolled = _run(robot_profile, surface_profile, options, roll, solver, with_file=out is not None)
     result = rolled.result
     data = result.to_dict() if roll is Roll.uphill else rolled.to_dict()
     data["robot"] = robot_profile.name
@@ -231,6 +240,11 @@ def simulate(
     data["solver"] = solver_used
     data["controller"] = robot_profile.controller.name if robot_profile.controller is not None else None
     data["battery"] = robot_profile.supply.name if robot_profile.supply is not None else None
+    if telemetry is not None and measured is not None and result.trajectory is not None:
+        from tailright.cli._measured import measured_summary
+
+        trajectory = result.trajectory
+        data["measured"] = measured_summary(measured, telemetry, trajectory.time, trajectory.body_angle)
     if out is not None and result.trajectory is not None:
         from tailright.cli._maneuver import MARK_KEYS
         from tailright.trajectories import trajectory_metadata, write_trajectory
@@ -261,6 +275,28 @@ def simulate(
         err_console.print(f"trajectory written to [bold]{out}[/]")
 
 
+def _run(
+    robot: Robot, surface: Surface, options: SimulationOptions, roll: Roll, solver: Solver, *, with_file: bool
+) -> RollResult:
+    """The maneuver in ``roll``'s direction: on the fast solver behind the compile notice, or on the reference
+    one, with a note when ``--solver fast`` was asked for but a trajectory (``--out``, ``--measured``) needs it."""
+    from tailright.physics.api import simulate_roll
+
+    if options.uses_fast_path:
+        from tailright.cli.common import compile_notice
+
+        with compile_notice():
+            return simulate_roll(robot, surface, options, roll.value)
+    if solver is not Solver.reference:
+        why = "--out records" if with_file else "--measured compares"
+        err_console.print(
+            f"[yellow]note[/]: {why} a trajectory, which only the reference solver produces: "
+            f"this run ({'summary and file' if with_file else 'summary'}) uses --solver reference",
+            soft_wrap=True,
+        )
+    return simulate_roll(robot, surface, options, roll.value)
+
+
 def _simulation_options(
     flight: Flight,
     initial_slip: str,
@@ -273,8 +309,11 @@ def _simulation_options(
     force: bool,
     solver: Solver,
     until: Until | None,
+    *,
+    trajectory: bool,
 ) -> SimulationOptions:
-    """The run's options from the command's, each checked (one line naming the option when it is wrong)."""
+    """The run's options from the command's, each checked (one line naming the option when it is wrong);
+    ``trajectory``: record one (``--out``, ``--measured``)."""
     from tailright.cli.common import parse_option_quantity
     from tailright.errors import TailrightInputError
     from tailright.physics.options import SimulationOptions
@@ -314,7 +353,7 @@ def _simulation_options(
         flight=flight.value,
         initial_slip=slip,
         max_time=limit,
-        trajectory=out is not None,
+        trajectory=trajectory,
         sample_step=step,
         sample_every=every,
         event_rows=bool(event_rows),
@@ -440,6 +479,12 @@ def _render(data: dict, robot_name: str, surface: object) -> None:
     summary.add_row("mechanical energy change", f"{data['energy_change_J'] * 1e3:.2f} mJ")
     summary.add_row("energy ledger", _ledger(data))
     _drive_rows(summary, data)
+    if data.get("measured") is not None:
+        from rich.markup import escape
+
+        from tailright.cli._measured import summary_text
+
+        summary.add_row(f"measured ({escape(data['measured']['file'])})", summary_text(data["measured"]))
     out_console.print(summary)
     events = Table(title="Events", title_justify="left")
     events.add_column("t (ms)", justify="right")

@@ -8,6 +8,7 @@ from typing import Any
 from tailright.errors import TailrightInputError
 from tailright.plots.figure import require_matplotlib
 from tailright.plots.marks import _MARK_STYLE, ManeuverMark, mode_intervals
+from tailright.plots.measured import check_measured, draw_measured, measured_label
 
 
 def telemetry_figure(
@@ -19,6 +20,7 @@ def telemetry_figure(
     title: str | None = None,
     size: tuple[float, float] | None = None,
     marks: Sequence[ManeuverMark] = (),
+    measured: Any | None = None,
 ) -> Any:
     """Fig. 8/11 layout: the tail angle relative to the body with its reference and target lines, the body angle,
     the motor and battery voltages, the motor and battery currents, against time.
@@ -30,6 +32,12 @@ def telemetry_figure(
     -30 and 210 for ``reflex``) are dashed lines. The intervals in which the robot is inverted (its leg side
     up, cos(theta_b - slope) > 0; the reflex swings only then) are shaded, as in Fig. 11. ``experiment_ms`` marks
     a measured righting time in the body-angle panel (Fig. 8: wood, 274 ms).
+
+    ``measured`` (a telemetry frame, :mod:`tailright.plots.measured`) draws every measured trial over the
+    simulated lines: its body angle; its tail angle (``tail_angle_deg``, absolute as in the file) turned
+    into this panel's convention with the simulation's own initial relative angle, so that the same absolute
+    angle lands on the same line; its ``voltage_V`` and ``current_A`` (the motor's, as ``to_pandas`` names
+    them) in the voltage and current panels, each when the frame has it.
     """
     needed = [
         "t_ms",
@@ -48,6 +56,8 @@ def telemetry_figure(
             f"--battery NAME); this trajectory has no {', '.join(missing)}",
             source="telemetry",
         )
+    if measured is not None:
+        check_measured(measured)
     require_matplotlib()
     import matplotlib.pyplot as plt
     import numpy as np
@@ -87,7 +97,6 @@ def telemetry_figure(
     for target in targets_deg:
         tail_ax.axhline(target, color="black", linestyle="--", linewidth=0.8)
     tail_ax.set_ylabel("tail angle (°)\nclockwise from start")
-    tail_ax.legend(loc="lower right", fontsize=8)
     tail_ax.set_title(title or "Tail telemetry (Fig. 8 / Fig. 11 layout)")
     body_ax.plot(t, body, color="tab:green", linewidth=2, label=r"body $\theta_b$")
     body_ax.axhline(180, color="tab:green", linestyle="--", linewidth=0.8)
@@ -99,7 +108,10 @@ def telemetry_figure(
             linewidth=1.2,
             label=f"experiment: 180° at {experiment_ms:g} ms",
         )
+    if measured is not None and len(measured):
+        _draw_measured_telemetry(axes, measured, zero)
     body_ax.set_ylabel("body angle (°)")
+    tail_ax.legend(loc="lower right", fontsize=8)
     body_ax.legend(loc="lower right", fontsize=8)
     volt_ax.plot(t, frame["voltage_V"], color="tab:blue", label="motor voltage")
     volt_ax.plot(t, frame["terminal_voltage_V"], color="tab:orange", label="battery terminal voltage")
@@ -111,3 +123,26 @@ def telemetry_figure(
     amp_ax.set_xlabel("time (ms)")
     amp_ax.legend(loc="lower right", fontsize=8)
     return figure
+
+
+def _draw_measured_telemetry(axes: Any, measured: Any, zero: float) -> None:
+    """The measured traces in the panels of :func:`telemetry_figure` (``zero``: the simulation's initial tail
+    angle relative to the body, deg)."""
+    tail_ax, body_ax, volt_ax, amp_ax = axes
+    label = measured_label(measured)
+    draw_measured(body_ax, measured, "body_angle_deg", label=label)
+    if "tail_angle_deg" in measured.columns:
+        draw_measured(
+            tail_ax,
+            measured,
+            lambda part: (
+                zero - (part["tail_angle_deg"].to_numpy(dtype=float) - part["body_angle_deg"].to_numpy(dtype=float))
+            ),
+            label=label,
+        )
+    for ax, column, what in (
+        (volt_ax, "voltage_V", "measured motor voltage"),
+        (amp_ax, "current_A", "measured motor current"),
+    ):
+        if column in measured.columns:
+            draw_measured(ax, measured, column, label=measured_label(measured, what))

@@ -9,6 +9,7 @@ from typing import Any
 from tailright.errors import TailrightInputError
 from tailright.plots.figure import _require_columns, require_matplotlib
 from tailright.plots.marks import _MARK_STYLE, CONTACT_NAMES, ManeuverMark, mode_intervals
+from tailright.plots.measured import check_measured, draw_measured, measured_label, time_span
 from tailright.plots.mode_band import _mode_band
 
 _FORCE_SERIES: tuple[tuple[str, str, str, str], ...] = (
@@ -26,6 +27,7 @@ def trajectory_figure(
     title: str | None = None,
     size: tuple[float, float] | None = None,
     marks: Sequence[ManeuverMark] = (),
+    measured: Any | None = None,
 ) -> Any:
     """Fig. 5 layout: contact modes, body and tail angle, contact forces / weight and motor torque vs time.
 
@@ -36,9 +38,16 @@ def trajectory_figure(
     lines through every panel, labelled in the angle panel. Any further contact-force columns
     the trajectory carries (``leg_minus_force_E2_N``: the legs of the physical maneuver) are
     drawn beside the shell's and the tail's.
+
+    ``measured`` (a telemetry frame, :mod:`tailright.plots.measured`) draws every measured trial's body angle
+    in the angle panel, and its tail angle when the frame has ``tail_angle_deg`` (absolute, like the
+    simulated one); the time axis then covers the measurement too, the simulated body angle held (dotted) at
+    its last value after the run's end, as the RMS deviation of ``--measured`` compares it.
     """
     needed = ["t_ms", "body_angle_deg", "tail_angle_deg", "motor_torque_mNm", "mode", "phase"]
     _require_columns(frame, needed + [c for c, *_ in _FORCE_SERIES], "the Fig. 5 plot")
+    if measured is not None:
+        check_measured(measured)
     if not weight > 0:
         raise TailrightInputError(f"expected a positive robot weight, got {weight}", source="weight")
     require_matplotlib()
@@ -70,14 +79,7 @@ def trajectory_figure(
             ax.axvspan(start, end, color="0.85", zorder=0)
         ax.grid(True, alpha=0.3)
 
-    angle_ax.plot(t, frame["body_angle_deg"], label=r"body $\theta_b$", color="tab:green", linewidth=2)
-    angle_ax.plot(t, frame["tail_angle_deg"], label=r"tail $\theta_t$", color="tab:purple", linewidth=2)
-    angle_ax.set_ylabel("angle (°)")
-    angles = frame[["body_angle_deg", "tail_angle_deg"]].to_numpy(dtype=float)
-    low = min(-90, 45 * math.floor(float(angles.min()) / 45))
-    high = max(180, 45 * math.ceil(float(angles.max()) / 45))
-    angle_ax.set_yticks(range(low, high + 1, 45 if high - low <= 360 else 90))
-    angle_ax.legend(loc="upper left", fontsize=9)
+    span = _angle_panel(angle_ax, frame, t, measured)
 
     for column, label, color, style in [*_FORCE_SERIES, *_extra_force_series(frame)]:
         force_ax.plot(
@@ -104,7 +106,7 @@ def trajectory_figure(
         )
     # the marks' labels, rotated, need about their font's height of room: a mark closer than that to the
     # one labelled before it keeps its line but not its label (the lines' styles tell the kinds apart)
-    room = 1.4 * 7 / 72.0 / (figure.get_size_inches()[0] * 0.85) * float(t[-1] - t[0])
+    room = 1.4 * 7 / 72.0 / (figure.get_size_inches()[0] * 0.85) * (span[1] - span[0])
     labelled = -math.inf
     for mark in marks:
         color, style = _MARK_STYLE.get(mark.kind, ("0.45", "--"))
@@ -124,8 +126,41 @@ def trajectory_figure(
             fontsize=7,
             color=color,
         )
-    torque_ax.set_xlim(t[0], t[-1])
+    torque_ax.set_xlim(*span)
     return figure
+
+
+def _angle_panel(angle_ax: Any, frame: Any, t: Any, measured: Any | None) -> tuple[float, float]:
+    """The body and tail angles, simulated and (``measured``) measured, 45 deg ticks covering them all;
+    returns the time span the figure shows (the simulation's, widened to the measurement's)."""
+    import numpy as np
+
+    body = frame["body_angle_deg"].to_numpy(dtype=float)
+    angle_ax.plot(t, body, label=r"body $\theta_b$", color="tab:green", linewidth=2)
+    angle_ax.plot(t, frame["tail_angle_deg"], label=r"tail $\theta_t$", color="tab:purple", linewidth=2)
+    angle_ax.set_ylabel("angle (°)")
+    angles = [frame[["body_angle_deg", "tail_angle_deg"]].to_numpy(dtype=float).ravel()]
+    span = (float(t[0]), float(t[-1]))
+    if measured is not None and len(measured):
+        tail = "tail_angle_deg" in measured.columns
+        what = "measured body" if tail else "measured"
+        draw_measured(angle_ax, measured, "body_angle_deg", label=measured_label(measured, what))
+        angles.append(measured["body_angle_deg"].to_numpy(dtype=float))
+        if tail:
+            draw_measured(
+                angle_ax, measured, "tail_angle_deg", label=measured_label(measured, "measured tail"), color="0.5"
+            )
+            angles.append(measured["tail_angle_deg"].to_numpy(dtype=float))
+        first, last = time_span(measured)
+        if last > span[1]:  # what the RMS deviation compares the later samples with: the final angle, held
+            angle_ax.plot([span[1], last], [body[-1], body[-1]], color="tab:green", linestyle=":", linewidth=1.5)
+        span = (min(span[0], first), max(span[1], last))
+    values = np.concatenate(angles)
+    low = min(-90, 45 * math.floor(float(values.min()) / 45))
+    high = max(180, 45 * math.ceil(float(values.max()) / 45))
+    angle_ax.set_yticks(range(low, high + 1, 45 if high - low <= 360 else 90))
+    angle_ax.legend(loc="upper left", fontsize=9)
+    return span
 
 
 def _extra_force_series(frame: Any) -> list[tuple[str, str, str, str]]:
