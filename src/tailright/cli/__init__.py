@@ -41,6 +41,7 @@ COMMAND_MODULES: list[str] = [
     "motor_size",
     "optimize",
     "sensitivity",
+    "calibrate",
     "plot",
     "animate",
     "reproduce",

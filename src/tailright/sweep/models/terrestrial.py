@@ -105,7 +105,7 @@ def _is_rolled(options: Mapping[str, Any]) -> bool:
     return options.get("roll", "uphill") != "uphill"
 
 
-def _simulation_options(options: Mapping[str, Any]) -> SimulationOptions:
+def simulation_options(options: Mapping[str, Any]) -> SimulationOptions:
     """The solver options of a point: every model option that is a field of
     :class:`~tailright.physics.options.SimulationOptions` (``roll`` is not)."""
     solver = {name: options[name] for name in _SOLVER_OPTIONS if name != "until"}
@@ -119,7 +119,7 @@ def terrestrial(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> R
     the slip-direction lists as text (``"+1,-1"``) and the events as a JSON string.
     """
     roll = options.get("roll", "uphill")
-    rolled = simulate_roll(robot, surface, _simulation_options(options), roll)
+    rolled = simulate_roll(robot, surface, simulation_options(options), roll)
     row = _terrestrial_row(rolled.result)
     if roll != "uphill":
         up = rolled.uphill if roll == "best" else None
@@ -157,7 +157,7 @@ def terrestrial_batch(points: Sequence[tuple[Robot, Surface, Mapping[str, Any]]]
     parts: list[tuple[list[int], Columns]] = []
     for indices in groups.values():
         indices.sort()
-        simulation = _simulation_options(points[indices[0]][2])
+        simulation = simulation_options(points[indices[0]][2])
         roll = points[indices[0]][2].get("roll", "uphill")
         if simulation.uses_fast_path and roll == "uphill":
             pairs = [(points[k][0], points[k][1]) for k in indices]
@@ -316,7 +316,7 @@ def _terrestrial_point_seconds(options: Mapping[str, Any]) -> float:
 
 
 def _terrestrial_settings(options: Mapping[str, Any]) -> dict[str, Any]:
-    simulation = _simulation_options(options)
+    simulation = simulation_options(options)
     settings = dataclasses.asdict(simulation)
     settings["effective_rtol"] = simulation.effective_rtol
     settings["effective_atol"] = simulation.effective_atol
