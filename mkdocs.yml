@@ -53,6 +53,7 @@ nav:
       - "Monte-Carlo: how likely is a design to right?": tutorials/monte-carlo.md
       - Optimise a design: tutorials/optimize-a-design.md
       - Rank the inputs that decide the righting time: tutorials/sensitivity.md
+      - Calibrate your robot: tutorials/calibrate-your-robot.md
   - User guide:
       - guide/index.md
       - Profiles and units: guide/profiles.md
@@ -67,6 +68,7 @@ nav:
       - Sweep spec reference: guide/sweep-spec.md
       - Running sweeps: guide/running-sweeps.md
       - Optimisation: guide/optimization.md
+      - "Calibration: fit the unknowns to measurements": guide/calibration.md
       - Global sensitivity: guide/sensitivity.md
       - Outputs: guide/outputs.md
       - Plots and animation: guide/plots.md
@@ -89,5 +91,6 @@ nav:
       - tailright.physics: api/physics.md
       - tailright.sweep: api/sweep.md
       - tailright.design: api/design.md
+      - tailright.calibration: api/calibration.md
       - Figures, reports, trajectories: api/output.md
       - tailright.cli: api/cli.md

@@ -188,3 +188,18 @@ def test_bad_telemetry_is_one_line_naming_the_row(tmp_path: Path) -> None:
     assert_input_error(result, "t.csv", "row 4: t_ms", "time must increase")
     (tmp_path / "t.csv").write_text("trial,t_ms\n1,0\n")
     assert_input_error(run_cli("calibrate", str(spec)), "t.csv", "missing column body_angle_deg")
+
+
+@pytest.mark.slow
+def test_the_fit_is_the_same_on_local_workers_and_on_dask(tmp_path: Path) -> None:
+    """The simulations are pure: ``--jobs 2`` (loky) and ``--backend dask`` give the fit of one process, bit
+    for bit."""
+    spec = _folder(tmp_path)
+    documents = []
+    for options in ((), ("--jobs", "2"), ("--backend", "dask", "--jobs", "2")):
+        result = run_cli("calibrate", str(spec), "--out", str(tmp_path / "fit.yaml"), "--force", "--json", *options)
+        assert result.returncode == 0, result.stderr
+        documents.append(json.loads(result.stdout))
+    for document in documents[1:]:
+        assert document["parameters"] == documents[0]["parameters"]
+        assert document["holdout"] == documents[0]["holdout"]

@@ -50,3 +50,14 @@ def test_the_sensitivity_table_spans_the_unsourced_inputs(section: str) -> None:
     assert [line.split("|")[1].strip() for line in lines] == ["0 Ω", "0.3 Ω", "0.6 Ω"]
     without = [float(c) for c in lines[0].strip("|").split("|")[1::2]]
     assert len(set(without)) == 1, "no series resistance: the stall current does not matter (eq. 19 exactly)"
+
+
+def test_the_table2_calibration_example_is_the_reports_experiment_file() -> None:
+    """``examples/calibration/table2-wood.yaml`` (what the section tells a reader to run) is the data the report's
+    "Calibrated on wood" section fits."""
+    import yaml
+
+    from tailright.reproduction.calibration import table2_experiments
+
+    example = Path(__file__).parents[2] / "examples" / "calibration" / "table2-wood.yaml"
+    assert yaml.safe_load(example.read_text()) == table2_experiments()

@@ -178,6 +178,18 @@ class CalibrationSpec:
 
         return replace(self, holdout=tuple(holdout))
 
+    def only(self, names: Sequence[str]) -> CalibrationSpec:
+        """The spec restricted to the experiments ``names`` (their parameters; holdouts among them kept)."""
+        from dataclasses import replace
+
+        keep = set(names)
+        return replace(
+            self,
+            experiments=tuple(e for e in self.experiments if e.name in keep),
+            parameters=tuple(p for p in self.parameters if p.experiment is None or p.experiment in keep),
+            holdout=tuple(h for h in self.holdout if h in keep),
+        )
+
 
 def load_calibration_spec(path: str | Path, *, profiles_dirs: Sequence[str | Path] | None = None) -> CalibrationSpec:
     """Read and validate the experiment file ``path``."""

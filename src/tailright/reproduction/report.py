@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tailright.reproduction.calibration import calibration_results, calibration_section
 from tailright.reproduction.checks import Check, compute_checks
 from tailright.reproduction.experiments import experiment_rows, experiment_section, reflex_note, sensitivity_rows
 from tailright.reproduction.figures import figure_specs, telemetry_spec
@@ -58,13 +59,14 @@ def write_report(
 
     with tempfile.TemporaryDirectory(prefix="tailright-report-") as work:
         monte_carlo = monte_carlo_section(monte_carlo_rows(tables["table2"], Path(work)))
+    calibrated = calibration_section(*calibration_results())
     written: list[Path] = []
     if figures:
         plots.require_matplotlib()
         for file_name, make, _caption, _comment in specs:
             written.append(plots.save_figure(make(), folder / file_name))
     text = markdown(
-        checks, [(f, cap, com) for f, _m, cap, com in specs], inputs=inputs, sections=[section, monte_carlo]
+        checks, [(f, cap, com) for f, _m, cap, com in specs], inputs=inputs, sections=[section, monte_carlo, calibrated]
     )
     readme = folder / "README.md"
     tmp = readme.with_name(".README.md.tmp")
