@@ -1,7 +1,7 @@
 # tailright — the two-command quick start is `make demo` and `make test`.
 #
 # Every target that needs Python creates (or updates) the virtualenv $(VENV) itself,
-# from python3.11 or python3 on PATH, and installs tailright with its dev, dask, plot, optimize, sensitivity and calibrate extras.
+# from python3.11 or python3 on PATH, and installs tailright with its dev, dask, plot, optimize, sensitivity, calibrate and 3d extras.
 # The install is redone only when pyproject.toml or setup.py changes (stamp file).
 # Override the venv location with `make test VENV=/tmp/venv-check`.
 
@@ -22,7 +22,7 @@ $(PY):
 $(STAMP): pyproject.toml setup.py | $(PY)
 	@echo "== installing tailright and its extras into $(VENV) (pip; a few minutes on a fresh machine)"
 	$(PY) -m pip install $(PIP_FLAGS) --upgrade pip
-	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize,sensitivity,calibrate]"
+	$(PY) -m pip install $(PIP_FLAGS) -e ".[dev,dask,plot,optimize,sensitivity,calibrate,3d]"
 	@echo "== compiling the solver once into numba's cache (2-4 minutes of CPU on a fresh machine; later runs load it)"
 	$(PY) -m tailright.physics.warm
 	@touch $(STAMP)

@@ -69,6 +69,7 @@ nav:
       - Running sweeps: guide/running-sweeps.md
       - Optimisation: guide/optimization.md
       - "Calibration: fit the unknowns to measurements": guide/calibration.md
+      - The robot in 3D on MuJoCo: guide/3d.md
       - Global sensitivity: guide/sensitivity.md
       - Outputs: guide/outputs.md
       - Plots and animation: guide/plots.md
@@ -92,5 +93,6 @@ nav:
       - tailright.sweep: api/sweep.md
       - tailright.design: api/design.md
       - tailright.calibration: api/calibration.md
+      - tailright.threed: api/threed.md
       - Figures, reports, trajectories: api/output.md
       - tailright.cli: api/cli.md

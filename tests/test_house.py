@@ -6,7 +6,7 @@ The layers, bottom to top (a module may import its own layer and those below, ne
     units, errors, jsonable, jit_cache                (neutral helpers)
     profiles                                          (files -> frozen dataclasses in SI)
     physics                                           (pure functions over them)
-    io, export, trajectories, design, sweep, sensitivity, optimize, calibration, plots   (clients of physics)
+    io, export, trajectories, design, sweep, sensitivity, optimize, calibration, threed, plots   (clients of physics)
     reproduction                                      (the paper's report, over sweeps and plots)
     cli                                               (the terminal; only it imports tailright.cli)
 
@@ -42,6 +42,7 @@ LAYERS: dict[str, int] = {
     "sensitivity": 3,
     "optimize": 3,
     "calibration": 3,
+    "threed": 3,
     "plots": 3,
     "reproduction": 4,
     "cli": 5,

@@ -249,6 +249,19 @@ def write_atomically(table: Any, path: Path, **options: Any) -> None:
             tmp.unlink()
 
 
+def write_text_atomically(text: str, path: Path) -> None:
+    """Write ``text`` (UTF-8) to ``path`` through a temporary file and a rename: a half-written file never
+    replaces a previous one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
 # --------------------------------------------------------------------------------------
 # Provenance
 
@@ -320,4 +333,5 @@ __all__ = [
     "rows_to_table",
     "table_schema",
     "write_atomically",
+    "write_text_atomically",
 ]

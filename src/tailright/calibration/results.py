@@ -206,25 +206,15 @@ HEADER = """\
 
 def write_fit(c: Calibration, path: Path) -> None:
     """Write ``FIT.yaml`` atomically (a half-written file never replaces a previous one)."""
-    import os
-    import tempfile
-
     import yaml
 
+    from tailright.io import write_text_atomically
     from tailright.jsonable import jsonable
 
     text = HEADER.format(source=c.spec.source) + yaml.safe_dump(
         jsonable(fit_document(c)), sort_keys=False, allow_unicode=True, width=100
     )
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_text_atomically(text, path)
 
 
 def summary_lines(document: Mapping[str, Any]) -> list[str]:

@@ -42,6 +42,7 @@ COMMAND_MODULES: list[str] = [
     "optimize",
     "sensitivity",
     "calibrate",
+    "export",
     "plot",
     "animate",
     "reproduce",

@@ -26,6 +26,8 @@ EPILOG = """Examples:
   tailright animate -s high-pile-carpet --initial-slip 12.5cm/s --out carpet.mp4      (needs ffmpeg)
 
   tailright animate --flight physical --set surface.slope=-20deg --out downhill.gif      (impacts, lock, landing)
+
+  tailright animate --model 3d --set tail.mount_x=-5cm --out 3d.gif      (in 3D, on MuJoCo)
 """
 
 
@@ -52,6 +54,15 @@ def animate(
         str, typer.Option("--frame-step", metavar="TIME", help="Maneuver time between frames (one frame each).")
     ] = "5 ms",
     dpi: Annotated[int, typer.Option("--dpi", metavar="N", help="Pixels per inch (6.4 x 4.8 in).")] = 80,
+    model: Annotated[
+        str,
+        typer.Option(
+            "--model",
+            metavar="planar|3d",
+            help="3d: the maneuver in 3D on MuJoCo (the 3d extra), drawn with matplotlib's 3D axes; no --trajectory, "
+            "--flight (it is the physical maneuver) or --initial-slip.",
+        ),
+    ] = "planar",
 ) -> None:
     """Animate a righting maneuver."""
     from tailright.cli._maneuver import maneuver_frame
@@ -68,6 +79,11 @@ def animate(
     step = parse_option_quantity(frame_step, "time", "--frame-step", unit="ms")
     if not step > 0:
         raise TailrightInputError("expected a positive time", source="--frame-step")
+    if model not in ("planar", "3d"):
+        raise TailrightInputError(f"expected planar or 3d, got {model!r}", source="--model")
+    if model == "3d":
+        _animate_3d(out, trajectory, robot, surface, sets, profiles, flight, initial_slip, fps, step, dpi)
+        return
     frame, robot_profile, surface_profile, title, marks = maneuver_frame(
         trajectory, robot, surface, sets, profiles, flight, initial_slip
     )
@@ -87,4 +103,41 @@ def animate(
             frame, outline, out, fps=fps, frame_step_ms=step * 1e3, title=title, dpi=dpi, marks=marks,
             on_frame=on_frame,
         )  # fmt: skip
+    err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")
+
+
+def _animate_3d(
+    out: Path,
+    trajectory: Path | None,
+    robot: str | None,
+    surface: str | None,
+    sets: list[str] | None,
+    profiles: list[Path] | None,
+    flight: Flight,
+    initial_slip: str,
+    fps: float,
+    step: float,
+    dpi: int,
+) -> None:
+    """``--model 3d``: simulate on MuJoCo and draw it."""
+    from tailright.cli.common import err_console, resolve_inputs
+    from tailright.errors import TailrightInputError
+    from tailright.plots.animation_3d import animate_3d
+    from tailright.threed.mjcf import check_supported
+    from tailright.threed.simulate import simulate_3d
+
+    for given, name in (
+        (trajectory is not None, "--trajectory"),
+        (flight is not Flight.paper, "--flight"),
+        (initial_slip != "0 m/s", "--initial-slip"),
+    ):
+        if given:
+            raise TailrightInputError(f"{name} is an option of the planar model only: drop it", source="--model 3d")
+    robot_profile, surface_profile = resolve_inputs(robot or "velociroach", surface or "wood", sets, profiles)
+    check_supported(robot_profile, surface_profile)
+    result = simulate_3d(robot_profile, surface_profile)
+    count = animate_3d(
+        result, robot_profile, out, fps=fps, frame_step_ms=step * 1e3, dpi=dpi,
+        title=f"{robot_profile.name} on {surface_profile.name}: 3D (MuJoCo)",
+    )  # fmt: skip
     err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")

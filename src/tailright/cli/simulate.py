@@ -72,6 +72,29 @@ class Until(StrEnum):
     outcome = "outcome"
 
 
+DEFAULT_FLIGHT = Flight.paper
+"""The planar model's flight rule when ``--flight`` is not given (``--model 3d`` runs the physical maneuver)."""
+
+
+class Model(StrEnum):
+    """Which model runs the maneuver."""
+
+    planar = "planar"
+    three_d = "3d"
+
+
+ModelOpt = Annotated[
+    Model,
+    typer.Option(
+        "--model",
+        help="planar: tailright's planar core (the paper's model and the physical maneuver). 3d: the robot in 3D "
+        "on MuJoCo (the 3d extra): the physical maneuver with pitch, yaw and the 3D geometry keys (shell.length, "
+        "shell.end_radius, tail.mount_x, tail.shaft_tilt, body.inertia_xx/yy, body.leg_base); flat ground and "
+        "the paper's torque law only.",
+    ),
+]
+
+
 class Solver(StrEnum):
     """Terrestrial solvers."""
 
@@ -87,8 +110,8 @@ def register(app: typer.Typer) -> None:
 
 
 FlightOpt = Annotated[
-    Flight,
-    typer.Option("--flight", help=FLIGHT_HELP),
+    Flight | None,
+    typer.Option("--flight", help=FLIGHT_HELP + " \\[default: paper; physical with --model 3d]"),
 ]
 InitialSlipOpt = Annotated[
     str,
@@ -173,7 +196,8 @@ def simulate(
     profiles: ProfilesOpt = None,
     controller: ControllerOpt = None,
     battery: BatteryOpt = None,
-    flight: FlightOpt = Flight.paper,
+    flight: FlightOpt = None,
+    model: ModelOpt = Model.planar,
     initial_slip: InitialSlipOpt = "0 m/s",
     solver: SolverOpt = Solver.reference,
     max_time: Annotated[str, typer.Option("--max-time", metavar="TIME", help="Give up after this long.")] = "3 s",
@@ -197,6 +221,13 @@ def simulate(
     robot_profile, surface_profile = resolve_inputs(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
     )
+    if model is Model.three_d:
+        planar_given = _planar_options_given(
+            solver, until, out, measured, sample_step, sample_every, event_rows, roll, initial_slip
+        )
+        _simulate_3d(robot_profile, surface_profile, flight, max_time, swing_angle, as_json, planar_given)
+        return
+    flight = flight or DEFAULT_FLIGHT
     check_controller_flight(robot_profile, flight.value)
     terrain_note(surface_profile, flight.value, terrain_seed)
     pid_step = robot_profile.controller is not None and robot_profile.controller.kind == "swing"
@@ -273,6 +304,52 @@ def simulate(
         _render(data, robot_profile.name, surface_profile)
     if out is not None:
         err_console.print(f"trajectory written to [bold]{out}[/]")
+
+
+def _planar_options_given(
+    solver: Solver,
+    until: Until | None,
+    out: Path | None,
+    measured: Path | None,
+    sample_step: str,
+    sample_every: str | None,
+    event_rows: bool | None,
+    roll: Roll,
+    initial_slip: str,
+) -> dict[str, bool]:
+    """Which planar-only options were given (not at their defaults), by name."""
+    return {
+        "--solver": solver is not Solver.reference,
+        "--until": until is not None,
+        "--out": out is not None,
+        "--measured": measured is not None,
+        "--sample-step": sample_step != "0.5 ms",
+        "--sample-every": sample_every is not None,
+        "--event-rows": event_rows is not None,
+        "--roll": roll is not Roll.uphill,
+        "--initial-slip": initial_slip != "0 m/s",
+    }
+
+
+def _simulate_3d(
+    robot: Robot,
+    surface: Surface,
+    flight: Flight | None,
+    max_time: str,
+    swing_angle: str | None,
+    as_json: bool,
+    given: dict[str, bool],
+) -> None:
+    """``--model 3d`` (:mod:`tailright.cli.simulate_3d`)."""
+    from tailright.cli.common import parse_option_quantity
+    from tailright.cli.simulate_3d import check_options, run_3d
+    from tailright.threed.mjcf import check_supported
+
+    check_options((flight or Flight.physical).value, given)
+    check_supported(robot, surface)
+    limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
+    swing = parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg") if swing_angle else math.pi
+    run_3d(robot, surface, swing, limit, as_json)
 
 
 def _run(

@@ -28,9 +28,18 @@ from tailright.profiles.validation import validate_drive, validate_terrain
 # ------------------------------------------------------------------------------------
 # Builders: mapping -> dataclass
 
-SHELL_KEYS = (("major_radius", "minor_radius"), ("offset", "name", "source", "description"))
-TAIL_KEYS = (("mass", "inertia", "length", "com_distance"), ("pivot_x", "pivot_y", "name", "source", "description"))
-BODY_KEYS = (("mass", "inertia", "width", "height"), ("leg_span", "leg_height", "source"))
+SHELL_KEYS = (
+    ("major_radius", "minor_radius"),
+    ("offset", "length", "end_radius", "name", "source", "description"),
+)
+TAIL_KEYS = (
+    ("mass", "inertia", "length", "com_distance"),
+    ("pivot_x", "pivot_y", "mount_x", "shaft_tilt", "name", "source", "description"),
+)
+BODY_KEYS = (
+    ("mass", "inertia", "width", "height"),
+    ("leg_span", "leg_height", "inertia_xx", "inertia_yy", "leg_base", "source"),
+)
 ROBOT_KEYS = (("body", "shell", "tail", "motor"), ("name", "source", "description", "controller", "battery"))
 MOTOR_FIELDS = (
     ("stall_torque", "no_load_speed", "voltage"),
@@ -67,6 +76,15 @@ SURFACE_KEYS = (
 TERRAIN_KEYS = ("roughness", "roughness_length", "terrain_seed")
 
 
+def _angle_field(data: Any, key: str, ctx: FieldContext) -> float:
+    """An optional angle with its unit (default 0)."""
+    if data.get(key) is None:
+        return 0.0
+    from tailright.profiles.fields import parse_parameter_quantity
+
+    return parse_parameter_quantity(f"tail.{key}", data[key], source=ctx.source, key=ctx.key(key))
+
+
 def build_shell(data: Any, ctx: FieldContext, default_name: str = "") -> Shell:
     """A :class:`Shell` from a mapping (``major_radius``, ``minor_radius``, ``offset``)."""
     data = check_keys(data, *SHELL_KEYS, ctx, "shell")
@@ -76,6 +94,8 @@ def build_shell(data: Any, ctx: FieldContext, default_name: str = "") -> Shell:
         offset=quantity_field(data, "offset", "length", ctx, positive=False) if data.get("offset") is not None else 0.0,
         name=text_field(data, "name", ctx, default_name),
         source=text_field(data, "source", ctx),
+        length=optional_quantity_field(data, "length", "length", ctx),
+        end_radius=offset_field(data, "end_radius", ctx),
     )
 
 
@@ -89,6 +109,8 @@ def build_tail(data: Any, ctx: FieldContext, default_name: str = "") -> Tail:
         com_distance=quantity_field(data, "com_distance", "length", ctx, positive=False),
         pivot_x=offset_field(data, "pivot_x", ctx),
         pivot_y=offset_field(data, "pivot_y", ctx),
+        mount_x=offset_field(data, "mount_x", ctx),
+        shaft_tilt=_angle_field(data, "shaft_tilt", ctx),
         name=text_field(data, "name", ctx, default_name),
         source=text_field(data, "source", ctx),
     )
@@ -118,6 +140,9 @@ def build_body(data: Any, ctx: FieldContext) -> Body:
         height=quantity_field(data, "height", "length", ctx),
         leg_span=optional_quantity_field(data, "leg_span", "length", ctx),
         leg_height=optional_quantity_field(data, "leg_height", "length", ctx),
+        inertia_xx=optional_quantity_field(data, "inertia_xx", "inertia", ctx),
+        inertia_yy=optional_quantity_field(data, "inertia_yy", "inertia", ctx),
+        leg_base=optional_quantity_field(data, "leg_base", "length", ctx),
     )
 
 

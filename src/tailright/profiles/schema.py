@@ -93,6 +93,14 @@ class Body:
     leg_height: float | None = field(default=None, metadata=_LATER)
     """Height of the leg tips above the body C.o.M. on the side away from the shell (m).
     ``None``: half the overall height ``height`` (Table I: 4.5 cm / 2 = 2.25 cm)."""
+    inertia_xx: float | None = field(default=None, metadata=_LATER)
+    """3D model only: the body's moment of inertia about its width axis (pitch, kg m^2). ``None``: a uniform
+    box of the body's mass, width, height and shell length (:mod:`tailright.threed.geometry`)."""
+    inertia_yy: float | None = field(default=None, metadata=_LATER)
+    """3D model only: about its height axis (yaw, kg m^2); ``None``: the same box's."""
+    leg_base: float | None = field(default=None, metadata=_LATER)
+    """3D model only: the distance between the front and the rear pair of leg tips along the long axis (m);
+    ``None``: 0.8 x the shell length."""
 
     @property
     def leg_tip_span(self) -> float:
@@ -114,6 +122,11 @@ class Shell:
     offset: float = 0.0
     name: str = ""
     source: str = ""
+    length: float | None = field(default=None, metadata=_LATER)
+    """3D model only: the shell's length along the roll axis (m); ``None``: the 3D model's stated default."""
+    end_radius: float = field(default=0.0, metadata=_LATER)
+    """3D model only: the length of each rounded end (m): the cross-section shrinks to a point over it as a
+    half-ellipsoid's does; 0: flat ends (an extrusion of the planar cross-section)."""
 
 
 @dataclass(frozen=True)
@@ -128,6 +141,11 @@ class Tail:
     """Tail pivot: body-frame offset from the body C.o.M. along E1 at theta_b = 0 (m); 0 in the paper."""
     pivot_y: float = field(default=0.0, metadata=_LATER)
     """Tail pivot: body-frame offset from the body C.o.M. along E2 at theta_b = 0 (m); 0 in the paper."""
+    mount_x: float = field(default=0.0, metadata=_LATER)
+    """3D model only: the tail's mount along the body's long axis from the C.o.M. (m; + forward); 0: in the
+    C.o.M.'s roll plane, as the planar model has it."""
+    shaft_tilt: float = field(default=0.0, metadata=_LATER)
+    """3D model only: the motor shaft's tilt from the roll axis toward the legs (rad); 0: parallel to it."""
     name: str = ""
     source: str = ""
 

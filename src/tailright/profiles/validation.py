@@ -55,6 +55,7 @@ def validate(robot: Robot, surface: Surface | None = None, *, source: str | None
     for key, length in (("body.leg_span", robot.body.leg_span), ("body.leg_height", robot.body.leg_height)):
         if length is not None and not (math.isfinite(length) and length > 0):
             raise ProfileError(f"expected a positive length, got {display_value(key, length)}", source=source, key=key)
+    _validate_3d(robot, source)
     for key, value in (("tail.pivot_x", robot.tail.pivot_x), ("tail.pivot_y", robot.tail.pivot_y)):
         if not math.isfinite(value):
             raise ProfileError(f"expected a finite length, got {value!r} m", source=source, key=key)
@@ -93,6 +94,37 @@ def validate_surface(surface: Surface, *, source: str | None = None) -> None:
             key="surface.slope",
         )
     validate_terrain(surface.roughness, surface.roughness_length, surface.terrain_seed, source=source)
+
+
+def _validate_3d(robot: Robot, source: str | None) -> None:
+    """The 3D model's geometry keys (the planar model ignores them)."""
+    for key, value in (
+        ("shell.length", robot.shell.length),
+        ("body.leg_base", robot.body.leg_base),
+        ("body.inertia_xx", robot.body.inertia_xx),
+        ("body.inertia_yy", robot.body.inertia_yy),
+    ):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ProfileError(f"expected a positive value, got {display_value(key, value)}", source=source, key=key)
+    if not (math.isfinite(robot.shell.end_radius) and robot.shell.end_radius >= 0):
+        raise ProfileError(
+            f"expected a non-negative length, got {display_value('shell.end_radius', robot.shell.end_radius)}",
+            source=source,
+            key="shell.end_radius",
+        )
+    if robot.shell.length is not None and 2 * robot.shell.end_radius >= robot.shell.length:
+        raise ProfileError(
+            f"two rounded ends of {display_value('shell.end_radius', robot.shell.end_radius)} do not fit in a shell "
+            f"{display_value('shell.length', robot.shell.length)} long",
+            source=source,
+            key="shell.end_radius",
+        )
+    if not (math.isfinite(robot.tail.shaft_tilt) and abs(robot.tail.shaft_tilt) < math.pi / 2):
+        raise ProfileError(
+            f"expected a tilt below 90 deg, got {display_value('tail.shaft_tilt', robot.tail.shaft_tilt)}",
+            source=source,
+            key="tail.shaft_tilt",
+        )
 
 
 def validate_terrain(

@@ -15,6 +15,7 @@ from tailright.reproduction.figures import figure_specs, telemetry_spec
 from tailright.reproduction.inputs import swing_telemetry, wood_maneuver
 from tailright.reproduction.montecarlo import monte_carlo_rows, monte_carlo_section
 from tailright.reproduction.readme import markdown
+from tailright.reproduction.threed import three_d_rows, three_d_section
 
 
 @dataclass(frozen=True)
@@ -60,13 +61,17 @@ def write_report(
     with tempfile.TemporaryDirectory(prefix="tailright-report-") as work:
         monte_carlo = monte_carlo_section(monte_carlo_rows(tables["table2"], Path(work)))
     calibrated = calibration_section(*calibration_results())
+    three_d = three_d_section(three_d_rows(robot))
     written: list[Path] = []
     if figures:
         plots.require_matplotlib()
         for file_name, make, _caption, _comment in specs:
             written.append(plots.save_figure(make(), folder / file_name))
     text = markdown(
-        checks, [(f, cap, com) for f, _m, cap, com in specs], inputs=inputs, sections=[section, monte_carlo, calibrated]
+        checks,
+        [(f, cap, com) for f, _m, cap, com in specs],
+        inputs=inputs,
+        sections=[section, monte_carlo, calibrated, three_d],
     )
     readme = folder / "README.md"
     tmp = readme.with_name(".README.md.tmp")

@@ -22,10 +22,12 @@ once per chunk and builds its columns straight from the result vectors and event
 from __future__ import annotations
 
 from tailright.errors import TailrightInputError
-from tailright.sweep.models import aerial, quasi_static, terrestrial
+from tailright.sweep.models import aerial, quasi_static, terrestrial, three_d
 from tailright.sweep.models.model import Model
 
-MODELS: dict[str, Model] = {model.name: model for model in (terrestrial.MODEL, quasi_static.MODEL, aerial.MODEL)}
+MODELS: dict[str, Model] = {
+    model.name: model for model in (terrestrial.MODEL, quasi_static.MODEL, aerial.MODEL, three_d.MODEL)
+}
 """Model name (the spec's ``model:``) -> :class:`~tailright.sweep.models.model.Model`."""
 
 
