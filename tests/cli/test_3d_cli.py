@@ -65,3 +65,14 @@ def test_animate_3d_writes_a_gif(tmp_path: Path) -> None:
     assert_input_error(
         run_cli("animate", "--model", "3d", "--flight", "physical", "--out", str(out)), "--model 3d", "--flight"
     )
+
+
+def test_simulate_3d_writes_its_trajectory_with_provenance(tmp_path: Path) -> None:
+    out = tmp_path / "traj3d.parquet"
+    result = run_cli("simulate", "--model", "3d", "--out", str(out), "--set", "tail.mount_x=-5cm")
+    assert result.returncode == 0, result.stderr
+    frame = pd.read_parquet(out)
+    assert {"t_ms", "body_angle_deg", "pitch_deg", "yaw_deg", "qw", "qz"} <= set(frame.columns)
+    assert frame["t_ms"].is_monotonic_increasing and frame["body_angle_deg"].max() > 180.0
+    info = run_cli("table", "info", str(out))
+    assert info.returncode == 0 and "mujoco" in info.stdout

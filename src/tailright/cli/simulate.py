@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -222,10 +222,13 @@ def simulate(
         robot, surface, with_terrain_seed(sets, terrain_seed), profiles, controller=controller, battery=battery
     )
     if model is Model.three_d:
-        planar_given = _planar_options_given(
-            solver, until, out, measured, sample_step, sample_every, event_rows, roll, initial_slip
+        planar = _planar_options_given(
+            solver, until, measured, sample_step, sample_every, event_rows, roll, initial_slip
         )
-        _simulate_3d(robot_profile, surface_profile, flight, max_time, swing_angle, as_json, planar_given)
+        provenance = {"robot_ref": robot, "surface_ref": surface, "overrides": sets, "profile_dirs": profiles}
+        _simulate_3d(
+            robot_profile, surface_profile, flight, max_time, swing_angle, as_json, planar, out, force, provenance
+        )
         return
     flight = flight or DEFAULT_FLIGHT
     check_controller_flight(robot_profile, flight.value)
@@ -309,7 +312,6 @@ def simulate(
 def _planar_options_given(
     solver: Solver,
     until: Until | None,
-    out: Path | None,
     measured: Path | None,
     sample_step: str,
     sample_every: str | None,
@@ -321,7 +323,6 @@ def _planar_options_given(
     return {
         "--solver": solver is not Solver.reference,
         "--until": until is not None,
-        "--out": out is not None,
         "--measured": measured is not None,
         "--sample-step": sample_step != "0.5 ms",
         "--sample-every": sample_every is not None,
@@ -339,8 +340,17 @@ def _simulate_3d(
     swing_angle: str | None,
     as_json: bool,
     given: dict[str, bool],
+    out: Path | None = None,
+    force: bool = False,
+    provenance: dict[str, Any] | None = None,
 ) -> None:
     """``--model 3d`` (:mod:`tailright.cli.simulate_3d`)."""
+    from tailright.errors import TailrightInputError
+
+    if out is not None and out.suffix not in (".parquet", ".csv"):
+        raise TailrightInputError(f"expected a .parquet or .csv file name, got {str(out)!r}", source="--out")
+    if out is not None and out.exists() and not force:
+        raise TailrightInputError(f"{out} exists: --force replaces it", source="--out")
     from tailright.cli.common import parse_option_quantity
     from tailright.cli.simulate_3d import check_options, run_3d
     from tailright.threed.mjcf import check_supported
@@ -349,7 +359,7 @@ def _simulate_3d(
     check_supported(robot, surface)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     swing = parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg") if swing_angle else math.pi
-    run_3d(robot, surface, swing, limit, as_json)
+    run_3d(robot, surface, swing, limit, as_json, out, provenance)
 
 
 def _run(

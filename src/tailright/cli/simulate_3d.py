@@ -9,7 +9,6 @@ from tailright.cli.common import err_console, out_console
 PLANAR_ONLY = (
     "--solver",
     "--until",
-    "--out",
     "--measured",
     "--sample-step",
     "--sample-every",
@@ -35,8 +34,17 @@ def check_options(flight: str, given: dict[str, bool]) -> None:
             raise TailrightInputError(f"{name} is an option of the planar model only: drop it", source="--model 3d")
 
 
-def run_3d(robot: Any, surface: Any, swing_angle: float, max_time: float, as_json: bool) -> None:
-    """Run and show one 3D maneuver."""
+def run_3d(
+    robot: Any,
+    surface: Any,
+    swing_angle: float,
+    max_time: float,
+    as_json: bool,
+    out: Any = None,
+    provenance: dict[str, Any] | None = None,
+) -> None:
+    """Run and show one 3D maneuver; ``out``: also write its trajectory (Parquet or CSV) with ``provenance``
+    (the command's robot/surface references, ``--set`` and profile folders)."""
     from tailright.cli.common import print_json
     from tailright.threed.simulate import simulate_3d
 
@@ -45,6 +53,9 @@ def run_3d(robot: Any, surface: Any, swing_angle: float, max_time: float, as_jso
     data = result.to_dict()
     data["robot"] = robot.name
     data["surface"] = surface.name
+    if out is not None:
+        _write(result, robot, surface, out, {"swing_angle": swing_angle, "max_time": max_time}, provenance or {})
+        err_console.print(f"trajectory written to [bold]{out}[/]")
     if as_json:
         print_json(data)
         return
@@ -73,6 +84,32 @@ def run_3d(robot: Any, surface: Any, swing_angle: float, max_time: float, as_jso
     for name, value in rows:
         table.add_row(name, value)
     out_console.print(table)
+
+
+def _write(
+    result: Any, robot: Any, surface: Any, out: Any, options: dict[str, Any], provenance: dict[str, Any]
+) -> None:
+    import dataclasses
+
+    from tailright.threed.mjcf import ContactSettings
+    from tailright.trajectories import trajectory_metadata, write_trajectory
+
+    metadata = trajectory_metadata(
+        robot,
+        surface,
+        {"model": "3d", **options, "contact_settings": dataclasses.asdict(ContactSettings())},
+        solver="mujoco",
+        requested_solver="mujoco",
+        result={k: v for k, v in result.to_dict().items() if k in ("righted", "outcome", "reason", "righting_time_ms")},
+        **provenance,
+    )
+    frame = result.to_pandas()
+    if str(out).endswith(".csv"):
+        from tailright.export import export
+
+        export(frame, metadata, out)
+    else:
+        write_trajectory(frame, out, metadata)
 
 
 class _null:

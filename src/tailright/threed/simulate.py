@@ -72,6 +72,32 @@ class Result3D:
     def righted(self) -> bool:
         return self.outcome == "righted"
 
+    def to_pandas(self) -> Any:
+        """The trajectory as a DataFrame with units in the column names (``simulate --model 3d --out``):
+        ``t_ms``, the body's C.o.M. ``x_cm``, ``y_cm`` (up), ``z_cm`` (the long axis), ``body_angle_deg`` (the
+        roll, the planar θ_b), ``pitch_deg``, ``yaw_deg``, ``tail_hinge_deg`` (from its start), and the body's
+        orientation quaternion ``qw, qx, qy, qz`` (world frame: x along the ground, y up, z the long axis)."""
+        import numpy as np
+        import pandas as pd
+
+        t = self.trajectory
+        return pd.DataFrame(
+            {
+                "t_ms": t["time"] * 1e3,
+                "x_cm": t["x"] * 100,
+                "y_cm": t["y"] * 100,
+                "z_cm": t["z"] * 100,
+                "body_angle_deg": np.degrees(t["roll"]),
+                "pitch_deg": np.degrees(t["pitch"]),
+                "yaw_deg": np.degrees(t["yaw"]),
+                "tail_hinge_deg": np.degrees(t["tail"]),
+                "qw": t["qw"],
+                "qx": t["qx"],
+                "qy": t["qy"],
+                "qz": t["qz"],
+            }
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON of ``simulate --model 3d --json`` (and a 3D sweep's row)."""
 
