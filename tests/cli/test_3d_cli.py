@@ -76,3 +76,12 @@ def test_simulate_3d_writes_its_trajectory_with_provenance(tmp_path: Path) -> No
     assert frame["t_ms"].is_monotonic_increasing and frame["body_angle_deg"].max() > 180.0
     info = run_cli("table", "info", str(out))
     assert info.returncode == 0 and "mujoco" in info.stdout
+
+
+def test_motor_size_3d_judges_the_catalog_in_3d() -> None:
+    result = run_cli("motor-size", "--model", "3d", "-s", "wood", "--max-mass", "10g", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["model"] == "3d"
+    assert data["best"] and any(entry["feasible"] for entry in data["motors"])
+    assert_input_error(run_cli("motor-size", "--model", "3d", "--paper-slip"), "--model 3d", "--paper-slip")

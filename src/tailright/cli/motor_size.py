@@ -202,6 +202,7 @@ def motor_size(
     profiles: ProfilesOpt = None,
     terrain_seed: TerrainSeedOpt = None,
     roll: RollOpt = Roll.uphill,
+    model: ModelOpt = "planar",
     as_json: JsonOpt = False,
 ) -> None:
     """Rank motors for the robot's tail and show how a line's gear ratio trades torque for speed."""
@@ -253,6 +254,7 @@ def motor_size(
         flight=flight.value,
         rank_by=rank_by.value,
         roll=roll.value,
+        model=_check_model(model, flight.value, paper_slip, roll.value),
     )
     from tailright.cli.maneuver_options import check_controller_flight
 
@@ -293,6 +295,37 @@ def motor_size(
         print_json(data)
     else:
         _render(sizing)
+
+
+ModelOpt = Annotated[
+    str,
+    typer.Option(
+        "--model",
+        metavar="planar|3d",
+        help="3d: judge every candidate in 3D on MuJoCo (the 3d extra; the physical maneuver, flat ground (the rocks' "
+        "mean plane), the paper's torque law, about 0.3 s per run): no --paper-slip, --roll, --controller or "
+        "--battery.",
+    ),
+]
+
+
+def _check_model(model: str, flight: str, paper_slip: bool, roll: str) -> str:
+    """``--model``: ``planar`` or ``3d`` (with what the 3D model takes); a one-line error otherwise."""
+    from tailright.errors import TailrightInputError
+
+    if model not in ("planar", "3d"):
+        raise TailrightInputError(f"expected planar or 3d, got {model!r}", source="--model")
+    if model == "3d":
+        for given, name in (
+            (flight != "physical", f"--flight {flight}"),
+            (paper_slip, "--paper-slip"),
+            (roll != "uphill", "--roll"),
+        ):
+            if given:
+                raise TailrightInputError(
+                    f"the 3D model runs the physical maneuver uphill from rest: drop {name}", source="--model 3d"
+                )
+    return model
 
 
 def _gear_family(
@@ -405,6 +438,8 @@ def _render(sizing: MotorSizing) -> None:
     if sizing.options.rank_by != "righting_time":
         order = f"worst-case {sizing.options.rank_by.replace('_', ' ')}, then " + order
     rule = "the physical maneuver" if physical else f"the {sizing.options.flight} flight rule"
+    if sizing.options.model == "3d":
+        rule += " in 3D (MuJoCo)"
     table = _table(
         f"Catalog motors with {rule} (feasible: righted on every surface; safety factor met first, then by {order})",
         with_name=True,

@@ -128,6 +128,9 @@ class SizingOptions:
     roll: str = "uphill"
     """Roll direction of every run (:data:`tailright.physics.results.ROLLS`; ``best``: per surface and motor,
     the direction that rights first)."""
+    model: str = "planar"
+    """``planar`` (the planar core) or ``3d`` (:func:`tailright.threed.simulate.simulate_3d`: the physical
+    maneuver in 3D on MuJoCo, flat ground, the paper's torque law; ``flight`` must be ``physical``)."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.safety_factor) and self.safety_factor > 0):
@@ -138,6 +141,14 @@ class SizingOptions:
 
         if self.roll not in ROLLS:
             raise ValueError(f"roll must be one of {ROLLS}, got {self.roll!r}")
+        if self.model not in ("planar", "3d"):
+            raise ValueError(f"model must be planar or 3d, got {self.model!r}")
+        if self.model == "3d" and (
+            self.flight != "physical" or self.roll != "uphill" or any(self.initial_slip.values())
+        ):
+            raise ValueError(
+                "the 3D model runs the physical maneuver uphill from rest: flight physical, no roll or slip"
+            )
 
 
 @dataclass(frozen=True)
@@ -395,6 +406,7 @@ class MotorSizing:
                 "max_stall_current_A": self.options.max_stall_current,
             },
             "flight_model": self.options.flight,
+            "model": self.options.model,
             "roll": self.options.roll,
             "surfaces": [
                 {
@@ -499,6 +511,9 @@ def evaluate_motor(
         requirements = surface_requirements(candidate, surfaces)
     runs = []
     for surface in surfaces:
+        if options.model == "3d":
+            runs.append(_run_3d(candidate, surface, options))
+            continue
         slip = float(options.initial_slip.get(surface.name, 0.0))
         simulation = SimulationOptions(
             flight=options.flight, initial_slip=slip, solver=options.solver, max_time=options.max_time
@@ -520,6 +535,15 @@ def evaluate_motor(
     )
     reasons = _infeasibility(evaluation, requirements, options)
     return dataclasses.replace(evaluation, feasible=not reasons, reason="; ".join(reasons))
+
+
+def _run_3d(candidate: Robot, surface: Surface, options: SizingOptions) -> SurfaceRun:
+    """One 3D run (:func:`tailright.threed.simulate.simulate_3d`, which refuses what it does not model)."""
+    from tailright.threed.simulate import simulate_3d
+
+    r = simulate_3d(candidate, surface, max_time=options.max_time)
+    time = r.righting_time if r.righted else None
+    return SurfaceRun(surface.name, r.righted, time, r.reason, 0.0, r.outcome, r.decided_time, r.settle_time)
 
 
 def _infeasibility(
