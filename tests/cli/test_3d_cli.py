@@ -26,7 +26,6 @@ def test_simulate_3d_rights_the_paper_robot_and_reports_the_3d_extras() -> None:
 def test_simulate_3d_refuses_what_it_does_not_model() -> None:
     assert_input_error(run_cli("simulate", "--model", "3d", "--flight", "paper"), "--model 3d", "physical maneuver")
     assert_input_error(run_cli("simulate", "--model", "3d", "--solver", "fast"), "--model 3d", "--solver")
-    assert_input_error(run_cli("simulate", "--model", "3d", "-s", "fixed-rocks"), "--model 3d", "flat ground only")
     assert_input_error(run_cli("simulate", "--model", "3d", "--controller", "swing"), "--model 3d", "torque-speed law")
 
 
@@ -85,3 +84,11 @@ def test_motor_size_3d_judges_the_catalog_in_3d() -> None:
     assert data["model"] == "3d"
     assert data["best"] and any(entry["feasible"] for entry in data["motors"])
     assert_input_error(run_cli("motor-size", "--model", "3d", "--paper-slip"), "--model 3d", "--paper-slip")
+
+
+def test_simulate_3d_on_the_rocks_meets_the_rough_ground() -> None:
+    """The shell, legs and tail on the rough profile (seed 4: the robot rights; 5 s or so of one core)."""
+    result = run_cli("simulate", "--model", "3d", "-s", "fixed-rocks", "--terrain-seed", "4", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["outcome"] == "righted" and 180.0 < data["righting_time_ms"] < 260.0

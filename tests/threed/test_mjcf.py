@@ -76,9 +76,26 @@ def test_the_actuator_is_the_torque_speed_law(rate: float) -> None:
 
 
 def test_what_the_3d_model_does_not_have_is_an_input_error() -> None:
-    rocks = load_surface("fixed-rocks")
-    with pytest.raises(TailrightInputError, match="flat ground only"):
-        mjcf_model(load_robot("velociroach"), rocks)
     swing = with_component(load_robot("velociroach"), "controller", load_controller("swing"))
     with pytest.raises(TailrightInputError, match="torque-speed law"):
         mjcf_model(swing, load_surface("wood"))
+
+
+def test_the_height_field_is_the_planar_profile() -> None:
+    """On rough ground MuJoCo's height field is the planar core's profile h(x) (a ray cast down onto it),
+    to MuJoCo's linear interpolation between samples 1 mm apart."""
+    from tailright.threed.mjcf import TERRAIN_HALF_WIDTH, terrain_heights
+
+    robot, rocks = load_robot("velociroach"), load_surface("fixed-rocks")
+    model = mujoco.MjModel.from_xml_string(mjcf_model(robot, rocks))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    heights = terrain_heights(robot, rocks)
+    grid = np.linspace(-TERRAIN_HALF_WIDTH, TERRAIN_HALF_WIDTH, len(heights))
+    ground = model.geom("ground").id
+    for x in (-0.2, -0.05, 0.0137, 0.05, 0.2):
+        hit = np.array([-1], dtype=np.int32)
+        distance = mujoco.mj_ray(model, data, np.array([x, 0.5, 0.3]), np.array([0.0, -1.0, 0.0]), None, 1, -1, hit)
+        assert hit[0] == ground
+        assert 0.5 - distance == pytest.approx(float(np.interp(x, grid, heights)), abs=1e-7)
+    assert heights.std() == pytest.approx(rocks.roughness, rel=0.5)  # an RMS of the assumed 0.4 cm

@@ -89,8 +89,8 @@ ModelOpt = Annotated[
         "--model",
         help="planar: tailright's planar core (the paper's model and the physical maneuver). 3d: the robot in 3D "
         "on MuJoCo (the 3d extra): the physical maneuver with pitch, yaw and the 3D geometry keys (shell.length, "
-        "shell.end_radius, tail.mount_x, tail.shaft_tilt, body.inertia_xx/yy, body.leg_base); flat ground and "
-        "the paper's torque law only.",
+        "shell.end_radius, tail.mount_x, tail.shaft_tilt, body.inertia_xx/yy, body.leg_base); on rough ground the "
+        "shell meets the profile too; the paper's torque law only.",
     ),
 ]
 

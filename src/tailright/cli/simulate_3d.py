@@ -20,7 +20,7 @@ PLANAR_ONLY = (
 
 
 def check_options(flight: str, given: dict[str, bool]) -> None:
-    """``--model 3d`` runs the physical maneuver, on flat ground, with the paper's torque law: a planar-only
+    """``--model 3d`` runs the physical maneuver with the paper's torque law: a planar-only
     option given with it is a one-line error naming it."""
     from tailright.errors import TailrightInputError
 

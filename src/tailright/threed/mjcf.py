@@ -17,7 +17,9 @@ What is in it (frames: :mod:`tailright.threed.geometry`):
 * the tail lock of the physical maneuver as a joint equality, inactive until the swing angle is reached
   (:mod:`tailright.threed.simulate` switches it on and the motor off);
 * the ground: a plane through the origin with the robot's gravity tilted by the slope (the planar model's
-  ground frame), friction 0 so that each robot geom's own coefficient applies (MuJoCo takes the larger).
+  ground frame), friction 0 so that each robot geom's own coefficient applies (MuJoCo takes the larger); on
+  rough ground a height field of the planar core's own profile (:func:`terrain_heights`), constant along the
+  long axis, which the shell meets too.
 
 Contact settings (:class:`ContactSettings`) approach rigid Coulomb contact; the guide gives their measured
 effect.
@@ -27,11 +29,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from tailright.errors import TailrightInputError
 from tailright.profiles.schema import Robot, Surface
 from tailright.threed.geometry import Geometry3D, geometry_of, shell_slices
 
+TERRAIN_HALF_WIDTH = 0.3
+"""The rough ground's height field spans x in [-0.3, 0.3] m (the robot rights within a few cm of its start)."""
+TERRAIN_SPACING = 1e-3
+"""Its sampling along x (m): a tenth of the shipped rough surfaces' shortest correlation length (1 cm); MuJoCo
+interpolates linearly between samples (a shell meeting the field costs a convex collision per cell under it)."""
+TERRAIN_BASE = 0.01
+"""Its depth below the lowest sample (m)."""
 TIP_RADIUS = 2e-5
 """Radius of the leg-tip and tail-tip spheres (m): point contacts, 20 µm (the tail tip starts that deep in the
 ground)."""
@@ -78,18 +88,54 @@ def initial_tail_angle(robot: Robot, geometry: Geometry3D) -> float:
 
 def check_supported(robot: Robot, surface: Surface) -> None:
     """What the 3D model does not have yet: a one-line input error."""
-    if surface.roughness > 0:
-        raise TailrightInputError(
-            f"the 3D model has flat ground only; {surface.name or 'this surface'} is rough "
-            f"(roughness {surface.roughness * 100:g} cm): --set surface.roughness=0, or the planar model",
-            source="--model 3d",
-        )
     if robot.controller is not None or robot.battery is not None:
         raise TailrightInputError(
             "the 3D model drives the tail with the paper's torque-speed law (eq. 19) only: drop --controller and "
             "--battery, or use the planar model",
             source="--model 3d",
         )
+
+
+def terrain_heights(robot: Robot, surface: Surface) -> Any:
+    """The rough ground's profile ``h(x)`` (m) at :data:`TERRAIN_SPACING` over ±:data:`TERRAIN_HALF_WIDTH`: the
+    planar core's own profile (:func:`tailright.physics.kernels.terrain.terrain_profile`, the same seed, the same
+    ground), constant along the long axis."""
+    import numpy as np
+
+    from tailright.physics.kernels.terrain import terrain_profile
+    from tailright.physics.layout import Parameters, parameter_vector
+
+    prm = parameter_vector(Parameters.from_profiles(robot, surface))
+    count = round(2 * TERRAIN_HALF_WIDTH / TERRAIN_SPACING) + 1
+    return np.array(
+        [terrain_profile(prm, float(x))[0] for x in np.linspace(-TERRAIN_HALF_WIDTH, TERRAIN_HALF_WIDTH, count)]
+    )
+
+
+def _ground(robot: Robot, surface: Surface) -> tuple[str, str]:
+    """(asset, geom) of the ground: a plane, or on rough ground a height field of :func:`terrain_heights`."""
+    colour = 'rgba="0.8 0.75 0.65 1"'
+    rotation = f'euler="{_f(-math.pi / 2)} 0 0"'
+    if surface.roughness <= 0:
+        plane = (
+            f'<geom name="ground" type="plane" size="1 1 0.05" {rotation} friction="0 0 0" contype="0" '
+            f'conaffinity="1" {colour}/>'
+        )
+        return "", plane
+    heights = terrain_heights(robot, surface)
+    low, high = float(heights.min()), float(heights.max())
+    span = max(high - low, 1e-9)
+    row = " ".join(_f((h - low) / span) for h in heights)
+    # the field's local x is the world's x; two identical rows: the profile is constant along the long axis
+    asset = (
+        f'    <hfield name="terrain" nrow="2" ncol="{len(heights)}" '
+        f'size="{_f(TERRAIN_HALF_WIDTH)} 1 {_f(span)} {_f(TERRAIN_BASE)}" elevation="{row} {row}"/>'
+    )
+    geom = (
+        f'<geom name="ground" type="hfield" hfield="terrain" pos="0 {_f(low)} 0" {rotation} friction="0 0 0" '
+        f'contype="0" conaffinity="1" {colour}/>'
+    )
+    return asset, geom
 
 
 def _f(value: float) -> str:
@@ -102,6 +148,7 @@ def mjcf_model(robot: Robot, surface: Surface, settings: ContactSettings | None 
     settings = settings or ContactSettings()
     geometry = geometry_of(robot)
     body, shell, tail, motor = robot.body, robot.shell, robot.tail, robot.motor
+    terrain_asset, ground = _ground(robot, surface)
     slices = shell_slices(robot, geometry)
     meshes = "\n".join(
         f'    <mesh name="shell_{k}" vertex="{" ".join(" ".join(_f(c) for c in point) for point in points)}"/>'
@@ -140,11 +187,11 @@ def mjcf_model(robot: Robot, surface: Surface, settings: ContactSettings | None 
   </default>
   <asset>
 {meshes}
+{terrain_asset}
   </asset>
   <worldbody>
     <light pos="0 1 0.5" dir="0 -1 -0.5"/>
-    <geom name="ground" type="plane" size="1 1 0.05" euler="{_f(-math.pi / 2)} 0 0" friction="0 0 0"
-          contype="0" conaffinity="1" rgba="0.8 0.75 0.65 1"/>
+    {ground}
     <body name="body" pos="0 {_f(shell.minor_radius + shell.offset)} 0">
       <freejoint name="root"/>
       <inertial pos="0 0 0" mass="{_f(body.mass)}"

@@ -1,5 +1,10 @@
 """Run the MJCF model of a robot in MuJoCo and read the outcome off the body's roll.
 
+On rough ground (``surface.roughness > 0``) the ground is a height field of the planar core's own profile (the
+same seed, the same ground; here the shell meets it too, where the planar core keeps the shell on the mean
+plane), and the robot is first let fall onto it and settle with the motor off (:func:`_settle`); the clock
+starts with the swing.
+
 The run (:func:`simulate_3d`): the tail swings under eq. (19) until it has turned ``swing_angle`` relative to
 the body, then it locks (the joint equality switched on, the motor off: the physical maneuver's lock); the
 model is stepped in chunks that end exactly at the step where the lock is due, and the state is read after
@@ -150,6 +155,8 @@ def simulate_3d(
     settings = settings or ContactSettings()
     model = mujoco.MjModel.from_xml_string(mjcf_model(robot, surface, settings))
     data = mujoco.MjData(model)
+    if surface.roughness > 0:
+        _settle(mujoco, model, data, robot, surface)
     data.ctrl[0] = -1.0
     mujoco.mj_forward(model, data)
     body = model.body("body").id
@@ -248,6 +255,34 @@ def simulate_3d(
         lock_time,
         arrays,
     )
+
+
+SETTLE_TIME = 0.5
+"""On rough ground, the longest the robot is let settle (motor off) before the swing starts (s)."""
+
+
+def _settle(mujoco: Any, model: Any, data: Any, robot: Robot, surface: Surface) -> None:
+    """On rough ground: lift the inverted robot clear of the profile under it, let it fall and come to rest
+    with the motor off (the tail free), then restart the clock: the swing starts from rest on the rocks, as
+    the planar core's start does on its profile."""
+    import numpy as np
+
+    from tailright.threed.mjcf import TERRAIN_HALF_WIDTH, terrain_heights
+
+    heights = terrain_heights(robot, surface)
+    x = np.linspace(-TERRAIN_HALF_WIDTH, TERRAIN_HALF_WIDTH, len(heights))
+    reach = robot.shell.major_radius + robot.tail.length
+    data.qpos[1] += float(np.max(heights[np.abs(x) <= reach])) + 1e-3
+    data.ctrl[0] = 0.0
+    still = 0.0
+    dt = float(model.opt.timestep)
+    while data.time < SETTLE_TIME:
+        mujoco.mj_step(model, data, nstep=10)
+        still = still + 10 * dt if float(np.abs(data.qvel).max()) < REST_SPEED else 0.0
+        if still >= 0.02:
+            break
+    data.time = 0.0
+    data.qvel[:] = 0.0
 
 
 def _verdict(
