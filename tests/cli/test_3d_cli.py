@@ -75,6 +75,9 @@ def test_simulate_3d_writes_its_trajectory_with_provenance(tmp_path: Path) -> No
     assert frame["t_ms"].is_monotonic_increasing and frame["body_angle_deg"].max() > 180.0
     info = run_cli("table", "info", str(out))
     assert info.returncode == 0 and "mujoco" in info.stdout
+    gif = tmp_path / "again.gif"
+    again = run_cli("animate", "--model", "3d", "--trajectory", str(out), "--out", str(gif), "--frame-step", "100ms")
+    assert again.returncode == 0 and gif.stat().st_size > 0, again.stderr
 
 
 def test_motor_size_3d_judges_the_catalog_in_3d() -> None:

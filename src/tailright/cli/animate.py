@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -59,8 +59,9 @@ def animate(
         typer.Option(
             "--model",
             metavar="planar|3d",
-            help="3d: the maneuver in 3D on MuJoCo (the 3d extra), drawn with matplotlib's 3D axes; no --trajectory, "
-            "--flight (it is the physical maneuver) or --initial-slip.",
+            help="3d: the maneuver in 3D on MuJoCo (the 3d extra), drawn with matplotlib's 3D axes, or a "
+            "`simulate --model 3d --out` file with --trajectory; no --flight (it is the physical maneuver) or "
+            "--initial-slip.",
         ),
     ] = "planar",
 ) -> None:
@@ -127,17 +128,54 @@ def _animate_3d(
     from tailright.threed.simulate import simulate_3d
 
     for given, name in (
-        (trajectory is not None, "--trajectory"),
         (flight is not Flight.paper, "--flight"),
         (initial_slip != "0 m/s", "--initial-slip"),
     ):
         if given:
             raise TailrightInputError(f"{name} is an option of the planar model only: drop it", source="--model 3d")
-    robot_profile, surface_profile = resolve_inputs(robot or "velociroach", surface or "wood", sets, profiles)
-    check_supported(robot_profile, surface_profile)
-    result = simulate_3d(robot_profile, surface_profile)
+    if trajectory is not None:
+        result, robot_profile, surface_profile = _read_3d(trajectory)
+    else:
+        robot_profile, surface_profile = resolve_inputs(robot or "velociroach", surface or "wood", sets, profiles)
+        check_supported(robot_profile, surface_profile)
+        result = simulate_3d(robot_profile, surface_profile)
     count = animate_3d(
         result, robot_profile, out, fps=fps, frame_step_ms=step * 1e3, dpi=dpi,
         title=f"{robot_profile.name} on {surface_profile.name}: 3D (MuJoCo)",
     )  # fmt: skip
     err_console.print(f"animation written to [bold]{out}[/] ({count} frames at {fps:g} fps)")
+
+
+def _read_3d(path: Path) -> tuple[Any, Any, Any]:
+    """A ``simulate --model 3d --out`` file: (an object with its ``trajectory`` arrays, robot, surface)."""
+    import math
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from tailright.errors import TailrightInputError
+    from tailright.io import read_metadata
+    from tailright.trajectories import robot_from_metadata, surface_from_metadata
+
+    where = f"--trajectory {path}"
+    if not path.is_file():
+        raise TailrightInputError("no such file", source=where)
+    metadata = read_metadata(path)
+    if (metadata.get("options") or {}).get("model") != "3d":
+        raise TailrightInputError(
+            "not a 3D trajectory (written by `tailright simulate --model 3d --out`)", source=where
+        )
+    frame = pd.read_parquet(path)
+    degrees = math.pi / 180.0
+    arrays = {
+        "time": frame["t_ms"].to_numpy() / 1e3,
+        "roll": frame["body_angle_deg"].to_numpy() * degrees,
+        "pitch": frame["pitch_deg"].to_numpy() * degrees,
+        "yaw": frame["yaw_deg"].to_numpy() * degrees,
+        "tail": frame["tail_hinge_deg"].to_numpy() * degrees,
+        "x": frame["x_cm"].to_numpy() / 100,
+        "y": frame["y_cm"].to_numpy() / 100,
+        "z": frame["z_cm"].to_numpy() / 100,
+        **{key: frame[key].to_numpy() for key in ("qw", "qx", "qy", "qz")},
+    }
+    return SimpleNamespace(trajectory=arrays), robot_from_metadata(metadata), surface_from_metadata(metadata)
