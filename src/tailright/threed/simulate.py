@@ -17,7 +17,8 @@ and the contacts, which only dissipate, so its energy E = kinetic + potential ne
 shell-down basin (cos roll > 0) to the legs-down one passes a roll of ±90° about the basin, and there the
 potential energy is at least that of the locked robot resting on the ground at that roll (the C.o.M.'s height
 above the lowest of its shell, leg and tail-tip points; exact for a pure roll, which is the neutral geometry's
-only motion). While E stays below the lower of those two barriers the robot cannot right: the verdict is
+only motion). While E stays below the lower of those two barriers (by :data:`ENERGY_MARGIN`, what the soft
+contacts may hold and give back) the robot cannot right: the verdict is
 ``not_righted`` at that time. (A rolling polygon of the convex shell loses energy only at its vertices, so
 rocking on the back decays too slowly to wait for; the planar core proves the same with its own
 certificate.) On a slope the potential also depends on where the robot is, and no proof is attempted: it
@@ -51,6 +52,10 @@ REST_SPEED = 1e-3
 """At rest: every generalised speed below this (rad/s, m/s) ..."""
 REST_TIME = 0.05
 """... for this long (s)."""
+ENERGY_MARGIN = 1e-5
+"""The proof for a robot on its back asks its energy to be this far below the barrier (J): MuJoCo's soft
+contacts store elastic energy in their penetration (about the normal force times a micrometre, 1e-6 J here)
+and may give it back; 1e-5 J is a thousandth of what lifting the robot by a centimetre costs."""
 
 
 @dataclass(frozen=True)
@@ -219,7 +224,7 @@ def simulate_3d(
         if barrier is not None and math.cos(roll) > 0.0:
             basin = 2.0 * math.pi * round(roll / (2.0 * math.pi))
             energy = float(data.energy[0] + data.energy[1])
-            if energy < min(barrier(basin + 0.5 * math.pi), barrier(basin - 0.5 * math.pi)):
+            if energy < min(barrier(basin + 0.5 * math.pi), barrier(basin - 0.5 * math.pi)) - ENERGY_MARGIN:
                 decided = float(data.time)
                 break
         if locked and float(np.abs(data.qvel).max()) < REST_SPEED:
