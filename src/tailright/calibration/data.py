@@ -296,17 +296,19 @@ def read_telemetry(path: Path, *, source: str, time_zero_ms: float = 0.0) -> Tel
     return Telemetry(str(path), tuple(traces))
 
 
-def body_angle_rms_deg(telemetry: Telemetry, time: Any, body_angle: Any) -> float:
-    """RMS deviation (deg) of the measured body angle from a simulated one (``time`` s, ``body_angle`` rad,
-    increasing time), over every telemetry sample; the simulated angle is held at its last value after the
-    run's end (the robot at rest)."""
+def body_angle_residuals(telemetry: Telemetry, time: Any, body_angle: Any) -> Any:
+    """Simulated minus measured body angle (rad) at every telemetry sample, trial after trial (``time`` s,
+    ``body_angle`` rad, increasing time; the simulated angle held at its last value after the run's end)."""
     import numpy as np
 
-    squares = []
-    for trace in telemetry.traces:
-        model = np.interp(trace.time, time, body_angle)
-        squares.append(np.degrees(model - trace.body_angle) ** 2)
-    return float(np.sqrt(np.mean(np.concatenate(squares))))
+    return np.concatenate([np.interp(t.time, time, body_angle) - t.body_angle for t in telemetry.traces])
+
+
+def body_angle_rms_deg(telemetry: Telemetry, time: Any, body_angle: Any) -> float:
+    """RMS deviation (deg) of the measured body angle from a simulated one (:func:`body_angle_residuals`)."""
+    import numpy as np
+
+    return float(np.degrees(np.sqrt(np.mean(body_angle_residuals(telemetry, time, body_angle) ** 2))))
 
 
 def telemetry_frame(telemetry: Telemetry) -> Any:
@@ -338,6 +340,7 @@ __all__ = [
     "Telemetry",
     "TelemetryTrace",
     "TimeData",
+    "body_angle_residuals",
     "body_angle_rms_deg",
     "read_telemetry",
     "read_trials",

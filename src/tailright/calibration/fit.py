@@ -53,7 +53,7 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from tailright.calibration.holdout import experiment_values, predict_held_out
+from tailright.calibration.holdout import Z_95, experiment_values, predict_held_out
 from tailright.calibration.model import Prediction, Runner, predict
 from tailright.calibration.records import Calibration, Estimate, ExperimentFit, HeldOut
 from tailright.calibration.spec import CalibrationSpec, Experiment, Parameter
@@ -61,7 +61,6 @@ from tailright.errors import TailrightInputError
 
 CHI2_95 = 3.841458820694124
 """The chi-square quantile of one degree of freedom at 95 %: the profile likelihood's threshold on 2 x cost."""
-Z_95 = 1.959963984540054
 STEP = 1e-3
 """Finite-difference step, as a fraction of each parameter's range."""
 DEFAULT_ANGLE_SD = math.radians(2.0)
@@ -176,19 +175,13 @@ class Objective:
         return np.array([(times.mean_ms - model) / (sd / math.sqrt(times.timed))])
 
     def _angle_residuals(self, experiment: Experiment, prediction: Prediction) -> Any:
-        """Raw (rad) model minus measured body angle at every telemetry sample."""
-        import numpy as np
+        """Raw (rad) model minus measured body angle at every telemetry sample (a run that failed to record its
+        trajectory counts as lying still at 0)."""
+        from tailright.calibration.data import body_angle_residuals
 
-        telemetry = experiment.telemetry
-        assert telemetry is not None
-        parts = []
-        for trace in telemetry.traces:
-            if prediction.trace is None:
-                model = np.zeros_like(trace.time)
-            else:
-                model = np.interp(trace.time, prediction.trace[0], prediction.trace[1])
-            parts.append(model - trace.body_angle)
-        return np.concatenate(parts)
+        assert experiment.telemetry is not None
+        time, angle = prediction.trace if prediction.trace is not None else ([0.0], [0.0])
+        return body_angle_residuals(experiment.telemetry, time, angle)
 
     def cost(self, residuals: Any) -> float:
         """Twice scipy's cost of ``residuals`` under the loss (chi-square for small residuals)."""

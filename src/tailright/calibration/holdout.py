@@ -12,6 +12,8 @@ from tailright.calibration.records import Estimate, HeldOut
 from tailright.calibration.spec import CalibrationSpec, Experiment
 
 Z_95 = 1.959963984540054
+"""The standard normal's 97.5 % quantile (the measured mean's interval; the fit's Wald intervals without an
+estimated noise)."""
 
 
 def draws(

@@ -65,13 +65,9 @@ class Runner:
 
     def _dask(self) -> Any:
         if self._client is None:
-            from distributed import Client, LocalCluster
+            from tailright.sweep.cluster import dask_client
 
-            if self.scheduler is None:
-                self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True)
-                self._client = Client(self._cluster)
-            else:
-                self._client = Client(self.scheduler)
+            self._client, self._cluster = dask_client(self.scheduler, self.jobs)
         return self._client
 
     def close(self) -> None:
@@ -134,12 +130,15 @@ def _split(rows: Sequence[Mapping[str, Any]], jobs: int) -> list[tuple[int, int]
 
 
 def _row_outcome(row: Mapping[str, Any]) -> tuple[bool, float | None, str]:
-    if row.get("status") == "error":
+    """(righted, righting time ms, ``righted`` or why not) of a sweep row (its verdict: the optimiser's
+    :func:`~tailright.optimize.objectives.surface_righted`)."""
+    from tailright.optimize.objectives import surface_righted
+
+    if row.get("status") != "ok":
         return False, None, "error"
-    outcome = row.get("outcome")
-    righted = outcome == "righted" if outcome is not None else bool(row.get("righted"))
+    righted = surface_righted(row)
     time = row.get("righting_time_ms")
-    reason = "righted" if righted else str(row.get("outcome_reason") or row.get("reason") or outcome or "not_righted")
+    reason = "righted" if righted else str(row.get("reason") or row.get("outcome") or "not_righted")
     return righted, (float(time) if righted and time is not None else None), reason
 
 

@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from tailright.calibration.fit import Calibration, Estimate, HeldOut
+from tailright.calibration.records import Calibration, Estimate, HeldOut
 
 
 def _display(path: str, value: float | None) -> float | None:

@@ -124,7 +124,6 @@ def _animate_3d(
     from tailright.cli.common import err_console, resolve_inputs
     from tailright.errors import TailrightInputError
     from tailright.plots.animation_3d import animate_3d
-    from tailright.threed.mjcf import check_supported
     from tailright.threed.simulate import simulate_3d
 
     for given, name in (
@@ -137,7 +136,6 @@ def _animate_3d(
         result, robot_profile, surface_profile = _read_3d(trajectory)
     else:
         robot_profile, surface_profile = resolve_inputs(robot or "velociroach", surface or "wood", sets, profiles)
-        check_supported(robot_profile, surface_profile)
         result = simulate_3d(robot_profile, surface_profile)
     count = animate_3d(
         result, robot_profile, out, fps=fps, frame_step_ms=step * 1e3, dpi=dpi,

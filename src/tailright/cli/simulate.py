@@ -353,10 +353,8 @@ def _simulate_3d(
         raise TailrightInputError(f"{out} exists: --force replaces it", source="--out")
     from tailright.cli.common import parse_option_quantity
     from tailright.cli.simulate_3d import check_options, run_3d
-    from tailright.threed.mjcf import check_supported
 
     check_options((flight or Flight.physical).value, given)
-    check_supported(robot, surface)
     limit = parse_option_quantity(max_time, "time", "--max-time", unit="s")
     swing = parse_option_quantity(swing_angle, "angle", "--swing-angle", unit="deg") if swing_angle else math.pi
     run_3d(robot, surface, swing, limit, as_json, out, provenance)

@@ -45,10 +45,13 @@ def run_3d(
 ) -> None:
     """Run and show one 3D maneuver; ``out``: also write its trajectory (Parquet or CSV) with ``provenance``
     (the command's robot/surface references, ``--set`` and profile folders)."""
+    import contextlib
+
     from tailright.cli.common import print_json
     from tailright.threed.simulate import simulate_3d
 
-    with err_console.status("simulating in MuJoCo", spinner="dots") if err_console.is_terminal else _null():
+    status = err_console.status("simulating in MuJoCo", spinner="dots")
+    with status if err_console.is_terminal else contextlib.nullcontext():
         result = simulate_3d(robot, surface, swing_angle=swing_angle, max_time=max_time)
     data = result.to_dict()
     data["robot"] = robot.name
@@ -110,14 +113,6 @@ def _write(
         export(frame, metadata, out)
     else:
         write_trajectory(frame, out, metadata)
-
-
-class _null:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc: object) -> None:
-        return None
 
 
 __all__ = ["PLANAR_ONLY", "check_options", "run_3d"]

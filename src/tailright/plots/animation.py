@@ -86,6 +86,16 @@ def mark_text(marks: Sequence[ManeuverMark], t_ms: float) -> str:
     return "\n".join([*recent[-2:], *lasting])
 
 
+def check_movie(out: str | Path, fps: float) -> Path:
+    """The movie's path, after the checks every animation makes: a .gif or .mp4 name, a positive frame rate."""
+    target = Path(out)
+    if target.suffix.lower() not in ANIMATION_SUFFIXES:
+        raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(target)!r}", source="--out")
+    if not fps > 0:
+        raise TailrightInputError(f"expected a positive frame rate, got {fps}", source="--fps")
+    return target
+
+
 def _writer(suffix: str, fps: float) -> Any:
     """matplotlib's movie writer for ``suffix``: ffmpeg for MP4 (refused without it on PATH), else pillow (GIF)."""
     from matplotlib import animation as mpl_animation
@@ -219,12 +229,8 @@ def animate(  # noqa: PLR0913  (public API: keyword options of the movie)
     ``marks`` (:func:`tailright.plots.marks.maneuver_marks`) are noted under the clock; any contact-force
     columns beyond the shell's and the tail's (``leg_minus_force_E1_N``, ...) are drawn at the leg tips.
     """
-    target = Path(out)
+    target = check_movie(out, fps)
     suffix = target.suffix.lower()
-    if suffix not in ANIMATION_SUFFIXES:
-        raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(target)!r}", source="--out")
-    if not fps > 0:
-        raise TailrightInputError(f"expected a positive frame rate, got {fps}", source="--fps")
     missing = [c for c in _TRAJECTORY_COLUMNS if c not in frame.columns]
     if missing:
         raise TailrightInputError(f"not a trajectory: missing column(s) {', '.join(missing)}", source="trajectory")
@@ -303,4 +309,12 @@ def animate(  # noqa: PLR0913  (public API: keyword options of the movie)
     return len(rows)
 
 
-__all__ = ["ANIMATION_SUFFIXES", "FORCE_SCALE_CM", "MARK_SHOWN_MS", "animate", "frame_indices", "mark_text"]
+__all__ = [
+    "ANIMATION_SUFFIXES",
+    "FORCE_SCALE_CM",
+    "MARK_SHOWN_MS",
+    "animate",
+    "check_movie",
+    "frame_indices",
+    "mark_text",
+]

@@ -9,8 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from tailright.errors import TailrightInputError
-from tailright.plots.animation import ANIMATION_SUFFIXES, _writer, frame_indices
+from tailright.plots.animation import _writer, check_movie, frame_indices
 from tailright.plots.figure import require_matplotlib
 
 
@@ -51,12 +50,8 @@ def animate_3d(
     on_frame: Callable[[int, int], None] | None = None,
 ) -> int:
     """Write the animation of ``result`` (a 3D maneuver of ``robot``) to ``out``; returns the number of frames."""
-    target = Path(out)
+    target = check_movie(out, fps)
     suffix = target.suffix.lower()
-    if suffix not in ANIMATION_SUFFIXES:
-        raise TailrightInputError(f"expected a .gif or .mp4 file name, got {str(target)!r}", source="--out")
-    if not fps > 0:
-        raise TailrightInputError(f"expected a positive frame rate, got {fps}", source="--fps")
     require_matplotlib()
     import matplotlib.pyplot as plt
     import numpy as np

@@ -26,6 +26,8 @@ VARIATIONS: tuple[tuple[str, str, float, str], ...] = (
     ("pivot raised toward the legs", "tail.pivot_y", 0.005, "0.5 cm"),
 )
 """(what, path, SI value, as shown): each 3D assumption varied alone from the neutral geometry."""
+THREE_D_ONLY = frozenset({"tail.mount_x", "shell.end_radius", "tail.shaft_tilt"})
+"""The varied paths the planar model does not read (no planar run for them)."""
 
 
 @dataclass(frozen=True)
@@ -66,9 +68,12 @@ def three_d_rows(robot: Any) -> list[ThreeDRow]:
     for what, path, value, shown in (("neutral geometry", "", 0.0, "—"), *VARIATIONS):
         candidate, surface = with_parameters(robot, wood, {path: value} if path else {})
         three = simulate_3d(candidate, surface)
-        planar = simulate_righting(candidate, surface, SimulationOptions(flight="physical", until="rest"))
+        planar_outcome = planar_ms = None
+        if path not in THREE_D_ONLY:  # the planar model ignores the 3D keys: its run would be the neutral one
+            planar = simulate_righting(candidate, surface, SimulationOptions(flight="physical", until="rest"))
+            planar_outcome = planar.outcome
+            planar_ms = None if planar.first_180_time is None else planar.first_180_time * 1e3
         pitch, yaw = _before_180(three)
-        planar_ms = None if planar.first_180_time is None else planar.first_180_time * 1e3
         rows.append(
             ThreeDRow(
                 what,
@@ -77,8 +82,8 @@ def three_d_rows(robot: Any) -> list[ThreeDRow]:
                 None if three.righting_time is None else three.righting_time * 1e3,
                 pitch,
                 yaw,
-                None if path and path != "tail.pivot_y" else planar.outcome,
-                None if path and path != "tail.pivot_y" else planar_ms,
+                planar_outcome,
+                planar_ms,
             )
         )
     return rows

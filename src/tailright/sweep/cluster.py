@@ -73,7 +73,7 @@ def execute_dask(
     from distributed import as_completed
 
     resolver = spec.resolver
-    client, cluster = _dask_client(scheduler, jobs)
+    client, cluster = dask_client(scheduler, jobs)
     watch = _ClusterWatch(client, scheduler or "of the local cluster", worker_timeout)
     waiting = iter(todo)
     running: dict[Any, int] = {}
@@ -230,7 +230,7 @@ def quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
     """
     held = _HeldErrors()
     if enabled:
-        with contextlib.suppress(ImportError):  # (no dask extra: _dask_client says so)
+        with contextlib.suppress(ImportError):  # (no dask extra: dask_client says so)
             import distributed  # noqa: F401  (configures its loggers)
     loggers = [
         logger
@@ -252,7 +252,7 @@ def quiet_distributed(enabled: bool = True) -> Iterator[_HeldErrors]:
             logging.getLogger(record.name).handle(record)
 
 
-def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
+def dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
     """A client of the scheduler at ``scheduler`` (or of a new local cluster of ``jobs`` workers)."""
     try:
         from distributed import Client, LocalCluster
@@ -271,4 +271,4 @@ def _dask_client(scheduler: str | None, jobs: int | None) -> tuple[Any, Any]:
         ) from None
 
 
-__all__ = ["ClusterGone", "execute_dask", "quiet_distributed"]
+__all__ = ["ClusterGone", "dask_client", "execute_dask", "quiet_distributed"]

@@ -181,6 +181,7 @@ def simulate_3d(
     still = 0.0
     steps = 0
     barrier: Callable[[float], float] | None = None
+    thresholds: dict[int, float] = {}  # basin (whole turns) -> the lower barrier less the margin, computed once
     decided: float | None = None
     level = surface.slope == 0.0
     limit = math.ceil(max_time / dt)
@@ -222,9 +223,11 @@ def simulate_3d(
         for key, component in zip(("qw", "qx", "qy", "qz"), quaternion, strict=True):
             records[key].append(float(component))
         if barrier is not None and math.cos(roll) > 0.0:
-            basin = 2.0 * math.pi * round(roll / (2.0 * math.pi))
-            energy = float(data.energy[0] + data.energy[1])
-            if energy < min(barrier(basin + 0.5 * math.pi), barrier(basin - 0.5 * math.pi)) - ENERGY_MARGIN:
+            turns = round(roll / (2.0 * math.pi))
+            if turns not in thresholds:
+                basin = 2.0 * math.pi * turns
+                thresholds[turns] = min(barrier(basin + 0.5 * math.pi), barrier(basin - 0.5 * math.pi)) - ENERGY_MARGIN
+            if float(data.energy[0] + data.energy[1]) < thresholds[turns]:
                 decided = float(data.time)
                 break
         if locked and float(np.abs(data.qvel).max()) < REST_SPEED:

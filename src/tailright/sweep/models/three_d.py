@@ -29,11 +29,10 @@ _OUTPUTS: tuple[tuple[str, str], ...] = (
 
 
 def terrestrial_3d(robot: Robot, surface: Surface, options: Mapping[str, Any]) -> Row:
-    """One 3D maneuver: its :meth:`~tailright.threed.simulate.Result3D.to_dict` (without ``model``)."""
-    from tailright.threed.mjcf import check_supported
+    """One 3D maneuver: its :meth:`~tailright.threed.simulate.Result3D.to_dict` (without ``model``); what the 3D
+    model does not have is an input error of the MJCF builder (:func:`tailright.threed.mjcf.check_supported`)."""
     from tailright.threed.simulate import simulate_3d
 
-    check_supported(robot, surface)
     result = simulate_3d(robot, surface, swing_angle=float(options["swing_angle"]), max_time=float(options["max_time"]))
     row = result.to_dict()
     row.pop("model")
